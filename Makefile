@@ -1,0 +1,30 @@
+# pose_tools: `make demo` runs the main job, `make test` runs everything.
+# Every target that starts rclpy goes through scripts/ros_env.sh, which (like the exports below)
+# confines DDS discovery to this machine.
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export ROS_DOMAIN_ID ?= 61
+
+RUN := scripts/ros_env.sh
+PY := $(RUN) .venv/bin/python
+
+.PHONY: setup build test test-core lint demo clean
+
+setup:
+	@scripts/setup.sh
+
+build: setup
+
+test: setup
+	$(PY) -m pytest -q -ra $(PYTEST_ARGS)
+
+test-core: setup
+	$(PY) -m pytest -q -ra test/test_core_*.py
+
+lint: setup
+	$(PY) -m pytest -q test/test_flake8.py test/test_pep257.py test/test_copyright.py
+
+demo: setup
+	$(PY) scripts/demo.py
+
+clean:
+	rm -rf build install log

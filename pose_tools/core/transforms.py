@@ -1,0 +1,374 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Homogeneous 4x4 transforms in pure numpy.
+
+Conventions
+-----------
+Glossary
+    ``transform`` / ``T``: homogeneous transform, shape (4, 4), row-major numpy,
+    ``T = [[R, t], [0, 0, 0, 1]]`` with a rotation ``R`` (3, 3) and translation ``t`` (3,).
+    ``q_xyzw``: quaternion (x, y, z, w), scalar last (see ``pose_tools.core.rotations``).
+    ``points``: (3,) or (N, 3) positions.
+Frames
+    ``T_target_source`` maps points from frame ``source`` into frame ``target``:
+    ``p_target = R p_source + t``, and ``T_a_b @ T_b_c == T_a_c`` (indices cancel), as in
+    tf2's ``lookup_transform(target_frame, source_frame)``. Rotations are active, vectors
+    are columns, frames right-handed (REP 103), lengths in the caller's unit (metres in ROS).
+Composition
+    Current-frame (post-multiply) composition of ``A1, ..., An`` is ``A1 A2 ... An``: each
+    transform is expressed in the frame produced by the ones before it (a DH chain
+    ``T_0_n = A_1^0 A_2^1 ... A_n^{n-1}``). Fixed-frame (pre-multiply) composition is
+    ``An ... A2 A1``: each transform is expressed in the original fixed frame.
+Validation
+    A transform is valid when it is finite, its bottom row is ``[0, 0, 0, 1]`` within the
+    tolerance and its rotation block is a rotation (``max|R^T R - I| <= tolerance``,
+    ``det R > 0``). Every function accepts one item or an (N, ...) batch and returns the same
+    layout; inputs are never modified. Bad input raises ``ValueError`` naming the argument,
+    prefixed ``item K: `` (0-based) for a batch item.
+"""
+
+import numpy as np
+
+from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
+from .rotations import (
+    _check_rotation_batch, _check_tolerance, _common_count, _matrix_from_unit,
+    _nearest_rotation_batch, _quaternion_batch, _quaternion_from_valid_matrix, _rotation_batch,
+)
+
+__all__ = [
+    'transform_from', 'transform_from_quaternion', 'rotation_translation_from_transform',
+    'quaternion_translation_from_transform', 'check_transform', 'orthonormalize_transform',
+    'invert_transform', 'compose_transforms', 'apply_transform',
+]
+
+_DEFAULT_TOLERANCE = 1e-6
+_BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def _check_transform_batch(T, tolerance, name, check_rotation=True):
+    """Raise ValueError for the first item of a finite (N, 4, 4) batch that is invalid."""
+    row_errors = np.abs(T[:, 3, :] - _BOTTOM_ROW).max(axis=1, initial=0.0)
+    bad = first_bad(row_errors > tolerance)
+    if bad is not None:
+        raise ValueError(f'{item_prefix(bad, T.shape[0])}{name} bottom row must be '
+                         f'[0, 0, 0, 1] (within {tolerance:g}), got '
+                         f'{format_values(T[bad, 3, :])}')
+    if check_rotation:
+        _check_rotation_batch(T[:, :3, :3], tolerance, f'{name} rotation block')
+    return T
+
+
+def _transform_batch(T, tolerance, name):
+    batch, single = as_batch(T, name, (4, 4))
+    return _check_transform_batch(batch, _check_tolerance(tolerance), name), single
+
+
+def _assemble(R, t):
+    """Return (N, 4, 4) transforms from broadcastable (N, 3, 3) and (N, 3) batches."""
+    count = max(R.shape[0], t.shape[0])
+    T = np.zeros((count, 4, 4))
+    T[:, :3, :3] = R
+    T[:, :3, 3] = t
+    T[:, 3, 3] = 1.0
+    return T
+
+
+def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Return homogeneous transforms from rotation matrices and translations.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices (validated).
+    t : array-like, shape (3,) or (N, 3)
+        Translations. One R pairs with each of N translations and vice versa.
+    tolerance : float
+        Orthonormality tolerance of the validation.
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4) or (N, 4, 4)
+        ``[[R, t], [0, 0, 0, 1]]``.
+
+    Raises
+    ------
+    ValueError
+        If R is not a rotation, t is not finite, a shape is wrong or the batch lengths
+        differ.
+
+    """
+    rotations, single_r = _rotation_batch(R, tolerance, 'R')
+    translations, single_t = as_batch(t, 't', (3,))
+    _common_count((rotations, 'R'), (translations, 't'))
+    return unbatch(_assemble(rotations, translations), single_r and single_t)
+
+
+def transform_from_quaternion(q_xyzw, t):
+    """
+    Return homogeneous transforms from quaternions and translations.
+
+    Parameters
+    ----------
+    q_xyzw : array-like, shape (4,) or (N, 4)
+        Rotations (x, y, z, w), scalar last; normalized before use (zero rejected).
+    t : array-like, shape (3,) or (N, 3)
+        Translations. One quaternion pairs with each of N translations and vice versa.
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4) or (N, 4, 4)
+        ``[[R(q), t], [0, 0, 0, 1]]``.
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is zero, a value is not finite, a shape is wrong or the batch
+        lengths differ.
+
+    """
+    q, single_q = _quaternion_batch(q_xyzw, 'q_xyzw')
+    translations, single_t = as_batch(t, 't', (3,))
+    _common_count((q, 'q_xyzw'), (translations, 't'))
+    return unbatch(_assemble(_matrix_from_unit(q), translations), single_q and single_t)
+
+
+def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Validate homogeneous transforms and return them as a float64 copy.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Candidate transforms.
+    tolerance : float
+        Largest accepted deviation of the bottom row from ``[0, 0, 0, 1]`` and of
+        ``R^T R`` from the identity.
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4) or (N, 4, 4)
+        A new float64 array (same layout as the input, values unchanged).
+
+    Raises
+    ------
+    ValueError
+        If T has the wrong shape, is not finite, has another bottom row, or its rotation
+        block is not orthonormal or is a reflection. Batch messages start with ``item K: ``.
+
+    """
+    batch, single = _transform_batch(T, tolerance, 'T')
+    return unbatch(batch, single)
+
+
+def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Replace the rotation block of transforms by the nearest rotation matrix.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Transforms whose rotation block is only approximately orthonormal (noise,
+        accumulated round-off).
+    tolerance : float
+        Largest accepted deviation of the bottom row from ``[0, 0, 0, 1]``.
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4) or (N, 4, 4)
+        Valid transforms: rotation block from ``nearest_rotation_matrix`` (SVD, determinant
+        corrected), translation kept, bottom row exactly ``[0, 0, 0, 1]``.
+
+    Raises
+    ------
+    ValueError
+        If T is not finite, has another bottom row, or its rotation block has
+        ``det <= 0``.
+
+    """
+    batch, single = as_batch(T, 'T', (4, 4))
+    _check_transform_batch(batch, _check_tolerance(tolerance), 'T', check_rotation=False)
+    rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T rotation block')
+    return unbatch(_assemble(rotations, batch[:, :3, 3]), single)
+
+
+def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Split transforms into rotation matrices and translations.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Transforms (validated).
+    tolerance : float
+        Validation tolerance (see ``check_transform``).
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation blocks.
+    t : ndarray, shape (3,) or (N, 3)
+        Translations.
+
+    Raises
+    ------
+    ValueError
+        If T is not a valid transform.
+
+    """
+    batch, single = _transform_batch(T, tolerance, 'T')
+    return unbatch(batch[:, :3, :3], single), unbatch(batch[:, :3, 3], single)
+
+
+def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Split transforms into quaternions and translations.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Transforms (validated).
+    tolerance : float
+        Validation tolerance (see ``check_transform``).
+
+    Returns
+    -------
+    q_xyzw : ndarray, shape (4,) or (N, 4)
+        Canonical unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
+    t : ndarray, shape (3,) or (N, 3)
+        Translations.
+
+    Raises
+    ------
+    ValueError
+        If T is not a valid transform.
+
+    """
+    batch, single = _transform_batch(T, tolerance, 'T')
+    q = _quaternion_from_valid_matrix(batch[:, :3, :3])
+    return unbatch(q, single), unbatch(batch[:, :3, 3].copy(), single)
+
+
+def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Return the inverse transforms ``[[R^T, -R^T t], [0, 0, 0, 1]]``.
+
+    This is the exact inverse of a rigid transform (not the transpose of T, and cheaper
+    and better conditioned than a general matrix inverse): ``T_b_a = invert(T_a_b)``.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Transforms (validated).
+    tolerance : float
+        Validation tolerance (see ``check_transform``).
+
+    Returns
+    -------
+    T_inv : ndarray, shape (4, 4) or (N, 4, 4)
+        Inverses, ``T_inv @ T = I``.
+
+    Raises
+    ------
+    ValueError
+        If T is not a valid transform.
+
+    """
+    batch, single = _transform_batch(T, tolerance, 'T')
+    rotations_t = np.swapaxes(batch[:, :3, :3], 1, 2)
+    translations = -np.matmul(rotations_t, batch[:, :3, 3, None])[:, :, 0]
+    return unbatch(_assemble(rotations_t, translations), single)
+
+
+def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Compose a chain of transforms into one.
+
+    Parameters
+    ----------
+    transforms : sequence of array-like (4, 4), or array-like, shape (N, 4, 4)
+        The chain A1, ..., An in application order (validated). A single (4, 4) array is a
+        chain of one. An empty sequence composes to the identity.
+    fixed_frame : bool
+        False (default): current-frame, post-multiplied, ``A1 A2 ... An`` (each transform
+        relative to the frame the previous ones produced, as in a DH chain). True:
+        fixed-frame, pre-multiplied, ``An ... A2 A1`` (each relative to the fixed frame).
+    tolerance : float
+        Validation tolerance (see ``check_transform``).
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4)
+        The product.
+
+    Raises
+    ------
+    ValueError
+        If an item is not a valid transform (the message names it, ``item K: ``).
+
+    """
+    try:
+        empty = len(transforms) == 0
+    except TypeError:
+        empty = False
+    if empty:
+        return np.eye(4)
+    batch, _ = _transform_batch(transforms, tolerance, 'transforms')
+    if fixed_frame:
+        batch = batch[::-1]
+    # Pairwise (tree) reduction keeps the order and needs only log2(N) vectorized products.
+    while batch.shape[0] > 1:
+        paired = np.matmul(batch[0:-1:2], batch[1::2])
+        if batch.shape[0] % 2:
+            paired = np.concatenate([paired, batch[-1:]])
+        batch = paired
+    return batch[0].copy()
+
+
+def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Map points through transforms: ``p' = R p + t``.
+
+    Parameters
+    ----------
+    T : array-like, shape (4, 4) or (N, 4, 4)
+        Transforms ``T_target_source`` (validated).
+    points : array-like, shape (3,) or (N, 3)
+        Points in the source frame. One transform maps each of N points, N transforms map
+        one point each (or all the same single point).
+    tolerance : float
+        Validation tolerance (see ``check_transform``).
+
+    Returns
+    -------
+    points : ndarray, shape (3,) or (N, 3)
+        Points in the target frame.
+
+    Raises
+    ------
+    ValueError
+        If T is not a valid transform, a point is not finite, a shape is wrong or the batch
+        lengths differ.
+
+    """
+    batch, single_t = _transform_batch(T, tolerance, 'T')
+    pts, single_p = as_batch(points, 'points', (3,))
+    _common_count((batch, 'T'), (pts, 'points'))
+    if batch.shape[0] == 1:
+        out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
+    else:
+        out = np.matmul(batch[:, :3, :3], pts[:, :, None])[:, :, 0] + batch[:, :3, 3]
+    return unbatch(out, single_t and single_p)

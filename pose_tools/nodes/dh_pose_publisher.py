@@ -1,0 +1,439 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Node ``dh_pose_publisher``: Denavit-Hartenberg forward kinematics from joint states.
+
+Subscribes ``joint_states`` and publishes ``end_effector_pose``, ``link_poses``,
+``robot_markers``, ``/diagnostics`` and (when tf2_msgs is installed) ``/tf``; serves
+``compute_fk``. The DH table comes from a preset (``robot_model``) whose values fill the table
+parameters, or from the parameters themselves.
+"""
+
+import math
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, PoseArray, PoseStamped, TransformStamped
+import numpy as np
+from pose_tools import core
+from pose_tools.nodes.common import run_node, serve
+from pose_tools.ros_conversions import pose_msg_from_matrix, row_major, transform_msg_from_matrix
+from pose_tools_interfaces.srv import ComputeForwardKinematics
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import rclpy.node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from sensor_msgs.msg import JointState
+from std_msgs.msg import ColorRGBA, Header
+from visualization_msgs.msg import Marker, MarkerArray
+
+try:  # Every real Jazzy install has tf2_msgs; without it the node simply skips /tf.
+    from tf2_msgs.msg import TFMessage
+except ImportError:  # pragma: no cover - depends on the installation
+    TFMessage = None
+
+TABLE_PARAMETERS = ('dh_convention', 'joint_names', 'joint_types', 'a', 'alpha', 'd', 'theta',
+                    'base_transform', 'tool_transform', 'lower_limits', 'upper_limits')
+_TYPES = {
+    'dh_convention': Parameter.Type.STRING,
+    'joint_names': Parameter.Type.STRING_ARRAY,
+    'joint_types': Parameter.Type.STRING_ARRAY,
+}
+_DESCRIPTIONS = {
+    'robot_model': 'DH preset whose table fills the table parameters (read-only), one of '
+                   f'{", ".join(core.preset_names())}; empty: give the table parameters.',
+    'dh_convention': 'standard: A = Rz(theta) Tz(d) Tx(a) Rx(alpha); modified (Craig): '
+                     'A = Rx(alpha) Tx(a) Rz(theta) Tz(d).',
+    'joint_names': 'One name per movable joint, matched against joint_states by name.',
+    'joint_types': 'One per link: revolute, prismatic or fixed.',
+    'a': 'Link lengths a_i (m), one per link.',
+    'alpha': 'Link twists alpha_i (rad), one per link.',
+    'd': 'Link offsets d_i (m), one per link; a prismatic joint adds its position.',
+    'theta': 'Joint angle offsets theta_i (rad), one per link; a revolute joint adds its '
+             'position.',
+    'base_transform': 'Pose of the DH base frame in base_frame: x y z qx qy qz qw.',
+    'tool_transform': 'Pose of the end effector in the last DH frame: x y z qx qy qz qw.',
+    'lower_limits': 'Lower joint limits, one per movable joint (rad or m); empty: none.',
+    'upper_limits': 'Upper joint limits, one per movable joint (rad or m); empty: none.',
+    'base_frame': 'frame_id of every published pose.',
+    'end_effector_frame': 'TF child frame of the end effector.',
+    'link_frame_prefix': 'TF frames of the links are <prefix>1 ... <prefix>n.',
+    'publish_link_poses': 'Publish link_poses (geometry_msgs/PoseArray).',
+    'publish_markers': 'Publish robot_markers (visualization_msgs/MarkerArray) for RViz.',
+    'publish_tf': 'Broadcast base_frame -> links -> end effector on /tf (needs tf2_msgs).',
+    'markers_max_rate': 'Highest rate of robot_markers (Hz); joint states come faster.',
+    'stale_timeout': 'A joint not updated for this long (s) is reported stale.',
+}
+_DYNAMIC = ('base_frame', 'end_effector_frame', 'link_frame_prefix', 'publish_link_poses',
+            'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout')
+_DEFAULTS = {'base_frame': 'base_link', 'end_effector_frame': 'tool0',
+             'link_frame_prefix': 'dh_link', 'publish_link_poses': True,
+             'publish_markers': True, 'publish_tf': True, 'markers_max_rate': 20.0,
+             'stale_timeout': 1.0}
+
+
+def check_settings(values):
+    """Return a reason string when a non-table parameter value is invalid, else None."""
+    for name in ('base_frame', 'end_effector_frame'):
+        if name in values and not values[name]:
+            return f'{name}: must not be empty'
+    for name in ('markers_max_rate', 'stale_timeout'):
+        if name in values and not (math.isfinite(values[name]) and values[name] > 0):
+            return f'{name}: must be a positive number, got {values[name]}'
+    return None
+
+
+class Config:
+    """The validated configuration the node works with (replaced whole on every change)."""
+
+    def __init__(self, values):
+        reason = check_settings(values)
+        if reason:
+            raise ValueError(reason)
+        table = {key: values[key] for key in TABLE_PARAMETERS}
+        self.chain = core.chain_from_parameters(table)
+        self.joint_names = list(self.chain.joint_names)
+        self.index = {name: i for i, name in enumerate(self.joint_names)}
+        self.values = dict(values)
+        self.limited = self.chain.lower_limits is not None
+
+
+def stamp_is_zero(stamp):
+    """Return whether a builtin_interfaces/Time is zero (unset)."""
+    return stamp.sec == 0 and stamp.nanosec == 0
+
+
+class DHPosePublisher(rclpy.node.Node):
+    """DH forward kinematics from joint states to poses, markers, TF and diagnostics."""
+
+    def __init__(self):
+        super().__init__('dh_pose_publisher')
+        self._starting = True
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self._declare_parameters()
+        self.config = Config(self._parameter_values())
+        self._starting = False
+        self._reset_joint_state()
+        self._stats = {'received': 0, 'published': 0, 'dropped': 0}
+        self._recent = []
+        self._last_drop_reason = ''
+        self._unknown = set()
+        self._last_marker_time = 0.0
+
+        self.pose_pub = self.create_publisher(PoseStamped, 'end_effector_pose', 10)
+        self.links_pub = self.create_publisher(PoseArray, 'link_poses', 10)
+        self.markers_pub = self.create_publisher(MarkerArray, 'robot_markers', 10)
+        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.tf_pub = None
+        if TFMessage is not None:
+            self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100))
+        self.create_subscription(
+            JointState, 'joint_states', self._on_joint_state, QoSProfile(depth=100),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self.create_service(ComputeForwardKinematics, 'compute_fk',
+                            serve(self, ComputeForwardKinematics, self._compute_fk))
+        self.create_timer(1.0, self._publish_diagnostics)
+        self.get_logger().info(
+            f'dh_pose_publisher ready: {self.config.values["robot_model"] or "custom"} '
+            f'({self.config.chain.convention} DH, {self.config.chain.n_joints} joints: '
+            f'{", ".join(self.config.joint_names)})')
+
+    # -- parameters ---------------------------------------------------------------------
+
+    def _declare_parameters(self):
+        robot_model = self.declare_parameter(
+            'robot_model', core.DEFAULT_DH_PRESET,
+            ParameterDescriptor(description=_DESCRIPTIONS['robot_model'], read_only=True)).value
+        preset = core.load_preset(robot_model) if robot_model else {}
+        for name in TABLE_PARAMETERS:
+            default = preset.get(name)
+            if default is None and name == 'dh_convention':
+                default = 'standard'
+            if default is None or (isinstance(default, list) and not default):
+                default = _TYPES.get(name, Parameter.Type.DOUBLE_ARRAY)
+            self.declare_parameter(name, default,
+                                   ParameterDescriptor(description=_DESCRIPTIONS[name]))
+        for name in _DYNAMIC:
+            self.declare_parameter(name, _DEFAULTS[name],
+                                   ParameterDescriptor(description=_DESCRIPTIONS[name]))
+
+    def _parameter_values(self, changes=()):
+        values = {}
+        for name in ('robot_model',) + TABLE_PARAMETERS + _DYNAMIC:
+            parameter = self.get_parameter_or(name, Parameter(name, Parameter.Type.NOT_SET))
+            values[name] = parameter.value
+        for parameter in changes:
+            if parameter.name in values:
+                values[parameter.name] = parameter.value
+        for name in TABLE_PARAMETERS:
+            if values[name] is None:
+                values[name] = [] if name != 'dh_convention' else 'standard'
+            elif not isinstance(values[name], str):
+                values[name] = list(values[name])
+        return values
+
+    def _check_parameters(self, parameters):
+        if self._starting:
+            reason = self._check_single(parameters)
+        else:
+            try:
+                Config(self._parameter_values(parameters))
+                reason = None
+            except ValueError as err:
+                reason = str(err)
+        if reason:
+            self.get_logger().warning(f'rejected parameter update: {reason}')
+            return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    @staticmethod
+    def _check_single(parameters):
+        """Check what one parameter can be checked for alone (while declaring)."""
+        for parameter in parameters:
+            if parameter.name == 'robot_model' and parameter.value:
+                try:
+                    core.load_preset(parameter.value)
+                except ValueError as err:
+                    return f'robot_model: {err}'
+            if parameter.name == 'dh_convention' and parameter.value not in core.DH_CONVENTIONS:
+                return (f'dh_convention: unknown convention {parameter.value!r} (expected '
+                        f'{" or ".join(core.DH_CONVENTIONS)})')
+            reason = check_settings({parameter.name: parameter.value})
+            if reason:
+                return reason
+        return None
+
+    def _apply_parameters(self, parameters):
+        if self._starting:
+            return
+        self.config = Config(self._parameter_values())
+        if any(p.name in TABLE_PARAMETERS for p in parameters):
+            self._reset_joint_state()
+        self.get_logger().info('parameters updated: ' + ', '.join(p.name for p in parameters))
+
+    def _reset_joint_state(self):
+        count = self.config.chain.n_joints
+        self._q = np.zeros(count)
+        self._known = np.zeros(count, dtype=bool)
+        self._updated = np.full(count, -math.inf)
+        self._unknown = set()
+
+    # -- joint states -------------------------------------------------------------------
+
+    def _drop(self, reason):
+        self._stats['dropped'] += 1
+        self._last_drop_reason = reason
+        self.get_logger().warning(f'dropped joint_states message: {reason}',
+                                  throttle_duration_sec=2.0)
+
+    def _on_joint_state(self, msg):
+        self._stats['received'] += 1
+        now = time.monotonic()
+        self._recent.append(now)
+        names, positions = msg.name, msg.position
+        if not names:
+            return self._drop('no joint names')
+        if len(names) != len(positions):
+            return self._drop(f'{len(names)} names but {len(positions)} positions')
+        values = np.asarray(positions, dtype=np.float64)
+        if not np.isfinite(values).all():
+            bad = names[int(np.argmax(~np.isfinite(values)))]
+            return self._drop(f'joint {bad} has a non-finite position')
+        index = self.config.index
+        for name, value in zip(names, values.tolist()):
+            i = index.get(name)
+            if i is None:
+                self._unknown.add(name)
+                continue
+            self._q[i] = value
+            self._known[i] = True
+            self._updated[i] = now
+        if self._known.all():
+            self._publish_state(msg.header.stamp, now)
+
+    def _publish_state(self, stamp, now):
+        config = self.config
+        values = config.values
+        header = Header(stamp=stamp, frame_id=values['base_frame'])
+        need_links = (values['publish_link_poses'] or values['publish_markers']
+                      or (values['publish_tf'] and self.tf_pub is not None))
+        if need_links:
+            frames = config.chain.link_transforms(self._q)
+            end_effector = frames[-1]
+        else:
+            end_effector = config.chain.forward_kinematics(self._q)
+        self.pose_pub.publish(PoseStamped(header=header, pose=pose_msg_from_matrix(end_effector)))
+        self._stats['published'] += 1
+        if values['publish_link_poses']:
+            self.links_pub.publish(PoseArray(header=header,
+                                             poses=[pose_msg_from_matrix(f) for f in frames]))
+        if values['publish_tf'] and self.tf_pub is not None:
+            self.tf_pub.publish(TFMessage(transforms=self._tf_chain(header, frames)))
+        period = 1.0 / values['markers_max_rate']
+        if values['publish_markers'] and now - self._last_marker_time >= period:
+            self._last_marker_time = now
+            self.markers_pub.publish(
+                robot_markers(header, frames, self.get_fully_qualified_name()))
+
+    def _tf_chain(self, header, frames):
+        """Return the TF chain base_frame -> <prefix>1 ... <prefix>n -> end_effector_frame."""
+        values = self.config.values
+        names = ([values['base_frame']]
+                 + [f'{values["link_frame_prefix"]}{i}' for i in range(1, len(frames))]
+                 + [values['end_effector_frame']])
+        transforms = []
+        parent = np.eye(4)
+        for i, frame in enumerate(frames):
+            transforms.append(TransformStamped(
+                header=Header(stamp=header.stamp, frame_id=names[i]), child_frame_id=names[i + 1],
+                transform=transform_msg_from_matrix(core.invert_transform(parent) @ frame)))
+            parent = frame
+        return transforms
+
+    # -- compute_fk ---------------------------------------------------------------------
+
+    def _joint_vector(self, joint_state):
+        """Return (q, unknown names) for a compute_fk request; ValueError names the problem."""
+        config = self.config
+        names, positions = list(joint_state.name), np.asarray(joint_state.position, float)
+        if not names:
+            if positions.size != config.chain.n_joints:
+                raise ValueError(f'joint_state.position has {positions.size} values; expected '
+                                 f'{config.chain.n_joints} (configured order: '
+                                 f'{", ".join(config.joint_names)}) or give names')
+            names = config.joint_names
+        elif len(names) != positions.size:
+            raise ValueError(f'joint_state has {len(names)} names but {positions.size} '
+                             'positions')
+        finite = np.isfinite(positions)
+        if not finite.all():
+            raise ValueError(f'joint {names[int(np.argmax(~finite))]} has a non-finite position '
+                             f'({positions[int(np.argmax(~finite))]})')
+        given = dict(zip(names, positions.tolist()))
+        missing = [name for name in config.joint_names if name not in given]
+        if missing:
+            raise ValueError(f'joint_state is missing joint(s) {", ".join(missing)}')
+        unknown = [name for name in names if name not in config.index]
+        return np.array([given[name] for name in config.joint_names]), unknown
+
+    def _compute_fk(self, request, response):
+        config = self.config
+        q, unknown = self._joint_vector(request.joint_state)
+        stamp = request.joint_state.header.stamp
+        if stamp_is_zero(stamp):
+            stamp = self.get_clock().now().to_msg()
+        header = Header(stamp=stamp, frame_id=config.values['base_frame'])
+        frames = config.chain.link_transforms(q)
+        response.end_effector_pose = PoseStamped(header=header,
+                                                 pose=pose_msg_from_matrix(frames[-1]))
+        response.matrix = row_major(frames[-1])
+        if request.include_link_poses:
+            response.link_poses = [PoseStamped(header=header, pose=pose_msg_from_matrix(f))
+                                   for f in frames]
+        if request.include_jacobian:
+            response.jacobian = row_major(config.chain.jacobian(q))
+        response.joint_names = config.joint_names
+        limits = config.chain.out_of_limits(q)
+        response.out_of_limits = [bool(v) for v in limits]
+        notes = []
+        if limits.any():
+            notes.append('out of limits: ' + ', '.join(
+                name for name, bad in zip(config.joint_names, limits) if bad))
+        if unknown:
+            notes.append('ignored unknown joint(s): ' + ', '.join(unknown))
+        response.message = '; '.join(notes) if notes else 'ok'
+
+    # -- diagnostics --------------------------------------------------------------------
+
+    def _publish_diagnostics(self):
+        now = time.monotonic()
+        self._recent = [t for t in self._recent if now - t <= 5.0]
+        rate = len(self._recent) / 5.0
+        config = self.config
+        names = config.joint_names
+        missing = [n for n, known in zip(names, self._known) if not known]
+        stale = [n for n, t, known in zip(names, self._updated, self._known)
+                 if known and now - t > config.values['stale_timeout']]
+        limits = np.zeros(len(names), dtype=bool)
+        if self._known.all():
+            limits = config.chain.out_of_limits(self._q)
+        out = [n for n, bad in zip(names, limits) if bad]
+        level, problems = DiagnosticStatus.OK, []
+        if missing:
+            level = DiagnosticStatus.WARN
+            problems.append('missing joints')
+        if stale:
+            level = DiagnosticStatus.WARN
+            problems.append('stale joints')
+        if out:
+            level = DiagnosticStatus.WARN
+            problems.append('joints out of limits')
+        if self._unknown:
+            problems.append('unknown joints ignored')
+        status = DiagnosticStatus(
+            level=level, name=f'{self.get_fully_qualified_name()}: joint states',
+            hardware_id=config.values['robot_model'] or 'custom DH chain',
+            message=', '.join(problems) if problems else 'ok',
+            values=[KeyValue(key=k, value=str(v)) for k, v in (
+                ('input_rate_hz', f'{rate:.1f}'),
+                ('received', self._stats['received']),
+                ('published', self._stats['published']),
+                ('dropped', self._stats['dropped']),
+                ('last_drop_reason', self._last_drop_reason),
+                ('unknown_joints', ', '.join(sorted(self._unknown))),
+                ('missing_joints', ', '.join(missing)),
+                ('stale_joints', ', '.join(stale)),
+                ('out_of_limits_joints', ', '.join(out)))])
+        self.diag_pub.publish(DiagnosticArray(header=Header(stamp=self.get_clock().now().to_msg()),
+                                              status=[status]))
+
+
+def robot_markers(header, frames, namespace):
+    """
+    Return RViz markers of a chain: a line through the frame origins and RGB frame axes.
+
+    ``frames`` are (n, 4, 4) poses in ``header.frame_id``, the base frame first implied at the
+    origin; no URDF is needed to see the arm.
+    """
+    origins = [Point()] + [Point(x=float(f[0, 3]), y=float(f[1, 3]), z=float(f[2, 3]))
+                           for f in frames]
+    chain = Marker(header=header, ns=namespace, id=0, type=Marker.LINE_STRIP,
+                   action=Marker.ADD, points=origins,
+                   color=ColorRGBA(r=0.9, g=0.9, b=0.9, a=1.0))
+    chain.scale.x = 0.01
+    chain.pose.orientation.w = 1.0
+    axes = Marker(header=header, ns=namespace, id=1, type=Marker.LINE_LIST, action=Marker.ADD)
+    axes.scale.x = 0.005
+    axes.pose.orientation.w = 1.0
+    colours = (ColorRGBA(r=1.0, a=1.0), ColorRGBA(g=1.0, a=1.0), ColorRGBA(b=1.0, a=1.0))
+    for frame in frames:
+        origin = frame[:3, 3]
+        for axis in range(3):
+            tip = origin + 0.05 * frame[:3, axis]
+            axes.points += [Point(x=float(origin[0]), y=float(origin[1]), z=float(origin[2])),
+                            Point(x=float(tip[0]), y=float(tip[1]), z=float(tip[2]))]
+            axes.colors += [colours[axis], colours[axis]]
+    return MarkerArray(markers=[chain, axes])
+
+
+def main(args=None):
+    """Run the ``dh_pose_publisher`` node."""
+    run_node(DHPosePublisher, args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,161 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Node ``rotation_converter``: the ``convert_rotation`` and ``compose_transforms`` services."""
+
+import numpy as np
+
+from pose_tools import core
+from pose_tools.nodes.common import run_node, serve
+from pose_tools.ros_conversions import (matrix_from_transform_msg, msgs_from_quaternions,
+                                        quaternions_from_msgs, row_major,
+                                        transform_msg_from_matrix, vector3_msgs_from_array,
+                                        vectors_from_msgs)
+from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
+
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import rclpy.node
+
+INPUT_TYPES = (ConvertRotation.Request.QUATERNION, ConvertRotation.Request.MATRIX,
+               ConvertRotation.Request.EULER, ConvertRotation.Request.AXIS_ANGLE,
+               ConvertRotation.Request.ROTATION_VECTOR)
+
+
+def _per_item(values, width, field):
+    """Reshape a flat list into (N, width), rejecting a length that is not a multiple."""
+    values = np.asarray(values, dtype=np.float64)
+    if values.size % width:
+        raise ValueError(f'{field} has {values.size} values; expected {width} per rotation')
+    return values.reshape(-1, width)
+
+
+def matrices_from_request(request, sequence):
+    """
+    Return the (N, 3, 3) rotation matrices described by a ``ConvertRotation`` request.
+
+    Raises ``ValueError`` naming the field (and item) of invalid input.
+    """
+    kind = request.input_type
+    if kind == ConvertRotation.Request.QUATERNION:
+        return core.matrix_from_quaternion(quaternions_from_msgs(request.quaternions))
+    if kind == ConvertRotation.Request.MATRIX:
+        matrices = _per_item(request.matrices, 9, 'matrices').reshape(-1, 3, 3)
+        if request.orthonormalize:
+            return core.nearest_rotation_matrix(matrices)
+        return core.check_rotation_matrix(matrices, name='matrix')
+    if kind == ConvertRotation.Request.EULER:
+        angles = _per_item(request.euler_angles, 3, 'euler_angles')
+        return core.matrix_from_euler(angles, sequence, degrees=request.degrees)
+    if kind == ConvertRotation.Request.AXIS_ANGLE:
+        if len(request.axes) != len(request.angles):
+            raise ValueError(f'axes has {len(request.axes)} entries but angles has '
+                             f'{len(request.angles)}; give one angle per axis')
+        return core.matrix_from_axis_angle(vectors_from_msgs(request.axes),
+                                           np.asarray(request.angles, dtype=np.float64),
+                                           degrees=request.degrees)
+    if kind == ConvertRotation.Request.ROTATION_VECTOR:
+        return core.matrix_from_rotation_vector(vectors_from_msgs(request.rotation_vectors))
+    raise ValueError(f'unknown input_type {kind!r}; expected one of {", ".join(INPUT_TYPES)}')
+
+
+def fill_conversion(response, matrices, sequence, degrees):
+    """Write every representation of the (N, 3, 3) ``matrices`` into ``response``."""
+    count = matrices.shape[0]
+    response.matrices = row_major(matrices)
+    if count == 0:
+        return
+    response.quaternions = msgs_from_quaternions(core.quaternion_from_matrix(matrices))
+    angles, alternative, lock = core.euler_from_matrix(matrices, sequence, degrees=degrees)
+    response.euler_angles = row_major(angles)
+    response.euler_angles_alternative = row_major(alternative)
+    response.gimbal_lock = [bool(v) for v in np.atleast_1d(lock)]
+    axes, axis_angles = core.axis_angle_from_matrix(matrices, degrees=degrees)
+    response.axes = vector3_msgs_from_array(axes)
+    response.angles = row_major(axis_angles)
+    response.rotation_vectors = vector3_msgs_from_array(core.rotation_vector_from_matrix(matrices))
+
+
+def conventions_text(sequence, degrees):
+    """Describe the conventions of a conversion answer."""
+    unit = 'degrees' if degrees else 'radians'
+    return (f'euler_sequence {core.describe_euler_sequence(sequence)}; Euler and axis angles in '
+            f'{unit}, rotation vectors in radians; quaternions (x, y, z, w), unit, w >= 0; '
+            'matrices 3x3 row-major, active rotations of column vectors')
+
+
+def compose_request(request):
+    """Return the 4x4 composition of a ``ComposeTransforms`` request."""
+    count = len(request.transforms)
+    invert = list(request.invert)
+    if invert and len(invert) != count:
+        raise ValueError(f'invert has {len(invert)} flags for {count} transforms; give none '
+                         'or one per transform')
+    matrices = np.empty((count, 4, 4))
+    for index, msg in enumerate(request.transforms):
+        try:
+            matrix = matrix_from_transform_msg(msg)
+        except ValueError as err:
+            raise ValueError(f'item {index}: transforms[{index}]: {err}') from None
+        matrices[index] = core.invert_transform(matrix) if invert and invert[index] else matrix
+    return core.compose_transforms(matrices, fixed_frame=request.fixed_frame)
+
+
+class RotationConverter(rclpy.node.Node):
+    """Rotation conversion and transform composition services."""
+
+    def __init__(self):
+        super().__init__('rotation_converter')
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.declare_parameter(
+            'default_euler_sequence', 'xyz', ParameterDescriptor(
+                description='Euler sequence used when a request leaves euler_sequence empty '
+                            '(scipy spelling "xyz"/"ZYZ" or tf spelling "sxyz"/"rzyz").'))
+        self.create_service(ConvertRotation, 'convert_rotation',
+                            serve(self, ConvertRotation, self._convert))
+        self.create_service(ComposeTransforms, 'compose_transforms',
+                            serve(self, ComposeTransforms, self._compose))
+        self.get_logger().info('rotation_converter ready: convert_rotation, compose_transforms')
+
+    def _check_parameters(self, parameters):
+        for parameter in parameters:
+            if parameter.name == 'default_euler_sequence':
+                try:
+                    core.parse_euler_sequence(parameter.value)
+                except ValueError as err:
+                    return SetParametersResult(successful=False,
+                                               reason=f'default_euler_sequence: {err}')
+        return SetParametersResult(successful=True)
+
+    def _convert(self, request, response):
+        sequence = request.euler_sequence or self.get_parameter('default_euler_sequence').value
+        core.parse_euler_sequence(sequence)
+        matrices = matrices_from_request(request, sequence)
+        fill_conversion(response, matrices, sequence, request.degrees)
+        response.conventions = conventions_text(sequence, request.degrees)
+        response.message = f'converted {matrices.shape[0]} rotation(s)'
+
+    def _compose(self, request, response):
+        matrix = compose_request(request)
+        response.transform = transform_msg_from_matrix(matrix)
+        response.matrix = row_major(matrix)
+        response.message = f'composed {len(request.transforms)} transform(s)'
+
+
+def main(args=None):
+    """Run the ``rotation_converter`` node."""
+    run_node(RotationConverter, args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,100 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Adapters between ROS messages and the numpy arrays of ``pose_tools.core``.
+
+This is the only pose_tools module that imports message types. Adapters read and write message
+fields by name (quaternions as ``x, y, z, w``), build new messages and never modify the
+messages they are given.
+"""
+
+from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
+import numpy as np
+
+from pose_tools.core import (matrix_from_quaternion, quaternion_from_matrix,
+                             rotation_translation_from_transform, transform_from)
+
+
+def quaternions_from_msgs(msgs):
+    """Return an (N, 4) xyzw array from a sequence of ``geometry_msgs/Quaternion``."""
+    return np.array([(m.x, m.y, m.z, m.w) for m in msgs], dtype=np.float64).reshape(-1, 4)
+
+
+def msgs_from_quaternions(q_xyzw):
+    """Return a list of ``geometry_msgs/Quaternion`` from an (N, 4) xyzw array."""
+    return [Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
+            for q in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4)]
+
+
+def vectors_from_msgs(msgs):
+    """Return an (N, 3) array from a sequence of ``Vector3`` or ``Point`` messages."""
+    return np.array([(m.x, m.y, m.z) for m in msgs], dtype=np.float64).reshape(-1, 3)
+
+
+def vector3_msgs_from_array(values):
+    """Return a list of ``geometry_msgs/Vector3`` from an (N, 3) array."""
+    return [Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+            for v in np.asarray(values, dtype=np.float64).reshape(-1, 3)]
+
+
+def point_msgs_from_array(values):
+    """Return a list of ``geometry_msgs/Point`` from an (N, 3) array."""
+    return [Point(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+            for v in np.asarray(values, dtype=np.float64).reshape(-1, 3)]
+
+
+def matrix_from_transform_msg(msg):
+    """
+    Return the 4x4 homogeneous matrix of a ``geometry_msgs/Transform``.
+
+    The rotation quaternion is normalized; a zero or non-finite one raises ``ValueError``.
+    """
+    t = msg.translation
+    r = msg.rotation
+    return transform_from(matrix_from_quaternion([r.x, r.y, r.z, r.w]), [t.x, t.y, t.z])
+
+
+def matrix_from_pose_msg(msg):
+    """
+    Return the 4x4 homogeneous matrix of a ``geometry_msgs/Pose`` (the frame's pose).
+
+    The orientation quaternion is normalized; a zero or non-finite one raises ``ValueError``.
+    """
+    p = msg.position
+    o = msg.orientation
+    return transform_from(matrix_from_quaternion([o.x, o.y, o.z, o.w]), [p.x, p.y, p.z])
+
+
+def transform_msg_from_matrix(T):
+    """Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix."""
+    R, t = rotation_translation_from_transform(T)
+    q = quaternion_from_matrix(R)
+    return Transform(translation=Vector3(x=float(t[0]), y=float(t[1]), z=float(t[2])),
+                     rotation=Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]),
+                                         w=float(q[3])))
+
+
+def pose_msg_from_matrix(T):
+    """Return a ``geometry_msgs/Pose`` from a 4x4 homogeneous matrix."""
+    R, t = rotation_translation_from_transform(T)
+    q = quaternion_from_matrix(R)
+    return Pose(position=Point(x=float(t[0]), y=float(t[1]), z=float(t[2])),
+                orientation=Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]),
+                                       w=float(q[3])))
+
+
+def row_major(values):
+    """Return the values of an array flattened row-major as a list of Python floats."""
+    return np.asarray(values, dtype=np.float64).ravel().tolist()

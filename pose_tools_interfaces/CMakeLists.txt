@@ -1,0 +1,20 @@
+cmake_minimum_required(VERSION 3.8)
+project(pose_tools_interfaces)
+
+find_package(ament_cmake REQUIRED)
+find_package(geometry_msgs REQUIRED)
+find_package(sensor_msgs REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "srv/BackprojectPixels.srv"
+  "srv/ComposeTransforms.srv"
+  "srv/ComputeForwardKinematics.srv"
+  "srv/ConvertRotation.srv"
+  "srv/GetCameraModel.srv"
+  "srv/ProjectPoints.srv"
+  DEPENDENCIES geometry_msgs sensor_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

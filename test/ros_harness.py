@@ -1,0 +1,156 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Start pose_tools executables as real processes and talk to them from a real rclpy client.
+
+Nodes are started the way ``ros2 run`` starts them: the package prefix comes from the ament
+index and the executable is ``<prefix>/lib/pose_tools/<name>``. Every process runs with DDS
+discovery confined to localhost, in a ROS domain of its test module and in a namespace of its
+own, so a leftover node can never answer for the node under test.
+"""
+
+import itertools
+import os
+import pathlib
+import signal
+import subprocess
+import time
+
+from ament_index_python.packages import get_package_prefix
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+_counter = itertools.count()
+DOMAIN_BASE = int(os.environ.get('POSE_TOOLS_TEST_DOMAIN_BASE', '70'))
+LOG_DIR = pathlib.Path(__file__).resolve().parent.parent / 'build' / 'test_logs'
+
+
+def executable_path(name):
+    """Return the installed path of a pose_tools executable, resolved like ``ros2 run``."""
+    path = pathlib.Path(get_package_prefix('pose_tools')) / 'lib' / 'pose_tools' / name
+    if not path.is_file():
+        raise FileNotFoundError(f'{path} does not exist: run make setup')
+    return path
+
+
+def ros_env(domain_id):
+    """Return the environment for a ROS process on ``domain_id``, discovery on loopback only."""
+    env = dict(os.environ)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    env['PYTHONUNBUFFERED'] = '1'
+    env.setdefault('RCUTILS_COLORIZED_OUTPUT', '0')
+    return env
+
+
+def unique_namespace(prefix='t'):
+    """Return a namespace no other test (or leftover process) uses."""
+    return f'/{prefix}_{os.getpid()}_{next(_counter)}'
+
+
+class NodeProcess:
+    """A pose_tools executable running as its own process."""
+
+    def __init__(self, executable, domain_id, namespace=None, ros_args=(), args=()):
+        self.namespace = namespace or unique_namespace()
+        LOG_DIR.mkdir(parents=True, exist_ok=True)
+        self.log_path = LOG_DIR / f'{executable}{self.namespace.replace("/", "_")}.log'
+        command = [str(executable_path(executable)), *args, '--ros-args',
+                   '-r', f'__ns:={self.namespace}', *ros_args]
+        self._log = open(self.log_path, 'w')
+        self.process = subprocess.Popen(command, env=ros_env(domain_id), stdout=self._log,
+                                        stderr=subprocess.STDOUT, start_new_session=True)
+
+    def name(self, relative):
+        """Return the absolute name of a topic or service of this node."""
+        return f'{self.namespace}/{relative}'
+
+    def log(self):
+        """Return everything the process printed so far."""
+        self._log.flush()
+        return self.log_path.read_text()
+
+    def wait(self, timeout):
+        """Wait for the process to exit; return its exit code (None when still running)."""
+        try:
+            return self.process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def stop(self, sig=signal.SIGINT, timeout=10.0):
+        """Send ``sig`` and wait; return the exit code (the process is killed after timeout)."""
+        if self.process.poll() is None:
+            self.process.send_signal(sig)
+            if self.wait(timeout) is None:
+                self.process.kill()
+                self.process.wait()
+        self._log.close()
+        return self.process.returncode
+
+
+class Client:
+    """A real rclpy participant in the pytest process, in its own context and domain."""
+
+    def __init__(self, domain_id, name='pose_tools_test_client'):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._clients = {}
+
+    def close(self):
+        """Destroy the node and shut the context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+    def spin_for(self, seconds):
+        """Process callbacks for ``seconds``."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
+
+    def spin_until(self, predicate, timeout):
+        """Spin until ``predicate()`` is true; return whether it became true in time."""
+        end = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > end:
+                return False
+            self.executor.spin_once(timeout_sec=0.05)
+        return True
+
+    def client(self, srv_type, name):
+        """Return a (cached) service client."""
+        key = (srv_type, name)
+        if key not in self._clients:
+            self._clients[key] = self.node.create_client(srv_type, name)
+        return self._clients[key]
+
+    def wait_for_service(self, srv_type, name, timeout=20.0):
+        """Wait until the service is available; raise ``TimeoutError`` otherwise."""
+        client = self.client(srv_type, name)
+        if not self.spin_until(lambda: client.service_is_ready(), timeout):
+            raise TimeoutError(f'service {name} did not appear within {timeout} s')
+        return client
+
+    def call(self, srv_type, name, request, timeout=10.0):
+        """Call a service with a spin_once loop; return the response or raise TimeoutError."""
+        client = self.client(srv_type, name)
+        future = client.call_async(request)
+        if not self.spin_until(future.done, timeout):
+            client.remove_pending_request(future)
+            raise TimeoutError(f'no answer from {name} within {timeout} s')
+        return future.result()

@@ -1,0 +1,185 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Sample grids, hypothesis strategies and assertions shared by the core rotation tests.
+
+The samples are built with scipy (the independent oracle), never with pose_tools, so a
+bug in pose_tools cannot hide in its own test data.
+"""
+
+import itertools
+import math
+
+from hypothesis import settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+# Bounded, deterministic property tests: no example database in the source tree, same
+# examples on every run (CI must not flake), no per-example deadline.
+SETTINGS = settings(max_examples=40, deadline=None, database=None, derandomize=True)
+FEW = settings(SETTINGS, max_examples=15)
+
+TAIT_BRYAN = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx')
+PROPER_EULER = ('xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz')
+AXIS_SEQUENCES = TAIT_BRYAN + PROPER_EULER
+
+# (spelling, the equivalent scipy spelling): 12 lowercase, 12 uppercase, 12 's', 12 'r'.
+SPELLINGS = ([(seq, seq) for seq in AXIS_SEQUENCES]
+             + [(seq.upper(), seq.upper()) for seq in AXIS_SEQUENCES]
+             + [('s' + seq, seq) for seq in AXIS_SEQUENCES]
+             + [('r' + seq, seq.upper()) for seq in AXIS_SEQUENCES])
+SPELLING_IDS = [spelling for spelling, _ in SPELLINGS]
+
+
+def is_tait_bryan(scipy_seq):
+    """Return True for a Tait-Bryan sequence (three different axes)."""
+    return scipy_seq[0].lower() != scipy_seq[2].lower()
+
+
+def singular_middle_angles(scipy_seq):
+    """Return the middle angles at which the sequence is in gimbal lock."""
+    return (math.pi / 2, -math.pi / 2) if is_tait_bryan(scipy_seq) else (0.0, math.pi)
+
+
+RNG_SEED = 20260514
+
+
+def rng():
+    """Return a fresh seeded generator (never the global numpy state)."""
+    return np.random.default_rng(RNG_SEED)
+
+
+# Rotations chosen to break formulas: half turns about axes and diagonals (where
+# sign-of-difference matrix-to-quaternion formulas lose a component), tiny angles.
+_DIRECTIONS = np.array([
+    [1, 0, 0], [0, 1, 0], [0, 0, 1], [-1, 0, 0], [0, -1, 0], [0, 0, -1],
+    [1, 1, 0], [1, 0, 1], [0, 1, 1], [1, -1, 0], [-1, 0, 1], [0, 1, -1],
+    [1, 1, 1], [-1, 1, 1], [1, -1, 1], [1, 1, -1], [1, 2, 3], [-3, 0.5, 2],
+], dtype=float)
+DIRECTIONS = _DIRECTIONS / np.linalg.norm(_DIRECTIONS, axis=1)[:, None]
+HALF_TURN_ROTVECS = math.pi * DIRECTIONS
+TINY_ANGLES = (1e-12, 1e-8, 1e-6, 1e-4)
+TINY_ROTVECS = np.concatenate([angle * DIRECTIONS for angle in TINY_ANGLES])
+NEAR_HALF_TURN_ROTVECS = np.concatenate(
+    [(math.pi - eps) * DIRECTIONS for eps in (1e-12, 1e-8, 1e-6)])
+
+# Euler triples over -pi..pi in pi/2 steps (transforms3d's grid): full of gimbal locks.
+_QUARTERS = np.arange(-2, 3) * (math.pi / 2)
+EULER_GRID = np.array(list(itertools.product(_QUARTERS, repeat=3)))
+
+RANDOM_QUATERNIONS = rng().normal(size=(300, 4))
+
+
+def sample_rotations():
+    """Return a scipy Rotation holding random and adversarial rotations."""
+    return Rotation.concatenate([
+        Rotation.identity(),
+        Rotation.from_quat(RANDOM_QUATERNIONS),
+        Rotation.from_rotvec(HALF_TURN_ROTVECS),
+        Rotation.from_rotvec(NEAR_HALF_TURN_ROTVECS),
+        Rotation.from_rotvec(TINY_ROTVECS),
+        Rotation.from_euler('xyz', EULER_GRID),
+        Rotation.from_euler('zyz', EULER_GRID),
+    ])
+
+
+def sample_matrices():
+    """Return (N, 3, 3) matrices of sample_rotations()."""
+    return sample_rotations().as_matrix()
+
+
+# ------------------------------------------------------------------ hypothesis strategies
+
+ADVERSARIAL_ANGLES = (0.0, 1e-12, -1e-12, 1e-8, -1e-8, math.pi, -math.pi, math.pi / 2,
+                      -math.pi / 2, math.pi / 2 + 1e-9, math.pi / 2 - 1e-9,
+                      math.pi / 2 + 1e-6, -math.pi / 2 + 1e-6, math.pi - 1e-9, 1e-9,
+                      2 * math.pi, -1.5 * math.pi)
+
+
+def floats(low, high):
+    """Return a strategy of finite, normal floats in [low, high]."""
+    return st.floats(low, high, allow_nan=False, allow_infinity=False,
+                     allow_subnormal=False)
+
+
+ANGLE = st.one_of(floats(-7.0, 7.0), st.sampled_from(ADVERSARIAL_ANGLES))
+
+
+def batches(item_shape, elements, max_items=8):
+    """Return a strategy of (N,) + item_shape float arrays, N in 1..max_items."""
+    shape = st.integers(1, max_items).map(lambda n: (n,) + tuple(item_shape))
+    return hnp.arrays(np.float64, shape, elements=elements)
+
+
+EULER_ANGLE_BATCHES = batches((3,), ANGLE)
+
+
+def _nonzero_rows(q, fallback):
+    q = q.copy()
+    q[np.linalg.norm(q, axis=1) < 1e-3] = fallback
+    return q
+
+
+QUATERNION_BATCHES = st.tuples(
+    batches((4,), st.one_of(floats(-1.0, 1.0), st.sampled_from((0.0, 1.0, -1.0, 1e-9)))),
+    st.sampled_from((1.0, 1e-3, 7.5, 1e3)),
+).map(lambda pair: _nonzero_rows(pair[0], (0.3, -0.2, 0.1, -0.9)) * pair[1])
+
+AXIS_BATCHES = batches((3,), st.one_of(floats(-2.0, 2.0), st.sampled_from((0.0, 1.0)))).map(
+    lambda axes: _nonzero_rows(axes, (0.0, 0.0, 1.0)))
+
+ROTVEC_BATCHES = st.one_of(
+    batches((3,), floats(-6.0, 6.0)),
+    st.tuples(st.sampled_from(DIRECTIONS.tolist()),
+              st.sampled_from(ADVERSARIAL_ANGLES + TINY_ANGLES)).map(
+        lambda pair: np.array([pair[0]]) * pair[1]),
+)
+
+
+# ------------------------------------------------------------------ assertions
+
+def assert_quat_equal(q1, q2, atol=1e-12):
+    """Assert that quaternions (x, y, z, w) are equal up to sign, row by row."""
+    q1 = np.atleast_2d(np.asarray(q1, dtype=float))
+    q2 = np.atleast_2d(np.asarray(q2, dtype=float))
+    assert q1.shape == q2.shape, (q1.shape, q2.shape)
+    error = np.minimum(np.abs(q1 - q2).max(axis=1), np.abs(q1 + q2).max(axis=1))
+    worst = int(np.argmax(error))
+    assert error[worst] <= atol, (
+        f'quaternion {worst} differs by {error[worst]:.3g} (up to sign): '
+        f'{q1[worst]} vs {q2[worst]}')
+
+
+def assert_so3(R, atol=1e-12):
+    """Assert that R (or each item of a batch) is a rotation matrix."""
+    R = np.asarray(R, dtype=float).reshape(-1, 3, 3)
+    gram = np.matmul(np.swapaxes(R, 1, 2), R)
+    np.testing.assert_allclose(gram, np.broadcast_to(np.eye(3), gram.shape), rtol=0,
+                               atol=atol)
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=0, atol=atol)
+
+
+def assert_matrix_equal(R1, R2, atol=1e-12):
+    """Assert element-wise equality of matrices within an absolute tolerance."""
+    np.testing.assert_allclose(np.asarray(R1, dtype=float), np.asarray(R2, dtype=float),
+                               rtol=0, atol=atol)
+
+
+def wrapped_difference(a, b):
+    """Return a - b wrapped to (-pi, pi]."""
+    d = np.mod(np.asarray(a) - np.asarray(b) + math.pi, 2 * math.pi) - math.pi
+    return np.where(d == -math.pi, math.pi, d)
