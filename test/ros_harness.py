@@ -26,6 +26,7 @@ import os
 import pathlib
 import signal
 import subprocess
+import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
@@ -154,3 +155,45 @@ class Client:
             client.remove_pending_request(future)
             raise TimeoutError(f'no answer from {name} within {timeout} s')
         return future.result()
+
+
+TOOLS_DIR = pathlib.Path(__file__).resolve().parent / 'tools'
+
+
+class ScriptProcess:
+    """A test tool from test/tools run as its own rclpy process."""
+
+    def __init__(self, script, domain_id, args=()):
+        LOG_DIR.mkdir(parents=True, exist_ok=True)
+        self.log_path = LOG_DIR / f'{script}_{os.getpid()}_{next(_counter)}.log'
+        self._log = open(self.log_path, 'w')
+        self.process = subprocess.Popen(
+            [sys.executable, str(TOOLS_DIR / script), *map(str, args)], env=ros_env(domain_id),
+            stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def finish(self, timeout=60.0):
+        """Wait for the script to end; return its exit code (killed after ``timeout``)."""
+        try:
+            code = self.process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            code = self.process.wait()
+        self._log.close()
+        return code
+
+    def log(self):
+        """Return everything the script printed."""
+        self._log.flush()
+        return self.log_path.read_text()
+
+
+class Subscription:
+    """Collect every message of one topic into a list (in the Client's process)."""
+
+    def __init__(self, client, msg_type, topic, qos=100):
+        self.messages = []
+        self._sub = client.node.create_subscription(msg_type, topic, self.messages.append, qos)
+
+    def wait_for_count(self, client, count, timeout=10.0):
+        """Spin until ``count`` messages arrived; return whether they did."""
+        return client.spin_until(lambda: len(self.messages) >= count, timeout)

@@ -310,6 +310,20 @@ def test_round_trip_rectified_with_stereo_baseline():
     np.testing.assert_allclose(rays, expected, rtol=0, atol=1e-12)
 
 
+def test_rectified_with_rounded_r():
+    # Calibration files print R with 6 decimals: R is then orthonormal to ~1e-6 only.
+    rect, _ = cv2.Rodrigues(np.array([0.3, -0.2, 0.1]))
+    rect = np.round(rect, 6)
+    assert np.abs(rect.T @ rect - np.eye(3)).max() > 1e-8
+    camera = dataclasses.replace(random_camera(np.random.default_rng(26), 'plumb_bob'), R=rect)
+    points = random_camera_points(np.random.default_rng(27), 100)
+    uv, depth, _, _ = cam.project_points(camera, points, rectified=True)
+    back, _ = cam.backproject_pixels(camera, uv, depth, rectified=True)
+    np.testing.assert_allclose(back, points, rtol=0, atol=1e-12)
+    rays, _ = cam.backproject_pixels(camera, uv, rectified=True)
+    np.testing.assert_allclose(np.linalg.norm(rays, axis=1), 1.0, rtol=0, atol=1e-14)
+
+
 @pytest.mark.parametrize('model, d, spread', [
     ('rational_polynomial', [-0.4, 0.15, 0.001, -0.001, -0.02, 0.1, 0.02, 0.001], 1.0),
     ('equidistant', [0.1, -0.05, 0.01, -0.002], 8.0),
@@ -423,6 +437,14 @@ def test_no_preimage_does_not_converge():
     np.testing.assert_array_equal(converged_z, converged)
     assert np.isnan(rays[1:]).all() and np.isnan(points[1:]).all()
     assert np.isfinite(rays[0]).all()
+    # r (1 - 0.3 r^2 - 0.1 r^4) peaks at 0.62; for x' = -1.5 Newton finds x = +1.75, a root
+    # on the folded branch (through the origin), which must not be returned.
+    folded = cam.camera_from_intrinsics(100.0, 100.0, 320.0, 240.0, WIDTH, HEIGHT,
+                                        d=[-0.3, -0.1, 0.0, 0.0, 0.0])
+    rays_folded, converged_folded = cam.backproject_pixels(folded, [[170.0, 240.0],
+                                                                    [260.0, 240.0]])
+    np.testing.assert_array_equal(converged_folded, [False, True])
+    assert np.isnan(rays_folded[0]).all()
     message = cam.unconverged_message(converged)
     assert message.startswith('2 of 3 pixels did not converge') and 'items 1, 2' in message
     assert cam.unconverged_message([True, True]) == ''

@@ -470,7 +470,7 @@ class DHChain:
                                               ca * y2 + sa * z2, ca * z0 - sa * y0,
                                               ca * z1 - sa * y1, ca * z2 - sa * y2)
                 elif rx == _RX_180:
-                    y0, y1, y2, z0, z1, z2 = -y0, -y1, -y2, -z0, -z1, -z2
+                    y0, y1, y2, z0, z1, z2 = y0, -y1, -y2, -z0, -z1, -z2
                 if a:
                     p0 += a * x0
                     p1 += a * x1

@@ -17,6 +17,7 @@
 import sys
 
 import rclpy
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 
 
@@ -51,9 +52,9 @@ def run_node(node_class, args=None):
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as err:
-        # Invalid start-up configuration: name it and exit non-zero.
-        print(f'{node_class.__name__}: {err}', file=sys.stderr)
+    except (ValueError, ParameterException) as err:
+        # Invalid start-up configuration: name the parameter and exit non-zero.
+        print(f'[FATAL] {node_class.__name__}: invalid configuration: {err}', file=sys.stderr)
         sys.exit(2)
     finally:
         if node is not None:

@@ -218,7 +218,7 @@ class DHPosePublisher(rclpy.node.Node):
         return None
 
     def _apply_parameters(self, parameters):
-        if self._starting:
+        if self._starting or not any(p.name in self.config.values for p in parameters):
             return
         self.config = Config(self._parameter_values())
         if any(p.name in TABLE_PARAMETERS for p in parameters):

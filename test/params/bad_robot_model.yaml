@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    robot_model: ur10x

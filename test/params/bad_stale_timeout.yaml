@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    stale_timeout: -1.0

@@ -1,0 +1,64 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Publish a scripted sequence of sensor_msgs/JointState messages, then exit (a test process).
+
+Usage: publish_joint_states.py PLAN.json TOPIC
+
+PLAN.json holds {"wait_for_subscribers": 1, "messages": [{"name": [...], "position": [...],
+"stamp": [sec, nanosec], "sleep": seconds}, ...], "linger": seconds}. Positions may be the
+strings "nan" or "inf". The process waits until the topic has the given number of subscribers,
+publishes every message in order (sleeping after each as told), lingers so the last messages are
+delivered, and exits 0; it exits 3 if no subscriber appears within 20 s.
+"""
+
+import json
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
+
+
+def main():
+    with open(sys.argv[1]) as stream:
+        plan = json.load(stream)
+    topic = sys.argv[2]
+    rclpy.init()
+    node = rclpy.create_node('joint_state_script')
+    publisher = node.create_publisher(JointState, topic, QoSProfile(depth=1000))
+    deadline = time.monotonic() + 20.0
+    while publisher.get_subscription_count() < plan.get('wait_for_subscribers', 1):
+        if time.monotonic() > deadline:
+            return 3
+        rclpy.spin_once(node, timeout_sec=0.05)
+    time.sleep(plan.get('settle', 0.3))
+    for item in plan['messages']:
+        msg = JointState()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = item.get('stamp', [0, 0])
+        msg.name = list(item['name'])
+        msg.position = [float(v) for v in item['position']]
+        publisher.publish(msg)
+        if item.get('sleep'):
+            time.sleep(item['sleep'])
+    time.sleep(plan.get('linger', 1.0))
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
