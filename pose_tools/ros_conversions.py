@@ -23,8 +23,9 @@ messages they are given.
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
 
-from pose_tools.core import (matrix_from_quaternion, quaternion_from_matrix,
-                             rotation_translation_from_transform, transform_from)
+from pose_tools.core import (camera_from_camera_info_fields, matrix_from_quaternion,
+                             quaternion_from_matrix, rotation_translation_from_transform,
+                             transform_from)
 
 
 def quaternions_from_msgs(msgs):
@@ -98,3 +99,17 @@ def pose_msg_from_matrix(T):
 def row_major(values):
     """Return the values of an array flattened row-major as a list of Python floats."""
     return np.asarray(values, dtype=np.float64).ravel().tolist()
+
+
+def camera_from_camera_info(msg):
+    """
+    Return the ``CameraModel`` of a ``sensor_msgs/CameraInfo`` (ROI and binning applied).
+
+    Raises ``ValueError`` naming the field of an invalid message (e.g. an all-zero ``k``).
+    """
+    roi = msg.roi
+    return camera_from_camera_info_fields(
+        k=list(msg.k), d=list(msg.d), r=list(msg.r), p=list(msg.p),
+        distortion_model=msg.distortion_model, width=msg.width, height=msg.height,
+        binning_x=msg.binning_x, binning_y=msg.binning_y,
+        roi=(roi.x_offset, roi.y_offset, roi.height, roi.width, roi.do_rectify))

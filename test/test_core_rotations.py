@@ -324,9 +324,10 @@ def test_norm_and_normalize_avoid_overflow_and_underflow():
 def test_quaternion_canonical_rule():
     """Canonical: w >= 0; for w == 0 the first nonzero of x, y, z is positive; norm kept."""
     q = rot.quaternion_canonical([[1, 2, 3, -4], [0, -1, 2, 0], [0, 0, -3, 0], [-5, 1, 0, 0],
-                                  [0.5, 0, 0, 0.5], [0, 0, 0, 0]])
+                                  [0.5, 0, 0, 0.5], [0, 0, 0, 0], [-0.0, 0.0, -0.0, 1.0]])
     np.testing.assert_array_equal(q, [[-1, -2, -3, 4], [0, 1, -2, 0], [0, 0, 3, 0],
-                                      [5, -1, 0, 0], [0.5, 0, 0, 0.5], [0, 0, 0, 0]])
+                                      [5, -1, 0, 0], [0.5, 0, 0, 0.5], [0, 0, 0, 0],
+                                      [0, 0, 0, 1]])
     assert not np.signbit(q[q == 0]).any()  # no stray -0.0 in results
 
 
@@ -335,6 +336,7 @@ def test_quaternion_conversions_are_canonical():
     outputs = [
         rot.quaternion_from_matrix(rotations.as_matrix()),
         rot.quaternion_from_rotation_vector(rotations.as_rotvec()),
+        rot.quaternion_from_rotation_vector(4.0 * DIRECTIONS),  # beyond pi: w < 0 uncorrected
         rot.quaternion_from_euler(scipy_euler(rotations.as_matrix(), 'zyx'), 'zyx'),
         rot.quaternion_from_axis_angle(DIRECTIONS, 4.0),
     ]
@@ -723,6 +725,11 @@ def test_rotation_vectors_tiny_angles_are_relatively_exact():
         np.testing.assert_allclose(rot.rotation_vector_from_quaternion(q), rotvec, rtol=1e-14)
         R = rot.matrix_from_rotation_vector(rotvec)
         np.testing.assert_allclose(rot.rotation_vector_from_matrix(R), rotvec, rtol=1e-9)
+    for angle in (1e-3, 0.05, 0.5):  # near the switch between series and closed form
+        rotvec = angle * DIRECTIONS[16]
+        q = rot.quaternion_from_rotation_vector(rotvec)
+        np.testing.assert_allclose(q[:3], rotvec * (math.sin(angle / 2) / angle), rtol=1e-15)
+        np.testing.assert_allclose(rot.rotation_vector_from_quaternion(q), rotvec, rtol=1e-14)
     np.testing.assert_array_equal(rot.rotation_vector_from_matrix(np.eye(3)), [0, 0, 0])
     np.testing.assert_array_equal(rot.quaternion_from_rotation_vector([0, 0, 0]),
                                   [0, 0, 0, 1])

@@ -21,9 +21,9 @@ process subscribes to every output and calls compute_fk.
 """
 
 import json
-import re
 import math
 import pathlib
+import re
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseStamped

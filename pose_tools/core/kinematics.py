@@ -470,7 +470,7 @@ class DHChain:
                                               ca * y2 + sa * z2, ca * z0 - sa * y0,
                                               ca * z1 - sa * y1, ca * z2 - sa * y2)
                 elif rx == _RX_180:
-                    y0, y1, y2, z0, z1, z2 = y0, -y1, -y2, -z0, -z1, -z2
+                    y0, y1, y2, z0, z1, z2 = -y0, -y1, -y2, -z0, -z1, -z2
                 if a:
                     p0 += a * x0
                     p1 += a * x1
@@ -780,7 +780,7 @@ def _transform_from_pose7(value, name):
     if norm < 1e-12:
         raise ValueError(f'{name}: the quaternion [qx, qy, qz, qw] is zero '
                          f'({format_values(arr[3:])})')
-    x, y, z, w = (arr[3:] / norm).tolist()
+    x, y, z, w = (arr[3:]).tolist()
     T = np.eye(4)
     T[:3, :3] = (
         (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)),

@@ -1,0 +1,268 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Node ``camera_projector``: project_points, backproject_pixels and get_camera_model services.
+
+The intrinsics come from the parameters, or from the latest valid ``camera_info`` message
+(whichever changed last); the camera pose from the ``camera_pose`` parameter. Every request can
+override both.
+"""
+
+import math
+
+import numpy as np
+from pose_tools import core
+from pose_tools.nodes.common import run_node, serve
+from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
+                                        point_msgs_from_array, row_major, vectors_from_msgs)
+from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+import rclpy.node
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import CameraInfo
+
+PARAMETERS = {
+    # name: (default, description)
+    'fx': (525.0, 'Focal length along x (pixels, > 0).'),
+    'fy': (525.0, 'Focal length along y (pixels, > 0).'),
+    'cx': (319.5, 'Principal point x (pixels; (0, 0) is the centre of the top-left pixel).'),
+    'cy': (239.5, 'Principal point y (pixels).'),
+    'skew': (0.0, 'K[0][1] (pixels): u = fx x + skew y + cx.'),
+    'width': (640, 'Image width (pixels).'),
+    'height': (480, 'Image height (pixels).'),
+    'distortion_model': ('plumb_bob', 'plumb_bob (5), rational_polynomial (8), equidistant (4) '
+                                      'or none.'),
+    'distortion_coefficients': ([0.0, 0.0, 0.0, 0.0, 0.0],
+                                'Coefficients in CameraInfo d order; empty means all zero.'),
+    'camera_pose': ([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+                    'Pose of the optical frame (z forward, x right, y down) in world_frame: '
+                    'x y z qx qy qz qw.'),
+    'camera_frame': ('camera_optical_frame', 'Name of the optical frame.'),
+    'world_frame': ('world', 'Name of the frame of camera_pose and of "world" points.'),
+}
+_INTRINSICS = ('fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height', 'distortion_model',
+               'distortion_coefficients')
+_RANGES = {'width': IntegerRange(from_value=1, to_value=1 << 20, step=1),
+           'height': IntegerRange(from_value=1, to_value=1 << 20, step=1)}
+_FLOAT_RANGES = {'fx': FloatingPointRange(from_value=1e-9, to_value=1e9),
+                 'fy': FloatingPointRange(from_value=1e-9, to_value=1e9)}
+
+
+def camera_from_parameters(values):
+    """Build the CameraModel of a parameter dict; ValueError names the bad parameter."""
+    return core.camera_from_intrinsics(
+        values['fx'], values['fy'], values['cx'], values['cy'], values['width'],
+        values['height'], skew=values['skew'], distortion_model=values['distortion_model'],
+        d=list(values['distortion_coefficients']))
+
+
+def camera_pose_from_parameter(value):
+    """Return T_world_camera of a 7-value camera_pose parameter."""
+    if len(value) != 7:
+        raise ValueError(f'camera_pose: expected 7 values [x, y, z, qx, qy, qz, qw], got '
+                         f'{len(value)}')
+    try:
+        return core.camera_pose_from_translation_quat(value[:3], value[3:])
+    except ValueError as err:
+        raise ValueError(f'camera_pose: {err}') from None
+
+
+class Settings:
+    """The validated configuration (replaced whole on every change)."""
+
+    def __init__(self, values):
+        self.values = dict(values)
+        self.camera = camera_from_parameters(values)
+        self.T_world_camera = camera_pose_from_parameter(values['camera_pose'])
+        for name in ('camera_frame', 'world_frame'):
+            if not values[name]:
+                raise ValueError(f'{name}: must not be empty')
+
+
+def _choice(value, default, choices, field):
+    value = value or default
+    if value not in choices:
+        raise ValueError(f'{field}: unknown value {value!r}; expected one of '
+                         f'{", ".join(repr(c) for c in choices)}')
+    return value
+
+
+class CameraProjector(rclpy.node.Node):
+    """Projection, back-projection and camera-model services of a pinhole camera."""
+
+    def __init__(self):
+        super().__init__('camera_projector')
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self._starting = True
+        for name, (default, description) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(
+                description=description, integer_range=[_RANGES[name]] if name in _RANGES
+                else [], floating_point_range=[_FLOAT_RANGES[name]] if name in _FLOAT_RANGES
+                else []))
+        self._starting = False
+        self.settings = Settings(self._values())
+        self.camera = self.settings.camera
+        self.camera_source = 'parameters'
+        self.create_subscription(CameraInfo, 'camera_info', self._on_camera_info,
+                                 qos_profile_sensor_data)
+        self.create_service(ProjectPoints, 'project_points',
+                            serve(self, ProjectPoints, self._project))
+        self.create_service(BackprojectPixels, 'backproject_pixels',
+                            serve(self, BackprojectPixels, self._backproject))
+        self.create_service(GetCameraModel, 'get_camera_model',
+                            serve(self, GetCameraModel, self._camera_model))
+        self.get_logger().info(
+            f'camera_projector ready: {self.camera.width}x{self.camera.height}, '
+            f'{self.camera.distortion_model}; project_points, backproject_pixels, '
+            'get_camera_model')
+
+    # -- parameters and camera_info -----------------------------------------------------
+
+    def _values(self, changes=()):
+        values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        values.update({p.name: p.value for p in changes if p.name in PARAMETERS})
+        return values
+
+    def _check_parameters(self, parameters):
+        if self._starting:
+            return SetParametersResult(successful=True)
+        try:
+            Settings(self._values(parameters))
+        except ValueError as err:
+            self.get_logger().warning(f'rejected parameter update: {err}')
+            return SetParametersResult(successful=False, reason=str(err))
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters):
+        if self._starting:
+            return
+        self.settings = Settings(self._values())
+        if any(p.name in _INTRINSICS for p in parameters):
+            self.camera = self.settings.camera
+            self.camera_source = 'parameters'
+
+    def _on_camera_info(self, msg):
+        try:
+            camera = camera_from_camera_info(msg)
+        except ValueError as err:
+            self.get_logger().warning(f'dropped camera_info: {err}', throttle_duration_sec=2.0)
+            return
+        self.camera = camera
+        self.camera_source = 'camera_info'
+
+    # -- services -----------------------------------------------------------------------
+
+    def _camera_for(self, request):
+        if request.use_camera_info:
+            try:
+                return camera_from_camera_info(request.camera_info)
+            except ValueError as err:
+                raise ValueError(f'camera_info: {err}') from None
+        return self.camera
+
+    def _pose_for(self, request):
+        if request.use_camera_pose:
+            try:
+                return matrix_from_pose_msg(request.camera_pose)
+            except ValueError as err:
+                raise ValueError(f'camera_pose: {err}') from None
+        return self.settings.T_world_camera
+
+    def _project(self, request, response):
+        camera = self._camera_for(request)
+        frame = _choice(request.points_frame, ProjectPoints.Request.WORLD,
+                        (ProjectPoints.Request.WORLD, ProjectPoints.Request.CAMERA),
+                        'points_frame')
+        points = vectors_from_msgs(request.points)
+        extrinsics = None
+        if frame == ProjectPoints.Request.WORLD:
+            extrinsics = core.extrinsics_from_camera_pose(self._pose_for(request))
+        try:
+            uv, depth, in_front, in_image = core.project_points(
+                camera, points, T_camera_world=extrinsics, rectified=request.rectified)
+        except ValueError as err:
+            raise ValueError(f'points: {err}') from None
+        response.u = uv[:, 0].tolist()
+        response.v = uv[:, 1].tolist()
+        response.depth = depth.tolist()
+        response.in_front = in_front.tolist()
+        response.in_image = in_image.tolist()
+        behind = int(points.shape[0] - np.count_nonzero(in_front))
+        response.message = (f'projected {points.shape[0]} point(s) from the {frame} frame; '
+                            f'{int(np.count_nonzero(in_image))} in the image, {behind} behind '
+                            'the camera')
+
+    def _backproject(self, request, response):
+        camera = self._camera_for(request)
+        count = len(request.u)
+        if len(request.v) != count:
+            raise ValueError(f'u has {count} values but v has {len(request.v)}')
+        if len(request.depth) not in (0, count):
+            raise ValueError(f'depth has {len(request.depth)} values for {count} pixels; give '
+                             'none (unit rays) or one per pixel')
+        depth_type = _choice(request.depth_type, BackprojectPixels.Request.DEPTH_Z,
+                             (BackprojectPixels.Request.DEPTH_Z,
+                              BackprojectPixels.Request.DEPTH_RANGE), 'depth_type')
+        frame = _choice(request.output_frame, BackprojectPixels.Request.CAMERA,
+                        (BackprojectPixels.Request.CAMERA, BackprojectPixels.Request.WORLD),
+                        'output_frame')
+        pose = self._pose_for(request) if frame == BackprojectPixels.Request.WORLD else None
+        uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
+        depth = np.asarray(request.depth, float) if len(request.depth) else None
+        points, converged = core.backproject_pixels(
+            camera, uv.reshape(-1, 2), depth=depth, depth_type=depth_type, T_world_camera=pose,
+            rectified=request.rectified)
+        response.points = point_msgs_from_array(points)
+        response.converged = np.atleast_1d(converged).tolist()
+        kind = 'unit rays' if depth is None else 'points'
+        note = core.unconverged_message(converged)
+        response.message = f'{count} {kind} in the {frame} frame' + (f'; {note}' if note else '')
+
+    def _camera_model(self, request, response):
+        camera = self._camera_for(request)
+        pitches = (request.pixel_pitch_x, request.pixel_pitch_y)
+        for name, pitch in zip(('pixel_pitch_x', 'pixel_pitch_y'), pitches):
+            if not (math.isfinite(pitch) and pitch >= 0.0):
+                raise ValueError(f'{name}: must be a finite pixel size in mm (0 = unknown), '
+                                 f'got {pitch}')
+        response.k = row_major(camera.K)
+        response.width, response.height = camera.width, camera.height
+        response.fov_x, response.fov_y = (float(v) for v in core.field_of_view(camera))
+        response.ifov_x, response.ifov_y = (float(v) for v in core.ifov(camera))
+        response.ifov_x_approximate, response.ifov_y_approximate = (
+            float(v) for v in core.ifov_approximate(camera))
+        focal = (camera.fx, camera.fy)
+        response.focal_length_mm_x, response.focal_length_mm_y = (
+            float(core.focal_length_mm_from_pixels(f, pitch)) if pitch > 0 else 0.0
+            for f, pitch in zip(focal, pitches))
+        response.world_to_camera = row_major(
+            core.extrinsics_from_camera_pose(self.settings.T_world_camera))
+        response.distortion_model = camera.distortion_model
+        response.d = row_major(camera.D)
+        source = 'the request camera_info' if request.use_camera_info else self.camera_source
+        values = self.settings.values
+        response.message = (f'camera from {source}; world_frame {values["world_frame"]}, '
+                            f'camera_frame {values["camera_frame"]}')
+
+
+def main(args=None):
+    """Run the ``camera_projector`` node."""
+    run_node(CameraProjector, args)
+
+
+if __name__ == '__main__':
+    main()

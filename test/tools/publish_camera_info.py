@@ -1,0 +1,53 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Publish a sensor_msgs/CameraInfo with best-effort (sensor-data) QoS for a while (a test process).
+
+Usage: publish_camera_info.py INFO.json TOPIC SECONDS
+
+INFO.json holds the CameraInfo fields k, d, r, p, distortion_model, width, height. The message
+is published at 20 Hz until SECONDS have passed, then the process exits 0.
+"""
+
+import json
+import sys
+import time
+
+import rclpy
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import CameraInfo
+
+
+def main():
+    with open(sys.argv[1]) as stream:
+        fields = json.load(stream)
+    topic, seconds = sys.argv[2], float(sys.argv[3])
+    rclpy.init()
+    node = rclpy.create_node('camera_info_script')
+    publisher = node.create_publisher(CameraInfo, topic, qos_profile_sensor_data)
+    msg = CameraInfo()
+    for key, value in fields.items():
+        setattr(msg, key, value)
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        publisher.publish(msg)
+        time.sleep(0.05)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
