@@ -780,7 +780,7 @@ def _transform_from_pose7(value, name):
     if norm < 1e-12:
         raise ValueError(f'{name}: the quaternion [qx, qy, qz, qw] is zero '
                          f'({format_values(arr[3:])})')
-    x, y, z, w = (arr[3:]).tolist()
+    x, y, z, w = (arr[3:] / norm).tolist()
     T = np.eye(4)
     T[:3, :3] = (
         (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)),

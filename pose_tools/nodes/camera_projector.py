@@ -34,6 +34,8 @@ import rclpy.node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo
 
+# Defaults: the camera of config/camera.yaml (test_config_files checks that they agree), two
+# metres in front of the default three-link arm, looking back at it.
 PARAMETERS = {
     # name: (default, description)
     'fx': (525.0, 'Focal length along x (pixels, > 0).'),
@@ -47,11 +49,11 @@ PARAMETERS = {
                                       'or none.'),
     'distortion_coefficients': ([0.0, 0.0, 0.0, 0.0, 0.0],
                                 'Coefficients in CameraInfo d order; empty means all zero.'),
-    'camera_pose': ([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    'camera_pose': ([2.0, 0.0, 0.5, -0.5, -0.5, 0.5, 0.5],
                     'Pose of the optical frame (z forward, x right, y down) in world_frame: '
                     'x y z qx qy qz qw.'),
     'camera_frame': ('camera_optical_frame', 'Name of the optical frame.'),
-    'world_frame': ('world', 'Name of the frame of camera_pose and of "world" points.'),
+    'world_frame': ('base_link', 'Name of the frame of camera_pose and of "world" points.'),
 }
 _INTRINSICS = ('fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height', 'distortion_model',
                'distortion_coefficients')

@@ -18,7 +18,7 @@ import sys
 
 import rclpy
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
 
 def serve(node, srv_type, handler):
@@ -45,18 +45,34 @@ def serve(node, srv_type, handler):
 
 def run_node(node_class, args=None):
     """Create ``node_class()``, spin it until shutdown and exit cleanly (Jazzy idiom)."""
-    rclpy.init(args=args)
-    node = None
+    run_nodes((node_class,), args)
+
+
+def run_nodes(node_classes, args=None, default_args=()):
+    """
+    Spin one instance of each class on one executor until shutdown.
+
+    ``default_args`` (e.g. ``--ros-args --params-file ...``) go before the command line's own
+    arguments, so the command line wins. An invalid start-up configuration is printed with
+    the parameter it names and the process exits with status 2; Ctrl-C exits with 0.
+    """
+    argv = list(sys.argv if args is None else args)
+    rclpy.init(args=argv[:1] + list(default_args) + argv[1:])
+    executor = SingleThreadedExecutor()
+    nodes = []
+    node_class = node_classes[0]
     try:
-        node = node_class()
-        rclpy.spin(node)
+        for node_class in node_classes:
+            nodes.append(node_class())
+            executor.add_node(nodes[-1])
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, ParameterException) as err:
-        # Invalid start-up configuration: name the parameter and exit non-zero.
         print(f'[FATAL] {node_class.__name__}: invalid configuration: {err}', file=sys.stderr)
         sys.exit(2)
     finally:
-        if node is not None:
+        for node in nodes:
             node.destroy_node()
+        executor.shutdown()
         rclpy.try_shutdown()
