@@ -28,10 +28,12 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
-from geometry_msgs.msg import Quaternion, Transform, Vector3
+from geometry_msgs.msg import Point, PoseStamped, Quaternion, Transform, Vector3
 from pose_tools.msg_format import message_to_yaml
-from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
+from pose_tools_interfaces.srv import (ComposeTransforms, ComputeForwardKinematics,
+                                       ConvertRotation, GetCameraModel, ProjectPoints)
 import rclpy
+from sensor_msgs.msg import JointState
 
 NAMESPACE = f'/pose_tools_demo_{os.getpid()}'
 
@@ -43,7 +45,7 @@ def start(executable, *ros_args):
                             start_new_session=True)
 
 
-def call(node, srv_type, name, request, timeout=20.0):
+def call(node, srv_type, name, request, timeout=20.0, quiet=False):
     """Call a service with a spin_once loop and print it like ``ros2 service call``."""
     client = node.create_client(srv_type, f'{NAMESPACE}/{name}')
     deadline = time.monotonic() + timeout
@@ -51,17 +53,20 @@ def call(node, srv_type, name, request, timeout=20.0):
         if time.monotonic() > deadline:
             raise SystemExit(f'demo: service {name} did not appear')
         rclpy.spin_once(node, timeout_sec=0.1)
-    print(f'$ ros2 service call {NAMESPACE}/{name} {srv_type.__module__.split(".")[0]}/srv/'
-          f'{srv_type.__name__} ...')
-    print('requester: making request:')
-    print(message_to_yaml(request))
+    if not quiet:
+        print(f'$ ros2 service call {NAMESPACE}/{name} {srv_type.__module__.split(".")[0]}/srv/'
+              f'{srv_type.__name__} ...')
+        print('requester: making request:')
+        print(message_to_yaml(request))
     future = client.call_async(request)
     while not future.done():
         if time.monotonic() > deadline:
             raise SystemExit(f'demo: no answer from {name}')
         rclpy.spin_once(node, timeout_sec=0.1)
-    print('response:')
-    print(message_to_yaml(future.result()))
+    if not quiet:
+        print('response:')
+        print(message_to_yaml(future.result()))
+    node.destroy_client(client)
     return future.result()
 
 
@@ -79,12 +84,54 @@ def rotation_demo(node):
         Transform(translation=Vector3(x=0.5))], invert=[False, False], fixed_frame=False))
 
 
+def arm_demo(node):
+    """Sweep the three-link arm, echo its end-effector pose and project it into the camera."""
+    poses = []
+    node.create_subscription(PoseStamped, f'{NAMESPACE}/end_effector_pose', poses.append, 100)
+    publisher = node.create_publisher(JointState, f'{NAMESPACE}/joint_states', 100)
+    deadline = time.monotonic() + 20.0
+    while publisher.get_subscription_count() == 0 or \
+            node.count_publishers(f'{NAMESPACE}/end_effector_pose') == 0:
+        if time.monotonic() > deadline:
+            raise SystemExit('demo: dh_pose_publisher did not appear')
+        rclpy.spin_once(node, timeout_sec=0.1)
+    rclpy.spin_once(node, timeout_sec=0.5)
+    sweep = [(0.25 * k, 0.3 + 0.1 * k, -0.4 * k) for k in range(5)]
+    for step, q in enumerate(sweep):
+        msg = JointState(name=['joint1', 'joint2', 'joint3'], position=list(q))
+        msg.header.stamp = node.get_clock().now().to_msg()
+        publisher.publish(msg)
+        end = time.monotonic() + 2.0
+        while len(poses) <= step and time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    print(f'$ ros2 topic echo {NAMESPACE}/end_effector_pose')
+    for pose in poses:
+        print(message_to_yaml(pose) + '---')
+    print(f'Projecting each end-effector position into the camera ({NAMESPACE}/project_points):')
+    print(f'{"joint1":>8} {"joint2":>8} {"joint3":>8} | {"x":>7} {"y":>7} {"z":>7} | '
+          f'{"u [px]":>8} {"v [px]":>8}  in_image')
+    for q, pose in zip(sweep, poses):
+        p = pose.pose.position
+        answer = call(node, ProjectPoints, 'project_points', ProjectPoints.Request(
+            points=[Point(x=p.x, y=p.y, z=p.z)], points_frame='world'), quiet=True)
+        print(f'{q[0]:8.3f} {q[1]:8.3f} {q[2]:8.3f} | {p.x:7.3f} {p.y:7.3f} {p.z:7.3f} | '
+              f'{answer.u[0]:8.2f} {answer.v[0]:8.2f}  {answer.in_image[0]}')
+    print()
+    request = ComputeForwardKinematics.Request(include_link_poses=False, include_jacobian=True)
+    request.joint_state.name = ['joint3', 'joint1', 'joint2']
+    request.joint_state.position = [-0.5, 0.2, 0.4]
+    call(node, ComputeForwardKinematics, 'compute_fk', request)
+    call(node, GetCameraModel, 'get_camera_model',
+         GetCameraModel.Request(pixel_pitch_x=0.0014, pixel_pitch_y=0.0014))
+
+
 def main():
-    processes = [start('rotation_converter')]
+    processes = [start('pose_tools_suite')]
     rclpy.init()
     node = rclpy.create_node('pose_tools_demo')
     try:
         rotation_demo(node)
+        arm_demo(node)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
