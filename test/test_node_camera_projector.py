@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-End-to-end tests of camera_projector: real node process, clients here, CameraInfo publisher process.
+End-to-end tests of camera_projector: a real node process, a CameraInfo publisher process.
 
 The node runs config/camera.yaml: 640 x 480, fx = fy = 525, optical frame at (2, 0, 0.5) in
 base_link looking along -x (image up = +z).

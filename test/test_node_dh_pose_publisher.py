@@ -33,7 +33,7 @@ from pose_tools_interfaces.srv import ComputeForwardKinematics
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import Client, NodeProcess, ScriptProcess, Subscription
+from ros_harness import Client, NodeProcess, ScriptProcess, Subscription, unique_namespace
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from tf2_msgs.msg import TFMessage
@@ -276,7 +276,7 @@ def test_bad_parameter_file_fails_start_up(domain_id, params_file, needle):
 def test_qos_override_accepts_best_effort_publisher(domain_id, tmp_path):
     """Check that the standard qos_overrides parameters reach the joint_states subscription."""
     from rclpy.qos import QoSProfile, ReliabilityPolicy
-    namespace = f'/qos_{tmp_path.name}'.replace('-', '_')
+    namespace = unique_namespace('qos')
     params = tmp_path / 'qos.yaml'
     params.write_text('/**:\n  ros__parameters:\n    qos_overrides:\n'
                       f'      {namespace}/joint_states:\n        subscription:\n'

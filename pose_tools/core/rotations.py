@@ -95,6 +95,10 @@ _SAFE_SQUARED_HIGH = 1e280
 
 
 # --------------------------------------------------------------------------- helpers
+#
+# Internally every batch is component-major: a C-contiguous (K, N) array whose rows are
+# the components (x, y, z, w of quaternions; r00, r01, ..., r22 of matrices), so that each
+# formula reads and writes contiguous rows. _cm and _rm convert at the API boundary.
 
 def _check_tolerance(tolerance):
     value = float(tolerance)
@@ -116,106 +120,123 @@ def _shaped_batch(value, name, item_shape):
     return as_batch(arr, name, item_shape)  # raises the standard shape message
 
 
-def _common_count(*batches_and_names):
-    """Return the broadcast batch length of (batch, name) pairs (lengths N or 1)."""
-    count = 1
-    for batch, _ in batches_and_names:
-        if batch.shape[0] != 1:
-            if count not in (1, batch.shape[0]):
-                shapes = ', '.join(f'{name} has {b.shape[0]} items'
-                                   for b, name in batches_and_names)
-                raise ValueError(f'batch lengths do not match: {shapes} '
+def _cm(batch):
+    """Return a C-contiguous component-major (K, N) copy of an (N, ...) batch."""
+    return np.ascontiguousarray(batch.reshape(batch.shape[0], math.prod(batch.shape[1:])).T)
+
+
+def _rm(comp, item_shape):
+    """Return the C-contiguous (N,) + item_shape array of a component-major (K, N) array."""
+    return np.ascontiguousarray(comp.T).reshape((comp.shape[1],) + tuple(item_shape))
+
+
+def _batch_cm(value, name, item_shape):
+    batch, single = as_batch(value, name, item_shape)
+    return _cm(batch), single
+
+
+def _common_count(*counts_and_names):
+    """Return the broadcast batch length of (count, name) pairs (each N or 1)."""
+    total = 1
+    for count, _ in counts_and_names:
+        if count != 1:
+            if total not in (1, count):
+                listing = ', '.join(f'{name} has {n} items' for n, name in counts_and_names)
+                raise ValueError(f'batch lengths do not match: {listing} '
                                  '(expected equal lengths, or one item for all)')
-            count = batch.shape[0]
-    return count
+            total = count
+    return total
 
 
-def _row_norms(batch):
-    """Return the Euclidean norm of each row of an (N, K) batch, free of under/overflow."""
-    squared = np.einsum('ij,ij->i', batch, batch)
+def _sum_squares(comp):
+    """Return the column sums of squares of (K, N), summed row by row (batch-independent)."""
+    total = comp[0] * comp[0]
+    for row in comp[1:]:
+        total += row * row
+    return total
+
+
+def _norms(comp):
+    """Return the Euclidean norms of the columns of (K, N), free of under/overflow."""
+    squared = _sum_squares(comp)
     if squared.size and not (squared.min() > _SAFE_SQUARED_LOW
                              and squared.max() < _SAFE_SQUARED_HIGH):
-        scale = np.abs(batch).max(axis=1)
-        safe = np.where(scale > 0.0, scale, 1.0)
-        scaled = batch / safe[:, None]
-        return np.sqrt(np.einsum('ij,ij->i', scaled, scaled)) * scale
+        scale = np.abs(comp).max(axis=0)
+        scaled = comp / np.where(scale > 0.0, scale, 1.0)
+        return np.sqrt(_sum_squares(scaled)) * scale
     return np.sqrt(squared)
 
 
-def _normalized_rows(batch, name, what):
-    """Return batch divided by its row norms; a zero row raises ValueError."""
-    norms = _row_norms(batch)
+def _normalized(comp, name, what):
+    """Return (K, N) divided by its column norms; a zero column raises ValueError."""
+    norms = _norms(comp)
     bad = first_bad(norms == 0.0)
     if bad is not None:
-        raise ValueError(f'{item_prefix(bad, batch.shape[0])}{name} is zero '
-                         f'({format_values(batch[bad])}); {what} must be nonzero')
-    return batch / norms[:, None]
+        raise ValueError(f'{item_prefix(bad, comp.shape[1])}{name} is zero '
+                         f'({format_values(comp[:, bad])}); {what} must be nonzero')
+    return comp / norms
 
 
-def _unit_quaternions(batch, name):
-    return _normalized_rows(batch, name, 'a rotation quaternion')
+def _quaternion_cm(q_xyzw, name):
+    """Return validated unit quaternions (4, N) and the single flag."""
+    comp, single = _batch_cm(q_xyzw, name, (4,))
+    return _normalized(comp, name, 'a rotation quaternion'), single
 
 
 def _canonicalize(q):
-    """Flip rows of a fresh (N, 4) array in place to w >= 0 (w == 0: first nonzero xyz > 0)."""
-    w = q[:, 3]
+    """Flip columns of a fresh (4, N) array in place to w >= 0 (w == 0: first nonzero > 0)."""
+    w = q[3]
     flip = w < 0.0
     zero_w = w == 0.0
     if zero_w.any():
-        vec = q[zero_w, :3]
-        first = vec[np.arange(vec.shape[0]), np.argmax(vec != 0.0, axis=1)]
+        vec = q[:3, zero_w]
+        first = vec[np.argmax(vec != 0.0, axis=0), np.arange(vec.shape[1])]
         flip[zero_w] = first < 0.0
     if flip.any():
-        q[flip] = 0.0 - q[flip]
+        q *= np.where(flip, -1.0, 1.0)
     q += 0.0  # turn -0.0 into 0.0
     return q
 
 
 def _multiply(q1, q2):
-    """Return the Hamilton products of broadcastable (N, 4) xyzw batches."""
-    x1, y1, z1, w1 = q1[:, 0], q1[:, 1], q1[:, 2], q1[:, 3]
-    x2, y2, z2, w2 = q2[:, 0], q2[:, 1], q2[:, 2], q2[:, 3]
+    """Return the Hamilton products of broadcastable (4, N) xyzw arrays."""
+    x1, y1, z1, w1 = q1
+    x2, y2, z2, w2 = q2
     return np.stack([
         w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
         w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
         w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-    ], axis=1)
+    ])
 
 
 def _conjugate(q):
     out = 0.0 - q
-    out[:, 3] = q[:, 3]
+    out[3] = q[3]
     return out
 
 
 def _matrix_from_unit(q):
-    """Return the (N, 3, 3) matrices of unit (N, 4) xyzw quaternions."""
-    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    """Return the (9, N) matrices of unit (4, N) xyzw quaternions."""
+    x, y, z, w = q
     x2, y2, z2 = 2.0 * x, 2.0 * y, 2.0 * z
     xx, yy, zz = x * x2, y * y2, z * z2
     xy, xz, yz = x * y2, x * z2, y * z2
     wx, wy, wz = w * x2, w * y2, w * z2
-    R = np.empty((q.shape[0], 3, 3))
-    R[:, 0, 0] = 1.0 - (yy + zz)
-    R[:, 0, 1] = xy - wz
-    R[:, 0, 2] = xz + wy
-    R[:, 1, 0] = xy + wz
-    R[:, 1, 1] = 1.0 - (xx + zz)
-    R[:, 1, 2] = yz - wx
-    R[:, 2, 0] = xz - wy
-    R[:, 2, 1] = yz + wx
-    R[:, 2, 2] = 1.0 - (xx + yy)
-    return R
+    return np.stack([
+        1.0 - (yy + zz), xy - wz, xz + wy,
+        xy + wz, 1.0 - (xx + zz), yz - wx,
+        xz - wy, yz + wx, 1.0 - (xx + yy),
+    ])
 
 
 # Columns of K = 4 q q^T (entries xx, yy, zz, ww, xy, xz, xw, yz, yw, zw), in x, y, z, w order.
 _SHEPPERD_COLUMNS = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
 
 
-def _quaternion_from_valid_matrix(R):
+def _quaternion_from_valid_matrix(m):
     """
-    Return canonical unit quaternions of (N, 3, 3) rotation matrices (Shepperd's method).
+    Return canonical unit quaternions (4, N) of (9, N) rotation matrices (Shepperd's method).
 
     K = 4 q q^T is built from the matrix entries; its column with the largest diagonal
     entry is 4 q_c q with |q_c| >= 1/2, so normalizing it is well conditioned everywhere,
@@ -223,42 +244,46 @@ def _quaternion_from_valid_matrix(R):
     Reference: S. W. Shepperd, "Quaternion from rotation matrix", J. Guidance and Control
     1(3), 1978.
     """
-    r00, r01, r02 = R[:, 0, 0], R[:, 0, 1], R[:, 0, 2]
-    r10, r11, r12 = R[:, 1, 0], R[:, 1, 1], R[:, 1, 2]
-    r20, r21, r22 = R[:, 2, 0], R[:, 2, 1], R[:, 2, 2]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
     trace = r00 + r11 + r22
     k = np.stack([
         1.0 + 2.0 * r00 - trace, 1.0 + 2.0 * r11 - trace, 1.0 + 2.0 * r22 - trace,
         1.0 + trace,
         r01 + r10, r02 + r20, r21 - r12, r12 + r21, r02 - r20, r10 - r01,
-    ], axis=1)
-    choice = np.argmax(k[:, :4], axis=1)
-    q = np.take_along_axis(k, _SHEPPERD_COLUMNS[choice], axis=1)
-    q /= np.sqrt(np.einsum('ij,ij->i', q, q))[:, None]
+    ])
+    choice = np.argmax(k[:4], axis=0)
+    q = np.take_along_axis(k, _SHEPPERD_COLUMNS[choice].T, axis=0)
+    q /= np.sqrt(_sum_squares(q))
     return _canonicalize(q)
 
 
-def _determinants(R):
-    return (R[:, 0, 0] * (R[:, 1, 1] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 1])
-            - R[:, 0, 1] * (R[:, 1, 0] * R[:, 2, 2] - R[:, 1, 2] * R[:, 2, 0])
-            + R[:, 0, 2] * (R[:, 1, 0] * R[:, 2, 1] - R[:, 1, 1] * R[:, 2, 0]))
+def _determinants(m):
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
+    return (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+            + r02 * (r10 * r21 - r11 * r20))
 
 
-def _orthonormality_errors(R):
-    """Return max|R^T R - I| of each (3, 3) item (NaN for non-finite items)."""
-    gram = np.matmul(np.swapaxes(R, 1, 2), R)
-    gram[:, (0, 1, 2), (0, 1, 2)] -= 1.0
-    return np.abs(gram).reshape(R.shape[0], 9).max(axis=1, initial=0.0)
+def _orthonormality_errors(m):
+    """Return max|R^T R - I| of each (9, N) matrix (NaN for non-finite items)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
+    errors = np.abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0)
+    for entry in (r01 * r01 + r11 * r11 + r21 * r21 - 1.0,
+                  r02 * r02 + r12 * r12 + r22 * r22 - 1.0,
+                  r00 * r01 + r10 * r11 + r20 * r21,
+                  r00 * r02 + r10 * r12 + r20 * r22,
+                  r01 * r02 + r11 * r12 + r21 * r22):
+        np.fmax(errors, np.abs(entry), out=errors)
+    return errors
 
 
-def _check_rotation_batch(R, tolerance, name):
-    """Raise ValueError for the first item of a finite (N, 3, 3) batch that is no rotation."""
-    errors = _orthonormality_errors(R)
-    dets = _determinants(R)
+def _check_rotation(m, tolerance, name):
+    """Raise ValueError for the first matrix of a finite (9, N) array that is no rotation."""
+    errors = _orthonormality_errors(m)
+    dets = _determinants(m)
     bad = first_bad(~(errors <= tolerance) | ~(dets > 0.0))
     if bad is None:
-        return R
-    prefix = item_prefix(bad, R.shape[0])
+        return m
+    prefix = item_prefix(bad, m.shape[1])
     error, det = errors[bad], dets[bad]
     orthonormal = error <= tolerance
     if det <= 0.0:
@@ -271,20 +296,15 @@ def _check_rotation_batch(R, tolerance, name):
                      f'exceeds the tolerance {tolerance:g}')
 
 
-def _rotation_batch(R, tolerance, name):
-    batch, single = as_batch(R, name, (3, 3))
-    return _check_rotation_batch(batch, _check_tolerance(tolerance), name), single
-
-
-def _quaternion_batch(q_xyzw, name):
-    batch, single = as_batch(q_xyzw, name, (4,))
-    return _unit_quaternions(batch, name), single
+def _rotation_cm(R, tolerance, name):
+    """Return validated rotation matrices (9, N) and the single flag."""
+    comp, single = _batch_cm(R, name, (3, 3))
+    return _check_rotation(comp, _check_tolerance(tolerance), name), single
 
 
 def _angles_from_unit(q):
-    """Return the rotation angles in [0, pi] of unit (N, 4) quaternions."""
-    return 2.0 * np.arctan2(np.sqrt(np.einsum('ij,ij->i', q[:, :3], q[:, :3])),
-                            np.abs(q[:, 3]))
+    """Return the rotation angles in [0, pi] of unit (4, N) quaternions."""
+    return 2.0 * np.arctan2(np.sqrt(_sum_squares(q[:3])), np.abs(q[3]))
 
 
 def _wrap(angles):
@@ -296,16 +316,16 @@ def _wrap(angles):
 # --------------------------------------------------------------------------- matrices
 
 def _elementary(angle, axis):
-    batch, single = as_batch(angle, 'angle', ())
-    c, s = np.cos(batch), np.sin(batch)
+    comp, single = _batch_cm(angle, 'angle', ())
+    c, s = np.cos(comp[0]), np.sin(comp[0])
     i, j = (axis + 1) % 3, (axis + 2) % 3
-    R = np.zeros((batch.shape[0], 3, 3))
-    R[:, axis, axis] = 1.0
-    R[:, i, i] = c
-    R[:, j, j] = c
-    R[:, i, j] = -s
-    R[:, j, i] = s
-    return unbatch(R, single)
+    m = np.zeros((9, comp.shape[1]))
+    m[4 * axis] = 1.0
+    m[4 * i] = c
+    m[4 * j] = c
+    m[3 * i + j] = -s
+    m[3 * j + i] = s
+    return unbatch(_rm(m, (3, 3)), single)
 
 
 def matrix_about_x(angle):
@@ -386,8 +406,9 @@ def is_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     """
     tolerance = _check_tolerance(tolerance)
     batch, single = _shaped_batch(R, 'R', (3, 3))
+    m = _cm(batch)
     with np.errstate(all='ignore'):
-        ok = (_orthonormality_errors(batch) <= tolerance) & (_determinants(batch) > 0.0)
+        ok = (_orthonormality_errors(m) <= tolerance) & (_determinants(m) > 0.0)
     return bool(ok[0]) if single else ok
 
 
@@ -417,7 +438,8 @@ def check_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE, name='matrix'):
         reflection). Batch messages start with ``item K: ``.
 
     """
-    batch, single = _rotation_batch(R, tolerance, name)
+    batch, single = as_batch(R, name, (3, 3))
+    _check_rotation(_cm(batch), _check_tolerance(tolerance), name)
     return unbatch(batch, single)
 
 
@@ -450,7 +472,7 @@ def nearest_rotation_matrix(M):
 
 
 def _nearest_rotation_batch(M, name):
-    dets = _determinants(M)
+    dets = _determinants(_cm(M))
     bad = first_bad(~(dets > 0.0))
     if bad is not None:
         kind = 'a reflection' if dets[bad] < 0.0 else 'singular'
@@ -459,8 +481,8 @@ def _nearest_rotation_batch(M, name):
                          'orthonormalized to a rotation')
     u, _, vt = np.linalg.svd(M)
     R = np.matmul(u, vt)
-    flip = _determinants(R) < 0.0
-    if flip.any():
+    flip = _determinants(_cm(R)) < 0.0
+    if flip.any():  # defensive: det M > 0 already implies det(U V^T) = +1
         u[flip, :, 2] *= -1.0
         R[flip] = np.matmul(u[flip], vt[flip])
     return R
@@ -488,10 +510,12 @@ def matrix_angular_distance(R1, R2, tolerance=_DEFAULT_TOLERANCE):
         If a matrix is not a rotation or the batch lengths differ.
 
     """
-    b1, s1 = _rotation_batch(R1, tolerance, 'R1')
-    b2, s2 = _rotation_batch(R2, tolerance, 'R2')
-    _common_count((b1, 'R1'), (b2, 'R2'))
-    relative = np.matmul(np.swapaxes(b1, 1, 2), b2)
+    m1, s1 = _rotation_cm(R1, tolerance, 'R1')
+    m2, s2 = _rotation_cm(R2, tolerance, 'R2')
+    _common_count((m1.shape[1], 'R1'), (m2.shape[1], 'R2'))
+    # R1^T R2, entry (a, b) = sum_k R1[k, a] R2[k, b].
+    relative = np.stack([m1[a] * m2[b] + m1[3 + a] * m2[3 + b] + m1[6 + a] * m2[6 + b]
+                         for a in range(3) for b in range(3)])
     return unbatch(_angles_from_unit(_quaternion_from_valid_matrix(relative)), s1 and s2)
 
 
@@ -518,10 +542,10 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
         If a shape is wrong, a value is not finite or the batch lengths differ.
 
     """
-    b1, s1 = as_batch(q1_xyzw, 'q1_xyzw', (4,))
-    b2, s2 = as_batch(q2_xyzw, 'q2_xyzw', (4,))
-    _common_count((b1, 'q1_xyzw'), (b2, 'q2_xyzw'))
-    return unbatch(_multiply(b1, b2), s1 and s2)
+    q1, s1 = _batch_cm(q1_xyzw, 'q1_xyzw', (4,))
+    q2, s2 = _batch_cm(q2_xyzw, 'q2_xyzw', (4,))
+    _common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
+    return unbatch(_rm(_multiply(q1, q2), (4,)), s1 and s2)
 
 
 def quaternion_conjugate(q_xyzw):
@@ -540,7 +564,8 @@ def quaternion_conjugate(q_xyzw):
 
     """
     batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(_conjugate(batch), single)
+    batch[:, :3] = 0.0 - batch[:, :3]
+    return unbatch(batch, single)
 
 
 def quaternion_norm(q_xyzw):
@@ -558,8 +583,8 @@ def quaternion_norm(q_xyzw):
         ``sqrt(x^2 + y^2 + z^2 + w^2)``, computed without overflow or underflow.
 
     """
-    batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(_row_norms(batch), single)
+    comp, single = _batch_cm(q_xyzw, 'q_xyzw', (4,))
+    return unbatch(_norms(comp), single)
 
 
 def quaternion_inverse(q_xyzw):
@@ -582,10 +607,10 @@ def quaternion_inverse(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
-    batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    norms = _row_norms(batch)
-    unit = _normalized_rows(batch, 'q_xyzw', 'a quaternion to invert')
-    return unbatch(_conjugate(unit) / norms[:, None], single)
+    comp, single = _batch_cm(q_xyzw, 'q_xyzw', (4,))
+    norms = _norms(comp)
+    unit = _normalized(comp, 'q_xyzw', 'a quaternion to invert')
+    return unbatch(_rm(_conjugate(unit) / norms, (4,)), single)
 
 
 def quaternion_normalize(q_xyzw):
@@ -608,8 +633,8 @@ def quaternion_normalize(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
-    batch, single = _quaternion_batch(q_xyzw, 'q_xyzw')
-    return unbatch(batch, single)
+    q, single = _quaternion_cm(q_xyzw, 'q_xyzw')
+    return unbatch(_rm(q, (4,)), single)
 
 
 def quaternion_canonical(q_xyzw):
@@ -630,8 +655,8 @@ def quaternion_canonical(q_xyzw):
         q or -q, whichever satisfies the rule (the zero quaternion stays zero).
 
     """
-    batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(_canonicalize(batch), single)
+    comp, single = _batch_cm(q_xyzw, 'q_xyzw', (4,))
+    return unbatch(_rm(_canonicalize(comp), (4,)), single)
 
 
 def rotate_vectors(q_xyzw, v):
@@ -658,14 +683,16 @@ def rotate_vectors(q_xyzw, v):
         lengths differ.
 
     """
-    q, sq = _quaternion_batch(q_xyzw, 'q_xyzw')
+    q, sq = _quaternion_cm(q_xyzw, 'q_xyzw')
     vecs, sv = as_batch(v, 'v', (3,))
-    _common_count((q, 'q_xyzw'), (vecs, 'v'))
-    R = _matrix_from_unit(q)
-    if q.shape[0] == 1:
-        out = vecs @ R[0].T
+    _common_count((q.shape[1], 'q_xyzw'), (vecs.shape[0], 'v'))
+    m = _matrix_from_unit(q)
+    if q.shape[1] == 1:
+        out = vecs @ m[:, 0].reshape(3, 3).T
     else:
-        out = np.matmul(R, vecs[:, :, None])[:, :, 0]
+        x, y, z = vecs.T
+        out = _rm(np.stack([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
+                            for a in range(3)]), (3,))
     return unbatch(out, sq and sv)
 
 
@@ -692,10 +719,10 @@ def quaternion_angular_distance(q1_xyzw, q2_xyzw):
         If a quaternion is zero or not finite, or the batch lengths differ.
 
     """
-    b1, s1 = _quaternion_batch(q1_xyzw, 'q1_xyzw')
-    b2, s2 = _quaternion_batch(q2_xyzw, 'q2_xyzw')
-    _common_count((b1, 'q1_xyzw'), (b2, 'q2_xyzw'))
-    return unbatch(_angles_from_unit(_multiply(_conjugate(b1), b2)), s1 and s2)
+    q1, s1 = _quaternion_cm(q1_xyzw, 'q1_xyzw')
+    q2, s2 = _quaternion_cm(q2_xyzw, 'q2_xyzw')
+    _common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
+    return unbatch(_angles_from_unit(_multiply(_conjugate(q1), q2)), s1 and s2)
 
 
 def matrix_from_quaternion(q_xyzw):
@@ -718,8 +745,8 @@ def matrix_from_quaternion(q_xyzw):
         If a quaternion is zero or not finite, or the shape is wrong.
 
     """
-    q, single = _quaternion_batch(q_xyzw, 'q_xyzw')
-    return unbatch(_matrix_from_unit(q), single)
+    q, single = _quaternion_cm(q_xyzw, 'q_xyzw')
+    return unbatch(_rm(_matrix_from_unit(q), (3, 3)), single)
 
 
 def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
@@ -747,8 +774,8 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
         If R is not a rotation matrix (see ``check_rotation_matrix``).
 
     """
-    batch, single = _rotation_batch(R, tolerance, 'R')
-    return unbatch(_quaternion_from_valid_matrix(batch), single)
+    m, single = _rotation_cm(R, tolerance, 'R')
+    return unbatch(_rm(_quaternion_from_valid_matrix(m), (4,)), single)
 
 
 # --------------------------------------------------------------------------- Euler angles
@@ -838,23 +865,23 @@ def _product_form(ints, intrinsic):
     return ints if intrinsic else ints[::-1]
 
 
-def _euler_angle_batch(angles, degrees):
-    batch, single = as_batch(angles, 'angles', (3,))
+def _euler_angles_cm(angles, degrees):
+    comp, single = _batch_cm(angles, 'angles', (3,))
     if degrees:
-        batch = np.deg2rad(batch)
-    return batch, single
+        comp = np.deg2rad(comp)
+    return comp, single
 
 
-def _quaternion_from_euler_batch(angles, ints, intrinsic):
+def _quaternion_from_euler_angles(angles, ints, intrinsic):
+    """Return canonical unit quaternions (4, N) of Euler angles (3, N) in radians."""
     i, j, k = _product_form(ints, intrinsic)
-    x, y, z = (angles.T if intrinsic else angles.T[::-1])
-    count = angles.shape[0]
+    x, y, z = angles if intrinsic else angles[::-1]
     parts = []
     for axis, angle in ((i, x), (j, y), (k, z)):
-        q = np.zeros((count, 4))
+        q = np.zeros((4, angles.shape[1]))
         half = 0.5 * angle
-        q[:, axis] = np.sin(half)
-        q[:, 3] = np.cos(half)
+        q[axis] = np.sin(half)
+        q[3] = np.cos(half)
         parts.append(q)
     return _canonicalize(_multiply(_multiply(parts[0], parts[1]), parts[2]))
 
@@ -864,9 +891,9 @@ def _sign(a, b):
     return 1.0 if (b - a) % 3 == 1 else -1.0
 
 
-def _euler_from_valid_matrix(R, ints, intrinsic):
+def _euler_from_valid_matrix(m, ints, intrinsic):
     """
-    Return (principal, alternative, lock) Euler angles in radians of (N, 3, 3) rotations.
+    Return (principal, alternative, lock) Euler angles (3, N) in radians of (9, N) rotations.
 
     Works in the product form R = R_i(x) R_j(y) R_k(z): intrinsic angles are (x, y, z),
     extrinsic ones (z, y, x) with the axes reversed. Column k of R is R_i(x) R_j(y) e_k and
@@ -874,43 +901,44 @@ def _euler_from_valid_matrix(R, ints, intrinsic):
     third angle of the sequence (z when intrinsic, x when extrinsic) is set to 0 and the
     other outer angle is read from column j (R e_j = R_i(x) e_j) or row j.
     """
+    def entry(row, column):
+        return m[3 * row + column]
+
     i, j, k = _product_form(ints, intrinsic)
-    m = 3 - i - j
+    n = 3 - i - j
     s = _sign(i, j)
     if i != k:  # Tait-Bryan
-        y = np.arctan2(s * R[:, i, k], np.hypot(R[:, i, i], R[:, i, j]))
+        y = np.arctan2(s * entry(i, k), np.hypot(entry(i, i), entry(i, j)))
         lock = np.abs(_HALF_PI - np.abs(y)) <= GIMBAL_LOCK_TOLERANCE
-        x = np.arctan2(-s * R[:, j, k], R[:, k, k])
-        z = np.arctan2(-s * R[:, i, j], R[:, i, i])
+        x = np.arctan2(-s * entry(j, k), entry(k, k))
+        z = np.arctan2(-s * entry(i, j), entry(i, i))
     else:  # proper Euler
-        y = np.arctan2(np.hypot(R[:, i, j], R[:, i, m]), R[:, i, i])
+        y = np.arctan2(np.hypot(entry(i, j), entry(i, n)), entry(i, i))
         lock = (y <= GIMBAL_LOCK_TOLERANCE) | (y >= math.pi - GIMBAL_LOCK_TOLERANCE)
-        x = np.arctan2(R[:, j, i], -s * R[:, m, i])
-        z = np.arctan2(R[:, i, j], s * R[:, i, m])
+        x = np.arctan2(entry(j, i), -s * entry(n, i))
+        z = np.arctan2(entry(i, j), s * entry(i, n))
     if lock.any():
         if intrinsic:
-            x[lock] = np.arctan2(s * R[lock, m, j], R[lock, j, j])
+            x[lock] = np.arctan2(s * entry(n, j)[lock], entry(j, j)[lock])
             z[lock] = 0.0
         else:
             sign = s if i != k else -s
-            column = i if i != k else m
-            z[lock] = np.arctan2(sign * R[lock, j, column], R[lock, j, j])
+            column = i if i != k else n
+            z[lock] = np.arctan2(sign * entry(j, column)[lock], entry(j, j)[lock])
             x[lock] = 0.0
     first, third = (x, z) if intrinsic else (z, x)
     first, third = _wrap(first), _wrap(third)
-    principal = np.stack([first, y, third], axis=1) + 0.0  # + 0.0 turns -0.0 into 0.0
-    if i != k:
-        middle = _wrap(math.pi - y)
-    else:
-        middle = -y
-    alternative = np.stack([_wrap(first + math.pi), middle, _wrap(third + math.pi)], axis=1)
-    alternative[lock] = principal[lock]
+    principal = np.stack([first, y, third]) + 0.0  # + 0.0 turns -0.0 into 0.0
+    middle = _wrap(math.pi - y) if i != k else -y
+    alternative = np.stack([_wrap(first + math.pi), middle, _wrap(third + math.pi)])
+    alternative[:, lock] = principal[:, lock]
     return principal, alternative, lock
 
 
 def _euler_result(principal, alternative, lock, single, degrees):
     if degrees:
         principal, alternative = np.rad2deg(principal), np.rad2deg(alternative)
+    principal, alternative = _rm(principal, (3,)), _rm(alternative, (3,))
     if single:
         return principal[0], alternative[0], bool(lock[0])
     return principal, alternative, lock
@@ -942,9 +970,9 @@ def matrix_from_euler(angles, seq, degrees=False):
 
     """
     _, intrinsic, ints = _sequence(seq)
-    batch, single = _euler_angle_batch(angles, degrees)
-    return unbatch(_matrix_from_unit(_quaternion_from_euler_batch(batch, ints, intrinsic)),
-                   single)
+    angles_c, single = _euler_angles_cm(angles, degrees)
+    q = _quaternion_from_euler_angles(angles_c, ints, intrinsic)
+    return unbatch(_rm(_matrix_from_unit(q), (3, 3)), single)
 
 
 def quaternion_from_euler(angles, seq, degrees=False):
@@ -972,8 +1000,8 @@ def quaternion_from_euler(angles, seq, degrees=False):
 
     """
     _, intrinsic, ints = _sequence(seq)
-    batch, single = _euler_angle_batch(angles, degrees)
-    return unbatch(_quaternion_from_euler_batch(batch, ints, intrinsic), single)
+    angles_c, single = _euler_angles_cm(angles, degrees)
+    return unbatch(_rm(_quaternion_from_euler_angles(angles_c, ints, intrinsic), (4,)), single)
 
 
 def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
@@ -1010,8 +1038,8 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
 
     """
     _, intrinsic, ints = _sequence(seq)
-    batch, single = _rotation_batch(R, tolerance, 'R')
-    return _euler_result(*_euler_from_valid_matrix(batch, ints, intrinsic), single, degrees)
+    m, single = _rotation_cm(R, tolerance, 'R')
+    return _euler_result(*_euler_from_valid_matrix(m, ints, intrinsic), single, degrees)
 
 
 def euler_from_quaternion(q_xyzw, seq, degrees=False):
@@ -1039,7 +1067,7 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
 
     """
     _, intrinsic, ints = _sequence(seq)
-    q, single = _quaternion_batch(q_xyzw, 'q_xyzw')
+    q, single = _quaternion_cm(q_xyzw, 'q_xyzw')
     return _euler_result(*_euler_from_valid_matrix(_matrix_from_unit(q), ints, intrinsic),
                          single, degrees)
 
@@ -1067,12 +1095,12 @@ def quaternion_from_rpy(roll, pitch, yaw):
     """
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
-    count = _common_count(*((batch, name) for (batch, _), name in zip(parts, names)))
-    angles = np.empty((count, 3))
-    for column, (batch, _) in enumerate(parts):
-        angles[:, column] = batch
+    count = _common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
+    angles = np.empty((3, count))
+    for row, (batch, _) in enumerate(parts):
+        angles[row] = batch
     single = all(part_single for _, part_single in parts)
-    return unbatch(_quaternion_from_euler_batch(angles, (0, 1, 2), False), single)
+    return unbatch(_rm(_quaternion_from_euler_angles(angles, (0, 1, 2), False), (4,)), single)
 
 
 def rpy_from_quaternion(q_xyzw):
@@ -1104,36 +1132,34 @@ def rpy_from_quaternion(q_xyzw):
 
 # --------------------------------------------------------------------------- axis-angle
 
-def _quaternion_from_axis_angle_batch(axis, angle, degrees):
-    axes, single_axis = as_batch(axis, 'axis', (3,))
-    angles, single_angle = as_batch(angle, 'angle', ())
-    count = _common_count((axes, 'axis'), (angles, 'angle'))
-    unit = _normalized_rows(axes, 'axis', 'a rotation axis')
-    if degrees:
-        angles = np.deg2rad(angles)
-    half = 0.5 * angles
-    q = np.empty((count, 4))
-    q[:, :3] = unit * np.sin(half)[:, None]
-    q[:, 3] = np.cos(half)
+def _quaternion_from_axis_angle(axis, angle, degrees):
+    """Return canonical unit quaternions (4, N) of axis-angle input and the single flag."""
+    axes, single_axis = _batch_cm(axis, 'axis', (3,))
+    angles, single_angle = _batch_cm(angle, 'angle', ())
+    count = _common_count((axes.shape[1], 'axis'), (angles.shape[1], 'angle'))
+    unit = _normalized(axes, 'axis', 'a rotation axis')
+    half = 0.5 * (np.deg2rad(angles[0]) if degrees else angles[0])
+    q = np.empty((4, count))
+    q[:3] = unit * np.sin(half)
+    q[3] = np.cos(half)
     return _canonicalize(q), single_axis and single_angle
 
 
 def _axis_angle_from_unit(q):
-    """Return (axis, angle) of unit quaternions; angle in [0, pi], axis z at angle 0."""
+    """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
     q = _canonicalize(q.copy())
-    vec = q[:, :3]
-    norms = np.sqrt(np.einsum('ij,ij->i', vec, vec))
-    angles = 2.0 * np.arctan2(norms, q[:, 3])
+    norms = np.sqrt(_sum_squares(q[:3]))
+    angles = 2.0 * np.arctan2(norms, q[3])
     zero = norms == 0.0
-    axes = vec / np.where(zero, 1.0, norms)[:, None]
-    axes[zero] = (0.0, 0.0, 1.0)
+    axes = q[:3] / np.where(zero, 1.0, norms)
+    axes[2, zero] = 1.0
     return axes, angles
 
 
 def _axis_angle_result(axes, angles, single, degrees):
     if degrees:
         angles = np.rad2deg(angles)
-    return unbatch(axes, single), unbatch(angles, single)
+    return unbatch(_rm(axes, (3,)), single), unbatch(angles, single)
 
 
 def quaternion_from_axis_angle(axis, angle, degrees=False):
@@ -1161,8 +1187,8 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
         If an axis is zero or a value is not finite, or the batch lengths differ.
 
     """
-    q, single = _quaternion_from_axis_angle_batch(axis, angle, degrees)
-    return unbatch(q, single)
+    q, single = _quaternion_from_axis_angle(axis, angle, degrees)
+    return unbatch(_rm(q, (4,)), single)
 
 
 def matrix_from_axis_angle(axis, angle, degrees=False):
@@ -1189,8 +1215,8 @@ def matrix_from_axis_angle(axis, angle, degrees=False):
         If an axis is zero or a value is not finite, or the batch lengths differ.
 
     """
-    q, single = _quaternion_from_axis_angle_batch(axis, angle, degrees)
-    return unbatch(_matrix_from_unit(q), single)
+    q, single = _quaternion_from_axis_angle(axis, angle, degrees)
+    return unbatch(_rm(_matrix_from_unit(q), (3, 3)), single)
 
 
 def axis_angle_from_quaternion(q_xyzw, degrees=False):
@@ -1218,7 +1244,7 @@ def axis_angle_from_quaternion(q_xyzw, degrees=False):
         If a quaternion is zero or not finite.
 
     """
-    q, single = _quaternion_batch(q_xyzw, 'q_xyzw')
+    q, single = _quaternion_cm(q_xyzw, 'q_xyzw')
     return _axis_angle_result(*_axis_angle_from_unit(q), single, degrees)
 
 
@@ -1251,37 +1277,38 @@ def axis_angle_from_matrix(R, degrees=False, tolerance=_DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
-    batch, single = _rotation_batch(R, tolerance, 'R')
-    return _axis_angle_result(*_axis_angle_from_unit(_quaternion_from_valid_matrix(batch)),
+    m, single = _rotation_cm(R, tolerance, 'R')
+    return _axis_angle_result(*_axis_angle_from_unit(_quaternion_from_valid_matrix(m)),
                               single, degrees)
 
 
 # --------------------------------------------------------------------------- rotation vectors
 
-def _quaternion_from_rotvec_batch(rotvec):
-    batch, single = as_batch(rotvec, 'rotvec', (3,))
-    angles = np.sqrt(np.einsum('ij,ij->i', batch, batch))
+def _quaternion_from_rotvec(rotvec):
+    """Return canonical unit quaternions (4, N) of rotation vectors and the single flag."""
+    comp, single = _batch_cm(rotvec, 'rotvec', (3,))
+    angles = np.sqrt(_sum_squares(comp))
     small = angles < 1e-4
     # sin(angle / 2) / angle, with its Taylor series 1/2 - angle^2/48 + angle^4/3840 near 0.
     squared = angles * angles
     scale = np.where(small, 0.5 - squared / 48.0 + squared * squared / 3840.0,
                      np.sin(0.5 * angles) / np.where(small, 1.0, angles))
-    q = np.empty((batch.shape[0], 4))
-    q[:, :3] = batch * scale[:, None]
-    q[:, 3] = np.cos(0.5 * angles)
+    q = np.empty((4, comp.shape[1]))
+    q[:3] = comp * scale
+    q[3] = np.cos(0.5 * angles)
     return _canonicalize(q), single
 
 
 def _rotvec_from_unit(q):
-    """Return rotation vectors (norm in [0, pi]) of unit quaternions."""
+    """Return rotation vectors (3, N), norm in [0, pi], of unit (4, N) quaternions."""
     q = _canonicalize(q.copy())
-    norms = np.sqrt(np.einsum('ij,ij->i', q[:, :3], q[:, :3]))
-    angles = 2.0 * np.arctan2(norms, q[:, 3])
+    norms = np.sqrt(_sum_squares(q[:3]))
+    angles = 2.0 * np.arctan2(norms, q[3])
     # angle / |vec| -> 2 / w as |vec| -> 0 (w > 0 there), so the ratio stays accurate.
     zero = norms == 0.0
-    scale = np.where(zero, 2.0 / np.where(zero, q[:, 3], 1.0),
+    scale = np.where(zero, 2.0 / np.where(zero, q[3], 1.0),
                      angles / np.where(zero, 1.0, norms))
-    return q[:, :3] * scale[:, None]
+    return q[:3] * scale
 
 
 def quaternion_from_rotation_vector(rotvec):
@@ -1305,8 +1332,8 @@ def quaternion_from_rotation_vector(rotvec):
         If a value is not finite or the shape is wrong.
 
     """
-    q, single = _quaternion_from_rotvec_batch(rotvec)
-    return unbatch(q, single)
+    q, single = _quaternion_from_rotvec(rotvec)
+    return unbatch(_rm(q, (4,)), single)
 
 
 def matrix_from_rotation_vector(rotvec):
@@ -1329,8 +1356,8 @@ def matrix_from_rotation_vector(rotvec):
         If a value is not finite or the shape is wrong.
 
     """
-    q, single = _quaternion_from_rotvec_batch(rotvec)
-    return unbatch(_matrix_from_unit(q), single)
+    q, single = _quaternion_from_rotvec(rotvec)
+    return unbatch(_rm(_matrix_from_unit(q), (3, 3)), single)
 
 
 def rotation_vector_from_quaternion(q_xyzw):
@@ -1354,8 +1381,8 @@ def rotation_vector_from_quaternion(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
-    q, single = _quaternion_batch(q_xyzw, 'q_xyzw')
-    return unbatch(_rotvec_from_unit(q), single)
+    q, single = _quaternion_cm(q_xyzw, 'q_xyzw')
+    return unbatch(_rm(_rotvec_from_unit(q), (3,)), single)
 
 
 def rotation_vector_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
@@ -1380,8 +1407,8 @@ def rotation_vector_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
-    batch, single = _rotation_batch(R, tolerance, 'R')
-    return unbatch(_rotvec_from_unit(_quaternion_from_valid_matrix(batch)), single)
+    m, single = _rotation_cm(R, tolerance, 'R')
+    return unbatch(_rm(_rotvec_from_unit(_quaternion_from_valid_matrix(m)), (3,)), single)
 
 
 # --------------------------------------------------------------------------- order helpers

@@ -44,8 +44,8 @@ import numpy as np
 
 from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
 from .rotations import (
-    _check_rotation_batch, _check_tolerance, _common_count, _matrix_from_unit,
-    _nearest_rotation_batch, _quaternion_batch, _quaternion_from_valid_matrix, _rotation_batch,
+    _check_rotation, _check_tolerance, _cm, _common_count, _matrix_from_unit,
+    _nearest_rotation_batch, _quaternion_cm, _quaternion_from_valid_matrix, _rm, _rotation_cm,
 )
 
 __all__ = [
@@ -58,32 +58,39 @@ _DEFAULT_TOLERANCE = 1e-6
 _BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def _check_transform_batch(T, tolerance, name, check_rotation=True):
-    """Raise ValueError for the first item of a finite (N, 4, 4) batch that is invalid."""
-    row_errors = np.abs(T[:, 3, :] - _BOTTOM_ROW).max(axis=1, initial=0.0)
+# Rows of the component-major (16, N) form of (N, 4, 4) transforms.
+_ROTATION_ROWS = [0, 1, 2, 4, 5, 6, 8, 9, 10]
+_TRANSLATION_ROWS = [3, 7, 11]
+
+
+def _check_transform(c, tolerance, name, check_rotation=True):
+    """Raise ValueError for the first invalid transform of a finite (16, N) array."""
+    bottom = c[12:16]
+    row_errors = np.abs(bottom - _BOTTOM_ROW[:, None]).max(axis=0, initial=0.0)
     bad = first_bad(row_errors > tolerance)
     if bad is not None:
-        raise ValueError(f'{item_prefix(bad, T.shape[0])}{name} bottom row must be '
+        raise ValueError(f'{item_prefix(bad, c.shape[1])}{name} bottom row must be '
                          f'[0, 0, 0, 1] (within {tolerance:g}), got '
-                         f'{format_values(T[bad, 3, :])}')
+                         f'{format_values(bottom[:, bad])}')
     if check_rotation:
-        _check_rotation_batch(T[:, :3, :3], tolerance, f'{name} rotation block')
-    return T
+        _check_rotation(c[_ROTATION_ROWS], tolerance, f'{name} rotation block')
+    return c
 
 
-def _transform_batch(T, tolerance, name):
+def _transform_cm(T, tolerance, name):
+    """Return the validated (N, 4, 4) batch, its (16, N) components and the single flag."""
     batch, single = as_batch(T, name, (4, 4))
-    return _check_transform_batch(batch, _check_tolerance(tolerance), name), single
+    c = _check_transform(_cm(batch), _check_tolerance(tolerance), name)
+    return batch, c, single
 
 
-def _assemble(R, t):
-    """Return (N, 4, 4) transforms from broadcastable (N, 3, 3) and (N, 3) batches."""
-    count = max(R.shape[0], t.shape[0])
-    T = np.zeros((count, 4, 4))
-    T[:, :3, :3] = R
-    T[:, :3, 3] = t
-    T[:, 3, 3] = 1.0
-    return T
+def _assemble(m, t):
+    """Return (N, 4, 4) transforms from broadcastable (9, N) rotations and (3, N) translations."""
+    c = np.zeros((16, max(m.shape[1], t.shape[1])))
+    c[_ROTATION_ROWS] = m
+    c[_TRANSLATION_ROWS] = t
+    c[15] = 1.0
+    return _rm(c, (4, 4))
 
 
 def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
@@ -111,10 +118,10 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
         differ.
 
     """
-    rotations, single_r = _rotation_batch(R, tolerance, 'R')
+    m, single_r = _rotation_cm(R, tolerance, 'R')
     translations, single_t = as_batch(t, 't', (3,))
-    _common_count((rotations, 'R'), (translations, 't'))
-    return unbatch(_assemble(rotations, translations), single_r and single_t)
+    _common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
+    return unbatch(_assemble(m, _cm(translations)), single_r and single_t)
 
 
 def transform_from_quaternion(q_xyzw, t):
@@ -140,10 +147,10 @@ def transform_from_quaternion(q_xyzw, t):
         lengths differ.
 
     """
-    q, single_q = _quaternion_batch(q_xyzw, 'q_xyzw')
+    q, single_q = _quaternion_cm(q_xyzw, 'q_xyzw')
     translations, single_t = as_batch(t, 't', (3,))
-    _common_count((q, 'q_xyzw'), (translations, 't'))
-    return unbatch(_assemble(_matrix_from_unit(q), translations), single_q and single_t)
+    _common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
+    return unbatch(_assemble(_matrix_from_unit(q), _cm(translations)), single_q and single_t)
 
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -170,7 +177,7 @@ def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
         block is not orthonormal or is a reflection. Batch messages start with ``item K: ``.
 
     """
-    batch, single = _transform_batch(T, tolerance, 'T')
+    batch, _, single = _transform_cm(T, tolerance, 'T')
     return unbatch(batch, single)
 
 
@@ -200,9 +207,9 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     batch, single = as_batch(T, 'T', (4, 4))
-    _check_transform_batch(batch, _check_tolerance(tolerance), 'T', check_rotation=False)
+    c = _check_transform(_cm(batch), _check_tolerance(tolerance), 'T', check_rotation=False)
     rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T rotation block')
-    return unbatch(_assemble(rotations, batch[:, :3, 3]), single)
+    return unbatch(_assemble(_cm(rotations), c[_TRANSLATION_ROWS]), single)
 
 
 def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -229,8 +236,9 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
-    batch, single = _transform_batch(T, tolerance, 'T')
-    return unbatch(batch[:, :3, :3], single), unbatch(batch[:, :3, 3], single)
+    batch, c, single = _transform_cm(T, tolerance, 'T')
+    return (unbatch(_rm(c[_ROTATION_ROWS], (3, 3)), single),
+            unbatch(_rm(c[_TRANSLATION_ROWS], (3,)), single))
 
 
 def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -257,9 +265,9 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
-    batch, single = _transform_batch(T, tolerance, 'T')
-    q = _quaternion_from_valid_matrix(batch[:, :3, :3])
-    return unbatch(q, single), unbatch(batch[:, :3, 3].copy(), single)
+    batch, c, single = _transform_cm(T, tolerance, 'T')
+    q = _quaternion_from_valid_matrix(c[_ROTATION_ROWS])
+    return unbatch(_rm(q, (4,)), single), unbatch(_rm(c[_TRANSLATION_ROWS], (3,)), single)
 
 
 def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -287,10 +295,14 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
-    batch, single = _transform_batch(T, tolerance, 'T')
-    rotations_t = np.swapaxes(batch[:, :3, :3], 1, 2)
-    translations = -np.matmul(rotations_t, batch[:, :3, 3, None])[:, :, 0]
-    return unbatch(_assemble(rotations_t, translations), single)
+    _, c, single = _transform_cm(T, tolerance, 'T')
+    inverse = np.zeros_like(c)
+    for a in range(3):
+        for b in range(3):
+            inverse[4 * a + b] = c[4 * b + a]
+        inverse[4 * a + 3] = -(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11])
+    inverse[15] = 1.0
+    return unbatch(_rm(inverse, (4, 4)), single)
 
 
 def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
@@ -326,7 +338,7 @@ def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERAN
         empty = False
     if empty:
         return np.eye(4)
-    batch, _ = _transform_batch(transforms, tolerance, 'transforms')
+    batch, _, _ = _transform_cm(transforms, tolerance, 'transforms')
     if fixed_frame:
         batch = batch[::-1]
     # Pairwise (tree) reduction keeps the order and needs only log2(N) vectorized products.
@@ -364,11 +376,13 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
         lengths differ.
 
     """
-    batch, single_t = _transform_batch(T, tolerance, 'T')
+    batch, c, single_t = _transform_cm(T, tolerance, 'T')
     pts, single_p = as_batch(points, 'points', (3,))
-    _common_count((batch, 'T'), (pts, 'points'))
+    _common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
     if batch.shape[0] == 1:
         out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
     else:
-        out = np.matmul(batch[:, :3, :3], pts[:, :, None])[:, :, 0] + batch[:, :3, 3]
+        x, y, z = pts.T
+        out = _rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
+                            for a in range(3)]), (3,))
     return unbatch(out, single_t and single_p)

@@ -18,7 +18,8 @@ Publish a sensor_msgs/CameraInfo with best-effort (sensor-data) QoS for a while 
 Usage: publish_camera_info.py INFO.json TOPIC SECONDS
 
 INFO.json holds the CameraInfo fields k, d, r, p, distortion_model, width, height. The message
-is published at 20 Hz until SECONDS have passed, then the process exits 0.
+is published at 20 Hz for SECONDS once the topic has a subscriber, then the process exits 0
+(3 if no subscriber appears within 20 s).
 """
 
 import json
@@ -40,6 +41,11 @@ def main():
     msg = CameraInfo()
     for key, value in fields.items():
         setattr(msg, key, value)
+    deadline = time.monotonic() + 20.0
+    while publisher.get_subscription_count() == 0:
+        if time.monotonic() > deadline:
+            return 3
+        rclpy.spin_once(node, timeout_sec=0.05)
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         publisher.publish(msg)
