@@ -15,7 +15,7 @@ setup:
 build: setup
 
 test: setup
-	$(PY) -m pytest -q -ra $(PYTEST_ARGS)
+	POSE_TOOLS_FORBID_SKIPS=1 $(PY) -m pytest -q -ra $(PYTEST_ARGS)
 
 test-core: setup
 	$(PY) -m pytest -q -ra test/test_core_*.py

@@ -26,3 +26,34 @@ _domains = itertools.count(int(os.environ.get('POSE_TOOLS_TEST_DOMAIN_BASE', '70
 def domain_id():
     """Return a ROS domain id used by this test module only."""
     return next(_domains)
+
+
+# `make test` sets POSE_TOOLS_FORBID_SKIPS=1: there every dependency is installed, so a skipped
+# test means a missing piece, and the run fails (a laptop without ROS may still skip).
+_skipped = []
+
+
+def pytest_runtest_logreport(report):
+    """Record skipped tests."""
+    if report.skipped:
+        _skipped.append(report.nodeid)
+
+
+def pytest_collectreport(report):
+    """Record modules skipped at collection (importorskip)."""
+    if report.skipped:
+        _skipped.append(report.nodeid)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Fail the session on any skip when skips are forbidden."""
+    if _skipped and os.environ.get('POSE_TOOLS_FORBID_SKIPS') == '1' and exitstatus == 0:
+        session.exitstatus = 1
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """Name the skipped tests when skips are forbidden."""
+    if _skipped and os.environ.get('POSE_TOOLS_FORBID_SKIPS') == '1':
+        terminalreporter.write_line(
+            f'FAILED: {len(_skipped)} test(s) skipped, which make test forbids: '
+            + ', '.join(_skipped[:10]), red=True)
