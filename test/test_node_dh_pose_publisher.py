@@ -298,3 +298,52 @@ def test_qos_override_accepts_best_effort_publisher(domain_id, tmp_path):
     finally:
         client.close()
         assert node.stop() == 0, node.log()
+
+
+def test_diagnostics_report_limits_stale_and_missing(domain_id, tmp_path):
+    """Check /diagnostics: missing joints first, then out-of-limit, then stale joints."""
+    from diagnostic_msgs.msg import DiagnosticStatus
+    node = NodeProcess('dh_pose_publisher', domain_id,
+                       ros_args=['--params-file', str(ROOT / 'config' / 'ur5e.yaml'),
+                                 '-p', 'stale_timeout:=0.5'])
+    client = Client(domain_id)
+    try:
+        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
+        diagnostics = Subscription(client, DiagnosticArray, '/diagnostics')
+
+        def latest():
+            mine = [s for m in diagnostics.messages for s in m.status
+                    if s.name == node.namespace + '/dh_pose_publisher: joint states']
+            return mine[-1] if mine else None
+
+        assert client.spin_until(lambda: latest() is not None, 5.0)
+        status = latest()
+        values = {kv.key: kv.value for kv in status.values}
+        assert status.level == DiagnosticStatus.WARN
+        assert values['missing_joints'] == ', '.join(UR5E)
+        plan = tmp_path / 'limits.json'
+        messages = [state(UR5E, [0.0, 0.0, 4.0, 0.0, 0.0, 0.0], (1, 0), 0.05)
+                    for _ in range(10)]
+        plan.write_text(json.dumps({'messages': messages, 'linger': 0.2}))
+        publisher = ScriptProcess('publish_joint_states.py', domain_id,
+                                  [plan, node.name('joint_states')])
+        seen = []
+
+        def limits_seen():
+            status = latest()
+            if status is not None:
+                seen.append({kv.key: kv.value for kv in status.values})
+            return bool(seen) and seen[-1]['out_of_limits_joints'] == 'elbow_joint'
+
+        assert client.spin_until(limits_seen, 10.0), seen[-1:]
+        assert publisher.finish() == 0, publisher.log()
+        assert latest().level == DiagnosticStatus.WARN
+        assert 'joints out of limits' in latest().message
+        # No updates for longer than stale_timeout: every joint is reported stale.
+        assert client.spin_until(
+            lambda: {kv.key: kv.value for kv in latest().values}['stale_joints'] ==
+            ', '.join(UR5E), 5.0)
+        assert 'stale joints' in latest().message
+    finally:
+        client.close()
+        assert node.stop() == 0, node.log()

@@ -108,7 +108,6 @@ class Config:
         self.joint_names = list(self.chain.joint_names)
         self.index = {name: i for i, name in enumerate(self.joint_names)}
         self.values = dict(values)
-        self.limited = self.chain.lower_limits is not None
 
 
 def stamp_is_zero(stamp):
