@@ -919,5 +919,5 @@ def test_input_unchanged_and_not_aliased(func, args):
 
 def test_public_names():
     for name in rot.__all__:
-        assert callable(getattr(rot, name)) or name == 'EULER_SEQUENCES'
+        assert callable(getattr(rot, name)) or name in ('EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE')
     assert set(rot.EULER_SEQUENCES) == {seq for seq, _ in SPELLINGS[:12]}

@@ -71,7 +71,7 @@ __all__ = [
     'quaternion_normalize', 'quaternion_canonical', 'rotate_vectors',
     'quaternion_angular_distance', 'matrix_angular_distance',
     'matrix_from_quaternion', 'quaternion_from_matrix',
-    'EULER_SEQUENCES', 'parse_euler_sequence', 'describe_euler_sequence',
+    'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE', 'parse_euler_sequence', 'describe_euler_sequence',
     'matrix_from_euler', 'quaternion_from_euler', 'euler_from_matrix', 'euler_from_quaternion',
     'quaternion_from_rpy', 'rpy_from_quaternion',
     'matrix_from_axis_angle', 'axis_angle_from_matrix', 'quaternion_from_axis_angle',
@@ -89,9 +89,9 @@ GIMBAL_LOCK_TOLERANCE = 1e-7
 _DEFAULT_TOLERANCE = 1e-6
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
-# Squared norms outside this range are rescaled before normalizing (no under/overflow).
+# Vectors with larger components or smaller squared norms are rescaled before normalizing.
+_SAFE_ABS_HIGH = 1e150
 _SAFE_SQUARED_LOW = 1e-280
-_SAFE_SQUARED_HIGH = 1e280
 
 
 # --------------------------------------------------------------------------- helpers
@@ -158,13 +158,15 @@ def _sum_squares(comp):
 
 def _norms(comp):
     """Return the Euclidean norms of the columns of (K, N), free of under/overflow."""
-    squared = _sum_squares(comp)
-    if squared.size and not (squared.min() > _SAFE_SQUARED_LOW
-                             and squared.max() < _SAFE_SQUARED_HIGH):
-        scale = np.abs(comp).max(axis=0)
-        scaled = comp / np.where(scale > 0.0, scale, 1.0)
-        return np.sqrt(_sum_squares(scaled)) * scale
-    return np.sqrt(squared)
+    if not comp.size:
+        return np.zeros(comp.shape[1])
+    if np.abs(comp).max() < _SAFE_ABS_HIGH:  # squares cannot overflow
+        squared = _sum_squares(comp)
+        if squared.min() > _SAFE_SQUARED_LOW:  # nor underflow
+            return np.sqrt(squared)
+    scale = np.abs(comp).max(axis=0)
+    scaled = comp / np.where(scale > 0.0, scale, 1.0)
+    return np.sqrt(_sum_squares(scaled)) * scale
 
 
 def _normalized(comp, name, what):
@@ -219,19 +221,22 @@ def _conjugate(q):
 def _matrix_from_unit(q):
     """Return the (9, N) matrices of unit (4, N) xyzw quaternions."""
     x, y, z, w = q
-    x2, y2, z2 = 2.0 * x, 2.0 * y, 2.0 * z
+    x2, y2, z2 = x + x, y + y, z + z
     xx, yy, zz = x * x2, y * y2, z * z2
     xy, xz, yz = x * y2, x * z2, y * z2
     wx, wy, wz = w * x2, w * y2, w * z2
-    return np.stack([
-        1.0 - (yy + zz), xy - wz, xz + wy,
-        xy + wz, 1.0 - (xx + zz), yz - wx,
-        xz - wy, yz + wx, 1.0 - (xx + yy),
-    ])
-
-
-# Columns of K = 4 q q^T (entries xx, yy, zz, ww, xy, xz, xw, yz, yw, zw), in x, y, z, w order.
-_SHEPPERD_COLUMNS = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
+    m = np.empty((9, q.shape[1]))
+    for row, (a, b) in enumerate(((yy, zz), (xx, zz), (xx, yy))):
+        diagonal = m[4 * row]
+        np.add(a, b, out=diagonal)
+        np.subtract(1.0, diagonal, out=diagonal)
+    np.subtract(xy, wz, out=m[1])
+    np.add(xz, wy, out=m[2])
+    np.add(xy, wz, out=m[3])
+    np.subtract(yz, wx, out=m[5])
+    np.subtract(xz, wy, out=m[6])
+    np.add(yz, wx, out=m[7])
+    return m
 
 
 def _quaternion_from_valid_matrix(m):
@@ -246,13 +251,20 @@ def _quaternion_from_valid_matrix(m):
     """
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
     trace = r00 + r11 + r22
-    k = np.stack([
-        1.0 + 2.0 * r00 - trace, 1.0 + 2.0 * r11 - trace, 1.0 + 2.0 * r22 - trace,
-        1.0 + trace,
-        r01 + r10, r02 + r20, r21 - r12, r12 + r21, r02 - r20, r10 - r01,
-    ])
-    choice = np.argmax(k[:4], axis=0)
-    q = np.take_along_axis(k, _SHEPPERD_COLUMNS[choice].T, axis=0)
+    xx, yy, zz = 1.0 + 2.0 * r00 - trace, 1.0 + 2.0 * r11 - trace, 1.0 + 2.0 * r22 - trace
+    ww = 1.0 + trace
+    xy, xz, xw = r01 + r10, r02 + r20, r21 - r12
+    yz, yw, zw = r12 + r21, r02 - r20, r10 - r01
+    # Exclusive 0/1 weights of the branch with the largest diagonal entry (ties: x, y, z, w).
+    use_x = (xx >= yy) & (xx >= zz) & (xx >= ww)
+    use_y = ~use_x & (yy >= zz) & (yy >= ww)
+    use_z = ~use_x & ~use_y & (zz >= ww)
+    use_w = ~(use_x | use_y | use_z)
+    fx, fy, fz, fw = (use.astype(np.float64) for use in (use_x, use_y, use_z, use_w))
+    q = np.stack([fx * xx + fy * xy + fz * xz + fw * xw,
+                  fx * xy + fy * yy + fz * yz + fw * yw,
+                  fx * xz + fy * yz + fz * zz + fw * zw,
+                  fx * xw + fy * yw + fz * zw + fw * ww])
     q /= np.sqrt(_sum_squares(q))
     return _canonicalize(q)
 
@@ -272,7 +284,7 @@ def _orthonormality_errors(m):
                   r00 * r01 + r10 * r11 + r20 * r21,
                   r00 * r02 + r10 * r12 + r20 * r22,
                   r01 * r02 + r11 * r12 + r21 * r22):
-        np.fmax(errors, np.abs(entry), out=errors)
+        np.maximum(errors, np.abs(entry), out=errors)
     return errors
 
 
@@ -861,7 +873,7 @@ def describe_euler_sequence(seq):
 
 
 def _product_form(ints, intrinsic):
-    """Return axes (i, j, k) of R = R_i(x) R_j(y) R_k(z) and whether (x, y, z) = angles."""
+    """Return the axes (i, j, k) of the product form R = R_i(x) R_j(y) R_k(z) of a sequence."""
     return ints if intrinsic else ints[::-1]
 
 

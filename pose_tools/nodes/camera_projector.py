@@ -76,8 +76,12 @@ def camera_pose_from_parameter(value):
     if len(value) != 7:
         raise ValueError(f'camera_pose: expected 7 values [x, y, z, qx, qy, qz, qw], got '
                          f'{len(value)}')
+    quaternion = np.asarray(value[3:], dtype=np.float64)
+    largest = float(np.max(np.abs(quaternion)))
+    if math.isfinite(largest) and largest > 0.0:
+        quaternion = quaternion / largest  # else the core's norm overflows or underflows
     try:
-        return core.camera_pose_from_translation_quat(value[:3], value[3:])
+        return core.camera_pose_from_translation_quat(value[:3], quaternion)
     except ValueError as err:
         raise ValueError(f'camera_pose: {err}') from None
 

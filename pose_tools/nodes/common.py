@@ -62,15 +62,19 @@ def run_nodes(node_classes, args=None, default_args=()):
     nodes = []
     node_class = node_classes[0]
     try:
-        for node_class in node_classes:
-            nodes.append(node_class())
-            executor.add_node(nodes[-1])
+        try:
+            for node_class in node_classes:
+                nodes.append(node_class())
+                executor.add_node(nodes[-1])
+        except (ValueError, ParameterException) as err:
+            # Only while constructing: an error raised by a callback while spinning is a bug,
+            # not an invalid configuration, and must not be reported as one.
+            print(f'[FATAL] {node_class.__name__}: invalid configuration: {err}',
+                  file=sys.stderr)
+            sys.exit(2)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (ValueError, ParameterException) as err:
-        print(f'[FATAL] {node_class.__name__}: invalid configuration: {err}', file=sys.stderr)
-        sys.exit(2)
     finally:
         for node in nodes:
             node.destroy_node()

@@ -270,11 +270,15 @@ class DHPosePublisher(rclpy.node.Node):
         header = Header(stamp=stamp, frame_id=values['base_frame'])
         need_links = (values['publish_link_poses'] or values['publish_markers']
                       or (values['publish_tf'] and self.tf_pub is not None))
-        if need_links:
-            frames = config.chain.link_transforms(self._q)
-            end_effector = frames[-1]
-        else:
-            end_effector = config.chain.forward_kinematics(self._q)
+        with np.errstate(over='ignore', invalid='ignore'):
+            if need_links:
+                frames = config.chain.link_transforms(self._q)
+                end_effector = frames[-1]
+            else:
+                end_effector = config.chain.forward_kinematics(self._q)
+        if not np.isfinite(frames if need_links else end_effector).all():
+            # Finite but huge prismatic positions can overflow the poses to inf.
+            return self._drop('the poses are not finite (joint positions too large)')
         self.pose_pub.publish(PoseStamped(header=header, pose=pose_msg_from_matrix(end_effector)))
         self._stats['published'] += 1
         if values['publish_link_poses']:
@@ -336,7 +340,10 @@ class DHPosePublisher(rclpy.node.Node):
         if stamp_is_zero(stamp):
             stamp = self.get_clock().now().to_msg()
         header = Header(stamp=stamp, frame_id=config.values['base_frame'])
-        frames = config.chain.link_transforms(q)
+        with np.errstate(over='ignore', invalid='ignore'):
+            frames = config.chain.link_transforms(q)
+        if not np.isfinite(frames).all():
+            raise ValueError('joint_state: the poses are not finite (positions too large)')
         response.end_effector_pose = PoseStamped(header=header,
                                                  pose=pose_msg_from_matrix(frames[-1]))
         response.matrix = row_major(frames[-1])

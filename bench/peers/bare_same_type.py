@@ -1,0 +1,80 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Benchmark peer: bare services of pose_tools' own types that answer without any math.
+
+Serves ``convert_rotation``, ``compute_fk`` and ``project_points`` with responses of the same
+sizes as pose_tools' (identity rotations, zeros), so the time of moving the messages through
+rclpy is measured alone: pose_tools' latency minus this is the cost of its computation.
+"""
+
+from geometry_msgs.msg import Quaternion, Vector3
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
+
+
+def convert(request, response):
+    count = len(request.quaternions)
+    response.quaternions = [Quaternion() for _ in range(count)]
+    response.matrices = [0.0] * (9 * count)
+    response.euler_angles = [0.0] * (3 * count)
+    response.euler_angles_alternative = [0.0] * (3 * count)
+    response.gimbal_lock = [False] * count
+    response.axes = [Vector3() for _ in range(count)]
+    response.angles = [0.0] * count
+    response.rotation_vectors = [Vector3() for _ in range(count)]
+    response.success = True
+    return response
+
+
+def compute_fk(request, response):
+    count = len(request.joint_state.position)
+    response.end_effector_pose.header = request.joint_state.header
+    response.matrix = [0.0] * 16
+    response.joint_names = list(request.joint_state.name)
+    response.out_of_limits = [False] * count
+    response.success = True
+    return response
+
+
+def project(request, response):
+    count = len(request.points)
+    response.u = [0.0] * count
+    response.v = [0.0] * count
+    response.depth = [0.0] * count
+    response.in_front = [True] * count
+    response.in_image = [True] * count
+    response.success = True
+    return response
+
+
+def main():
+    rclpy.init()
+    node = rclpy.create_node('bare_same_type')
+    node.create_service(ConvertRotation, 'convert_rotation', convert)
+    node.create_service(ComputeForwardKinematics, 'compute_fk', compute_fk)
+    node.create_service(ProjectPoints, 'project_points', project)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,82 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Publish sensor_msgs/JointState messages as fast as one process can, then exit (a test process).
+
+Usage: flood_joint_states.py TOPIC COUNT FIRST_STAMP NAMES FINAL [--unknown-names] [--rate HZ]
+
+NAMES and FINAL are comma-separated joint names and the final positions. Message i (0-based)
+has stamp sec FIRST_STAMP + i; messages 0 .. COUNT-2 carry varying positions, the last one
+FINAL, so the final state is distinctive. With --unknown-names every message also carries a
+joint name never seen before (``extra_<stamp>``). With --rate the messages are paced at HZ
+instead of as fast as possible. The publisher is reliable with depth 100.
+The process waits for a subscriber, publishes, lingers 2 s so the last messages are
+delivered, prints ``flooded COUNT messages in T s`` and exits 0; it exits 3 if no subscriber
+appears within 20 s.
+"""
+
+import math
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
+
+
+def main():
+    topic, count, first = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+    names = sys.argv[4].split(',')
+    final = [float(v) for v in sys.argv[5].split(',')]
+    options = sys.argv[6:]
+    unknown = '--unknown-names' in options
+    rate = float(options[options.index('--rate') + 1]) if '--rate' in options else None
+    rclpy.init()
+    node = rclpy.create_node('joint_state_flood')
+    publisher = node.create_publisher(JointState, topic, QoSProfile(depth=100))
+    deadline = time.monotonic() + 20.0
+    while publisher.get_subscription_count() < 1:
+        if time.monotonic() > deadline:
+            return 3
+        rclpy.spin_once(node, timeout_sec=0.05)
+    time.sleep(0.3)
+    msg = JointState()
+    start = time.monotonic()
+    for i in range(count):
+        msg.header.stamp.sec = first + i
+        positions = final if i == count - 1 else [
+            math.sin(0.001 * i + j) for j in range(len(names))]
+        if unknown:
+            msg.name = names + [f'extra_{first + i}']
+            msg.position = positions + [0.0]
+        else:
+            msg.name = names
+            msg.position = positions
+        publisher.publish(msg)
+        if rate:
+            ahead = start + (i + 1) / rate - time.monotonic()
+            if ahead > 0:
+                time.sleep(ahead)
+    elapsed = time.monotonic() - start
+    print(f'flooded {count} messages in {elapsed:.2f} s ({count / elapsed:.0f} per s)',
+          flush=True)
+    time.sleep(2.0)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
