@@ -78,22 +78,38 @@ def matrix_from_pose_msg(msg):
     return transform_from(matrix_from_quaternion([o.x, o.y, o.z, o.w]), [p.x, p.y, p.z])
 
 
+def _quaternions_translations(matrices):
+    """Return (xyzw lists, translation lists) of (N, 4, 4) transforms, one batched call."""
+    batch = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
+    rotations, translations = rotation_translation_from_transform(batch)
+    quaternions = np.asarray(quaternion_from_matrix(rotations)).reshape(-1, 4)
+    return quaternions.tolist(), np.asarray(translations).reshape(-1, 3).tolist()
+
+
+def transform_msgs_from_matrices(matrices):
+    """Return a list of ``geometry_msgs/Transform`` from (N, 4, 4) homogeneous matrices."""
+    quaternions, translations = _quaternions_translations(matrices)
+    return [Transform(translation=Vector3(x=t[0], y=t[1], z=t[2]),
+                      rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
+            for q, t in zip(quaternions, translations)]
+
+
+def pose_msgs_from_matrices(matrices):
+    """Return a list of ``geometry_msgs/Pose`` from (N, 4, 4) homogeneous matrices."""
+    quaternions, translations = _quaternions_translations(matrices)
+    return [Pose(position=Point(x=t[0], y=t[1], z=t[2]),
+                 orientation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
+            for q, t in zip(quaternions, translations)]
+
+
 def transform_msg_from_matrix(T):
     """Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix."""
-    R, t = rotation_translation_from_transform(T)
-    q = quaternion_from_matrix(R)
-    return Transform(translation=Vector3(x=float(t[0]), y=float(t[1]), z=float(t[2])),
-                     rotation=Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]),
-                                         w=float(q[3])))
+    return transform_msgs_from_matrices(T)[0]
 
 
 def pose_msg_from_matrix(T):
     """Return a ``geometry_msgs/Pose`` from a 4x4 homogeneous matrix."""
-    R, t = rotation_translation_from_transform(T)
-    q = quaternion_from_matrix(R)
-    return Pose(position=Point(x=float(t[0]), y=float(t[1]), z=float(t[2])),
-                orientation=Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]),
-                                       w=float(q[3])))
+    return pose_msgs_from_matrices(T)[0]
 
 
 def row_major(values):

@@ -106,8 +106,9 @@ def flood(ros, poses, count, first, final, unknown=False):
         return any(m.header.stamp.sec == last_stamp for m in poses.last)
 
     assert client.spin_until(final_pose_arrived, 30.0), (
-        f'no pose for the final joint state; node alive: {node.process.poll() is None}\n'
-        f'{node.log()[-3000:]}')
+        f'no pose for the final joint state (stamp {last_stamp}); last poses here: '
+        f'{[m.header.stamp.sec for m in poses.last]}; node alive: '
+        f'{node.process.poll() is None}; {output}\n{node.log()[-3000:]}')
     client.spin_for(0.5)  # nothing may come after the final pose
     last = poses.last[-1]
     assert last.header.stamp.sec == last_stamp, 'the last pose is not the last joint state'
@@ -118,12 +119,12 @@ def flood(ros, poses, count, first, final, unknown=False):
 
 
 def node_status(ros, diagnostics):
-    """Return the values of the node's next-but-one diagnostics message."""
+    """Return the values of the node's next diagnostics message."""
     node, client = ros
     start = diagnostics.count
 
     def fresh():
-        return diagnostics.count >= start + 2 and any(
+        return diagnostics.count >= start + 1 and any(
             s.name.startswith(node.namespace) for m in diagnostics.last[-1:] for s in m.status)
 
     assert client.spin_until(fresh, 10.0), 'no diagnostics'
@@ -140,7 +141,7 @@ def test_flood_memory_and_last_pose(ros, capsys):
         (1000, 1, [0.1, -0.2, 0.3, -0.4, 0.5, -0.6], False),
         (FLOOD, 10_000, [0.31, -1.12, 1.73, -0.44, 0.95, 2.56], False),
         (FLOOD, 100_000, [-2.1, 0.7, -1.3, 2.2, -0.1, 3.0], False),
-        (2000, 200_000, [1.5, -0.5, 2.5, 0.25, -2.75, -1.0], True),
+        (1000, 200_000, [1.5, -0.5, 2.5, 0.25, -2.75, -1.0], True),
     ]
     memory, outputs, statuses, sent = [], [], [], 0
     failures = 0

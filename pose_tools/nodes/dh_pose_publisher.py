@@ -29,7 +29,8 @@ from geometry_msgs.msg import Point, PoseArray, PoseStamped, TransformStamped
 import numpy as np
 from pose_tools import core
 from pose_tools.nodes.common import run_node, serve
-from pose_tools.ros_conversions import pose_msg_from_matrix, row_major, transform_msg_from_matrix
+from pose_tools.ros_conversions import (pose_msgs_from_matrices, row_major,
+                                        transform_msgs_from_matrices)
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy.node
@@ -77,6 +78,8 @@ _DESCRIPTIONS = {
     'markers_max_rate': 'Highest rate of robot_markers (Hz); joint states come faster.',
     'stale_timeout': 'A joint not updated for this long (s) is reported stale.',
 }
+# Unknown joint names kept for the diagnostics (the first ones seen).
+MAX_UNKNOWN_NAMES = 32
 _DYNAMIC = ('base_frame', 'end_effector_frame', 'link_frame_prefix', 'publish_link_poses',
             'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout')
 _DEFAULTS = {'base_frame': 'base_link', 'end_effector_frame': 'tool0',
@@ -128,7 +131,7 @@ class DHPosePublisher(rclpy.node.Node):
         self._starting = False
         self._reset_joint_state()
         self._stats = {'received': 0, 'published': 0, 'dropped': 0}
-        self._recent = []
+        self._rate_mark = (time.monotonic(), 0)
         self._last_drop_reason = ''
         self._unknown = set()
         self._last_marker_time = 0.0
@@ -242,7 +245,6 @@ class DHPosePublisher(rclpy.node.Node):
     def _on_joint_state(self, msg):
         self._stats['received'] += 1
         now = time.monotonic()
-        self._recent.append(now)
         names, positions = msg.name, msg.position
         if not names:
             return self._drop('no joint names')
@@ -253,41 +255,53 @@ class DHPosePublisher(rclpy.node.Node):
             bad = names[int(np.argmax(~np.isfinite(values)))]
             return self._drop(f'joint {bad} has a non-finite position')
         index = self.config.index
+        previous = self._q.copy()
         for name, value in zip(names, values.tolist()):
             i = index.get(name)
             if i is None:
-                self._unknown.add(name)
+                if len(self._unknown) < MAX_UNKNOWN_NAMES:  # a stream of new names stays bounded
+                    self._unknown.add(name)
                 continue
             self._q[i] = value
             self._known[i] = True
             self._updated[i] = now
         if self._known.all():
-            self._publish_state(msg.header.stamp, now)
+            with np.errstate(over='ignore', invalid='ignore'):
+                frames = self._frames()
+            if not np.isfinite(frames).all():
+                self._q = previous
+                return self._drop('the poses are not finite (positions too large)')
+            self._publish_state(frames, msg.header.stamp, now)
 
-    def _publish_state(self, stamp, now):
-        config = self.config
-        values = config.values
+    def _wants_links(self, now):
+        values = self.config.values
+        return (values['publish_link_poses'] or (values['publish_tf'] and self.tf_pub is not None)
+                or self._markers_due(now))
+
+    def _markers_due(self, now):
+        values = self.config.values
+        return values['publish_markers'] and \
+            now - self._last_marker_time >= 1.0 / values['markers_max_rate']
+
+    def _frames(self):
+        """Return the link frames and end effector, or just the end effector when that is all."""
+        if self._wants_links(time.monotonic()):
+            return self.config.chain.link_transforms(self._q)
+        return self.config.chain.forward_kinematics(self._q)[np.newaxis]
+
+    def _publish_state(self, frames, stamp, now):
+        values = self.config.values
         header = Header(stamp=stamp, frame_id=values['base_frame'])
-        need_links = (values['publish_link_poses'] or values['publish_markers']
-                      or (values['publish_tf'] and self.tf_pub is not None))
-        with np.errstate(over='ignore', invalid='ignore'):
-            if need_links:
-                frames = config.chain.link_transforms(self._q)
-                end_effector = frames[-1]
-            else:
-                end_effector = config.chain.forward_kinematics(self._q)
-        if not np.isfinite(frames if need_links else end_effector).all():
-            # Finite but huge prismatic positions can overflow the poses to inf.
-            return self._drop('the poses are not finite (joint positions too large)')
-        self.pose_pub.publish(PoseStamped(header=header, pose=pose_msg_from_matrix(end_effector)))
+        poses = pose_msgs_from_matrices(frames)
+        self.pose_pub.publish(PoseStamped(header=header, pose=poses[-1]))
         self._stats['published'] += 1
+        if len(frames) == 1:
+            return
         if values['publish_link_poses']:
-            self.links_pub.publish(PoseArray(header=header,
-                                             poses=[pose_msg_from_matrix(f) for f in frames]))
+            self.links_pub.publish(PoseArray(header=header, poses=poses))
         if values['publish_tf'] and self.tf_pub is not None:
             self.tf_pub.publish(TFMessage(transforms=self._tf_chain(header, frames)))
-        period = 1.0 / values['markers_max_rate']
-        if values['publish_markers'] and now - self._last_marker_time >= period:
+        if self._markers_due(now):
             self._last_marker_time = now
             self.markers_pub.publish(
                 robot_markers(header, frames, self.get_fully_qualified_name()))
@@ -298,14 +312,11 @@ class DHPosePublisher(rclpy.node.Node):
         names = ([values['base_frame']]
                  + [f'{values["link_frame_prefix"]}{i}' for i in range(1, len(frames))]
                  + [values['end_effector_frame']])
-        transforms = []
-        parent = np.eye(4)
-        for i, frame in enumerate(frames):
-            transforms.append(TransformStamped(
-                header=Header(stamp=header.stamp, frame_id=names[i]), child_frame_id=names[i + 1],
-                transform=transform_msg_from_matrix(core.invert_transform(parent) @ frame)))
-            parent = frame
-        return transforms
+        parents = np.concatenate([np.eye(4)[np.newaxis], frames[:-1]])
+        relative = transform_msgs_from_matrices(core.invert_transform(parents) @ frames)
+        return [TransformStamped(header=Header(stamp=header.stamp, frame_id=names[i]),
+                                 child_frame_id=names[i + 1], transform=transform)
+                for i, transform in enumerate(relative)]
 
     # -- compute_fk ---------------------------------------------------------------------
 
@@ -344,12 +355,11 @@ class DHPosePublisher(rclpy.node.Node):
             frames = config.chain.link_transforms(q)
         if not np.isfinite(frames).all():
             raise ValueError('joint_state: the poses are not finite (positions too large)')
-        response.end_effector_pose = PoseStamped(header=header,
-                                                 pose=pose_msg_from_matrix(frames[-1]))
+        poses = pose_msgs_from_matrices(frames)
+        response.end_effector_pose = PoseStamped(header=header, pose=poses[-1])
         response.matrix = row_major(frames[-1])
         if request.include_link_poses:
-            response.link_poses = [PoseStamped(header=header, pose=pose_msg_from_matrix(f))
-                                   for f in frames]
+            response.link_poses = [PoseStamped(header=header, pose=pose) for pose in poses]
         if request.include_jacobian:
             response.jacobian = row_major(config.chain.jacobian(q))
         response.joint_names = config.joint_names
@@ -367,8 +377,9 @@ class DHPosePublisher(rclpy.node.Node):
 
     def _publish_diagnostics(self):
         now = time.monotonic()
-        self._recent = [t for t in self._recent if now - t <= 5.0]
-        rate = len(self._recent) / 5.0
+        mark_time, mark_count = self._rate_mark
+        rate = (self._stats['received'] - mark_count) / max(now - mark_time, 1e-9)
+        self._rate_mark = (now, self._stats['received'])
         config = self.config
         names = config.joint_names
         missing = [n for n, known in zip(names, self._known) if not known]

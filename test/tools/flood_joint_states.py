@@ -22,9 +22,10 @@ has stamp sec FIRST_STAMP + i; messages 0 .. COUNT-2 carry varying positions, th
 FINAL, so the final state is distinctive. With --unknown-names every message also carries a
 joint name never seen before (``extra_<stamp>``). With --rate the messages are paced at HZ
 instead of as fast as possible. The publisher is reliable with depth 100.
-The process waits for a subscriber, publishes, lingers 2 s so the last messages are
-delivered, prints ``flooded COUNT messages in T s`` and exits 0; it exits 3 if no subscriber
-appears within 20 s.
+The process waits for a subscriber, publishes, waits until the subscriber acknowledged what
+the history holds and 2 s more (a subscriber loses the samples it has not taken when the
+writer goes away), prints ``flooded COUNT messages in T s`` and exits 0; it exits 3 if no
+subscriber appears within 20 s.
 """
 
 import math
@@ -32,6 +33,7 @@ import sys
 import time
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 
@@ -70,8 +72,12 @@ def main():
             if ahead > 0:
                 time.sleep(ahead)
     elapsed = time.monotonic() - start
-    print(f'flooded {count} messages in {elapsed:.2f} s ({count / elapsed:.0f} per s)',
-          flush=True)
+    # Stay until the subscriber has what the history still holds (the last message included),
+    # then a while longer: when the writer goes away, samples the subscriber has not taken yet
+    # go with it.
+    acked = publisher.wait_for_all_acked(Duration(seconds=30.0))
+    print(f'flooded {count} messages in {elapsed:.2f} s ({count / elapsed:.0f} per s)'
+          f'{"" if acked else ", NOT all acknowledged within 30 s"}', flush=True)
     time.sleep(2.0)
     node.destroy_node()
     rclpy.try_shutdown()

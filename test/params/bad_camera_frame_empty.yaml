@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    camera_frame: ''

@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    fx: -5.0

@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    camera_pose: [2.0, 0.0, 0.5, -0.5, -0.5, 0.5]

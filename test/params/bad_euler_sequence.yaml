@@ -1,0 +1,3 @@
+/**:
+  ros__parameters:
+    default_euler_sequence: xyq
