@@ -78,7 +78,7 @@ def matrix_from_pose_msg(msg):
     return transform_from(matrix_from_quaternion([o.x, o.y, o.z, o.w]), [p.x, p.y, p.z])
 
 
-def _quaternions_translations(matrices):
+def quaternions_translations(matrices):
     """Return (xyzw lists, translation lists) of (N, 4, 4) transforms, one batched call."""
     batch = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
     rotations, translations = rotation_translation_from_transform(batch)
@@ -88,7 +88,7 @@ def _quaternions_translations(matrices):
 
 def transform_msgs_from_matrices(matrices):
     """Return a list of ``geometry_msgs/Transform`` from (N, 4, 4) homogeneous matrices."""
-    quaternions, translations = _quaternions_translations(matrices)
+    quaternions, translations = quaternions_translations(matrices)
     return [Transform(translation=Vector3(x=t[0], y=t[1], z=t[2]),
                       rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
             for q, t in zip(quaternions, translations)]
@@ -96,7 +96,7 @@ def transform_msgs_from_matrices(matrices):
 
 def pose_msgs_from_matrices(matrices):
     """Return a list of ``geometry_msgs/Pose`` from (N, 4, 4) homogeneous matrices."""
-    quaternions, translations = _quaternions_translations(matrices)
+    quaternions, translations = quaternions_translations(matrices)
     return [Pose(position=Point(x=t[0], y=t[1], z=t[2]),
                  orientation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
             for q, t in zip(quaternions, translations)]
@@ -110,6 +110,20 @@ def transform_msg_from_matrix(T):
 def pose_msg_from_matrix(T):
     """Return a ``geometry_msgs/Pose`` from a 4x4 homogeneous matrix."""
     return pose_msgs_from_matrices(T)[0]
+
+
+def write_pose(msg, q, t):
+    """Set a ``geometry_msgs/Pose`` in place from xyzw ``q`` and translation ``t`` (floats)."""
+    position, orientation = msg.position, msg.orientation
+    position.x, position.y, position.z = t
+    orientation.x, orientation.y, orientation.z, orientation.w = q
+
+
+def write_transform(msg, q, t):
+    """Set a ``geometry_msgs/Transform`` in place from xyzw ``q`` and translation ``t``."""
+    translation, rotation = msg.translation, msg.rotation
+    translation.x, translation.y, translation.z = t
+    rotation.x, rotation.y, rotation.z, rotation.w = q
 
 
 def row_major(values):

@@ -347,3 +347,32 @@ def test_diagnostics_report_limits_stale_and_missing(domain_id, tmp_path):
     finally:
         client.close()
         assert node.stop() == 0, node.log()
+
+
+def test_frame_parameters_apply_to_topics_at_run_time(domain_id):
+    """Check that a new base_frame reaches end_effector_pose and /tf at run time."""
+    node = NodeProcess('dh_pose_publisher', domain_id)
+    client = Client(domain_id)
+    try:
+        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
+        set_name = node.name('dh_pose_publisher/set_parameters')
+        client.wait_for_service(SetParameters, set_name)
+        result = client.call(SetParameters, set_name, SetParameters.Request(parameters=[
+            Parameter(name='base_frame', value=ParameterValue(
+                type=ParameterType.PARAMETER_STRING, string_value='world'))]))
+        assert result.results[0].successful, result.results[0].reason
+        poses = Subscription(client, PoseStamped, node.name('end_effector_pose'))
+        tf = Subscription(client, TFMessage, '/tf')
+        publisher = client.node.create_publisher(JointState, node.name('joint_states'), 10)
+        assert client.spin_until(lambda: publisher.get_subscription_count() > 0, 20.0)
+        msg = JointState(name=['joint1', 'joint2', 'joint3'], position=[0.1, 0.2, 0.3])
+        assert client.spin_until(lambda: publisher.publish(msg) or bool(poses.messages), 10.0)
+        assert poses.messages[-1].header.frame_id == 'world'
+        assert client.spin_until(lambda: bool(tf.messages), 5.0)
+        parents = [t.header.frame_id for t in tf.messages[-1].transforms]
+        children = [t.child_frame_id for t in tf.messages[-1].transforms]
+        assert parents == ['world', 'dh_link1', 'dh_link2', 'dh_link3']
+        assert children == ['dh_link1', 'dh_link2', 'dh_link3', 'tool0']
+    finally:
+        client.close()
+        assert node.stop() == 0, node.log()

@@ -190,19 +190,21 @@ def busy_camera(client, node):
     return None
 
 
-def busy_dh(client, node):
+def busy_dh(client, node, names=UR5E):
     """Flood joint_states from another process until poses come out."""
     poses = []
     client.node.create_subscription(PoseStamped, node.name('end_effector_pose'), poses.append,
                                     10)
     script = ScriptProcess('flood_joint_states.py', client.context.get_domain_id(), [
-        node.name('joint_states'), 20_000, 1, ','.join(UR5E), ','.join(map(str, Q_TEST))])
+        node.name('joint_states'), 20_000, 1, ','.join(names),
+        ','.join(map(str, Q_TEST[:len(names)]))])
     assert client.spin_until(lambda: poses, 20.0), node.log()
     return script
 
 
 def busy_suite(client, node):
-    return busy_dh(client, node)
+    """Flood the suite's dh_pose_publisher (the bundled three-link arm)."""
+    return busy_dh(client, node, ['joint1', 'joint2', 'joint3'])
 
 
 SIGINT_CASES = [

@@ -25,12 +25,12 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PoseArray, PoseStamped, TransformStamped
+from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TransformStamped
 import numpy as np
 from pose_tools import core
 from pose_tools.nodes.common import run_node, serve
-from pose_tools.ros_conversions import (pose_msgs_from_matrices, row_major,
-                                        transform_msgs_from_matrices)
+from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
+                                        row_major, write_pose, write_transform)
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy.node
@@ -111,6 +111,38 @@ class Config:
         self.joint_names = list(self.chain.joint_names)
         self.index = {name: i for i, name in enumerate(self.joint_names)}
         self.values = dict(values)
+
+
+class Outputs:
+    """The messages published for every joint state, built once per configuration."""
+
+    def __init__(self, values, n_frames):
+        base = values['base_frame']
+        self.pose = PoseStamped(header=Header(frame_id=base))
+        self.links = PoseArray(header=Header(frame_id=base),
+                               poses=[Pose() for _ in range(n_frames)])
+        names = ([base] + [f'{values["link_frame_prefix"]}{i}' for i in range(1, n_frames)]
+                 + [values['end_effector_frame']])
+        self.tf = None
+        if TFMessage is not None:
+            self.tf = TFMessage(transforms=[
+                TransformStamped(header=Header(frame_id=parent), child_frame_id=child)
+                for parent, child in zip(names, names[1:])])
+
+
+def relative_frames(q_xyzw, t):
+    """
+    Return each frame relative to the one before it (the first relative to the base).
+
+    ``q_xyzw`` (n, 4) and ``t`` (n, 3) are the frames in the base frame; the result is lists
+    of xyzw quaternions and translations of frame i in frame i-1, as TF wants them.
+    """
+    parents_q = np.vstack([[0.0, 0.0, 0.0, 1.0], q_xyzw[:-1]])
+    parents_t = np.vstack([[0.0, 0.0, 0.0], t[:-1]])
+    inverse = core.quaternion_conjugate(parents_q)
+    q_rel = core.quaternion_multiply(inverse, q_xyzw)
+    t_rel = core.rotate_vectors(inverse, t - parents_t)
+    return q_rel.tolist(), t_rel.tolist()
 
 
 def stamp_is_zero(stamp):
@@ -223,11 +255,13 @@ class DHPosePublisher(rclpy.node.Node):
         if self._starting or not any(p.name in self.config.values for p in parameters):
             return
         self.config = Config(self._parameter_values())
+        self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
         if any(p.name in TABLE_PARAMETERS for p in parameters):
             self._reset_joint_state()
         self.get_logger().info('parameters updated: ' + ', '.join(p.name for p in parameters))
 
     def _reset_joint_state(self):
+        self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
         count = self.config.chain.n_joints
         self._q = np.zeros(count)
         self._known = np.zeros(count, dtype=bool)
@@ -290,33 +324,30 @@ class DHPosePublisher(rclpy.node.Node):
         return self.config.chain.forward_kinematics(self._q)[np.newaxis]
 
     def _publish_state(self, frames, stamp, now):
-        values = self.config.values
-        header = Header(stamp=stamp, frame_id=values['base_frame'])
-        poses = pose_msgs_from_matrices(frames)
-        self.pose_pub.publish(PoseStamped(header=header, pose=poses[-1]))
+        """Publish the outputs of one joint state, reusing the messages of ``self._out``."""
+        values, out = self.config.values, self._out
+        quaternions, translations = quaternions_translations(frames)
+        out.pose.header.stamp = stamp
+        write_pose(out.pose.pose, quaternions[-1], translations[-1])
+        self.pose_pub.publish(out.pose)
         self._stats['published'] += 1
         if len(frames) == 1:
             return
         if values['publish_link_poses']:
-            self.links_pub.publish(PoseArray(header=header, poses=poses))
+            out.links.header.stamp = stamp
+            for pose, q, t in zip(out.links.poses, quaternions, translations):
+                write_pose(pose, q, t)
+            self.links_pub.publish(out.links)
         if values['publish_tf'] and self.tf_pub is not None:
-            self.tf_pub.publish(TFMessage(transforms=self._tf_chain(header, frames)))
+            q_rel, t_rel = relative_frames(np.array(quaternions), np.array(translations))
+            for transform, q, t in zip(out.tf.transforms, q_rel, t_rel):
+                transform.header.stamp = stamp
+                write_transform(transform.transform, q, t)
+            self.tf_pub.publish(out.tf)
         if self._markers_due(now):
             self._last_marker_time = now
-            self.markers_pub.publish(
-                robot_markers(header, frames, self.get_fully_qualified_name()))
-
-    def _tf_chain(self, header, frames):
-        """Return the TF chain base_frame -> <prefix>1 ... <prefix>n -> end_effector_frame."""
-        values = self.config.values
-        names = ([values['base_frame']]
-                 + [f'{values["link_frame_prefix"]}{i}' for i in range(1, len(frames))]
-                 + [values['end_effector_frame']])
-        parents = np.concatenate([np.eye(4)[np.newaxis], frames[:-1]])
-        relative = transform_msgs_from_matrices(core.invert_transform(parents) @ frames)
-        return [TransformStamped(header=Header(stamp=header.stamp, frame_id=names[i]),
-                                 child_frame_id=names[i + 1], transform=transform)
-                for i, transform in enumerate(relative)]
+            self.markers_pub.publish(robot_markers(out.pose.header, frames,
+                                                   self.get_fully_qualified_name()))
 
     # -- compute_fk ---------------------------------------------------------------------
 

@@ -1,0 +1,537 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Euler angles and ROS roll-pitch-yaw (the conventions are those of ``pose_tools.core.rotations``).
+
+Sequences: three letters from x, y, z with no axis twice in a row, lowercase extrinsic
+(``'xyz'``: ``R = Rz(a3) Ry(a2) Rx(a1)``), uppercase intrinsic (``'XYZ'``:
+``R = Rx(a1) Ry(a2) Rz(a3)``), or tf_transformations' ``'sxyz'`` / ``'rxyz'``. Internally a
+sequence is used in its product form ``R = R_i(x) R_j(y) R_k(z)``: intrinsic angles are
+(x, y, z), extrinsic ones (z, y, x) with the axes reversed.
+
+Principal solution: Tait-Bryan middle angle in [-pi/2, pi/2], proper Euler middle angle in
+[0, pi], outer angles in (-pi, pi]. Alternative: Tait-Bryan ``(a1 + pi, pi - a2, a3 + pi)``,
+proper Euler ``(a1 + pi, -a2, a3 + pi)``, wrapped; both come from one ``arctan2`` call on six
+argument pairs (the alternative outer angle of ``arctan2(y, x)`` is ``arctan2(-y, -x)``).
+Gimbal lock: the middle angle within ``GIMBAL_LOCK_TOLERANCE`` of its singular value; then
+the third angle is 0, the first carries the sum or difference and the alternative equals the
+principal solution.
+"""
+
+import math
+
+import numpy as np
+
+from . import _rotation_base as rb
+from ._validation import as_batch, unbatch
+
+__all__ = [
+    'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE', 'parse_euler_sequence', 'describe_euler_sequence',
+    'matrix_from_euler', 'quaternion_from_euler', 'euler_from_matrix', 'euler_from_quaternion',
+    'quaternion_from_rpy', 'rpy_from_quaternion',
+]
+
+#: The 12 Euler axis sequences (6 Tait-Bryan, then 6 proper Euler), lowercase.
+EULER_SEQUENCES = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
+                   'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz')
+
+GIMBAL_LOCK_TOLERANCE = 1e-7
+_HALF_PI = 0.5 * math.pi
+_DEGREES = 180.0 / math.pi
+_RADIANS = math.pi / 180.0
+
+
+# --------------------------------------------------------------------------- sequences
+
+def _plan(ints, intrinsic):
+    """
+    Return the product-form plan (i, j, k, n, s, tait_bryan, intrinsic) of a sequence.
+
+    ``R = R_i(x) R_j(y) R_k(z)``; n is the axis other than i and j, s the sign of the
+    permutation (i, j, n) of (0, 1, 2).
+    """
+    i, j, k = ints if intrinsic else ints[::-1]
+    s = 1.0 if (j - i) % 3 == 1 else -1.0
+    return (i, j, k, 3 - i - j, s, i != k, intrinsic)
+
+
+def _build_sequence_table():
+    table = {}
+    for axes in EULER_SEQUENCES:
+        ints = tuple('xyz'.index(letter) for letter in axes)
+        for spelling, intrinsic in ((axes, False), (axes.upper(), True),
+                                    ('s' + axes, False), ('r' + axes, True)):
+            table[spelling] = (axes, intrinsic, _plan(ints, intrinsic))
+    return table
+
+
+_SEQUENCE_TABLE = _build_sequence_table()
+_VALID_FORMS = (
+    'expected 3 letters from x, y, z with no axis twice in a row: lowercase for extrinsic '
+    "(fixed axes, e.g. 'xyz'), uppercase for intrinsic (rotating axes, e.g. 'ZYX'), never "
+    "mixed, or the tf_transformations spelling with 's' (static = extrinsic, 'sxyz') or 'r' "
+    "(rotating = intrinsic, 'rzyz') in front; the 12 sequences are "
+    + ', '.join(EULER_SEQUENCES))
+
+
+def _sequence(seq):
+    entry = _SEQUENCE_TABLE.get(seq) if isinstance(seq, str) else None
+    if entry is None:
+        raise ValueError(f'seq: unknown Euler sequence {seq!r}; {_VALID_FORMS}')
+    return entry
+
+
+def parse_euler_sequence(seq):
+    """
+    Parse an Euler sequence in scipy or tf_transformations spelling.
+
+    Parameters
+    ----------
+    seq : str
+        ``'xyz'`` (extrinsic), ``'XYZ'`` (intrinsic), ``'sxyz'`` (= ``'xyz'``) or
+        ``'rxyz'`` (= ``'XYZ'``), for any of the 12 axis sequences.
+
+    Returns
+    -------
+    axes : str
+        The three axis letters, lowercase, in the order of the angles, e.g. ``'zyz'``.
+    intrinsic : bool
+        True for rotating (current) axes, False for fixed (static) axes.
+
+    Raises
+    ------
+    ValueError
+        For anything else (mixed case, an axis twice in a row, wrong length, empty, not a
+        string); the message lists the valid forms.
+
+    """
+    axes, intrinsic, _ = _sequence(seq)
+    return axes, intrinsic
+
+
+def describe_euler_sequence(seq):
+    """
+    Describe an Euler sequence in words and as a matrix product.
+
+    Parameters
+    ----------
+    seq : str
+        Euler sequence (see ``parse_euler_sequence``).
+
+    Returns
+    -------
+    text : str
+        E.g. ``"xyz: extrinsic (fixed axes) x, then y, then z; R = Rz(a3) Ry(a2) Rx(a1)"``.
+
+    """
+    axes, intrinsic, _ = _sequence(seq)
+    scipy_name = axes.upper() if intrinsic else axes
+    name = seq if seq == scipy_name else f'{seq} (= {scipy_name})'
+    factors = [f'R{letter}(a{n})' for n, letter in enumerate(axes, start=1)]
+    if intrinsic:
+        steps = f"{axes[0]}, then {axes[1]}', then {axes[2]}''"
+        return f'{name}: intrinsic (rotating axes) {steps}; R = {" ".join(factors)}'
+    steps = f'{axes[0]}, then {axes[1]}, then {axes[2]}'
+    return f'{name}: extrinsic (fixed axes) {steps}; R = {" ".join(reversed(factors))}'
+
+
+# --------------------------------------------------------------------------- formulas
+#
+# Each takes the 9 row-major entries of a rotation matrix as floats or as numpy rows.
+
+def _signed(value, sign):
+    """Return sign * value for sign = +-1 with -0.0 turned into 0.0 (floats or rows)."""
+    return value + 0.0 if sign > 0.0 else 0.0 - value
+
+
+def _arguments(m, plan, sqrt):
+    """
+    Return the arctan2 arguments (ys, xs) of both solutions, six pairs, lock ignored.
+
+    The pairs give the principal (first, middle, third) and the alternative (first, middle,
+    third) angles. Column k of R is R_i(x) R_j(y) e_k and row i is e_i^T R_j(y) R_k(z),
+    which give the middle and the outer angles. No y argument is -0.0, so every outer angle
+    lies in (-pi, pi]. For proper Euler sequences the alternative middle angle is replaced
+    by the negated middle angle after the call.
+    """
+    i, j, k, n, s, tait_bryan, intrinsic = plan
+    if tait_bryan:
+        y_mid = _signed(m[3 * i + k], s)
+        x_mid = sqrt(m[4 * i] * m[4 * i] + m[3 * i + j] * m[3 * i + j])
+        alt_x_mid = 0.0 - x_mid
+        y_x, x_x = _signed(m[3 * j + k], -s), m[4 * k]
+        y_z, x_z = _signed(m[3 * i + j], -s), m[4 * i]
+    else:
+        y_mid = sqrt(m[3 * i + j] * m[3 * i + j] + m[3 * i + n] * m[3 * i + n])
+        x_mid = alt_x_mid = m[4 * i]
+        y_x, x_x = m[3 * j + i] + 0.0, _signed(m[3 * n + i], -s)
+        y_z, x_z = m[3 * i + j] + 0.0, _signed(m[3 * i + n], s)
+    (y1, x1), (y3, x3) = ((y_x, x_x), (y_z, x_z)) if intrinsic else ((y_z, x_z), (y_x, x_x))
+    return ((y1, y_mid, y3, 0.0 - y1, y_mid, 0.0 - y3),
+            (x1, x_mid, x3, 0.0 - x1, alt_x_mid, 0.0 - x3))
+
+
+def _locked(middle, tait_bryan):
+    """Tell whether a middle angle (float or row) is at gimbal lock."""
+    if tait_bryan:
+        return abs(_HALF_PI - abs(middle)) <= GIMBAL_LOCK_TOLERANCE
+    return (middle <= GIMBAL_LOCK_TOLERANCE) | (middle >= math.pi - GIMBAL_LOCK_TOLERANCE)
+
+
+def _lock_arguments(m, plan):
+    """
+    Return the arctan2 arguments of the first angle at gimbal lock (the third one is 0).
+
+    The third angle of the sequence (z when intrinsic, x when extrinsic) is set to 0 and the
+    other outer angle is read from column j (R e_j = R_i(x) e_j) or row j.
+    """
+    i, j, k, n, s, tait_bryan, intrinsic = plan
+    if intrinsic:
+        return _signed(m[3 * n + j], s), m[4 * j]
+    if tait_bryan:
+        return _signed(m[3 * j + i], s), m[4 * j]
+    return _signed(m[3 * j + n], -s), m[4 * j]
+
+
+class _EulerOutput:
+    """The output arrays of a batch and the scratch rows of its blocks."""
+
+    def __init__(self, count, degrees):
+        self.angles = np.empty((count, 3))
+        self.alternative = np.empty((count, 3))
+        self.lock = np.empty(count, dtype=bool)
+        size = min(count, rb.BLOCK)
+        self.ys, self.xs, self.res = np.empty((6, size)), np.empty((6, size)), np.empty((6, size))
+        self.degrees = degrees
+
+    def write(self, block, m, plan):
+        """Solve the 9 rows m of the items of block and write the results."""
+        count = block.stop - block.start
+        ys, xs, res = self.ys[:, :count], self.xs[:, :count], self.res[:, :count]
+        y_args, x_args = _arguments(m, plan, np.sqrt)
+        for row in range(6):
+            ys[row] = y_args[row]
+            xs[row] = x_args[row]
+        np.arctan2(ys, xs, out=res)
+        tait_bryan = plan[5]
+        if not tait_bryan:
+            np.subtract(0.0, res[1], out=res[4])
+        lock = _locked(res[1], tait_bryan)
+        if lock.any():
+            y, x = _lock_arguments(m, plan)
+            res[0, lock] = np.arctan2(y[lock], x[lock])
+            res[2, lock] = 0.0
+            res[3:, lock] = res[:3, lock]
+        if self.degrees:
+            res *= _DEGREES
+        self.angles[block] = res[:3].T
+        self.alternative[block] = res[3:].T
+        self.lock[block] = lock
+
+    def result(self, single):
+        if single:
+            return self.angles[0], self.alternative[0], bool(self.lock[0])
+        return self.angles, self.alternative, self.lock
+
+
+def _euler_floats(m, plan, degrees):
+    """
+    Return the Euler solution of 9 floats as the batch rows give it, or None at gimbal lock.
+
+    One numpy arctan2 call on the six pairs (as in the batch), then the same fix-ups.
+    """
+    y_args, x_args = _arguments(m, plan, math.sqrt)
+    res = np.arctan2(np.array(y_args), np.array(x_args))
+    middle = res.item(1)
+    tait_bryan = plan[5]
+    if _locked(middle, tait_bryan):
+        return None  # the batch path handles it
+    if not tait_bryan:
+        res[4] = 0.0 - middle
+    if degrees:
+        res *= _DEGREES
+    return res[:3], res[3:], False
+
+
+def _quaternion_rows(a1, a2, a3, plan):
+    """
+    Return the quaternion (x, y, z, w) of Euler angles in radians, not yet canonical.
+
+    ``q = q_i(x) q_j(y) q_k(z)`` with ``q_a(t) = (sin(t/2) e_a, cos(t/2))``. Works on floats
+    (math) and rows (numpy); sin and cos of both agree bitwise (the C library's).
+    """
+    i, j, k, n, s, _, intrinsic = plan
+    x, y, z = (a1, a2, a3) if intrinsic else (a3, a2, a1)
+    if type(x) is float:
+        sin, cos = math.sin, math.cos
+    else:
+        sin, cos = np.sin, np.cos
+    hx, hy, hz = 0.5 * x, 0.5 * y, 0.5 * z
+    c1, s1, c2, s2, c3, s3 = cos(hx), sin(hx), cos(hy), sin(hy), cos(hz), sin(hz)
+    v = [None, None, None]
+    v[i], v[j] = s1 * c2, c1 * s2
+    v[n] = s1 * s2 if s > 0.0 else 0.0 - s1 * s2
+    w = c1 * c2
+    # times q_k(z): with (k, p, r) cyclic, v x e_k = v_r e_p - v_p e_r.
+    p, r = (k + 1) % 3, (k + 2) % 3
+    out = [None, None, None, c3 * w - s3 * v[k]]
+    out[k] = c3 * v[k] + s3 * w
+    out[p] = c3 * v[p] + s3 * v[r]
+    out[r] = c3 * v[r] - s3 * v[p]
+    return out
+
+
+def _quaternion_floats(angles, plan, degrees):
+    """Return the canonical quaternion of 3 float angles, or None (the batch path decides)."""
+    a1, a2, a3 = angles
+    if degrees:
+        a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
+    if not math.isfinite(a1 + a2 + a3):
+        return None
+    return rb.canonical_floats(*_quaternion_rows(a1, a2, a3, plan))
+
+
+def _angles_block(arr, block, full):
+    """Return the 3 rows of arr[block] (radians or degrees), checked finite."""
+    rows = arr[block].T
+    if not np.isfinite(rows).all():
+        as_batch(full, 'angles', (3,))  # raises for the first bad item
+    return rows
+
+
+def _quaternions_from_angles(angles, seq, degrees):
+    """Return the canonical quaternions (N, 4) of Euler angles and the single flag."""
+    plan = _sequence(seq)[2]
+    arr, single = rb.read_items(angles, 'angles', (3,))
+    out = np.empty((arr.shape[0], 4))
+    for block in rb.blocks(arr.shape[0]):
+        a1, a2, a3 = _angles_block(arr, block, angles)
+        if degrees:
+            a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
+        out[block] = rb.canonicalize(np.stack(_quaternion_rows(a1, a2, a3, plan))).T
+    return out, single
+
+
+
+# --------------------------------------------------------------------------- public
+
+def matrix_from_euler(angles, seq, degrees=False):
+    """
+    Return the rotation matrices of Euler angles.
+
+    Parameters
+    ----------
+    angles : array-like, shape (3,) or (N, 3)
+        Angles in the order of the letters of seq (radians unless degrees).
+    seq : str
+        Euler sequence: ``'xyz'`` extrinsic gives ``R = Rz(a3) Ry(a2) Rx(a1)``, ``'XYZ'``
+        intrinsic gives ``R = Rx(a1) Ry(a2) Rz(a3)``; tf spelling ``'sxyz'``/``'rxyz'``.
+    degrees : bool
+        Whether angles are in degrees.
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+
+    Raises
+    ------
+    ValueError
+        If seq is unknown or angles are not finite or have the wrong shape.
+
+    """
+    q, single = _quaternions_from_angles(angles, seq, degrees)
+    x, y, z, w = q.T
+    m = np.stack(rb.matrix_entries(x, y, z, w, 2.0 / rb.squared_norm(x, y, z, w)), axis=1)
+    return unbatch(m.reshape(-1, 3, 3), single)
+
+
+def quaternion_from_euler(angles, seq, degrees=False):
+    """
+    Return the canonical unit quaternions of Euler angles.
+
+    Parameters
+    ----------
+    angles : array-like, shape (3,) or (N, 3)
+        Angles in the order of the letters of seq (radians unless degrees).
+    seq : str
+        Euler sequence (see ``matrix_from_euler``).
+    degrees : bool
+        Whether angles are in degrees.
+
+    Returns
+    -------
+    q_xyzw : ndarray, shape (4,) or (N, 4)
+        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
+
+    Raises
+    ------
+    ValueError
+        If seq is unknown or angles are not finite or have the wrong shape.
+
+    """
+    values = rb.floats3(angles)
+    if values is not None:
+        q = _quaternion_floats(values, _sequence(seq)[2], degrees)
+        if q is not None:
+            return np.array(q)
+    q, single = _quaternions_from_angles(angles, seq, degrees)
+    return unbatch(q, single)
+
+
+def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Return both Euler angle solutions of rotation matrices and the gimbal-lock flags.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+    seq : str
+        Euler sequence (see ``matrix_from_euler``).
+    degrees : bool
+        Whether to return degrees.
+    tolerance : float
+        Orthonormality tolerance of the validation.
+
+    Returns
+    -------
+    angles : ndarray, shape (3,) or (N, 3)
+        Principal solution: Tait-Bryan middle angle in [-pi/2, pi/2], proper Euler middle
+        angle in [0, pi], outer angles in (-pi, pi].
+    alternative : ndarray, shape (3,) or (N, 3)
+        The other solution, Tait-Bryan ``(a1 + pi, pi - a2, a3 + pi)`` or proper Euler
+        ``(a1 + pi, -a2, a3 + pi)``, wrapped to (-pi, pi]; equal to angles at gimbal lock.
+    gimbal_lock : bool or ndarray of bool, shape (N,)
+        True where the middle angle is within 1e-7 rad of its singular value; then the third
+        angle is 0 and the first carries the sum or difference of the outer angles.
+
+    Raises
+    ------
+    ValueError
+        If seq is unknown or R is not a rotation matrix.
+
+    """
+    plan = _sequence(seq)[2]
+    tol = rb.fast_tolerance(tolerance)
+    if tol is None:
+        rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
+    arr, single = rb.read_items(R, 'R', (3, 3))
+    flat = arr.reshape(-1, 9)
+    out = _EulerOutput(arr.shape[0], degrees)
+    for block in rb.blocks(arr.shape[0]):
+        out.write(block, rb.rotation_rows(flat, block, tol, 'R', arr), plan)
+    return out.result(single)
+
+
+def euler_from_quaternion(q_xyzw, seq, degrees=False):
+    """
+    Return both Euler angle solutions of quaternions and the gimbal-lock flags.
+
+    Parameters
+    ----------
+    q_xyzw : array-like, shape (4,) or (N, 4)
+        Rotations (x, y, z, w), scalar last; normalized before use.
+    seq : str
+        Euler sequence (see ``matrix_from_euler``).
+    degrees : bool
+        Whether to return degrees.
+
+    Returns
+    -------
+    angles, alternative, gimbal_lock
+        As ``euler_from_matrix``.
+
+    Raises
+    ------
+    ValueError
+        If seq is unknown or a quaternion is zero or not finite.
+
+    """
+    plan = _sequence(seq)[2]
+    values = rb.floats4(q_xyzw)
+    if values is not None:
+        x, y, z, w = values
+        n = x * x + y * y + z * z + w * w  # rb.squared_norm, inlined
+        if rb.SAFE_LOW < n < rb.SAFE_HIGH:
+            result = _euler_floats(rb.matrix_entries(x, y, z, w, 2.0 / n), plan, degrees)
+            if result is not None:
+                return result
+    arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
+    out = _EulerOutput(arr.shape[0], degrees)
+    state = {}
+    for block in rb.blocks(arr.shape[0]):
+        x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
+        out.write(block, rb.matrix_entries(x, y, z, w, 2.0 / n), plan)
+    return out.result(single)
+
+
+def quaternion_from_rpy(roll, pitch, yaw):
+    """
+    Return the quaternions of ROS roll, pitch, yaw angles (REP 103, URDF ``rpy``).
+
+    Parameters
+    ----------
+    roll, pitch, yaw : float or array-like, shape (N,)
+        Radians about the fixed x, y and z axes: ``R = Rz(yaw) Ry(pitch) Rx(roll)``,
+        i.e. Euler sequence ``'xyz'``. One value pairs with each of N.
+
+    Returns
+    -------
+    q_xyzw : ndarray, shape (4,) or (N, 4)
+        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
+
+    Raises
+    ------
+    ValueError
+        If a value is not finite or the batch lengths differ.
+
+    """
+    names = ('roll', 'pitch', 'yaw')
+    parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
+    count = rb.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
+    angles = np.empty((count, 3))
+    for column, (batch, _) in enumerate(parts):
+        angles[:, column] = batch
+    single = all(part_single for _, part_single in parts)
+    q, _ = _quaternions_from_angles(angles, 'xyz', False)
+    return unbatch(q, single)
+
+
+def rpy_from_quaternion(q_xyzw):
+    """
+    Return ROS roll, pitch, yaw angles of quaternions (REP 103, sequence ``'xyz'``).
+
+    Parameters
+    ----------
+    q_xyzw : array-like, shape (4,) or (N, 4)
+        Rotations (x, y, z, w), scalar last; normalized before use.
+
+    Returns
+    -------
+    roll, pitch, yaw : float or ndarray, shape (N,)
+        Principal solution in radians: pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi];
+        at gimbal lock (pitch = +-pi/2) roll is 0 and yaw carries the combined angle
+        (use ``euler_from_quaternion`` to get the flag).
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is zero or not finite.
+
+    """
+    angles, _, _ = euler_from_quaternion(q_xyzw, 'xyz')
+    roll, pitch, yaw = angles.T
+    return roll, pitch, yaw
