@@ -109,7 +109,7 @@ def stats(times):
 
 
 def requests():
-    """The requests timed: name -> (srv_type, service, request)."""
+    """Return the requests timed: name -> (srv_type, service, request)."""
     convert = ConvertRotation.Request(input_type='quaternion',
                                       quaternions=[Quaternion(x=0.1, y=0.2, z=0.3, w=0.9)])
     fk = ComputeForwardKinematics.Request()
@@ -193,53 +193,67 @@ def topic_run(bench, namespace, rate, seconds, chain=None):
 
 
 def topic_benchmarks(bench, seconds, rates):
-    ours_ns, peer_ns = '/bench_topic_ours', '/bench_topic_peer'
+    ns = {'echo': '/bench_topic_echo', 'ours': '/bench_topic_ours',
+          'pose_only': '/bench_topic_pose'}
     ur5e = str(HERE.parent / 'config' / 'ur5e.yaml')
-    processes = [start([executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e],
-                       ours_ns),
-                 start([sys.executable, str(HERE / 'peers' / 'bare_echo.py')], peer_ns)]
+    dh = [executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e]
+    processes = [start(dh, ns['ours']),
+                 start(dh + ['-p', 'publish_tf:=false', '-p', 'publish_link_poses:=false',
+                             '-p', 'publish_markers:=false'], ns['pose_only']),
+                 start([sys.executable, str(HERE / 'peers' / 'bare_echo.py')], ns['echo'])]
     chain = core.chain_from_preset('ur5e')
     try:
         bench.spin_until(lambda: False, 2.0)
-        echo = topic_run(bench, peer_ns, 200, 5)
-        ours = topic_run(bench, ours_ns, 200, 5, chain)
-        sustained = [topic_run(bench, ours_ns, rate, seconds, chain) for rate in rates]
+        latency = {key: topic_run(bench, name, 200, 5, None if key == 'echo' else chain)
+                   for key, name in ns.items()}
+        sustained = {key: [topic_run(bench, name, rate, seconds,
+                                     None if key == 'echo' else chain) for rate in rates]
+                     for key, name in ns.items()}
     finally:
         for process in processes:
             stop(process)
-    return echo, ours, sustained
+    return latency, sustained
 
 
-def markdown(service_rows, echo, ours, sustained, calls, seconds):
+LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pose, link_poses, '
+          '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only'}
+
+
+def markdown(service_rows, latency, sustained, calls, seconds):
     lines = ['## Nodes (real processes on loopback)', '',
              f'Service round trips from a separate rclpy process, {calls} calls each after 100 '
-             'warm-up calls (EventsExecutor client). `ratio` is our median over the bare '
-             'Trigger median; `vs same type` is over a bare service of the same type that '
+             'warm-up calls (EventsExecutor client). `ratio vs Trigger` is our median over the '
+             'bare Trigger median; `vs same type` is over a bare service of the same type that '
              'answers without math (the pure message cost).', '',
              '| call | median (us) | p99 (us) | ratio vs Trigger | ratio vs same type |',
              '| --- | ---: | ---: | ---: | ---: |']
     for label, median, p99, ratio, same in service_rows:
         same_text = '' if same is None else f'{same:.2f}'
         lines.append(f'| {label} | {median:.0f} | {p99:.0f} | {ratio:.2f} | {same_text} |')
+    echo = latency['echo']['latency_median_us']
     lines += ['', 'joint_states -> end_effector_pose latency at 200 Hz (median, stamp to '
-              'receipt, includes the publisher-to-node hop):', '',
-              '| node | median (us) | ratio |', '| --- | ---: | ---: |',
-              f'| bare echo peer | {echo["latency_median_us"]:.0f} | 1.00 |',
-              f'| dh_pose_publisher (UR5e, all outputs) | {ours["latency_median_us"]:.0f} | '
-              f'{ours["latency_median_us"] / echo["latency_median_us"]:.2f} |', '',
-              f'dh_pose_publisher driven at fixed rates for {seconds} s each (default QoS):', '',
-              '| rate (Hz) | sent | poses | delivered | latency median (us) | first 10% | '
+              'receipt, includes the publisher-to-node hop; UR5e):', '',
+              '| node | median (us) | ratio |', '| --- | ---: | ---: |']
+    for key, result in latency.items():
+        lines.append(f'| {LABELS[key]} | {result["latency_median_us"]:.0f} | '
+                     f'{result["latency_median_us"] / echo:.2f} |')
+    lines += ['', f'Driven at fixed rates for {seconds} s each (default QoS, UR5e):', '',
+              '| node | rate (Hz) | sent | poses | delivered | latency median (us) | first 10% | '
               'last 10% | last pose error (m) | last stamp matches |',
-              '| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |']
-    for r in sustained:
-        lines.append(f'| {r["rate"]} | {r["sent"]} | {r["received"]} | '
-                     f'{100 * r["fraction"]:.2f}% | {r["latency_median_us"]:.0f} | '
-                     f'{r["first_tenth_us"]:.0f} | {r["last_tenth_us"]:.0f} | '
-                     f'{r.get("last_pose_error_m", float("nan")):.1e} | '
-                     f'{r.get("last_stamp_matches")} |')
-    ok = [r['rate'] for r in sustained if r['fraction'] >= 0.995]
-    lines += ['', f'Highest rate sustained (>= 99.5% delivered): {max(ok) if ok else "none"} Hz.',
-              '']
+              '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |']
+    for key, runs in sustained.items():
+        for r in runs:
+            lines.append(f'| {LABELS[key]} | {r["rate"]} | {r["sent"]} | {r["received"]} | '
+                         f'{100 * r["fraction"]:.2f}% | {r["latency_median_us"]:.0f} | '
+                         f'{r["first_tenth_us"]:.0f} | {r["last_tenth_us"]:.0f} | '
+                         f'{r.get("last_pose_error_m", float("nan")):.1e} | '
+                         f'{r.get("last_stamp_matches", "")} |')
+    lines.append('')
+    for key, runs in sustained.items():
+        ok = [r['rate'] for r in runs if r['fraction'] >= 0.995]
+        lines.append(f'- {LABELS[key]}: highest rate with >= 99.5% delivered: '
+                     f'{max(ok) if ok else "none of those tried"} Hz.')
+    lines.append('')
     return '\n'.join(lines)
 
 
@@ -247,15 +261,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--calls', type=int, default=2000)
     parser.add_argument('--seconds', type=float, default=10.0)
-    parser.add_argument('--rates', type=int, nargs='+', default=[1000, 1500, 2000, 3000])
+    parser.add_argument('--rates', type=int, nargs='+', default=[500, 1000, 1500, 2000])
     args = parser.parse_args()
     bench = Bench()
     try:
         service_rows = service_benchmarks(bench, args.calls)
-        echo, ours, sustained = topic_benchmarks(bench, args.seconds, args.rates)
+        latency, sustained = topic_benchmarks(bench, args.seconds, args.rates)
     finally:
         bench.close()
-    text = markdown(service_rows, echo, ours, sustained, args.calls, args.seconds)
+    text = markdown(service_rows, latency, sustained, args.calls, args.seconds)
     out = HERE / 'results'
     out.mkdir(exist_ok=True)
     (out / 'nodes.md').write_text(text)

@@ -18,7 +18,7 @@ from ament_flake8.main import main_with_errors
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-SOURCES = ('pose_tools', 'test', 'scripts', 'setup.py')
+SOURCES = ('pose_tools', 'test', 'scripts', 'bench', 'setup.py')
 
 
 @pytest.mark.flake8

@@ -133,7 +133,7 @@ def test_sigkill_and_restart_while_calling(domain_id, client, capsys, executable
     try:
         client.wait_for_service(srv_type, name)
         for _ in range(10):
-            assert attempt(client, srv_type, name, request(), check) == 'ok'
+            assert attempt(client, srv_type, name, request(), check, timeout=10.0) == 'ok'
             counts['answers before'] += 1
         nodes[0].process.kill()
         assert nodes[0].wait(10.0) == -signal.SIGKILL
@@ -151,7 +151,7 @@ def test_sigkill_and_restart_while_calling(domain_id, client, capsys, executable
             assert time.monotonic() < deadline, nodes[1].log()[-3000:]
         restart_time = time.monotonic() - restarted
         for _ in range(20):
-            assert attempt(client, srv_type, name, request(), check) == 'ok'
+            assert attempt(client, srv_type, name, request(), check, timeout=10.0) == 'ok'
             counts['answers after'] += 1
         assert counts['timeout while down'] + counts['not ready while down'] > 0
     except BaseException:

@@ -21,9 +21,9 @@ rclpy is measured alone: pose_tools' latency minus this is the cost of its compu
 """
 
 from geometry_msgs.msg import Quaternion, Vector3
+from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
 import rclpy
 from rclpy.executors import ExternalShutdownException
-from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
 
 
 def convert(request, response):

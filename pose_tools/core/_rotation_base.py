@@ -119,6 +119,20 @@ def floats4(value):
     return None
 
 
+def floats3(value):
+    """Return the 3 floats of a (3,) float64 array or a 3-sequence of floats, else None."""
+    kind = type(value)
+    if kind is _NDARRAY:
+        if value.shape != (3,) or value.dtype is not _FLOAT64:
+            return None
+        return value.tolist()
+    if (kind is list or kind is tuple) and len(value) == 3:
+        x, y, z = value
+        if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT:
+            return value
+    return None
+
+
 def floats9(value):
     """Return the 9 floats of a (3, 3) float64 array or nested 3x3 float lists, else None."""
     kind = type(value)

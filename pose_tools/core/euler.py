@@ -49,8 +49,10 @@ EULER_SEQUENCES = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
 
 GIMBAL_LOCK_TOLERANCE = 1e-7
 _HALF_PI = 0.5 * math.pi
+_TWO_PI = 2.0 * math.pi
 _DEGREES = 180.0 / math.pi
 _RADIANS = math.pi / 180.0
+_DEFAULT_TOLERANCE = rb.DEFAULT_TOLERANCE
 
 
 # --------------------------------------------------------------------------- sequences
@@ -234,6 +236,9 @@ class _EulerOutput:
             res[0, lock] = np.arctan2(y[lock], x[lock])
             res[2, lock] = 0.0
             res[3:, lock] = res[:3, lock]
+        low = res <= -math.pi  # arctan2(-tiny, -1) rounds to -pi: wrap to pi
+        if low.any():
+            res[low] += _TWO_PI
         if self.degrees:
             res *= _DEGREES
         self.angles[block] = res[:3].T
@@ -254,10 +259,11 @@ def _euler_floats(m, plan, degrees):
     """
     y_args, x_args = _arguments(m, plan, math.sqrt)
     res = np.arctan2(np.array(y_args), np.array(x_args))
-    middle = res.item(1)
+    values = res.tolist()
+    middle = values[1]
     tait_bryan = plan[5]
-    if _locked(middle, tait_bryan):
-        return None  # the batch path handles it
+    if _locked(middle, tait_bryan) or min(values) <= -math.pi:
+        return None  # rare: the batch path handles it
     if not tait_bryan:
         res[4] = 0.0 - middle
     if degrees:
@@ -472,9 +478,10 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = _EulerOutput(arr.shape[0], degrees)
     state = {}
-    for block in rb.blocks(arr.shape[0]):
-        x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
-        out.write(block, rb.matrix_entries(x, y, z, w, 2.0 / n), plan)
+    with np.errstate(over='ignore', invalid='ignore'):
+        for block in rb.blocks(arr.shape[0]):
+            x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
+            out.write(block, rb.matrix_entries(x, y, z, w, 2.0 / n), plan)
     return out.result(single)
 
 

@@ -43,10 +43,8 @@ Validation
 import numpy as np
 
 from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
-from .rotations import (
-    _check_rotation, _check_tolerance, _cm, _common_count, _matrix_from_unit,
-    _nearest_rotation_batch, _quaternion_cm, _quaternion_from_valid_matrix, _rm, _rotation_cm,
-)
+from . import _rotation_base as rb
+from .rotations import _nearest_rotation_batch
 
 __all__ = [
     'transform_from', 'transform_from_quaternion', 'rotation_translation_from_transform',
@@ -73,14 +71,14 @@ def _check_transform(c, tolerance, name, check_rotation=True):
                          f'[0, 0, 0, 1] (within {tolerance:g}), got '
                          f'{format_values(bottom[:, bad])}')
     if check_rotation:
-        _check_rotation(c[_ROTATION_ROWS], tolerance, f'{name} rotation block')
+        rb.check_rotation(c[_ROTATION_ROWS], tolerance, f'{name} rotation block')
     return c
 
 
 def _transform_cm(T, tolerance, name):
     """Return the validated (N, 4, 4) batch, its (16, N) components and the single flag."""
     batch, single = as_batch(T, name, (4, 4))
-    c = _check_transform(_cm(batch), _check_tolerance(tolerance), name)
+    c = _check_transform(rb.cm(batch), rb.check_tolerance(tolerance), name)
     return batch, c, single
 
 
@@ -90,7 +88,7 @@ def _assemble(m, t):
     c[_ROTATION_ROWS] = m
     c[_TRANSLATION_ROWS] = t
     c[15] = 1.0
-    return _rm(c, (4, 4))
+    return rb.rm(c, (4, 4))
 
 
 def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
@@ -118,10 +116,10 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
         differ.
 
     """
-    m, single_r = _rotation_cm(R, tolerance, 'R')
+    m, single_r = rb.rotation_cm(R, tolerance, 'R')
     translations, single_t = as_batch(t, 't', (3,))
-    _common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
-    return unbatch(_assemble(m, _cm(translations)), single_r and single_t)
+    rb.common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
+    return unbatch(_assemble(m, rb.cm(translations)), single_r and single_t)
 
 
 def transform_from_quaternion(q_xyzw, t):
@@ -147,10 +145,10 @@ def transform_from_quaternion(q_xyzw, t):
         lengths differ.
 
     """
-    q, single_q = _quaternion_cm(q_xyzw, 'q_xyzw')
+    q, single_q = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     translations, single_t = as_batch(t, 't', (3,))
-    _common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
-    return unbatch(_assemble(_matrix_from_unit(q), _cm(translations)), single_q and single_t)
+    rb.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
+    return unbatch(_assemble(rb.matrix_from_unit(q), rb.cm(translations)), single_q and single_t)
 
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -207,9 +205,9 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     batch, single = as_batch(T, 'T', (4, 4))
-    c = _check_transform(_cm(batch), _check_tolerance(tolerance), 'T', check_rotation=False)
+    c = _check_transform(rb.cm(batch), rb.check_tolerance(tolerance), 'T', check_rotation=False)
     rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T rotation block')
-    return unbatch(_assemble(_cm(rotations), c[_TRANSLATION_ROWS]), single)
+    return unbatch(_assemble(rb.cm(rotations), c[_TRANSLATION_ROWS]), single)
 
 
 def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -237,8 +235,8 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     batch, c, single = _transform_cm(T, tolerance, 'T')
-    return (unbatch(_rm(c[_ROTATION_ROWS], (3, 3)), single),
-            unbatch(_rm(c[_TRANSLATION_ROWS], (3,)), single))
+    return (unbatch(rb.rm(c[_ROTATION_ROWS], (3, 3)), single),
+            unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single))
 
 
 def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -266,8 +264,8 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     batch, c, single = _transform_cm(T, tolerance, 'T')
-    q = _quaternion_from_valid_matrix(c[_ROTATION_ROWS])
-    return unbatch(_rm(q, (4,)), single), unbatch(_rm(c[_TRANSLATION_ROWS], (3,)), single)
+    q = rb.quaternion_from_valid_matrix(c[_ROTATION_ROWS])
+    return unbatch(rb.rm(q, (4,)), single), unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single)
 
 
 def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -302,7 +300,7 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
             inverse[4 * a + b] = c[4 * b + a]
         inverse[4 * a + 3] = -(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11])
     inverse[15] = 1.0
-    return unbatch(_rm(inverse, (4, 4)), single)
+    return unbatch(rb.rm(inverse, (4, 4)), single)
 
 
 def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
@@ -378,11 +376,11 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
     """
     batch, c, single_t = _transform_cm(T, tolerance, 'T')
     pts, single_p = as_batch(points, 'points', (3,))
-    _common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
+    rb.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
     if batch.shape[0] == 1:
         out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
     else:
         x, y, z = pts.T
-        out = _rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
+        out = rb.rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
                             for a in range(3)]), (3,))
     return unbatch(out, single_t and single_p)

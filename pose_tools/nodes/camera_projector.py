@@ -65,10 +65,15 @@ _FLOAT_RANGES = {'fx': FloatingPointRange(from_value=1e-9, to_value=1e9),
 
 def camera_from_parameters(values):
     """Build the CameraModel of a parameter dict; ValueError names the bad parameter."""
-    return core.camera_from_intrinsics(
-        values['fx'], values['fy'], values['cx'], values['cy'], values['width'],
-        values['height'], skew=values['skew'], distortion_model=values['distortion_model'],
-        d=list(values['distortion_coefficients']))
+    try:
+        return core.camera_from_intrinsics(
+            values['fx'], values['fy'], values['cx'], values['cy'], values['width'],
+            values['height'], skew=values['skew'], distortion_model=values['distortion_model'],
+            d=list(values['distortion_coefficients']))
+    except ValueError as err:
+        if str(err).startswith('D'):  # the core's name of distortion_coefficients
+            raise ValueError(f'distortion_coefficients: {err}') from None
+        raise
 
 
 def camera_pose_from_parameter(value):

@@ -75,6 +75,12 @@ def run_nodes(node_classes, args=None, default_args=()):
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # SIGINT can land in the middle of a callback or of the start-up: rclpy's handler shuts
+        # the context down, so the next publish or create fails, and a KeyboardInterrupt inside
+        # a message conversion in C++ comes out as a SystemError. That is Ctrl-C, not a bug.
+        if rclpy.ok():
+            raise
     finally:
         for node in nodes:
             node.destroy_node()

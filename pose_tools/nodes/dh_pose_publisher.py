@@ -107,7 +107,12 @@ class Config:
         if reason:
             raise ValueError(reason)
         table = {key: values[key] for key in TABLE_PARAMETERS}
-        self.chain = core.chain_from_parameters(table)
+        try:
+            self.chain = core.chain_from_parameters(table)
+        except ValueError as err:
+            if str(err).startswith('convention'):  # the core's name of dh_convention
+                raise ValueError(f'dh_convention: {err}') from None
+            raise
         self.joint_names = list(self.chain.joint_names)
         self.index = {name: i for i, name in enumerate(self.joint_names)}
         self.values = dict(values)

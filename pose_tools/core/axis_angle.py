@@ -1,0 +1,348 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Axis-angle and rotation-vector conversions (conventions of ``pose_tools.core.rotations``).
+
+``axis, angle``: unit axis, shape (3,), and angle (radians unless ``degrees=True``); the
+axis is normalized on input and a zero axis is rejected. ``rotvec``: ``axis * angle``,
+shape (3,), always radians. Outputs use the canonical quaternion (``w >= 0``), so returned
+angles lie in [0, pi] and at pi the axis sign follows the canonical rule.
+"""
+
+import numpy as np
+
+from . import _rotation_base as rb
+from ._validation import as_batch, unbatch
+
+__all__ = [
+    'matrix_from_axis_angle', 'axis_angle_from_matrix', 'quaternion_from_axis_angle',
+    'axis_angle_from_quaternion',
+    'matrix_from_rotation_vector', 'rotation_vector_from_matrix',
+    'quaternion_from_rotation_vector', 'rotation_vector_from_quaternion',
+]
+
+
+# --------------------------------------------------------------------------- axis-angle
+
+def _quaternion_from_axis_angle(axis, angle, degrees):
+    """Return canonical unit quaternions (4, N) of axis-angle input and the single flag."""
+    axes, single_axis = rb.batch_cm(axis, 'axis', (3,))
+    angles, single_angle = rb.batch_cm(angle, 'angle', ())
+    count = rb.common_count((axes.shape[1], 'axis'), (angles.shape[1], 'angle'))
+    unit = rb.normalized(axes, 'axis', 'a rotation axis')
+    half = 0.5 * (np.deg2rad(angles[0]) if degrees else angles[0])
+    q = np.empty((4, count))
+    q[:3] = unit * np.sin(half)
+    q[3] = np.cos(half)
+    return rb.canonicalize(q), single_axis and single_angle
+
+
+def _axis_angle_from_unit(q):
+    """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
+    q = rb.canonicalize(q.copy())
+    norms = np.sqrt(rb.sum_squares(q[:3]))
+    angles = 2.0 * np.arctan2(norms, q[3])
+    zero = norms == 0.0
+    axes = q[:3] / np.where(zero, 1.0, norms)
+    axes[2, zero] = 1.0
+    return axes, angles
+
+
+def _axis_angle_result(axes, angles, single, degrees):
+    if degrees:
+        angles = np.rad2deg(angles)
+    return unbatch(rb.rm(axes, (3,)), single), unbatch(angles, single)
+
+
+def quaternion_from_axis_angle(axis, angle, degrees=False):
+    """
+    Return the canonical unit quaternions of axis-angle rotations.
+
+    Parameters
+    ----------
+    axis : array-like, shape (3,) or (N, 3)
+        Rotation axes; normalized before use.
+    angle : float or array-like, shape (N,)
+        Angles (radians unless degrees), right-hand rule about axis. One axis pairs with
+        each of N angles and vice versa.
+    degrees : bool
+        Whether angle is in degrees.
+
+    Returns
+    -------
+    q_xyzw : ndarray, shape (4,) or (N, 4)
+        ``(axis sin(angle/2), cos(angle/2))``, sign-flipped to ``w >= 0``.
+
+    Raises
+    ------
+    ValueError
+        If an axis is zero or a value is not finite, or the batch lengths differ.
+
+    """
+    q, single = _quaternion_from_axis_angle(axis, angle, degrees)
+    return unbatch(rb.rm(q, (4,)), single)
+
+
+def matrix_from_axis_angle(axis, angle, degrees=False):
+    """
+    Return the rotation matrices of axis-angle rotations.
+
+    Parameters
+    ----------
+    axis : array-like, shape (3,) or (N, 3)
+        Rotation axes; normalized before use.
+    angle : float or array-like, shape (N,)
+        Angles (radians unless degrees), right-hand rule about axis.
+    degrees : bool
+        Whether angle is in degrees.
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+
+    Raises
+    ------
+    ValueError
+        If an axis is zero or a value is not finite, or the batch lengths differ.
+
+    """
+    q, single = _quaternion_from_axis_angle(axis, angle, degrees)
+    return unbatch(rb.rm(rb.matrix_from_unit(q), (3, 3)), single)
+
+
+def axis_angle_from_quaternion(q_xyzw, degrees=False):
+    """
+    Return the axis and angle of quaternions.
+
+    Parameters
+    ----------
+    q_xyzw : array-like, shape (4,) or (N, 4)
+        Rotations (x, y, z, w), scalar last; normalized before use.
+    degrees : bool
+        Whether to return the angle in degrees.
+
+    Returns
+    -------
+    axis : ndarray, shape (3,) or (N, 3)
+        Unit axes. At angle 0 the axis is arbitrary and returned as (0, 0, 1); at angle pi
+        the sign follows the canonical quaternion (first nonzero component positive).
+    angle : float or ndarray, shape (N,)
+        Angles in [0, pi] (radians unless degrees).
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is zero or not finite.
+
+    """
+    q, single = rb.quaternion_cm(q_xyzw, 'q_xyzw')
+    return _axis_angle_result(*_axis_angle_from_unit(q), single, degrees)
+
+
+def axis_angle_from_matrix(R, degrees=False, tolerance=rb.DEFAULT_TOLERANCE):
+    """
+    Return the axis and angle of rotation matrices.
+
+    Goes through the Shepperd quaternion, so at angle pi the axis comes from the
+    symmetric part (R + I) and is exact, and tiny angles keep full relative accuracy.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+    degrees : bool
+        Whether to return the angle in degrees.
+    tolerance : float
+        Orthonormality tolerance of the validation.
+
+    Returns
+    -------
+    axis : ndarray, shape (3,) or (N, 3)
+        Unit axes; (0, 0, 1) at angle 0; at angle pi the first nonzero component is positive.
+    angle : float or ndarray, shape (N,)
+        Angles in [0, pi] (radians unless degrees).
+
+    Raises
+    ------
+    ValueError
+        If R is not a rotation matrix.
+
+    """
+    m, single = rb.rotation_cm(R, tolerance, 'R')
+    return _axis_angle_result(*_axis_angle_from_unit(rb.quaternion_from_valid_matrix(m)),
+                              single, degrees)
+
+
+# --------------------------------------------------------------------------- rotation vectors
+
+def _quaternion_rows_from_rotvec(x, y, z):
+    """Return canonical unit quaternions (4, b) of rotation vectors given as 3 rows."""
+    angles = np.sqrt(x * x + y * y + z * z)
+    half = 0.5 * angles
+    # sin(angle / 2) / angle, with its Taylor series 1/2 - angle^2/48 + angle^4/3840 near 0.
+    scale = np.sin(half) / angles
+    small = angles < 1e-4
+    if small.any():
+        squared = angles[small] * angles[small]
+        scale[small] = 0.5 - squared / 48.0 + squared * squared / 3840.0
+    return rb.canonicalize(np.stack([x * scale, y * scale, z * scale, np.cos(half)]))
+
+
+def _quaternions_from_rotvecs(rotvec):
+    """Return canonical unit quaternions (N, 4) of rotation vectors and the single flag."""
+    arr, single = rb.read_items(rotvec, 'rotvec', (3,))
+    out = np.empty((arr.shape[0], 4))
+    with np.errstate(divide='ignore', invalid='ignore'):
+        for block in rb.blocks(arr.shape[0]):
+            rows = arr[block].T
+            if not np.isfinite(rows).all():
+                as_batch(rotvec, 'rotvec', (3,))  # raises for the first bad item
+            out[block] = _quaternion_rows_from_rotvec(*rows).T
+    return out, single
+
+
+def _rotvec_rows(q):
+    """
+    Return rotation vectors (3, b), norm in [0, pi], of a fresh (4, b) array of quaternions.
+
+    The quaternions need not be unit: ``v (2 atan2(|v|, w) / |v|)`` is scale free, and
+    ``angle / |v| -> 2 / w`` as ``|v| -> 0`` keeps tiny angles accurate.
+    """
+    q = rb.canonicalize(q)
+    lengths = np.sqrt(rb.sum_squares(q[:3]))
+    angles = 2.0 * np.arctan2(lengths, q[3])
+    zero = lengths == 0.0
+    scale = angles / lengths
+    if zero.any():
+        scale[zero] = 2.0 / q[3, zero]
+    return q[:3] * scale
+
+
+def quaternion_from_rotation_vector(rotvec):
+    """
+    Return the canonical unit quaternions of rotation vectors.
+
+    Parameters
+    ----------
+    rotvec : array-like, shape (3,) or (N, 3)
+        ``axis * angle`` in radians (never degrees).
+
+    Returns
+    -------
+    q_xyzw : ndarray, shape (4,) or (N, 4)
+        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``; accurate for tiny angles
+        (series for ``sin(angle/2)/angle``).
+
+    Raises
+    ------
+    ValueError
+        If a value is not finite or the shape is wrong.
+
+    """
+    q, single = _quaternions_from_rotvecs(rotvec)
+    return unbatch(q, single)
+
+
+def matrix_from_rotation_vector(rotvec):
+    """
+    Return the rotation matrices of rotation vectors.
+
+    Parameters
+    ----------
+    rotvec : array-like, shape (3,) or (N, 3)
+        ``axis * angle`` in radians.
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+
+    Raises
+    ------
+    ValueError
+        If a value is not finite or the shape is wrong.
+
+    """
+    q, single = _quaternions_from_rotvecs(rotvec)
+    x, y, z, w = q.T
+    m = np.stack(rb.matrix_entries(x, y, z, w, 2.0 / rb.squared_norm(x, y, z, w)), axis=1)
+    return unbatch(m.reshape(-1, 3, 3), single)
+
+
+def rotation_vector_from_quaternion(q_xyzw):
+    """
+    Return the rotation vectors of quaternions.
+
+    Parameters
+    ----------
+    q_xyzw : array-like, shape (4,) or (N, 4)
+        Rotations (x, y, z, w), scalar last; normalized before use.
+
+    Returns
+    -------
+    rotvec : ndarray, shape (3,) or (N, 3)
+        ``axis * angle`` with the angle in [0, pi] radians (``2 atan2(|vec|, w)``, accurate
+        for tiny angles); at pi the sign follows the canonical quaternion.
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is zero or not finite.
+
+    """
+    arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
+    out = np.empty((arr.shape[0], 3))
+    state = {}
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        for block in rb.blocks(arr.shape[0]):
+            x, y, z, w, _ = rb.quaternion_block(arr, block, 'q_xyzw', state)
+            out[block] = _rotvec_rows(np.stack([x, y, z, w])).T
+    return unbatch(out, single)
+
+
+def rotation_vector_from_matrix(R, tolerance=rb.DEFAULT_TOLERANCE):
+    """
+    Return the rotation vectors of rotation matrices.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+    tolerance : float
+        Orthonormality tolerance of the validation.
+
+    Returns
+    -------
+    rotvec : ndarray, shape (3,) or (N, 3)
+        ``axis * angle`` with the angle in [0, pi] radians.
+
+    Raises
+    ------
+    ValueError
+        If R is not a rotation matrix.
+
+    """
+    tol = rb.fast_tolerance(tolerance)
+    if tol is None:
+        rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
+    arr, single = rb.read_items(R, 'R', (3, 3))
+    flat = arr.reshape(-1, 9)
+    out = np.empty((arr.shape[0], 3))
+    with np.errstate(divide='ignore', invalid='ignore'):
+        for block in rb.blocks(arr.shape[0]):
+            m = rb.rotation_rows(flat, block, tol, 'R', arr)
+            out[block] = _rotvec_rows(rb.shepperd_rows(m)).T
+    return unbatch(out, single)
