@@ -24,8 +24,7 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
 
 from pose_tools.core import (camera_from_camera_info_fields, matrix_from_quaternion,
-                             quaternion_from_matrix, rotation_translation_from_transform,
-                             transform_from)
+                             quaternion_from_matrix, transform_from)
 
 
 def quaternions_from_msgs(msgs):
@@ -81,9 +80,9 @@ def matrix_from_pose_msg(msg):
 def quaternions_translations(matrices):
     """Return (xyzw lists, translation lists) of (N, 4, 4) transforms, one batched call."""
     batch = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
-    rotations, translations = rotation_translation_from_transform(batch)
-    quaternions = np.asarray(quaternion_from_matrix(rotations)).reshape(-1, 4)
-    return quaternions.tolist(), np.asarray(translations).reshape(-1, 3).tolist()
+    # quaternion_from_matrix validates the rotation blocks (and raises on a bad one).
+    quaternions = np.asarray(quaternion_from_matrix(batch[:, :3, :3])).reshape(-1, 4)
+    return quaternions.tolist(), batch[:, :3, 3].tolist()
 
 
 def transform_msgs_from_matrices(matrices):

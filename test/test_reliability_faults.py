@@ -221,7 +221,8 @@ def test_sigint_exits_cleanly(domain_id, client, capsys, executable, busy):
     node = NodeProcess(executable, domain_id, ros_args=ros_args)
     elapsed, code, script = math.nan, None, None
     try:
-        srv_type, service = ((ComputeForwardKinematics, 'compute_fk')
+        # The suite creates camera_projector last: its service means everything is up.
+        srv_type, service = ((ProjectPoints, 'project_points')
                              if executable == 'pose_tools_suite' else NODES[executable][1:3])
         client.wait_for_service(srv_type, node.name(service))
         if busy:
