@@ -7,7 +7,7 @@ export ROS_DOMAIN_ID ?= 61
 RUN := scripts/ros_env.sh
 PY := $(RUN) .venv/bin/python
 
-.PHONY: setup build test test-core lint demo clean
+.PHONY: setup build test test-core lint demo bench clean
 
 setup:
 	@scripts/setup.sh
@@ -25,6 +25,12 @@ lint: setup
 
 demo: setup
 	$(PY) scripts/demo.py
+
+# A report, never a pass/fail test: writes bench/RESULTS.md (and PNG plots in bench/).
+bench: setup
+	ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py
+	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
+	$(PY) bench/report.py
 
 clean:
 	rm -rf build install log

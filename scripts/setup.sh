@@ -12,12 +12,13 @@ if [ -f /opt/ros/jazzy/setup.bash ]; then
   ros_source=system
   python=/usr/bin/python3
   venv_args=(--system-site-packages)
-  requirements=(requirements/build.txt requirements/test.txt)
+  requirements=(requirements/build.txt requirements/test.txt requirements/bench.txt)
 else
   ros_source=wheels
   python=$(command -v python3.11 || command -v python3)
   venv_args=()
-  requirements=(requirements/ros-jazzy.txt requirements/build.txt requirements/test.txt)
+  requirements=(requirements/ros-jazzy.txt requirements/build.txt requirements/test.txt
+                requirements/bench.txt)
 fi
 
 if [ ! -x .venv/bin/python ]; then

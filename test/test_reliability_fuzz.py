@@ -386,7 +386,10 @@ def check_conversion(req, res):
                          ('rotation_vectors', 1)):
         assert len(getattr(res, field)) == width * n, field
     matrices = np.reshape(res.matrices, (-1, 3, 3))
-    assert_rotations(matrices)
+    # An accepted matrix input is answered as given: within the acceptance tolerance (1e-6).
+    echo = req.input_type == ConvertRotation.Request.MATRIX and not req.orthonormalize
+    atol = 3e-6 if echo else 1e-9
+    assert_rotations(matrices, atol)
     if not n:
         expected = expected_rotations(req)
         assert expected is None or len(expected) == 0
@@ -394,11 +397,11 @@ def check_conversion(req, res):
     q = np.array([[m.x, m.y, m.z, m.w] for m in res.quaternions])
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     assert (q[:, 3] >= 0.0).all(), 'w >= 0'
-    np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), matrices, atol=1e-9)
+    np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), matrices, atol=atol)
     sequence = scipy_sequence(req.euler_sequence)
     unit = 180.0 if req.degrees else math.pi
     # Within GIMBAL_LOCK_TOLERANCE (1e-7) of the lock the third angle is set to 0 by design.
-    tolerance = np.where(res.gimbal_lock, 1e-6, 1e-8)
+    tolerance = np.where(res.gimbal_lock, 1e-6, 1e-8) + (atol if echo else 0.0)
     for field in ('euler_angles', 'euler_angles_alternative'):
         angles = np.reshape(getattr(res, field), (-1, 3))
         assert np.isfinite(angles).all()
@@ -417,9 +420,10 @@ def check_conversion(req, res):
     assert ((angles >= 0.0) & (angles <= unit + 1e-9)).all()
     radians = np.radians(angles) if req.degrees else angles
     np.testing.assert_allclose(Rotation.from_rotvec(axes * radians[:, None]).as_matrix(),
-                               matrices, atol=1e-8)
+                               matrices, atol=max(atol, 1e-8))
     vectors = np.array([[v.x, v.y, v.z] for v in res.rotation_vectors])
-    np.testing.assert_allclose(Rotation.from_rotvec(vectors).as_matrix(), matrices, atol=1e-8)
+    np.testing.assert_allclose(Rotation.from_rotvec(vectors).as_matrix(), matrices,
+                               atol=max(atol, 1e-8))
     expected = expected_rotations(req)
     if expected is not None:
         assert expected.shape == matrices.shape

@@ -108,9 +108,10 @@ def floats4(value):
     """Return the 4 floats of a (4,) float64 array or a 4-sequence of floats, else None."""
     kind = type(value)
     if kind is _NDARRAY:
-        if value.shape != (4,) or value.dtype is not _FLOAT64:
+        if value.dtype is not _FLOAT64 or value.size != 4:
             return None
-        return value.tolist()
+        values = value.tolist()
+        return values if type(values[0]) is _FLOAT else None  # else not of shape (4,)
     if (kind is list or kind is tuple) and len(value) == 4:
         x, y, z, w = value
         if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT \
@@ -160,10 +161,12 @@ def blocks(count):
         yield slice(start, min(start + BLOCK, count))
 
 
-def put(out, rows):
-    """Write component rows (arrays or scalars) into the columns of out, shape (b, K)."""
-    for column, row in enumerate(rows):
-        out[:, column] = row
+def put(out, rows, scratch):
+    """Write K component rows into out, shape (b, K), through a (K, BLOCK) scratch array."""
+    block = scratch[:, :out.shape[0]]
+    for index, row in enumerate(rows):
+        block[index] = row
+    out[...] = block.T  # one transposing copy beats K strided column writes
 
 
 # --------------------------------------------------------------------------- component-major

@@ -52,6 +52,7 @@ _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
 _DEGREES = 180.0 / math.pi
 _RADIANS = math.pi / 180.0
+_sqrt, _array, _arctan2 = math.sqrt, np.array, np.arctan2
 _DEFAULT_TOLERANCE = rb.DEFAULT_TOLERANCE
 
 
@@ -59,14 +60,41 @@ _DEFAULT_TOLERANCE = rb.DEFAULT_TOLERANCE
 
 def _plan(ints, intrinsic):
     """
-    Return the product-form plan (i, j, k, n, s, tait_bryan, intrinsic) of a sequence.
+    Return the product-form plan of a sequence: where each arctan2 argument comes from.
 
     ``R = R_i(x) R_j(y) R_k(z)``; n is the axis other than i and j, s the sign of the
-    permutation (i, j, n) of (0, 1, 2).
+    permutation (i, j, n) of (0, 1, 2). The plan is ``(tait_bryan, hypotenuse, middle,
+    first_y, first_x, third_y, third_x, lock_y, lock_x)``: ``hypotenuse`` holds the two
+    entries whose root sum square is the middle angle's x (Tait-Bryan) or y (proper Euler)
+    argument, every other argument is ``(entry index, sign)`` of R's row-major entries.
     """
     i, j, k = ints if intrinsic else ints[::-1]
+    n = 3 - i - j
     s = 1.0 if (j - i) % 3 == 1 else -1.0
-    return (i, j, k, 3 - i - j, s, i != k, intrinsic)
+
+    def entry(row, column, sign=1.0):
+        return (3 * row + column, sign)
+
+    if i != k:  # Tait-Bryan: middle = atan2(s r_ik, hypot(r_ii, r_ij))
+        hypotenuse = (4 * i, 3 * i + j)
+        middle = entry(i, k, s)
+        x_angle = (entry(j, k, -s), entry(k, k))
+        z_angle = (entry(i, j, -s), entry(i, i))
+    else:  # proper Euler: middle = atan2(hypot(r_ij, r_in), r_ii)
+        hypotenuse = (3 * i + j, 3 * i + n)
+        middle = entry(i, i)
+        x_angle = (entry(j, i), entry(n, i, -s))
+        z_angle = (entry(i, j), entry(i, n, s))
+    first, third = (x_angle, z_angle) if intrinsic else (z_angle, x_angle)
+    # At gimbal lock the third angle of the sequence (z when intrinsic, x when extrinsic) is 0
+    # and the other outer angle is read from column j (R e_j = R_i(x) e_j) or row j.
+    if intrinsic:
+        lock = (entry(n, j, s), entry(j, j))
+    elif i != k:
+        lock = (entry(j, i, s), entry(j, j))
+    else:
+        lock = (entry(j, n, -s), entry(j, j))
+    return (i != k, hypotenuse, middle) + first + third + lock
 
 
 def _build_sequence_table():
@@ -75,7 +103,9 @@ def _build_sequence_table():
         ints = tuple('xyz'.index(letter) for letter in axes)
         for spelling, intrinsic in ((axes, False), (axes.upper(), True),
                                     ('s' + axes, False), ('r' + axes, True)):
-            table[spelling] = (axes, intrinsic, _plan(ints, intrinsic))
+            i, j, k = ints if intrinsic else ints[::-1]
+            product = (i, j, k, 3 - i - j, 1.0 if (j - i) % 3 == 1 else -1.0)
+            table[spelling] = (axes, intrinsic, _plan(ints, intrinsic), product)
     return table
 
 
@@ -93,6 +123,12 @@ def _sequence(seq):
     if entry is None:
         raise ValueError(f'seq: unknown Euler sequence {seq!r}; {_VALID_FORMS}')
     return entry
+
+
+def _quaternion_plan(seq):
+    """Return (i, j, k, n, s, intrinsic) of the product form of seq (see _plan)."""
+    _, intrinsic, _, product = _sequence(seq)
+    return product + (intrinsic,)
 
 
 def parse_euler_sequence(seq):
@@ -119,7 +155,7 @@ def parse_euler_sequence(seq):
         string); the message lists the valid forms.
 
     """
-    axes, intrinsic, _ = _sequence(seq)
+    axes, intrinsic = _sequence(seq)[:2]
     return axes, intrinsic
 
 
@@ -138,7 +174,7 @@ def describe_euler_sequence(seq):
         E.g. ``"xyz: extrinsic (fixed axes) x, then y, then z; R = Rz(a3) Ry(a2) Rx(a1)"``.
 
     """
-    axes, intrinsic, _ = _sequence(seq)
+    axes, intrinsic = _sequence(seq)[:2]
     scipy_name = axes.upper() if intrinsic else axes
     name = seq if seq == scipy_name else f'{seq} (= {scipy_name})'
     factors = [f'R{letter}(a{n})' for n, letter in enumerate(axes, start=1)]
@@ -153,9 +189,10 @@ def describe_euler_sequence(seq):
 #
 # Each takes the 9 row-major entries of a rotation matrix as floats or as numpy rows.
 
-def _signed(value, sign):
-    """Return sign * value for sign = +-1 with -0.0 turned into 0.0 (floats or rows)."""
-    return value + 0.0 if sign > 0.0 else 0.0 - value
+def _signed(m, argument):
+    """Return the signed entry of an argument, with -0.0 turned into 0.0 (floats or rows)."""
+    index, sign = argument
+    return m[index] + 0.0 if sign > 0.0 else 0.0 - m[index]
 
 
 def _arguments(m, plan, sqrt):
@@ -165,22 +202,20 @@ def _arguments(m, plan, sqrt):
     The pairs give the principal (first, middle, third) and the alternative (first, middle,
     third) angles. Column k of R is R_i(x) R_j(y) e_k and row i is e_i^T R_j(y) R_k(z),
     which give the middle and the outer angles. No y argument is -0.0, so every outer angle
-    lies in (-pi, pi]. For proper Euler sequences the alternative middle angle is replaced
-    by the negated middle angle after the call.
+    lies in (-pi, pi]; the alternative outer angle of ``atan2(y, x)`` is ``atan2(-y, -x)``
+    and the Tait-Bryan alternative middle angle ``atan2(y, -x)``. For proper Euler
+    sequences the alternative middle angle is replaced by the negated middle angle after
+    the call.
     """
-    i, j, k, n, s, tait_bryan, intrinsic = plan
+    tait_bryan, (a, b), middle, first_y, first_x, third_y, third_x = plan[:7]
+    root = sqrt(m[a] * m[a] + m[b] * m[b])
     if tait_bryan:
-        y_mid = _signed(m[3 * i + k], s)
-        x_mid = sqrt(m[4 * i] * m[4 * i] + m[3 * i + j] * m[3 * i + j])
-        alt_x_mid = 0.0 - x_mid
-        y_x, x_x = _signed(m[3 * j + k], -s), m[4 * k]
-        y_z, x_z = _signed(m[3 * i + j], -s), m[4 * i]
+        y_mid, x_mid, alt_x_mid = _signed(m, middle), root, 0.0 - root
     else:
-        y_mid = sqrt(m[3 * i + j] * m[3 * i + j] + m[3 * i + n] * m[3 * i + n])
-        x_mid = alt_x_mid = m[4 * i]
-        y_x, x_x = m[3 * j + i] + 0.0, _signed(m[3 * n + i], -s)
-        y_z, x_z = m[3 * i + j] + 0.0, _signed(m[3 * i + n], s)
-    (y1, x1), (y3, x3) = ((y_x, x_x), (y_z, x_z)) if intrinsic else ((y_z, x_z), (y_x, x_x))
+        y_mid, x_mid = root, m[middle[0]]
+        alt_x_mid = x_mid
+    y1, x1 = _signed(m, first_y), _signed(m, first_x)
+    y3, x3 = _signed(m, third_y), _signed(m, third_x)
     return ((y1, y_mid, y3, 0.0 - y1, y_mid, 0.0 - y3),
             (x1, x_mid, x3, 0.0 - x1, alt_x_mid, 0.0 - x3))
 
@@ -192,21 +227,6 @@ def _locked(middle, tait_bryan):
     return (middle <= GIMBAL_LOCK_TOLERANCE) | (middle >= math.pi - GIMBAL_LOCK_TOLERANCE)
 
 
-def _lock_arguments(m, plan):
-    """
-    Return the arctan2 arguments of the first angle at gimbal lock (the third one is 0).
-
-    The third angle of the sequence (z when intrinsic, x when extrinsic) is set to 0 and the
-    other outer angle is read from column j (R e_j = R_i(x) e_j) or row j.
-    """
-    i, j, k, n, s, tait_bryan, intrinsic = plan
-    if intrinsic:
-        return _signed(m[3 * n + j], s), m[4 * j]
-    if tait_bryan:
-        return _signed(m[3 * j + i], s), m[4 * j]
-    return _signed(m[3 * j + n], -s), m[4 * j]
-
-
 class _EulerOutput:
     """The output arrays of a batch and the scratch rows of its blocks."""
 
@@ -214,25 +234,22 @@ class _EulerOutput:
         self.angles = np.empty((count, 3))
         self.alternative = np.empty((count, 3))
         self.lock = np.empty(count, dtype=bool)
-        size = min(count, rb.BLOCK)
-        self.ys, self.xs, self.res = np.empty((6, size)), np.empty((6, size)), np.empty((6, size))
+        self.res = np.empty((6, min(count, rb.BLOCK)))
         self.degrees = degrees
 
     def write(self, block, m, plan):
         """Solve the 9 rows m of the items of block and write the results."""
         count = block.stop - block.start
-        ys, xs, res = self.ys[:, :count], self.xs[:, :count], self.res[:, :count]
+        res = self.res[:, :count]
         y_args, x_args = _arguments(m, plan, np.sqrt)
-        for row in range(6):
-            ys[row] = y_args[row]
-            xs[row] = x_args[row]
-        np.arctan2(ys, xs, out=res)
-        tait_bryan = plan[5]
+        for row in range(6):  # elementwise: the same values as one call on the six pairs
+            np.arctan2(y_args[row], x_args[row], out=res[row])
+        tait_bryan = plan[0]
         if not tait_bryan:
             np.subtract(0.0, res[1], out=res[4])
         lock = _locked(res[1], tait_bryan)
         if lock.any():
-            y, x = _lock_arguments(m, plan)
+            y, x = _signed(m, plan[7]), _signed(m, plan[8])
             res[0, lock] = np.arctan2(y[lock], x[lock])
             res[2, lock] = 0.0
             res[3:, lock] = res[:3, lock]
@@ -253,17 +270,18 @@ class _EulerOutput:
 
 def _euler_floats(m, plan, degrees):
     """
-    Return the Euler solution of 9 floats as the batch rows give it, or None at gimbal lock.
+    Return the Euler solution of 9 floats as the batch rows give it, or None (rare cases).
 
-    One numpy arctan2 call on the six pairs (as in the batch), then the same fix-ups.
+    One numpy arctan2 call on the six pairs (as in the batch), then the same fix-ups; gimbal
+    lock and angles that round to -pi are left to the batch path.
     """
-    y_args, x_args = _arguments(m, plan, math.sqrt)
-    res = np.arctan2(np.array(y_args), np.array(x_args))
-    values = res.tolist()
-    middle = values[1]
-    tait_bryan = plan[5]
-    if _locked(middle, tait_bryan) or min(values) <= -math.pi:
-        return None  # rare: the batch path handles it
+    y_args, x_args = _arguments(m, plan, _sqrt)
+    res = _arctan2(_array(y_args), _array(x_args))
+    first, middle, third, alt_first, alt_middle, alt_third = res.tolist()
+    tait_bryan = plan[0]
+    if _locked(middle, tait_bryan) or min(first, third, alt_first, alt_middle,
+                                          alt_third) <= -math.pi:
+        return None
     if not tait_bryan:
         res[4] = 0.0 - middle
     if degrees:
@@ -278,7 +296,7 @@ def _quaternion_rows(a1, a2, a3, plan):
     ``q = q_i(x) q_j(y) q_k(z)`` with ``q_a(t) = (sin(t/2) e_a, cos(t/2))``. Works on floats
     (math) and rows (numpy); sin and cos of both agree bitwise (the C library's).
     """
-    i, j, k, n, s, _, intrinsic = plan
+    i, j, k, n, s, intrinsic = plan
     x, y, z = (a1, a2, a3) if intrinsic else (a3, a2, a1)
     if type(x) is float:
         sin, cos = math.sin, math.cos
@@ -319,7 +337,7 @@ def _angles_block(arr, block, full):
 
 def _quaternions_from_angles(angles, seq, degrees):
     """Return the canonical quaternions (N, 4) of Euler angles and the single flag."""
-    plan = _sequence(seq)[2]
+    plan = _quaternion_plan(seq)
     arr, single = rb.read_items(angles, 'angles', (3,))
     out = np.empty((arr.shape[0], 4))
     for block in rb.blocks(arr.shape[0]):
@@ -328,7 +346,6 @@ def _quaternions_from_angles(angles, seq, degrees):
             a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
         out[block] = rb.canonicalize(np.stack(_quaternion_rows(a1, a2, a3, plan))).T
     return out, single
-
 
 
 # --------------------------------------------------------------------------- public
@@ -390,7 +407,7 @@ def quaternion_from_euler(angles, seq, degrees=False):
     """
     values = rb.floats3(angles)
     if values is not None:
-        q = _quaternion_floats(values, _sequence(seq)[2], degrees)
+        q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
         if q is not None:
             return np.array(q)
     q, single = _quaternions_from_angles(angles, seq, degrees)

@@ -92,6 +92,9 @@ _REQUIRED_KEYS = ('joint_types', 'a', 'alpha', 'd', 'theta')
 # Tolerance of the rigid-transform check for base_transform and tool_transform.
 TRANSFORM_TOLERANCE = 1e-6
 
+# Configurations per block of the batch paths (their (3, BLOCK) columns stay in cache).
+_BLOCK = 2048
+
 # cos/sin of a link twist below this magnitude are set to exactly 0 (cos(pi/2) = 6e-17).
 _TRIG_SNAP = 1e-15
 
@@ -575,11 +578,13 @@ class DHChain:
         if vals is not None:
             T = np.array(self._walk(vals) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
             return T if tool is None else T.dot(tool)
-        cols = self._walk_batch(q)
-        if tool is not None:
-            cols = self._apply_tool_batch(*cols)
         out = np.empty((q.shape[0], 4, 4))
-        _put_frame(out, cols)
+        for start in range(0, q.shape[0], _BLOCK):  # blocks keep the columns in cache
+            block = slice(start, start + _BLOCK)
+            cols = self._walk_batch(q[block])
+            if tool is not None:
+                cols = self._apply_tool_batch(*cols)
+            _put_frame(out[block], cols)
         return out
 
     def link_transforms(self, q):

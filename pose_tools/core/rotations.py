@@ -65,8 +65,6 @@ Modules
     same result (see ``_rotation_base``).
 """
 
-import math
-
 import numpy as np
 
 from . import _rotation_base as rb
@@ -478,7 +476,7 @@ def rotate_vectors(q_xyzw, v):
     else:
         x, y, z = vecs.T
         out = rb.rm(np.stack([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
-                            for a in range(3)]), (3,))
+                              for a in range(3)]), (3,))
     return unbatch(out, sq and sv)
 
 
@@ -541,11 +539,12 @@ def matrix_from_quaternion(q_xyzw):
             return R
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 9))
+    scratch = np.empty((9, min(arr.shape[0], rb.BLOCK)))
     state = {}
     with np.errstate(over='ignore', invalid='ignore'):
         for block in rb.blocks(arr.shape[0]):
             x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
-            rb.put(out[block], _matrix_entries(x, y, z, w, 2.0 / n))
+            rb.put(out[block], _matrix_entries(x, y, z, w, 2.0 / n), scratch)
     return unbatch(out.reshape(-1, 3, 3), single)
 
 
@@ -588,7 +587,6 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     for block in rb.blocks(arr.shape[0]):
         out[block] = rb.shepperd_rows(rb.rotation_rows(flat, block, tol, 'R', arr)).T
     return unbatch(out, single)
-
 
 
 # --------------------------------------------------------------------------- order helpers

@@ -42,8 +42,8 @@ Validation
 
 import numpy as np
 
-from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
 from . import _rotation_base as rb
+from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
 from .rotations import _nearest_rotation_batch
 
 __all__ = [
@@ -382,5 +382,5 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
     else:
         x, y, z = pts.T
         out = rb.rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
-                            for a in range(3)]), (3,))
+                              for a in range(3)]), (3,))
     return unbatch(out, single_t and single_p)

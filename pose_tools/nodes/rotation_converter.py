@@ -146,7 +146,10 @@ class RotationConverter(rclpy.node.Node):
         response.message = f'converted {matrices.shape[0]} rotation(s)'
 
     def _compose(self, request, response):
-        matrix = compose_request(request)
+        with np.errstate(over='ignore', invalid='ignore'):
+            matrix = compose_request(request)
+        if not np.isfinite(matrix).all():
+            raise ValueError('the composed transform is not finite (translations too large)')
         response.transform = transform_msg_from_matrix(matrix)
         response.matrix = row_major(matrix)
         response.message = f'composed {len(request.transforms)} transform(s)'

@@ -1,0 +1,561 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Core benchmarks: pose_tools.core against scipy, transforms3d, roboticstoolbox and OpenCV.
+
+A report, never a pass/fail test. Every comparison runs ours and the peer in the same
+process, interleaved (ours, peer, ours, peer, ...), and reports the median of the repeats and
+the ratio of the medians (ours / peer; below 1 means faster). Single-call rows time a loop
+of calls per repeat. Writes bench/results/core.md and the plots bench/fk_scaling.png and
+bench/projection_scaling.png (or into --out), and prints the tables.
+
+Usage: python bench/bench_core.py [--quick] [--out DIR]
+"""
+
+import argparse
+import datetime
+import importlib
+import math
+import os
+import pathlib
+import platform
+import statistics
+import sys
+import time
+import warnings
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+# Full run and --quick (a smoke run of the same code on small sizes).
+SIZES = {
+    'full': dict(batch=1_000_000, loop=10_000, repeats=7, fk_batch=100_000, cam=1_000_000,
+                 backproject=100_000, links=(2, 4, 6, 8, 10, 15, 20, 25, 30),
+                 fk_scaling_batch=10_000, fk_loop=2_000, projection=(10, 100, 1_000, 10_000,
+                                                                    100_000, 1_000_000,
+                                                                    10_000_000)),
+    'quick': dict(batch=5_000, loop=200, repeats=3, fk_batch=2_000, cam=5_000, backproject=500,
+                  links=(2, 6), fk_scaling_batch=200, fk_loop=50, projection=(10, 1_000)),
+}
+PROJECTION_CHUNK = 1_000_000  # larger N is timed as chunks of this many points (memory)
+CV2_MAX_REPEATED = 1_000_000  # cv2 above this N runs once (it takes seconds)
+
+EXPLANATIONS = {
+    'single q -> m': (
+        'Per call: reading the input (~0.2 us), 24 float operations of the shared formula '
+        '(~0.3 us) and creating the (3, 3) result with np.array + reshape (~0.5 us on this '
+        'machine) leave little room; a fully inlined variant measured ~1.07 us, so the '
+        'formula stays in one place (_rotation_base.matrix_entries).'),
+    'single m -> q': (
+        'The matrix is validated exactly as in batches (max|R^T R - I| from 6 dot products '
+        'and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd\'s method; the '
+        'validation is part of the documented semantics and cannot be skipped.'),
+    'single q -> Euler': (
+        'The six arctan2 of the principal and alternative solutions go through one numpy '
+        'call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy\'s AVX-512 '
+        'arctan2 differs from math.atan2 in the last bit for ~7% of inputs, and the tests '
+        'require a single item to equal its batch row bitwise. With math.atan2 the call '
+        'takes ~0.4 us less but single and batch results would differ by 1 ulp.'),
+}
+
+
+# --------------------------------------------------------------------------- timing
+
+def interleaved(contenders, repeats, number=1):
+    """Time each callable `number` times per repeat, interleaved; return median seconds/call."""
+    samples = {name: [] for name in contenders}
+    names = list(contenders)
+    for repeat in range(repeats):
+        order = names if repeat % 2 == 0 else names[::-1]
+        for name in order:
+            func = contenders[name]
+            start = time.perf_counter()
+            for _ in range(number):
+                func()
+            samples[name].append((time.perf_counter() - start) / number)
+    return {name: statistics.median(values) for name, values in samples.items()}
+
+
+def fmt_ns(seconds):
+    return f'{seconds * 1e9:,.1f}'
+
+
+def fmt_us(seconds):
+    return f'{seconds * 1e6:,.2f}'
+
+
+def table(header, rows):
+    lines = ['| ' + ' | '.join(header) + ' |',
+             '| ' + ' | '.join('---' if i == 0 else '---:' for i in range(len(header))) + ' |']
+    lines += ['| ' + ' | '.join(str(cell) for cell in row) + ' |' for row in rows]
+    return '\n'.join(lines)
+
+
+class Report:
+    """Collect the markdown sections and the target summary."""
+
+    def __init__(self):
+        self.sections = []
+        self.targets = []  # (row, measured, target text, met)
+
+    def add(self, title, text):
+        self.sections.append(f'## {title}\n\n{text}\n')
+        print(f'\n## {title}\n\n{text}')
+
+    def target(self, row, measured, goal, met):
+        self.targets.append((row, measured, goal, 'yes' if met else '**no**'))
+
+
+# --------------------------------------------------------------------------- machine
+
+def machine_section(libraries):
+    cpu = platform.processor() or 'unknown'
+    try:
+        for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                cpu = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    rows = [('CPU', cpu), ('cores', os.cpu_count()), ('Python', platform.python_version()),
+            ('date', datetime.datetime.now().strftime('%Y-%m-%d %H:%M'))]
+    for name, module in libraries.items():
+        rows.append((name, getattr(module, '__version__', 'installed') if module else
+                     'not installed'))
+    if os.environ.get('OPENBLAS_CORETYPE'):
+        rows.append(('OPENBLAS_CORETYPE', os.environ['OPENBLAS_CORETYPE']))
+    return table(('item', 'value'), rows)
+
+
+# --------------------------------------------------------------------------- rotations
+
+def random_quaternions(rng, count):
+    q = rng.normal(size=(count, 4))
+    return q / np.linalg.norm(q, axis=1)[:, None]
+
+
+def rotation_batches(core, scipy_rotation, sizes, report):
+    rng = np.random.default_rng(1)
+    count = sizes['batch']
+    q = random_quaternions(rng, count)
+    rotations = scipy_rotation.from_quat(q)
+    R, rotvec, angles = rotations.as_matrix(), rotations.as_rotvec(), rotations.as_euler('xyz')
+    cases = [
+        ('quaternion -> matrix', 1.0, lambda: core.matrix_from_quaternion(q),
+         lambda: scipy_rotation.from_quat(q).as_matrix()),
+        ('matrix -> quaternion', 0.5, lambda: core.quaternion_from_matrix(R),
+         lambda: scipy_rotation.from_matrix(R).as_quat()),
+        ('quaternion -> Euler xyz', 0.5, lambda: core.euler_from_quaternion(q, 'xyz'),
+         lambda: scipy_rotation.from_quat(q).as_euler('xyz')),
+        ('quaternion -> Euler ZYZ', 0.5, lambda: core.euler_from_quaternion(q, 'ZYZ'),
+         lambda: scipy_rotation.from_quat(q).as_euler('ZYZ')),
+        ('Euler xyz -> quaternion', 0.2, lambda: core.quaternion_from_euler(angles, 'xyz'),
+         lambda: scipy_rotation.from_euler('xyz', angles).as_quat()),
+        ('rotation vector -> quaternion', 1.0,
+         lambda: core.quaternion_from_rotation_vector(rotvec),
+         lambda: scipy_rotation.from_rotvec(rotvec).as_quat()),
+        ('quaternion -> rotation vector', 1.0,
+         lambda: core.rotation_vector_from_quaternion(q),
+         lambda: scipy_rotation.from_quat(q).as_rotvec()),
+    ]
+    rows = []
+    for name, goal, ours, peer in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore', UserWarning)  # scipy's gimbal-lock warning
+            medians = interleaved({'ours': ours, 'scipy': peer}, sizes['repeats'])
+        ratio = medians['ours'] / medians['scipy']
+        rows.append((name, fmt_ns(medians['ours'] / count), fmt_ns(medians['scipy'] / count),
+                     f'{ratio:.2f}', f'<= {goal}'))
+        report.target(f'batch {name}', f'{ratio:.2f}x scipy', f'<= {goal}x', ratio <= goal)
+    report.add(f'Rotations, batch of N = {count:,} (vs scipy.spatial.transform.Rotation)',
+               'Times per item, median of {} interleaved repeats; scipy validates (normalizes '
+               'quaternions, checks matrices) as we do.\n\n'.format(sizes['repeats'])
+               + table(('conversion', 'ours (ns/item)', 'scipy (ns/item)', 'ratio',
+                        'target'), rows))
+
+
+def rotation_singles(core, scipy_rotation, t3d, sizes, report):
+    rng = np.random.default_rng(2)
+    q = random_quaternions(rng, 1)[0]
+    R = scipy_rotation.from_quat(q).as_matrix()
+    q_wxyz = np.array([q[3], q[0], q[1], q[2]])
+    cases = [
+        ('q -> m', 'quaternion -> matrix', lambda: core.matrix_from_quaternion(q),
+         lambda: scipy_rotation.from_quat(q).as_matrix(),
+         (lambda: t3d.quaternions.quat2mat(q_wxyz)) if t3d else None, 'quat2mat'),
+        ('m -> q', 'matrix -> quaternion', lambda: core.quaternion_from_matrix(R),
+         lambda: scipy_rotation.from_matrix(R).as_quat(),
+         (lambda: t3d.quaternions.mat2quat(R)) if t3d else None, 'mat2quat'),
+        ('q -> Euler', 'quaternion -> Euler xyz', lambda: core.euler_from_quaternion(q, 'xyz'),
+         lambda: scipy_rotation.from_quat(q).as_euler('xyz'),
+         (lambda: t3d.euler.quat2euler(q_wxyz, 'sxyz')) if t3d else None, 'quat2euler'),
+    ]
+    rows = []
+    for key, name, ours, scipy_call, t3d_call, t3d_name in cases:
+        contenders = {'ours': ours, 'scipy': scipy_call}
+        if t3d_call:
+            contenders['t3d'] = t3d_call
+        medians = interleaved(contenders, sizes['repeats'], sizes['loop'])
+        vs_scipy = medians['scipy'] / medians['ours']
+        vs_t3d = medians['t3d'] / medians['ours'] if t3d_call else None
+        rows.append((name, fmt_us(medians['ours']), fmt_us(medians['scipy']),
+                     f'{vs_scipy:.1f}x',
+                     f'{fmt_us(medians["t3d"])} ({t3d_name})' if t3d_call else 'n/a',
+                     f'{vs_t3d:.1f}x' if t3d_call else 'n/a'))
+        report.target(f'single {key}', f'{fmt_us(medians["ours"])} us', '<= 1 us',
+                      medians['ours'] <= 1e-6)
+        report.target(f'single {key} vs scipy', f'{vs_scipy:.1f}x faster', '>= 10x',
+                      vs_scipy >= 10.0)
+        if t3d_call:
+            report.target(f'single {key} vs transforms3d', f'{vs_t3d:.1f}x faster', '>= 2.5x',
+                          vs_t3d >= 2.5)
+    report.add(f'Rotations, one per call (loop of {sizes["loop"]:,} calls)',
+               'A (4,) / (3, 3) float64 array per call; median of {} interleaved repeats. '
+               'Speed-ups are peer / ours.\n\n'.format(sizes['repeats'])
+               + table(('conversion', 'ours (us)', 'scipy (us)', 'vs scipy',
+                        'transforms3d (us)', 'vs transforms3d'), rows))
+
+
+# --------------------------------------------------------------------------- kinematics
+
+def rtb_robot(rtb, chain):
+    """Build a roboticstoolbox DHRobot of a chain (trailing fixed links become its tool)."""
+    from spatialmath import SE3
+    modified = chain.convention == 'modified'
+    links, tool = [], np.eye(4)
+    kinds = list(chain.joint_types)
+    last_movable = max(i for i, kind in enumerate(kinds) if kind != 'fixed')
+    for i, kind in enumerate(kinds):
+        a, alpha, d, theta = (float(chain.a[i]), float(chain.alpha[i]), float(chain.d[i]),
+                              float(chain.theta[i]))
+        if kind == 'fixed':
+            if i < last_movable:
+                raise ValueError('only trailing fixed links are supported')
+            fixed = type(chain)(a=[a], alpha=[alpha], d=[d], theta=[theta],
+                                joint_types=['fixed'], convention=chain.convention)
+            tool = tool @ fixed.forward_kinematics(np.zeros(0))
+            continue
+        if kind == 'revolute':
+            cls = rtb.RevoluteMDH if modified else rtb.RevoluteDH
+            links.append(cls(a=a, alpha=alpha, d=d, offset=theta))
+        else:
+            cls = rtb.PrismaticMDH if modified else rtb.PrismaticDH
+            links.append(cls(a=a, alpha=alpha, theta=theta, offset=d))
+    robot = rtb.DHRobot(links, base=SE3(chain.base_transform, check=False),
+                        tool=SE3(tool @ chain.tool_transform, check=False))
+    return robot, robot.ets()
+
+
+def kinematics(core, rtb, sizes, report):
+    rng = np.random.default_rng(3)
+    rows, batch_rows = [], []
+    for preset in ('ur5e', 'panda'):
+        chain = core.chain_from_preset(preset)
+        robot, ets = rtb_robot(rtb, chain)
+        q = rng.uniform(-1.5, 1.5, chain.n_joints)
+        Q = rng.uniform(-1.5, 1.5, (sizes['fk_batch'], chain.n_joints))
+        error = max(np.abs(robot.fkine(q).A - chain.forward_kinematics(q)).max(),
+                    np.abs(ets.eval(Q[:100]) - chain.forward_kinematics(Q[:100])).max())
+        medians = interleaved({'ours': lambda: chain.forward_kinematics(q),
+                               'ets': lambda: ets.eval(q),
+                               'fkine': lambda: robot.fkine(q)},
+                              sizes['repeats'], sizes['fk_loop'])
+        rows.append((f'{preset} ({chain.n_joints}-DOF)', fmt_us(medians['ours']),
+                     fmt_us(medians['ets']), f'{medians["ets"] / medians["ours"]:.1f}x',
+                     fmt_us(medians['fkine']), f'{medians["fkine"] / medians["ours"]:.0f}x',
+                     f'{error:.1e}'))
+        if preset == 'ur5e':
+            report.target('FK single UR5e', f'{fmt_us(medians["ours"])} us', '<= 5 us',
+                          medians['ours'] <= 5e-6)
+        batch = interleaved({'ours': lambda: chain.forward_kinematics(Q),
+                             'ets': lambda: ets.eval(Q)}, sizes['repeats'])
+        ratio = batch['ours'] / batch['ets']
+        batch_rows.append((f'{preset}, N = {len(Q):,}', fmt_ns(batch['ours'] / len(Q)),
+                           fmt_ns(batch['ets'] / len(Q)), f'{ratio:.2f}'))
+        report.target(f'FK batch {preset} per configuration', f'{ratio:.2f}x ets().eval(Q)',
+                      '<= 1.0x', ratio <= 1.0)
+    report.add('Forward kinematics (vs roboticstoolbox-python on the same DH tables)',
+               f'One configuration per call (loop of {sizes["fk_loop"]:,}); `ets` is '
+               "rtb's C `ets().eval(q)`, `fkine` its Python `DHRobot.fkine(q)`. Max "
+               'difference from rtb over the test configurations in the last column.\n\n'
+               + table(('chain', 'ours (us)', 'ets (us)', 'vs ets', 'fkine (us)', 'vs fkine',
+                        'max |diff|'), rows)
+               + '\n\nBatches, time per configuration (ratio ours / ets):\n\n'
+               + table(('batch', 'ours (ns/config)', 'ets (ns/config)', 'ratio'), batch_rows))
+
+
+def random_chain(core, links, rng):
+    return core.DHChain(a=rng.uniform(-0.5, 0.5, links), alpha=rng.uniform(-math.pi, math.pi,
+                                                                            links),
+                        d=rng.uniform(-0.5, 0.5, links), theta=rng.uniform(-1, 1, links),
+                        joint_types=['revolute'] * links)
+
+
+def fk_scaling(core, rtb, sizes, report):
+    rng = np.random.default_rng(4)
+    results = []
+    for links in sizes['links']:
+        chain = random_chain(core, links, rng)
+        _, ets = rtb_robot(rtb, chain)
+        q = rng.uniform(-3, 3, links)
+        Q = rng.uniform(-3, 3, (sizes['fk_scaling_batch'], links))
+        single = interleaved({'ours': lambda: chain.forward_kinematics(q),
+                              'ets': lambda: ets.eval(q)}, sizes['repeats'], sizes['fk_loop'])
+        batch = interleaved({'ours': lambda: chain.forward_kinematics(Q),
+                             'ets': lambda: ets.eval(Q)}, sizes['repeats'])
+        results.append((links, single['ours'], single['ets'], batch['ours'] / len(Q),
+                        batch['ets'] / len(Q)))
+    rows = [(links, fmt_us(a), fmt_us(b), f'{a / b:.2f}', fmt_ns(c), fmt_ns(d), f'{c / d:.2f}')
+            for links, a, b, c, d in results]
+    report.add('FK scaling with the number of links (random revolute standard-DH chains)',
+               f'Single call (loop of {sizes["fk_loop"]:,}) and batch of '
+               f'{sizes["fk_scaling_batch"]:,} configurations; ratios ours / rtb ets.\n\n'
+               + table(('links', 'ours single (us)', 'ets single (us)', 'ratio',
+                        'ours batch (ns/config)', 'ets batch (ns/config)', 'ratio'), rows))
+    return results
+
+
+# --------------------------------------------------------------------------- camera
+
+def cameras(core):
+    kwargs = dict(fx=600.0, fy=590.0, cx=320.0, cy=240.0, width=640, height=480)
+    return {
+        'pinhole': core.camera_from_intrinsics(**kwargs, distortion_model='none'),
+        'plumb_bob': core.camera_from_intrinsics(**kwargs, d=[-0.2, 0.05, 1e-3, -1e-3, 0.01]),
+        'rational_polynomial': core.camera_from_intrinsics(
+            **kwargs, distortion_model='rational_polynomial',
+            d=[-0.2, 0.05, 1e-3, -1e-3, 0.01, 0.02, 0.005, 0.001]),
+        'equidistant': core.camera_from_intrinsics(**kwargs, distortion_model='equidistant',
+                                                   d=[0.02, -0.005, 1e-3, -1e-4]),
+    }
+
+
+def camera_points(rng, count):
+    points = rng.uniform(-0.4, 0.4, (count, 3))
+    points[:, 2] = rng.uniform(1.0, 5.0, count)
+    points[:, :2] *= points[:, 2:]
+    return points
+
+
+def cv2_projector(cv2, camera):
+    K = np.array(camera.K)
+    zero = np.zeros(3)
+    if camera.distortion_model == 'equidistant':
+        D = np.array(camera.D)
+        return lambda pts: cv2.fisheye.projectPoints(pts.reshape(-1, 1, 3), zero, zero, K, D)
+    D = np.array(camera.D) if camera.distortion_model != 'none' else np.zeros(5)
+    return lambda pts: cv2.projectPoints(pts, zero, zero, K, D)
+
+
+def cv2_undistorter(cv2, camera):
+    K = np.array(camera.K)
+    criteria = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 100, 1e-12)
+    if camera.distortion_model == 'equidistant':
+        D = np.array(camera.D)
+        return lambda uv: cv2.fisheye.undistortPoints(uv.reshape(-1, 1, 2), K, D,
+                                                      criteria=criteria)
+    D = np.array(camera.D) if camera.distortion_model != 'none' else np.zeros(5)
+    return lambda uv: cv2.undistortPoints(uv.reshape(-1, 1, 2), K, D, criteria=criteria)
+
+
+def camera_section(core, cv2, sizes, report):
+    rng = np.random.default_rng(5)
+    count = sizes['cam']
+    points = camera_points(rng, count)
+    T = np.eye(4)
+    T[:3, 3] = (0.05, -0.02, 0.1)
+    goals = {'pinhole': 10.0, 'plumb_bob': 50.0}
+    rows = []
+    for name, camera in cameras(core).items():
+        project = cv2_projector(cv2, camera)
+        ours = core.project_points(camera, points)[0]
+        theirs = project(points)[0].reshape(-1, 2)
+        error = np.abs(ours - theirs).max()
+        medians = interleaved({'ours': lambda: core.project_points(camera, points),
+                               'cv2': lambda: project(points)}, sizes['repeats'])
+        per_point = medians['ours'] / count
+        rows.append((name, fmt_ns(per_point), fmt_ns(medians['cv2'] / count),
+                     f'{medians["ours"] / medians["cv2"]:.3f}', f'{error:.1e}',
+                     f'<= {goals[name]:g}' if name in goals else ''))
+        if name in goals:
+            report.target(f'projection {name}', f'{per_point * 1e9:.1f} ns/point',
+                          f'<= {goals[name]:g} ns/point', per_point * 1e9 <= goals[name])
+    pinhole = cameras(core)['pinhole']
+    with_t = interleaved({'ours': lambda: core.project_points(pinhole, points, T)},
+                         sizes['repeats'])['ours']
+    rows.append(('pinhole, world points + T_camera_world', fmt_ns(with_t / count), '', '', '',
+                 ''))
+    back_rows = []
+    pixels_count = sizes['backproject']
+    for name, camera in cameras(core).items():
+        uv = core.project_points(camera, camera_points(rng, pixels_count))[0]
+        undistort = cv2_undistorter(cv2, camera)
+        rays = core.backproject_pixels(camera, uv)[0]
+        theirs = undistort(uv).reshape(-1, 2)
+        error = np.abs(rays[:, :2] / rays[:, 2:] - theirs).max()
+        medians = interleaved({'ours': lambda: core.backproject_pixels(camera, uv),
+                               'cv2': lambda: undistort(uv)}, sizes['repeats'])
+        back_rows.append((name, fmt_ns(medians['ours'] / pixels_count),
+                          fmt_ns(medians['cv2'] / pixels_count),
+                          f'{medians["ours"] / medians["cv2"]:.3f}', f'{error:.1e}'))
+    report.add(f'Camera projection, N = {count:,} points (vs cv2.projectPoints)',
+               'Camera-frame points, ours `project_points(camera, points)` (pixels, depth, '
+               'in_front, in_image) vs `cv2.projectPoints(points, 0, 0, K, D)` '
+               '(`cv2.fisheye.projectPoints` for equidistant; OpenCV ignores skew, here 0). '
+               f'Median of {sizes["repeats"]} interleaved repeats; max pixel difference in '
+               'the last but one column.\n\n'
+               + table(('model', 'ours (ns/point)', 'cv2 (ns/point)', 'ratio', 'max |du|',
+                        'target'), rows)
+               + f'\n\nBack-projection to unit rays with undistortion, N = {pixels_count:,} '
+               'pixels: ours `backproject_pixels(camera, uv)` (Newton to 1e-12, at most 100 '
+               'iterations) vs `cv2.undistortPoints` with the same criteria '
+               '(`cv2.fisheye.undistortPoints` for equidistant, whose epsilon is on the angle); the '
+               'difference is in normalized coordinates.\n\n'
+               + table(('model', 'ours (ns/pixel)', 'cv2 (ns/pixel)', 'ratio',
+                        'max |diff|'), back_rows))
+
+
+def projection_scaling(core, cv2, sizes, report):
+    rng = np.random.default_rng(6)
+    models = cameras(core)
+    chosen = ('pinhole', 'plumb_bob')
+    base = camera_points(rng, min(max(sizes['projection']), PROJECTION_CHUNK))
+    results = []
+    for count in sizes['projection']:
+        chunks = max(1, count // PROJECTION_CHUNK)
+        points = base[:min(count, PROJECTION_CHUNK)]
+        number = max(1, 100_000 // count)
+        contenders = {}
+        for name in chosen:
+            camera = models[name]
+            contenders[name] = (lambda camera=camera: [core.project_points(camera, points)
+                                                       for _ in range(chunks)])
+        project = cv2_projector(cv2, models['plumb_bob'])
+        cv2_call = (lambda: [project(points) for _ in range(chunks)])
+        repeats = sizes['repeats'] if count <= CV2_MAX_REPEATED else 3
+        medians = interleaved(contenders, repeats, number)
+        medians['cv2'] = interleaved({'cv2': cv2_call},
+                                     repeats if count <= CV2_MAX_REPEATED else 1,
+                                     number)['cv2']
+        results.append((count, {name: value / count for name, value in medians.items()}))
+    rows = [(f'{count:,}', *(fmt_ns(values[name]) for name in chosen + ('cv2',)))
+            for count, values in results]
+    report.add('Projection scaling with N',
+               f'ns per point; N above {PROJECTION_CHUNK:,} is projected as chunks of '
+               f'{PROJECTION_CHUNK:,} points (memory); cv2 (plumb_bob) above '
+               f'{CV2_MAX_REPEATED:,} points runs once.\n\n'
+               + table(('N', 'ours pinhole', 'ours plumb_bob', 'cv2 plumb_bob'), rows))
+    return results
+
+
+# --------------------------------------------------------------------------- plots
+
+def plots(fk_results, projection_results, out_dir):
+    try:
+        import matplotlib
+        matplotlib.use('Agg')
+        from matplotlib import pyplot
+    except ImportError:
+        return 'matplotlib is not installed: no plots.'
+    figure, (left, right) = pyplot.subplots(1, 2, figsize=(10, 4))
+    links = [r[0] for r in fk_results]
+    left.plot(links, [r[1] * 1e6 for r in fk_results], 'o-', label='pose_tools')
+    left.plot(links, [r[2] * 1e6 for r in fk_results], 's--', label='rtb ets().eval(q)')
+    left.set(xlabel='links', ylabel='us per call', title='FK, one configuration')
+    right.plot(links, [r[3] * 1e9 for r in fk_results], 'o-', label='pose_tools')
+    right.plot(links, [r[4] * 1e9 for r in fk_results], 's--', label='rtb ets().eval(Q)')
+    right.set(xlabel='links', ylabel='ns per configuration', title='FK, batch')
+    for axes in (left, right):
+        axes.grid(True, alpha=0.3)
+        axes.legend()
+    figure.tight_layout()
+    figure.savefig(out_dir / 'fk_scaling.png', dpi=100)
+    pyplot.close(figure)
+    figure, axes = pyplot.subplots(figsize=(6, 4))
+    counts = [r[0] for r in projection_results]
+    for name, style in (('pinhole', 'o-'), ('plumb_bob', 's-'), ('cv2', '^--')):
+        label = 'cv2.projectPoints (plumb_bob)' if name == 'cv2' else f'pose_tools {name}'
+        axes.loglog(counts, [r[1][name] * 1e9 for r in projection_results], style, label=label)
+    axes.set(xlabel='points per call (N)', ylabel='ns per point', title='Projection')
+    axes.grid(True, which='both', alpha=0.3)
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(out_dir / 'projection_scaling.png', dpi=100)
+    pyplot.close(figure)
+    return 'Plots: `fk_scaling.png`, `projection_scaling.png`.'
+
+
+# --------------------------------------------------------------------------- main
+
+def optional(name):
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        return None
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--quick', action='store_true', help='a short smoke run (small sizes)')
+    parser.add_argument('--out', type=pathlib.Path, default=None,
+                        help='directory of core.md and the plots (default: bench/results '
+                             'and bench/)')
+    args = parser.parse_args(argv)
+    sizes = SIZES['quick' if args.quick else 'full']
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))  # the source tree's pose_tools
+    core = importlib.import_module('pose_tools.core')
+    import cv2
+    import roboticstoolbox as rtb
+    import scipy
+    from scipy.spatial.transform import Rotation
+    t3d = optional('transforms3d')
+    libraries = {'numpy': np, 'scipy': scipy, 'opencv (cv2)': cv2, 'roboticstoolbox-python': rtb,
+                 'transforms3d': t3d}
+    started = time.perf_counter()
+    report = Report()
+    report.add('Machine', machine_section(libraries))
+    rotation_batches(core, Rotation, sizes, report)
+    rotation_singles(core, Rotation, t3d, sizes, report)
+    kinematics(core, rtb, sizes, report)
+    fk_results = fk_scaling(core, rtb, sizes, report)
+    camera_section(core, cv2, sizes, report)
+    projection_results = projection_scaling(core, cv2, sizes, report)
+    results_dir = args.out or HERE / 'results'
+    plot_dir = args.out or HERE
+    results_dir.mkdir(parents=True, exist_ok=True)
+    plot_note = plots(fk_results, projection_results, plot_dir)
+    missed = [row for row, _, _, met in report.targets if met != 'yes']
+    notes = [f'- **{key}**: {text}' for key, text in EXPLANATIONS.items()
+             if any(row.startswith(key) for row in missed)]
+    summary = table(('target', 'measured', 'goal', 'met'), report.targets)
+    if notes:
+        summary += '\n\nMissed targets, what was done and why they remain:\n\n' + '\n'.join(notes)
+    elapsed = time.perf_counter() - started
+    head = ('# Core benchmarks\n\nGenerated by `bench/bench_core.py{}` in {:.0f} s. Ratios are '
+            'ours / peer in the same run (interleaved, medians of repeats) unless a column '
+            'says "faster". The machine is noisy (stalls of 5-90 ms), so rows near their '
+            'goal may flip between runs. {}\n').format(' --quick' if args.quick else '',
+                                                       elapsed, plot_note)
+    sections = [report.sections[0], f'## Targets\n\n{summary}\n'] + report.sections[1:]
+    (results_dir / 'core.md').write_text(head + '\n' + '\n'.join(sections))
+    print(f'\n## Targets\n\n{summary}\n\nwrote {results_dir / "core.md"} in {elapsed:.0f} s')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,584 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The pinhole camera model: intrinsics, distortion coefficients, rectification, field of view.
+
+Conventions: see ``pose_tools.core.camera``. ``CameraModel`` is immutable and validated on
+construction; projection lives in ``pose_tools.core.projection`` and the extrinsics helpers
+in ``pose_tools.core.camera_pose``.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from ._validation import format_values
+
+__all__ = [
+    'DISTORTION_COEFFICIENTS',
+    'MAX_UNDISTORT_ITERATIONS',
+    'R_BODY_OPTICAL',
+    'UNDISTORT_TOLERANCE',
+    'CameraModel',
+    'camera_from_camera_info_fields',
+    'camera_from_intrinsics',
+    'field_of_view',
+    'field_of_view_from_mm',
+    'focal_length_mm_from_pixels',
+    'focal_length_pixels_from_mm',
+    'ifov',
+    'ifov_approximate',
+]
+
+#: Coefficient names of each distortion model, in CameraInfo ``d`` order.
+DISTORTION_COEFFICIENTS = {
+    'none': (),
+    'plumb_bob': ('k1', 'k2', 'p1', 'p2', 'k3'),
+    'rational_polynomial': ('k1', 'k2', 'p1', 'p2', 'k3', 'k4', 'k5', 'k6'),
+    'equidistant': ('k1', 'k2', 'k3', 'k4'),
+}
+
+#: Undistortion stops when the update in normalized coordinates is below this.
+UNDISTORT_TOLERANCE = 1e-12
+#: Undistortion gives up (NaN, reported) after this many iterations.
+MAX_UNDISTORT_ITERATIONS = 100
+
+#: Rotation taking optical-frame vectors (z forward, x right, y down) into the REP 103 body
+#: frame (x forward, y left, z up): ``v_body = R_BODY_OPTICAL @ v_optical``.
+R_BODY_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+R_BODY_OPTICAL.setflags(write=False)
+
+_ROTATION_TOLERANCE = 1e-6  # CONVENTIONS: max|R^T R - I| for rigid transforms
+_RECTIFICATION_TOLERANCE = 1e-5  # calibration files often print R with 6 decimals
+_EXACT_TOLERANCE = 1e-9  # structural zeros and ones of K, P and homogeneous rows
+
+
+def _matrix(value, name, shape):
+    """Return value as a fresh finite float64 matrix of shape, also accepting it flattened."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
+    if arr.shape == (shape[0] * shape[1],):
+        arr = arr.reshape(shape)
+    if arr.shape != shape:
+        raise ValueError(f'{name}: expected shape {shape} or ({shape[0] * shape[1]},), '
+                         f'got shape {arr.shape}')
+    if not np.isfinite(arr).all():
+        raise ValueError(f'{name} is not finite ({format_values(arr)})')
+    return arr
+
+
+def _check_rotation(rotation, name, tolerance):
+    """Raise ValueError unless rotation is a proper rotation within tolerance."""
+    error = float(np.max(np.abs(rotation.T @ rotation - np.eye(3))))
+    if error > tolerance:
+        raise ValueError(f'{name} is not a rotation (max|R^T R - I| = {error:.3g} > '
+                         f'{tolerance:g})')
+    det = float(np.linalg.det(rotation))
+    if det <= 0.0:
+        raise ValueError(f'{name} is not a rotation (det = {det:.6g}, a reflection)')
+
+
+def _positive_int(value, name):
+    """Return value as a positive int or raise ValueError naming it."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f'{name} must be a positive integer, got {value!r}')
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a positive integer, got {value!r}') from None
+    if not math.isfinite(number) or number != int(number) or number <= 0:
+        raise ValueError(f'{name} must be a positive integer, got {value!r}')
+    return int(number)
+
+
+def _positive_float(value, name):
+    """Return value as a positive finite float or raise ValueError naming it."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a positive number, got {value!r}') from None
+    if not math.isfinite(number) or number <= 0.0:
+        raise ValueError(f'{name} must be a positive finite number, got {value!r}')
+    return number
+
+
+def _distortion_coefficients(model, coefficients):
+    """Return (model, D) normalized and checked; see CameraModel."""
+    if model is None or model == '':
+        model = 'none'
+    if not isinstance(model, str) or model not in DISTORTION_COEFFICIENTS:
+        known = ', '.join(repr(m) for m in DISTORTION_COEFFICIENTS)
+        raise ValueError(f'distortion_model: unknown model {model!r}; expected one of {known}')
+    try:
+        coeffs = np.array(coefficients, dtype=np.float64).ravel()
+    except (TypeError, ValueError) as err:
+        raise ValueError(f'D: cannot be read as numbers ({err})') from None
+    if not np.isfinite(coeffs).all():
+        raise ValueError(f'D is not finite ({format_values(coeffs)})')
+    names = DISTORTION_COEFFICIENTS[model]
+    if model == 'none':
+        if np.any(coeffs != 0.0):
+            raise ValueError(f"D: distortion_model 'none' takes no coefficients, got "
+                             f'{format_values(coeffs)}')
+        return model, np.zeros(0)
+    if coeffs.size == 0:
+        return model, np.zeros(len(names))
+    if coeffs.size != len(names):
+        raise ValueError(f'D: distortion_model {model!r} needs {len(names)} coefficients '
+                         f'({", ".join(names)}), got {coeffs.size}')
+    return model, coeffs
+
+
+@dataclass(frozen=True, eq=False)
+class CameraModel:
+    """
+    Immutable pinhole camera with lens distortion and rectification.
+
+    Build it with ``camera_from_intrinsics`` or ``camera_from_camera_info_fields``; direct
+    construction validates and normalizes the same way.
+
+    Attributes
+    ----------
+    K : ndarray, shape (3, 3)
+        ``[[fx, skew, cx], [0, fy, cy], [0, 0, 1]]`` in pixels; fx, fy > 0. All zero (an
+        uncalibrated camera) is rejected. A flat (9,) CameraInfo ``k`` is accepted.
+    width, height : int
+        Image size in pixels (> 0).
+    distortion_model : str
+        ``'plumb_bob'``, ``'rational_polynomial'``, ``'equidistant'`` or ``'none'`` (``''``
+        and None become ``'none'``).
+    D : ndarray, shape (0,), (4,), (5,) or (8,)
+        Coefficients in CameraInfo order (see ``DISTORTION_COEFFICIENTS``). Empty with a named
+        model means all zeros; any other wrong length is rejected.
+    R : ndarray, shape (3, 3)
+        Rectification rotation (camera frame to rectified frame). None or all zero means the
+        identity. Must be a rotation within 1e-5.
+    P : ndarray, shape (3, 4)
+        Rectified projection ``[[fx', s', cx', Tx], [0, fy', cy', Ty], [0, 0, 1, 0]]``. None or
+        all zero means ``[K | 0]``.
+
+    Raises
+    ------
+    ValueError
+        Naming the field: non-finite or non-positive fx/fy, a K that is not upper triangular
+        with ``K[2][2] = 1`` (this covers a singular K), a bad width or height, an unknown
+        model, a wrong coefficient count, a non-rotation R or a malformed P.
+
+    """
+
+    K: np.ndarray
+    width: int
+    height: int
+    distortion_model: str = 'none'
+    D: np.ndarray = ()
+    R: np.ndarray = None
+    P: np.ndarray = None
+
+    def __post_init__(self):
+        """Validate and normalize every field (arrays become read-only float64 copies)."""
+        k_matrix = _matrix(self.K, 'K', (3, 3))
+        if not np.any(k_matrix):
+            raise ValueError('K is all zero (an uncalibrated camera)')
+        for label, value in (('fx', k_matrix[0, 0]), ('fy', k_matrix[1, 1])):
+            if not value > 0.0:
+                raise ValueError(f'K: {label} must be positive, got {value:.6g}')
+        structure = np.array([k_matrix[1, 0], k_matrix[2, 0], k_matrix[2, 1],
+                              k_matrix[2, 2] - 1.0])
+        if np.any(np.abs(structure) > _EXACT_TOLERANCE):
+            raise ValueError('K: expected [[fx, skew, cx], [0, fy, cy], [0, 0, 1]], got '
+                             f'{format_values(k_matrix)}')
+        width = _positive_int(self.width, 'width')
+        height = _positive_int(self.height, 'height')
+        model, d_coeffs = _distortion_coefficients(self.distortion_model, self.D)
+
+        if self.R is None:
+            r_matrix = np.eye(3)
+        else:
+            r_matrix = _matrix(self.R, 'R', (3, 3))
+            if not np.any(r_matrix):
+                r_matrix = np.eye(3)
+            _check_rotation(r_matrix, 'R', _RECTIFICATION_TOLERANCE)
+
+        if self.P is None:
+            p_matrix = np.zeros((3, 4))
+        else:
+            p_matrix = _matrix(self.P, 'P', (3, 4))
+        if not np.any(p_matrix):
+            p_matrix = np.hstack([k_matrix, np.zeros((3, 1))])
+        for label, value in (("fx'", p_matrix[0, 0]), ("fy'", p_matrix[1, 1])):
+            if not value > 0.0:
+                raise ValueError(f'P: {label} must be positive, got {value:.6g}')
+        structure = np.array([p_matrix[1, 0], p_matrix[2, 0], p_matrix[2, 1],
+                              p_matrix[2, 2] - 1.0, p_matrix[2, 3]])
+        if np.any(np.abs(structure) > _EXACT_TOLERANCE):
+            raise ValueError("P: expected [[fx', s', cx', Tx], [0, fy', cy', Ty], [0, 0, 1, 0]]"
+                             f', got {format_values(p_matrix)}')
+
+        for arr in (k_matrix, d_coeffs, r_matrix, p_matrix):
+            arr.setflags(write=False)
+        for field, value in (('K', k_matrix), ('width', width), ('height', height),
+                             ('distortion_model', model), ('D', d_coeffs), ('R', r_matrix),
+                             ('P', p_matrix)):
+            object.__setattr__(self, field, value)
+
+    def __eq__(self, other):
+        """Compare all fields exactly."""
+        if not isinstance(other, CameraModel):
+            return NotImplemented
+        return (self.width == other.width and self.height == other.height
+                and self.distortion_model == other.distortion_model
+                and all(np.array_equal(a, b) for a, b in zip(
+                    (self.K, self.D, self.R, self.P), (other.K, other.D, other.R, other.P))))
+
+    def __hash__(self):
+        """Hash all fields (consistent with __eq__)."""
+        return hash((self.width, self.height, self.distortion_model, self.K.tobytes(),
+                     self.D.tobytes(), self.R.tobytes(), self.P.tobytes()))
+
+    @property
+    def fx(self):
+        """Focal length along x in pixels, K[0][0]."""
+        return float(self.K[0, 0])
+
+    @property
+    def fy(self):
+        """Focal length along y in pixels, K[1][1]."""
+        return float(self.K[1, 1])
+
+    @property
+    def cx(self):
+        """Principal point u in pixels, K[0][2]."""
+        return float(self.K[0, 2])
+
+    @property
+    def cy(self):
+        """Principal point v in pixels, K[1][2]."""
+        return float(self.K[1, 2])
+
+    @property
+    def skew(self):
+        """Skew K[0][1] in pixels (u = fx x + skew y + cx)."""
+        return float(self.K[0, 1])
+
+    @property
+    def has_distortion(self):
+        """Tell whether the lens map differs from a pinhole (equidistant always does)."""
+        return self.distortion_model == 'equidistant' or bool(np.any(self.D))
+
+
+def camera_from_intrinsics(fx, fy, cx, cy, width, height, skew=0.0, distortion_model='plumb_bob',
+                           d=()):
+    """
+    Build a CameraModel from focal lengths, principal point and image size.
+
+    Parameters
+    ----------
+    fx, fy : float
+        Focal lengths in pixels (> 0, finite).
+    cx, cy : float
+        Principal point in pixels (finite; may lie outside the image).
+    width, height : int
+        Image size in pixels (> 0).
+    skew : float, optional
+        K[0][1] in pixels.
+    distortion_model : str, optional
+        See CameraModel; the default ``'plumb_bob'`` with an empty ``d`` is distortion free.
+    d : array-like, optional
+        Distortion coefficients in CameraInfo order; empty means all zeros.
+
+    Returns
+    -------
+    camera : CameraModel
+        With ``R = I`` and ``P = [K | 0]``.
+
+    Raises
+    ------
+    ValueError
+        Naming the bad field (see CameraModel).
+
+    """
+    fx = _positive_float(fx, 'fx')
+    fy = _positive_float(fy, 'fy')
+    for label, value in (('cx', cx), ('cy', cy), ('skew', skew)):
+        try:
+            ok = math.isfinite(float(value))
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise ValueError(f'{label} must be a finite number, got {value!r}')
+    k_matrix = np.array([[fx, float(skew), float(cx)], [0.0, fy, float(cy)], [0.0, 0.0, 1.0]])
+    return CameraModel(K=k_matrix, width=width, height=height,
+                       distortion_model=distortion_model, D=d)
+
+
+def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, binning_x=0,
+                                   binning_y=0, roi=None):
+    """
+    Build the CameraModel of the published image from sensor_msgs/CameraInfo fields.
+
+    ROI and binning are applied as ``image_geometry`` does: the ROI offset is subtracted from
+    cx, cy (in K and P), then rows 0 and 1 of K and P are divided by binning_x and binning_y
+    (fx, skew, cx, Tx and fy, cy, Ty). The size becomes the ROI size (or the full size) divided
+    by the binning, rounded down. Like ``image_geometry`` this uses ``cx / binning`` rather
+    than the pixel-centre exact ``(cx + 0.5) / binning - 0.5``.
+
+    Parameters
+    ----------
+    k : array-like, shape (9,) or (3, 3)
+        Full-resolution intrinsics; all zero (uncalibrated) is rejected.
+    d : array-like
+        Distortion coefficients; empty means all zeros for a named model.
+    r : array-like, shape (9,) or (3, 3)
+        Rectification rotation; all zero means the identity.
+    p : array-like, shape (12,) or (3, 4)
+        Rectified projection; all zero means ``[K | 0]`` (after ROI and binning).
+    distortion_model : str
+        CameraInfo ``distortion_model`` (``''`` means none).
+    width, height : int
+        Full calibrated resolution in pixels.
+    binning_x, binning_y : int, optional
+        Binning factors; 0 (the CameraInfo default) means 1.
+    roi : sequence or None, optional
+        ``(x_offset, y_offset, roi_height, roi_width[, do_rectify])`` in sensor_msgs/
+        RegionOfInterest order, full-resolution pixels; None or all zero means the full image.
+        ``do_rectify`` is accepted and not used.
+
+    Returns
+    -------
+    camera : CameraModel
+        The model of the image as published (ROI cropped and binned).
+
+    Raises
+    ------
+    ValueError
+        Naming the field: see CameraModel, plus negative binning or an ROI outside the image.
+
+    """
+    k_matrix = _matrix(k, 'K', (3, 3))
+    if not np.any(k_matrix):
+        raise ValueError('K is all zero (an uncalibrated camera)')
+    p_matrix = _matrix(p, 'P', (3, 4))
+    if not np.any(p_matrix):
+        p_matrix = np.hstack([k_matrix, np.zeros((3, 1))])
+    width = _positive_int(width, 'width')
+    height = _positive_int(height, 'height')
+    factors = []
+    for label, value in (('binning_x', binning_x), ('binning_y', binning_y)):
+        factors.append(1 if value == 0 else _positive_int(value, label))
+    bin_x, bin_y = factors
+
+    if roi is None:
+        roi = (0, 0, 0, 0)
+    roi = tuple(roi)
+    if len(roi) not in (4, 5):
+        raise ValueError('roi: expected (x_offset, y_offset, height, width[, do_rectify]), got '
+                         f'{len(roi)} values')
+    try:
+        x_off, y_off, roi_h, roi_w = (int(v) for v in roi[:4])
+        ok = min(x_off, y_off, roi_h, roi_w) >= 0 and roi[:4] == (x_off, y_off, roi_h, roi_w)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise ValueError(f'roi: offsets and size must be non-negative integers, got {roi[:4]}')
+    if roi_h == 0 and roi_w == 0 and x_off == 0 and y_off == 0:
+        roi_w, roi_h = width, height
+    if roi_w == 0 or roi_h == 0 or x_off + roi_w > width or y_off + roi_h > height:
+        raise ValueError(f'roi: x_offset={x_off}, y_offset={y_off}, height={roi_h}, '
+                         f'width={roi_w} does not fit in the {width} x {height} image')
+
+    for matrix in (k_matrix, p_matrix):
+        matrix[0, 2] -= x_off
+        matrix[1, 2] -= y_off
+        matrix[0] /= bin_x
+        matrix[1] /= bin_y
+    out_width, out_height = roi_w // bin_x, roi_h // bin_y
+    if out_width == 0 or out_height == 0:
+        raise ValueError(f'binning_x={bin_x}, binning_y={bin_y} leave no pixels of the '
+                         f'{roi_w} x {roi_h} image')
+    return CameraModel(K=k_matrix, width=out_width, height=out_height,
+                       distortion_model=distortion_model, D=d, R=r, P=p_matrix)
+
+
+def focal_length_mm_from_pixels(f_px, pixel_pitch_mm):
+    """
+    Convert a focal length from pixels to millimetres: ``f_mm = f_px * pixel_pitch_mm``.
+
+    Parameters
+    ----------
+    f_px : float or array-like
+        Focal length(s) in pixels (> 0).
+    pixel_pitch_mm : float or array-like
+        Physical pixel size on the sensor in mm (> 0), broadcast against f_px.
+
+    Returns
+    -------
+    f_mm : float or ndarray
+        Focal length(s) in mm.
+
+    """
+    f_px = _positive_array(f_px, 'f_px')
+    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
+    return _scalar_or_array(f_px * pitch)
+
+
+def focal_length_pixels_from_mm(f_mm, pixel_pitch_mm):
+    """
+    Convert a focal length from millimetres to pixels: ``f_px = f_mm / pixel_pitch_mm``.
+
+    Parameters
+    ----------
+    f_mm : float or array-like
+        Focal length(s) in mm (> 0).
+    pixel_pitch_mm : float or array-like
+        Physical pixel size on the sensor in mm (> 0), broadcast against f_mm.
+
+    Returns
+    -------
+    f_px : float or ndarray
+        Focal length(s) in pixels.
+
+    """
+    f_mm = _positive_array(f_mm, 'f_mm')
+    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
+    return _scalar_or_array(f_mm / pitch)
+
+
+def _positive_array(value, name):
+    """Return value as a float64 array of positive finite numbers or raise ValueError."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
+    if not (np.isfinite(arr).all() and (arr > 0).all()):
+        raise ValueError(f'{name} must be positive and finite, got {format_values(arr)}')
+    return arr
+
+
+def _scalar_or_array(arr):
+    """Return a Python float for 0-d arrays, else the array."""
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def _intrinsics(camera, rectified):
+    """Return (fx, fy, cx, cy) of K, or of P when rectified."""
+    _check_camera(camera)
+    matrix = camera.P if rectified else camera.K
+    return (float(matrix[0, 0]), float(matrix[1, 1]), float(matrix[0, 2]),
+            float(matrix[1, 2]))
+
+
+def field_of_view(camera, rectified=False):
+    """
+    Compute the horizontal and vertical field of view from the pinhole intrinsics.
+
+    Uses the image edges of ``calibrationMatrixValues`` (u = 0 and u = width), so the two
+    half-angles differ when the principal point is off centre:
+    ``fov_x = atan(cx / fx) + atan((width - cx) / fx)``, likewise for y. Distortion and skew
+    are ignored.
+
+    Parameters
+    ----------
+    camera : CameraModel
+        The camera.
+    rectified : bool, optional
+        Use P (the rectified image) instead of K.
+
+    Returns
+    -------
+    fov_x, fov_y : float
+        Field of view in radians.
+
+    """
+    fx, fy, cx, cy = _intrinsics(camera, rectified)
+    fov_x = math.atan2(cx, fx) + math.atan2(camera.width - cx, fx)
+    fov_y = math.atan2(cy, fy) + math.atan2(camera.height - cy, fy)
+    return fov_x, fov_y
+
+
+def field_of_view_from_mm(f_mm, sensor_mm):
+    """
+    Compute the field of view from a focal length and sensor size in mm (centred lens).
+
+    ``fov = 2 atan(sensor_mm / (2 f_mm))`` (ERRATA 3.1: the sensor size in mm, not pixels).
+
+    Parameters
+    ----------
+    f_mm : float or array-like
+        Focal length(s) in mm (> 0).
+    sensor_mm : float or array-like
+        Sensor width and/or height in mm (> 0), broadcast against f_mm.
+
+    Returns
+    -------
+    fov : float or ndarray
+        Field of view in radians.
+
+    """
+    f_mm = _positive_array(f_mm, 'f_mm')
+    sensor = _positive_array(sensor_mm, 'sensor_mm')
+    return _scalar_or_array(2.0 * np.arctan(sensor / (2.0 * f_mm)))
+
+
+def ifov(camera, rectified=False):
+    """
+    Compute the exact angle subtended by the pixel at the principal point.
+
+    ``ifov = 2 atan(0.5 / f)``. Off-centre pixels subtend less (``atan`` differences), most
+    visibly on wide lenses; ``ifov_approximate`` gives the notes' ``fov / pixels``.
+
+    Parameters
+    ----------
+    camera : CameraModel
+        The camera.
+    rectified : bool, optional
+        Use P instead of K.
+
+    Returns
+    -------
+    ifov_x, ifov_y : float
+        Angles in radians.
+
+    """
+    fx, fy, _, _ = _intrinsics(camera, rectified)
+    return 2.0 * math.atan(0.5 / fx), 2.0 * math.atan(0.5 / fy)
+
+
+def ifov_approximate(camera, rectified=False):
+    """
+    Compute the mean angle per pixel, ``fov / pixels`` (the notes' approximation).
+
+    Parameters
+    ----------
+    camera : CameraModel
+        The camera.
+    rectified : bool, optional
+        Use P instead of K.
+
+    Returns
+    -------
+    ifov_x, ifov_y : float
+        ``fov_x / width`` and ``fov_y / height`` in radians.
+
+    """
+    fov_x, fov_y = field_of_view(camera, rectified)
+    return fov_x / camera.width, fov_y / camera.height
+
+
+def _check_camera(camera):
+    if not isinstance(camera, CameraModel):
+        raise TypeError(f'camera: expected a CameraModel, got {type(camera).__name__}')
