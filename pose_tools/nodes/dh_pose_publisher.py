@@ -135,19 +135,15 @@ class Outputs:
                 for parent, child in zip(names, names[1:])])
 
 
-def relative_frames(q_xyzw, t):
+def with_relative_frames(frames):
     """
-    Return each frame relative to the one before it (the first relative to the base).
+    Return ``frames`` followed by each frame relative to the one before it.
 
-    ``q_xyzw`` (n, 4) and ``t`` (n, 3) are the frames in the base frame; the result is lists
-    of xyzw quaternions and translations of frame i in frame i-1, as TF wants them.
+    ``frames`` (n, 4, 4) are poses in the base frame; frame i relative to frame i-1 (the first
+    relative to the base) is what TF wants. One array lets one conversion serve both.
     """
-    parents_q = np.vstack([[0.0, 0.0, 0.0, 1.0], q_xyzw[:-1]])
-    parents_t = np.vstack([[0.0, 0.0, 0.0], t[:-1]])
-    inverse = core.quaternion_conjugate(parents_q)
-    q_rel = core.quaternion_multiply(inverse, q_xyzw)
-    t_rel = core.rotate_vectors(inverse, t - parents_t)
-    return q_rel.tolist(), t_rel.tolist()
+    parents = np.concatenate([np.eye(4)[np.newaxis], frames[:-1]])
+    return np.concatenate([frames, core.invert_transform(parents) @ frames])
 
 
 def stamp_is_zero(stamp):
@@ -331,9 +327,12 @@ class DHPosePublisher(rclpy.node.Node):
     def _publish_state(self, frames, stamp, now):
         """Publish the outputs of one joint state, reusing the messages of ``self._out``."""
         values, out = self.config.values, self._out
-        quaternions, translations = quaternions_translations(frames)
+        publish_tf = values['publish_tf'] and self.tf_pub is not None and len(frames) > 1
+        quaternions, translations = quaternions_translations(
+            with_relative_frames(frames) if publish_tf else frames)
+        count = len(frames)
         out.pose.header.stamp = stamp
-        write_pose(out.pose.pose, quaternions[-1], translations[-1])
+        write_pose(out.pose.pose, quaternions[count - 1], translations[count - 1])
         self.pose_pub.publish(out.pose)
         self._stats['published'] += 1
         if len(frames) == 1:
@@ -343,9 +342,9 @@ class DHPosePublisher(rclpy.node.Node):
             for pose, q, t in zip(out.links.poses, quaternions, translations):
                 write_pose(pose, q, t)
             self.links_pub.publish(out.links)
-        if values['publish_tf'] and self.tf_pub is not None:
-            q_rel, t_rel = relative_frames(np.array(quaternions), np.array(translations))
-            for transform, q, t in zip(out.tf.transforms, q_rel, t_rel):
+        if publish_tf:
+            for transform, q, t in zip(out.tf.transforms, quaternions[count:],
+                                       translations[count:]):
                 transform.header.stamp = stamp
                 write_transform(transform.transform, q, t)
             self.tf_pub.publish(out.tf)
