@@ -43,18 +43,29 @@ ROOT = HERE.parent
 
 # Full run and --quick (a smoke run of the same code on small sizes).
 SIZES = {
-    'full': dict(batch=1_000_000, loop=10_000, repeats=7, fk_batch=100_000, cam=1_000_000,
-                 backproject=100_000, links=(2, 4, 6, 8, 10, 15, 20, 25, 30),
-                 fk_scaling_batch=10_000, fk_loop=2_000, projection=(10, 100, 1_000, 10_000,
-                                                                    100_000, 1_000_000,
-                                                                    10_000_000)),
-    'quick': dict(batch=5_000, loop=200, repeats=3, fk_batch=2_000, cam=5_000, backproject=500,
-                  links=(2, 6), fk_scaling_batch=200, fk_loop=50, projection=(10, 1_000)),
+    'full': {'batch': 1_000_000, 'loop': 10_000, 'repeats': 9, 'fk_batch': 100_000,
+             'cam': 1_000_000, 'backproject': 100_000, 'links': (2, 4, 6, 8, 10, 15, 20, 25, 30),
+             'fk_scaling_batch': 10_000, 'fk_loop': 2_000,
+             'projection': (10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000)},
+    'quick': {'batch': 5_000, 'loop': 200, 'repeats': 3, 'fk_batch': 2_000, 'cam': 5_000,
+              'backproject': 500, 'links': (2, 6), 'fk_scaling_batch': 200, 'fk_loop': 50,
+              'projection': (10, 1_000)},
 }
 PROJECTION_CHUNK = 1_000_000  # larger N is timed as chunks of this many points (memory)
 CV2_MAX_REPEATED = 1_000_000  # cv2 above this N runs once (it takes seconds)
 
 EXPLANATIONS = {
+    'batch quaternion -> matrix': (
+        'Blocks of 8192 items keep the temporaries in cache and a scratch + one transposing '
+        'copy writes the (N, 3, 3) output; what remains is ~24 numpy passes of the formula '
+        'and the first touch of the 72 MB result, which scipy pays too. The ratio sits near '
+        "0.85-1.0 and moves with the machine's noise."),
+    'projection pinhole': (
+        'About 16 numpy passes per block of 16384 points (depth copy, reciprocal, two '
+        'multiplies and adds per pixel coordinate, 7 comparisons for in_image) plus the '
+        'first touch of 26 MB of fresh output; ~9 ns/point in an isolated run, 10-11 in '
+        'the full run after the other sections have churned memory (transparent huge '
+        'pages with direct compaction). At 10,000-100,000 points it is ~5.5 ns/point.'),
     'single q -> m': (
         'Per call: reading the input (~0.2 us), 24 float operations of the shared formula '
         '(~0.3 us) and creating the (3, 3) result with np.array + reshape (~0.5 us on this '
@@ -62,11 +73,11 @@ EXPLANATIONS = {
         'formula stays in one place (_rotation_base.matrix_entries).'),
     'single m -> q': (
         'The matrix is validated exactly as in batches (max|R^T R - I| from 6 dot products '
-        'and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd\'s method; the '
+        "and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd's method; the "
         'validation is part of the documented semantics and cannot be skipped.'),
     'single q -> Euler': (
         'The six arctan2 of the principal and alternative solutions go through one numpy '
-        'call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy\'s AVX-512 '
+        "call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy's AVX-512 "
         'arctan2 differs from math.atan2 in the last bit for ~7% of inputs, and the tests '
         'require a single item to equal its batch row bitwise. With math.atan2 the call '
         'takes ~0.4 us less but single and batch results would differ by 1 ulp.'),
@@ -299,8 +310,8 @@ def kinematics(core, rtb, sizes, report):
 
 
 def random_chain(core, links, rng):
-    return core.DHChain(a=rng.uniform(-0.5, 0.5, links), alpha=rng.uniform(-math.pi, math.pi,
-                                                                            links),
+    return core.DHChain(a=rng.uniform(-0.5, 0.5, links),
+                        alpha=rng.uniform(-math.pi, math.pi, links),
                         d=rng.uniform(-0.5, 0.5, links), theta=rng.uniform(-1, 1, links),
                         joint_types=['revolute'] * links)
 
@@ -332,7 +343,7 @@ def fk_scaling(core, rtb, sizes, report):
 # --------------------------------------------------------------------------- camera
 
 def cameras(core):
-    kwargs = dict(fx=600.0, fy=590.0, cx=320.0, cy=240.0, width=640, height=480)
+    kwargs = {'fx': 600.0, 'fy': 590.0, 'cx': 320.0, 'cy': 240.0, 'width': 640, 'height': 480}
     return {
         'pinhole': core.camera_from_intrinsics(**kwargs, distortion_model='none'),
         'plumb_bob': core.camera_from_intrinsics(**kwargs, d=[-0.2, 0.05, 1e-3, -1e-3, 0.01]),
@@ -423,8 +434,8 @@ def camera_section(core, cv2, sizes, report):
                + f'\n\nBack-projection to unit rays with undistortion, N = {pixels_count:,} '
                'pixels: ours `backproject_pixels(camera, uv)` (Newton to 1e-12, at most 100 '
                'iterations) vs `cv2.undistortPoints` with the same criteria '
-               '(`cv2.fisheye.undistortPoints` for equidistant, whose epsilon is on the angle); the '
-               'difference is in normalized coordinates.\n\n'
+               '(`cv2.fisheye.undistortPoints` for equidistant, whose epsilon is on the angle); '
+               'the difference is in normalized coordinates.\n\n'
                + table(('model', 'ours (ns/pixel)', 'cv2 (ns/pixel)', 'ratio',
                         'max |diff|'), back_rows))
 

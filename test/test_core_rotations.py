@@ -921,3 +921,93 @@ def test_public_names():
     for name in rot.__all__:
         assert callable(getattr(rot, name)) or name in ('EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE')
     assert set(rot.EULER_SEQUENCES) == {seq for seq, _ in SPELLINGS[:12]}
+
+
+# ------------------------------------------------------------------ fast paths and blocks
+
+def _fast_path_calls():
+    return [
+        (rot.matrix_from_quaternion, 'q'),
+        (rot.quaternion_from_matrix, 'R'),
+        (lambda q: rot.euler_from_quaternion(q, 'xyz'), 'q'),
+        (lambda q: rot.euler_from_quaternion(q, 'rzyz', degrees=True), 'q'),
+        (lambda q: rot.euler_from_quaternion(q, 'XZY'), 'q'),
+        (lambda angles: rot.quaternion_from_euler(angles, 'ZYX'), 'angles'),
+        (lambda angles: rot.quaternion_from_euler(angles, 'xzx', degrees=True), 'angles'),
+    ]
+
+
+def test_float_fast_paths_equal_batch_rows_for_arrays_lists_and_tuples():
+    """One item as a float64 array, list or tuple gives its batch row bit for bit."""
+    generator = rng()
+    q = generator.normal(size=(40, 4))
+    q[:4, 3] = 0.0  # w == 0: the canonical sign rule
+    q[4:8] *= 1e-3  # not unit
+    R = Rotation.from_quat(q).as_matrix()
+    angles = generator.uniform(-4, 4, size=(40, 3))
+    inputs = {'q': q, 'R': R, 'angles': angles}
+    for func, kind in _fast_path_calls():
+        batch = inputs[kind]
+        out = func(batch)
+        for index in range(len(batch)):
+            item = batch[index]
+            for form in (item, item.tolist(), tuple(map(tuple, item)) if item.ndim == 2
+                         else tuple(item.tolist())):
+                single = func(form)
+                for mine, row in zip(single if isinstance(single, tuple) else (single,),
+                                     out if isinstance(out, tuple) else (out,)):
+                    np.testing.assert_array_equal(mine, row[index])
+
+
+def test_batches_do_not_depend_on_block_boundaries():
+    q = rng().normal(size=(20000, 4))
+    for func in (rot.matrix_from_quaternion, lambda x: rot.euler_from_quaternion(x, 'zyz')[1],
+                 rot.rotation_vector_from_quaternion):
+        whole = func(q)
+        np.testing.assert_array_equal(np.concatenate([func(q[:8191]), func(q[8191:])]), whole)
+
+
+def test_huge_and_tiny_quaternions_in_a_batch():
+    """Rescaled by powers of two, they give the rotation of their direction, silently."""
+    unit = rng().normal(size=(3, 4))
+    unit /= np.linalg.norm(unit, axis=1)[:, None]
+    q = np.concatenate([unit, unit * 1e200, unit * 1e-200])
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        R = rot.matrix_from_quaternion(q)
+        angles = rot.euler_from_quaternion(q, 'xyz')[0]
+        rotvecs = rot.rotation_vector_from_quaternion(q)
+    for block in (R, angles, rotvecs):
+        np.testing.assert_allclose(block[3:6], block[:3], atol=1e-15)
+        np.testing.assert_allclose(block[6:], block[:3], atol=1e-15)
+    np.testing.assert_array_equal(rot.matrix_from_quaternion(q[4]), R[4])
+
+
+def test_outer_angles_that_round_to_minus_pi_are_wrapped():
+    """arctan2(-tiny, -1) rounds to -pi; both solutions must stay in (-pi, pi]."""
+    for angles in ([2.3e-46, 2.3e-46, 2.3e-46], [-math.pi, 1e-30, -1e-30]):
+        q = rot.quaternion_from_euler(angles, 'xyz')
+        single = rot.euler_from_quaternion(q, 'xyz')
+        batch = rot.euler_from_quaternion(np.stack([q, q]), 'xyz')
+        for solution, rows in zip(single[:2], batch[:2]):
+            assert ((solution > -math.pi) & (solution <= math.pi)).all(), solution
+            np.testing.assert_array_equal(rows[0], solution)
+
+
+def test_fast_path_errors_are_the_batch_errors():
+    for bad, pattern in (([0.0, float('nan'), 0.0, 1.0], 'q_xyzw is not finite'),
+                         ([0.0, 0.0, 0.0, 0.0], 'q_xyzw is zero'),
+                         ((0.0, 0.0, 0.0, 1e-300), None)):
+        for func in (rot.matrix_from_quaternion, lambda x: rot.euler_from_quaternion(x, 'xyz')):
+            if pattern is None:
+                func(bad)  # tiny but valid
+                continue
+            with pytest.raises(ValueError, match=f'^{pattern}'):
+                func(bad)
+    with pytest.raises(ValueError, match='^R is a reflection'):
+        rot.quaternion_from_matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+    with pytest.raises(ValueError, match='tolerance must be'):
+        rot.quaternion_from_matrix(np.eye(3), tolerance=-1.0)
+    # Integer input takes the general path and gives the same values.
+    np.testing.assert_array_equal(rot.matrix_from_quaternion([0, 0, 1, 1]),
+                                  rot.matrix_from_quaternion([0.0, 0.0, 1.0, 1.0]))

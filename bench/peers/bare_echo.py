@@ -21,15 +21,12 @@ position: the cost of receiving and publishing without any kinematics.
 """
 
 from geometry_msgs.msg import PoseStamped
-import rclpy
-from rclpy.executors import ExternalShutdownException
+from peer_main import run
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 
 
-def main():
-    rclpy.init()
-    node = rclpy.create_node('bare_echo')
+def setup(node):
     publisher = node.create_publisher(PoseStamped, 'end_effector_pose', 10)
 
     def echo(msg):
@@ -39,14 +36,11 @@ def main():
         pose.pose.orientation.w = 1.0
         publisher.publish(pose)
 
-    node.create_subscription(JointState, 'joint_states', echo, QoSProfile(depth=100))
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node.create_subscription(JointState, 'joint_states', echo, QoSProfile(depth=1000))
+
+
+def main():
+    run('bare_echo', setup)
 
 
 if __name__ == '__main__':

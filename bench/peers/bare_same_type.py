@@ -21,9 +21,8 @@ rclpy is measured alone: pose_tools' latency minus this is the cost of its compu
 """
 
 from geometry_msgs.msg import Quaternion, Vector3
+from peer_main import run
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
-import rclpy
-from rclpy.executors import ExternalShutdownException
 
 
 def convert(request, response):
@@ -61,19 +60,14 @@ def project(request, response):
     return response
 
 
-def main():
-    rclpy.init()
-    node = rclpy.create_node('bare_same_type')
+def setup(node):
     node.create_service(ConvertRotation, 'convert_rotation', convert)
     node.create_service(ComputeForwardKinematics, 'compute_fk', compute_fk)
     node.create_service(ProjectPoints, 'project_points', project)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+
+
+def main():
+    run('bare_same_type', setup)
 
 
 if __name__ == '__main__':

@@ -14,27 +14,17 @@
 
 """Benchmark peer: the barest rclpy service, ``std_srvs/Trigger`` answering at once."""
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
+from peer_main import run
 from std_srvs.srv import Trigger
 
 
+def answer(request, response):
+    response.success = True
+    return response
+
+
 def main():
-    rclpy.init()
-    node = rclpy.create_node('bare_trigger')
-
-    def answer(request, response):
-        response.success = True
-        return response
-
-    node.create_service(Trigger, 'trigger', answer)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run('bare_trigger', lambda node: node.create_service(Trigger, 'trigger', answer))
 
 
 if __name__ == '__main__':

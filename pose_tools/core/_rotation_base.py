@@ -39,8 +39,8 @@ import numpy as np
 
 from ._validation import as_batch, first_bad, format_values, item_prefix
 
-#: Items per block of the batch loops (a (16, BLOCK) float64 scratch is 512 KiB).
-BLOCK = 4096
+#: Items per block of the batch loops (one float64 row of a block is 64 KiB).
+BLOCK = 8192
 DEFAULT_TOLERANCE = 1e-6
 # Squared norms outside this range could have under- or overflowed: rescale or reject.
 SAFE_LOW = 1e-280
@@ -247,7 +247,7 @@ def canonicalize(q):
         first = vec[np.argmax(vec != 0.0, axis=0), np.arange(vec.shape[1])]
         flip[zero_w] = first < 0.0
     if flip.any():
-        q *= np.where(flip, -1.0, 1.0)
+        np.negative(q, out=q, where=flip)
     q += 0.0  # turn -0.0 into 0.0
     return q
 

@@ -189,16 +189,29 @@ def axis_angle_from_matrix(R, degrees=False, tolerance=rb.DEFAULT_TOLERANCE):
 # --------------------------------------------------------------------------- rotation vectors
 
 def _quaternion_rows_from_rotvec(x, y, z):
-    """Return canonical unit quaternions (4, b) of rotation vectors given as 3 rows."""
+    """
+    Return canonical unit quaternions (4, b) of rotation vectors given as 3 rows.
+
+    ``sin(angle/2)`` and ``cos(angle/2)`` come from one tangent, ``t = tan(angle/4)``:
+    ``2 t / (1 + t^2)`` and ``(1 - t^2) / (1 + t^2)``. ``sin(angle/2) / angle`` uses its
+    Taylor series ``1/2 - angle^2/48 + angle^4/3840`` below 1e-4 rad.
+    """
     angles = np.sqrt(x * x + y * y + z * z)
-    half = 0.5 * angles
-    # sin(angle / 2) / angle, with its Taylor series 1/2 - angle^2/48 + angle^4/3840 near 0.
-    scale = np.sin(half) / angles
+    t = np.tan(0.25 * angles)
+    squared = t * t
+    denominator = 1.0 + squared
+    scale = (t + t) / (denominator * angles)
     small = angles < 1e-4
     if small.any():
-        squared = angles[small] * angles[small]
-        scale[small] = 0.5 - squared / 48.0 + squared * squared / 3840.0
-    return rb.canonicalize(np.stack([x * scale, y * scale, z * scale, np.cos(half)]))
+        tiny = angles[small] * angles[small]
+        scale[small] = 0.5 - tiny / 48.0 + tiny * tiny / 3840.0
+    q = np.empty((4, x.shape[0]))
+    np.multiply(x, scale, out=q[0])
+    np.multiply(y, scale, out=q[1])
+    np.multiply(z, scale, out=q[2])
+    np.subtract(1.0, squared, out=q[3])
+    q[3] /= denominator
+    return rb.canonicalize(q)
 
 
 def _quaternions_from_rotvecs(rotvec):

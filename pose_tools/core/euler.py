@@ -125,6 +125,14 @@ def _sequence(seq):
     return entry
 
 
+def _euler_plan(seq):
+    """Return the arctan2 plan of seq (see _plan); raises like _sequence for a bad seq."""
+    try:
+        return _SEQUENCE_TABLE[seq][2]
+    except (KeyError, TypeError):
+        return _sequence(seq)[2]
+
+
 def _quaternion_plan(seq):
     """Return (i, j, k, n, s, intrinsic) of the product form of seq (see _plan)."""
     _, intrinsic, _, product = _sequence(seq)
@@ -207,15 +215,20 @@ def _arguments(m, plan, sqrt):
     sequences the alternative middle angle is replaced by the negated middle angle after
     the call.
     """
-    tait_bryan, (a, b), middle, first_y, first_x, third_y, third_x = plan[:7]
+    tait_bryan, (a, b), (mid, mid_sign), (y1, y1_sign), (x1, x1_sign), (y3, y3_sign), \
+        (x3, x3_sign) = plan[:7]
     root = sqrt(m[a] * m[a] + m[b] * m[b])
+    # Signed entries inline (as _signed does, without a call per argument).
     if tait_bryan:
-        y_mid, x_mid, alt_x_mid = _signed(m, middle), root, 0.0 - root
+        y_mid = m[mid] + 0.0 if mid_sign > 0.0 else 0.0 - m[mid]
+        x_mid, alt_x_mid = root, 0.0 - root
     else:
-        y_mid, x_mid = root, m[middle[0]]
+        y_mid, x_mid = root, m[mid]
         alt_x_mid = x_mid
-    y1, x1 = _signed(m, first_y), _signed(m, first_x)
-    y3, x3 = _signed(m, third_y), _signed(m, third_x)
+    y1 = m[y1] + 0.0 if y1_sign > 0.0 else 0.0 - m[y1]
+    x1 = m[x1] + 0.0 if x1_sign > 0.0 else 0.0 - m[x1]
+    y3 = m[y3] + 0.0 if y3_sign > 0.0 else 0.0 - m[y3]
+    x3 = m[x3] + 0.0 if x3_sign > 0.0 else 0.0 - m[x3]
     return ((y1, y_mid, y3, 0.0 - y1, y_mid, 0.0 - y3),
             (x1, x_mid, x3, 0.0 - x1, alt_x_mid, 0.0 - x3))
 
@@ -234,32 +247,33 @@ class _EulerOutput:
         self.angles = np.empty((count, 3))
         self.alternative = np.empty((count, 3))
         self.lock = np.empty(count, dtype=bool)
-        self.res = np.empty((6, min(count, rb.BLOCK)))
         self.degrees = degrees
 
     def write(self, block, m, plan):
         """Solve the 9 rows m of the items of block and write the results."""
-        count = block.stop - block.start
-        res = self.res[:, :count]
+        angles, alternative = self.angles[block], self.alternative[block]
+        columns = (angles[:, 0], angles[:, 1], angles[:, 2],
+                   alternative[:, 0], alternative[:, 1], alternative[:, 2])
         y_args, x_args = _arguments(m, plan, np.sqrt)
-        for row in range(6):  # elementwise: the same values as one call on the six pairs
-            np.arctan2(y_args[row], x_args[row], out=res[row])
+        for column, y, x in zip(columns, y_args, x_args):
+            # Elementwise, straight into the output: the values of one call on all pairs.
+            np.arctan2(y, x, out=column)
+        middle = columns[1]
         tait_bryan = plan[0]
         if not tait_bryan:
-            np.subtract(0.0, res[1], out=res[4])
-        lock = _locked(res[1], tait_bryan)
+            np.subtract(0.0, middle, out=columns[4])
+        lock = _locked(middle, tait_bryan)
         if lock.any():
             y, x = _signed(m, plan[7]), _signed(m, plan[8])
-            res[0, lock] = np.arctan2(y[lock], x[lock])
-            res[2, lock] = 0.0
-            res[3:, lock] = res[:3, lock]
-        low = res <= -math.pi  # arctan2(-tiny, -1) rounds to -pi: wrap to pi
-        if low.any():
-            res[low] += _TWO_PI
-        if self.degrees:
-            res *= _DEGREES
-        self.angles[block] = res[:3].T
-        self.alternative[block] = res[3:].T
+            columns[0][lock] = np.arctan2(y[lock], x[lock])
+            columns[2][lock] = 0.0
+            alternative[lock] = angles[lock]
+        for solution in (angles, alternative):
+            low = solution <= -math.pi  # arctan2(-tiny, -1) rounds to -pi: wrap to pi
+            if low.any():
+                solution[low] += _TWO_PI
+            if self.degrees:
+                solution *= _DEGREES
         self.lock[block] = lock
 
     def result(self, single):
@@ -279,8 +293,8 @@ def _euler_floats(m, plan, degrees):
     res = _arctan2(_array(y_args), _array(x_args))
     first, middle, third, alt_first, alt_middle, alt_third = res.tolist()
     tait_bryan = plan[0]
-    if _locked(middle, tait_bryan) or min(first, third, alt_first, alt_middle,
-                                          alt_third) <= -math.pi:
+    if _locked(middle, tait_bryan) or first <= -math.pi or third <= -math.pi \
+            or alt_first <= -math.pi or alt_middle <= -math.pi or alt_third <= -math.pi:
         return None
     if not tait_bryan:
         res[4] = 0.0 - middle
@@ -483,7 +497,7 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
         If seq is unknown or a quaternion is zero or not finite.
 
     """
-    plan = _sequence(seq)[2]
+    plan = _euler_plan(seq)
     values = rb.floats4(q_xyzw)
     if values is not None:
         x, y, z, w = values

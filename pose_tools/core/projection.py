@@ -79,6 +79,8 @@ class _Projector:
         self.model = 'none' if rectified or not camera.has_distortion else \
             camera.distortion_model
         self.width, self.height = float(camera.width), float(camera.height)
+        self.plain = self.model == 'none' and self.skew == 0.0 and self.tx == 0.0 \
+            and self.ty == 0.0
         self.xy = np.empty((2, size))
         self.inverse = np.empty(size)
         self.flags = np.empty(size, dtype=bool)
@@ -110,6 +112,10 @@ class _Projector:
         np.greater(depth, 0.0, out=in_front)
         inverse = self.inverse[:count]
         everywhere = in_front.all()
+        if self.plain:  # pinhole without skew or Tx, Ty: u = x (fx / z) + cx, v = y (fy / z) + cy
+            self._pinhole(x, y, depth, u, v, inverse, everywhere, in_front)
+            self._in_image(u, v, in_image, count)
+            return
         if everywhere:
             np.divide(1.0, depth, out=inverse)
         else:  # points with depth <= 0 are never divided: NaN pixels
@@ -138,6 +144,23 @@ class _Projector:
         v += self.cy
         if self.ty != 0.0:
             v += self.ty * inverse
+        self._in_image(u, v, in_image, count)
+
+    def _pinhole(self, x, y, depth, u, v, scale, everywhere, in_front):
+        """Write u and v of the plain pinhole, one division per focal length."""
+        for focal, centre, coordinate, pixel in ((self.fx, self.cx, x, u),
+                                                 (self.fy, self.cy, y, v)):
+            if focal != self.fx or pixel is u:  # fy == fx reuses fx / z
+                if everywhere:
+                    np.divide(focal, depth, out=scale)
+                else:  # points with depth <= 0 are never divided: NaN pixels
+                    scale.fill(np.nan)
+                    np.divide(focal, depth, out=scale, where=in_front)
+            np.multiply(coordinate, scale, out=pixel)
+            pixel += centre
+
+    def _in_image(self, u, v, in_image, count):
+        """Write 0 <= u < width and 0 <= v < height (False for NaN)."""
         flags = self.flags[:count]
         np.greater_equal(u, 0.0, out=in_image)
         in_image &= np.less(u, self.width, out=flags)
@@ -204,8 +227,8 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
         for start in range(0, count, _BLOCK):
             block = slice(start, start + _BLOCK)
             rows = pts[block]
-            if not np.isfinite(rows).all():
-                check_finite(pts, 'points')  # raises for the first bad item
+            if not np.isfinite(np.add.reduce(rows, axis=None)):  # one pass; NaN/inf show
+                check_finite(pts, 'points')  # raises for the first bad item (not overflow)
             projector.project(rows.T, out[:, block], in_front[block], in_image[block])
     uv = out[:2].T
     if single:

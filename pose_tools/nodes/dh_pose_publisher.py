@@ -46,6 +46,9 @@ try:  # Every real Jazzy install has tf2_msgs; without it the node simply skips 
 except ImportError:  # pragma: no cover - depends on the installation
     TFMessage = None
 
+# joint_states queue: these machines stall for 5-90 ms a few times a second, and a 1 kHz
+# publisher must not lose messages meanwhile (override with qos_overrides.<topic>.depth).
+JOINT_STATES_DEPTH = 1000
 TABLE_PARAMETERS = ('dh_convention', 'joint_names', 'joint_types', 'a', 'alpha', 'd', 'theta',
                     'base_transform', 'tool_transform', 'lower_limits', 'upper_limits')
 _TYPES = {
@@ -177,7 +180,7 @@ class DHPosePublisher(rclpy.node.Node):
         if TFMessage is not None:
             self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100))
         self.create_subscription(
-            JointState, 'joint_states', self._on_joint_state, QoSProfile(depth=100),
+            JointState, 'joint_states', self._on_joint_state, QoSProfile(depth=JOINT_STATES_DEPTH),
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self.create_service(ComputeForwardKinematics, 'compute_fk',
                             serve(self, ComputeForwardKinematics, self._compute_fk))

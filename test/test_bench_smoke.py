@@ -1,0 +1,54 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Smoke run of bench/bench_core.py --quick, so the benchmark code cannot rot.
+
+Only the report's structure is checked (tables with ratios, plots written), never a timing:
+the numbers of a quick run on a shared machine mean nothing.
+"""
+
+import pathlib
+import re
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+TIME_BUDGET = 60.0  # seconds; the quick run takes ~10 s, the rest is slack for a busy machine
+
+
+def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
+    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_core.py'), '--quick',
+                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
+                            timeout=TIME_BUDGET)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    report = (tmp_path / 'core.md').read_text()
+    for heading in ('## Machine', '## Targets', '## Rotations, batch',
+                    '## Rotations, one per call', '## Forward kinematics', '## FK scaling',
+                    '## Camera projection', '## Projection scaling'):
+        assert heading in report, heading
+    # The batch table: one row per conversion with a numeric ratio and its target.
+    rows = re.findall(r'^\| quaternion -> matrix \| [\d,.]+ \| [\d,.]+ \| ([\d.]+) \| <= 1\.0 \|$',
+                      report, re.MULTILINE)
+    assert len(rows) == 1 and float(rows[0]) > 0.0, report
+    # Every target row names what was measured, the goal and whether it was met.
+    targets = re.findall(r'^\| (batch|single|FK|projection) .* \| (yes|\*\*no\*\*) \|$', report,
+                         re.MULTILINE)
+    assert len(targets) >= 15, report
+    assert re.search(r'\| [\d.]+x faster \| >= 10x \|', report)
+    assert 'transforms3d' in report and 'roboticstoolbox' in report
+    for plot in ('fk_scaling.png', 'projection_scaling.png'):
+        assert (tmp_path / plot).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n', plot
+    # A quick run never touches the committed results.
+    assert str(tmp_path) in result.stdout
