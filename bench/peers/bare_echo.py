@@ -16,7 +16,7 @@
 Benchmark peer: the barest joint-state consumer, republishing each message as a pose.
 
 It subscribes ``joint_states`` and publishes ``end_effector_pose`` with the same QoS as
-dh_pose_publisher (depth 100 in, reliable depth 10 out), copying the stamp and the first
+dh_pose_publisher (depth 1000 in, reliable depth 10 out), copying the stamp and the first
 position: the cost of receiving and publishing without any kinematics.
 """
 
