@@ -66,6 +66,10 @@ EXPLANATIONS = {
         'first touch of 26 MB of fresh output; ~9 ns/point in an isolated run, 10-11 in '
         'the full run after the other sections have churned memory (transparent huge '
         'pages with direct compaction). At 10,000-100,000 points it is ~5.5 ns/point.'),
+    'FK single': (
+        'One configuration runs the float fast path (_walk: per link a cos, a sin and ~20 '
+        'float operations, ~0.45 us a link in CPython) and builds the (4, 4) result '
+        '(~0.7 us); ~4.3 us in a quiet run, up to ~5.3 us when the other core is busy.'),
     'single q -> m': (
         'Per call: reading the input (~0.2 us), 24 float operations of the shared formula '
         '(~0.3 us) and creating the (3, 3) result with np.array + reshape (~0.5 us on this '
@@ -79,8 +83,9 @@ EXPLANATIONS = {
         'The six arctan2 of the principal and alternative solutions go through one numpy '
         "call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy's AVX-512 "
         'arctan2 differs from math.atan2 in the last bit for ~7% of inputs, and the tests '
-        'require a single item to equal its batch row bitwise. With math.atan2 the call '
-        'takes ~0.4 us less but single and batch results would differ by 1 ulp.'),
+        'require a single item to equal its batch row bitwise. A math.atan2 variant measured '
+        '~2.4 us (1.8x transforms3d), so neither reaches the target, and its results would '
+        'differ from the batch rows by 1 ulp; arrays of 6 and the (3,) outputs cost ~1 us.'),
 }
 
 
