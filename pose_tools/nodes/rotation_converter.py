@@ -40,6 +40,21 @@ def _per_item(values, width, field):
     return values.reshape(-1, width)
 
 
+def each(conversion, values, *args, **kwargs):
+    """
+    Apply a core conversion to a batch; a batch of one takes the core's single-item path.
+
+    The single-item path is bitwise equal to the batch path and many times faster for one
+    rotation; its results get their batch axis back here.
+    """
+    if len(values) != 1:
+        return conversion(values, *args, **kwargs)
+    result = conversion(values[0], *args, **kwargs)
+    if isinstance(result, tuple):
+        return tuple(np.asarray(part)[np.newaxis] for part in result)
+    return np.asarray(result)[np.newaxis]
+
+
 def matrices_from_request(request, sequence):
     """
     Return the (N, 3, 3) rotation matrices described by a ``ConvertRotation`` request.
@@ -48,7 +63,7 @@ def matrices_from_request(request, sequence):
     """
     kind = request.input_type
     if kind == ConvertRotation.Request.QUATERNION:
-        return core.matrix_from_quaternion(quaternions_from_msgs(request.quaternions))
+        return each(core.matrix_from_quaternion, quaternions_from_msgs(request.quaternions))
     if kind == ConvertRotation.Request.MATRIX:
         matrices = _per_item(request.matrices, 9, 'matrices').reshape(-1, 3, 3)
         if request.orthonormalize:
@@ -56,7 +71,7 @@ def matrices_from_request(request, sequence):
         return core.check_rotation_matrix(matrices, name='matrix')
     if kind == ConvertRotation.Request.EULER:
         angles = _per_item(request.euler_angles, 3, 'euler_angles')
-        return core.matrix_from_euler(angles, sequence, degrees=request.degrees)
+        return each(core.matrix_from_euler, angles, sequence, degrees=request.degrees)
     if kind == ConvertRotation.Request.AXIS_ANGLE:
         if len(request.axes) != len(request.angles):
             raise ValueError(f'axes has {len(request.axes)} entries but angles has '
@@ -65,25 +80,33 @@ def matrices_from_request(request, sequence):
                                            np.asarray(request.angles, dtype=np.float64),
                                            degrees=request.degrees)
     if kind == ConvertRotation.Request.ROTATION_VECTOR:
-        return core.matrix_from_rotation_vector(vectors_from_msgs(request.rotation_vectors))
+        return each(core.matrix_from_rotation_vector,
+                    vectors_from_msgs(request.rotation_vectors))
     raise ValueError(f'unknown input_type {kind!r}; expected one of {", ".join(INPUT_TYPES)}')
 
 
 def fill_conversion(response, matrices, sequence, degrees):
-    """Write every representation of the (N, 3, 3) ``matrices`` into ``response``."""
-    count = matrices.shape[0]
+    """
+    Write every representation of the (N, 3, 3) rotation ``matrices`` into ``response``.
+
+    The matrices are validated once, by the quaternion conversion; every other representation
+    comes from the unit quaternion.
+    """
     response.matrices = row_major(matrices)
-    if count == 0:
+    if matrices.shape[0] == 0:
         return
-    response.quaternions = msgs_from_quaternions(core.quaternion_from_matrix(matrices))
-    angles, alternative, lock = core.euler_from_matrix(matrices, sequence, degrees=degrees)
+    quaternions = each(core.quaternion_from_matrix, matrices)
+    response.quaternions = msgs_from_quaternions(quaternions)
+    angles, alternative, lock = each(core.euler_from_quaternion, quaternions, sequence,
+                                     degrees=degrees)
     response.euler_angles = row_major(angles)
     response.euler_angles_alternative = row_major(alternative)
-    response.gimbal_lock = [bool(v) for v in np.atleast_1d(lock)]
-    axes, axis_angles = core.axis_angle_from_matrix(matrices, degrees=degrees)
+    response.gimbal_lock = np.atleast_1d(lock).tolist()
+    axes, axis_angles = each(core.axis_angle_from_quaternion, quaternions, degrees=degrees)
     response.axes = vector3_msgs_from_array(axes)
     response.angles = row_major(axis_angles)
-    response.rotation_vectors = vector3_msgs_from_array(core.rotation_vector_from_matrix(matrices))
+    response.rotation_vectors = vector3_msgs_from_array(
+        each(core.rotation_vector_from_quaternion, quaternions))
 
 
 def conventions_text(sequence, degrees):
