@@ -215,6 +215,16 @@ def topic_benchmarks(bench, seconds, rates):
     return latency, sustained
 
 
+# A backlog shows as latency far above the hop's ~1 ms: the queue holds up to 1000 messages.
+BACKLOG_US = 20000.0
+
+
+def sustains(run):
+    """Return whether a fixed-rate run delivered >= 99.5% with no backlog building up."""
+    return (run['fraction'] >= 0.995 and run['latency_median_us'] < BACKLOG_US
+            and run['last_tenth_us'] < BACKLOG_US)
+
+
 LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pose, link_poses, '
           '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only'}
 
@@ -250,9 +260,9 @@ def markdown(service_rows, latency, sustained, calls, seconds):
                          f'{r.get("last_stamp_matches", "")} |')
     lines.append('')
     for key, runs in sustained.items():
-        ok = [r['rate'] for r in runs if r['fraction'] >= 0.995]
-        lines.append(f'- {LABELS[key]}: highest rate with >= 99.5% delivered: '
-                     f'{max(ok) if ok else "none of those tried"} Hz.')
+        ok = [r['rate'] for r in runs if sustains(r)]
+        lines.append(f'- {LABELS[key]}: highest rate sustained (>= 99.5% delivered, no '
+                     f'backlog): {max(ok) if ok else "none of those tried"} Hz.')
     lines.append('')
     return '\n'.join(lines)
 
