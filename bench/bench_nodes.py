@@ -204,8 +204,15 @@ def topic_benchmarks(bench, seconds, rates):
     chain = core.chain_from_preset('ur5e')
     try:
         bench.spin_until(lambda: False, 2.0)
-        latency = {key: topic_run(bench, name, 200, 5, None if key == 'echo' else chain)
-                   for key, name in ns.items()}
+        # Interleaved repeats; a VM stall inside one run cannot move the median of medians.
+        runs = {key: [] for key in ns}
+        for _ in range(LATENCY_REPEATS):
+            for key, name in ns.items():
+                runs[key].append(topic_run(bench, name, 200, 3,
+                                           None if key == 'echo' else chain))
+        latency = {key: min(results, key=lambda r: abs(
+            r['latency_median_us'] - np.median([x['latency_median_us'] for x in results])))
+            for key, results in runs.items()}
         sustained = {key: [topic_run(bench, name, rate, seconds,
                                      None if key == 'echo' else chain) for rate in rates]
                      for key, name in ns.items()}
@@ -215,6 +222,7 @@ def topic_benchmarks(bench, seconds, rates):
     return latency, sustained
 
 
+LATENCY_REPEATS = 5
 # A backlog shows as latency far above the hop's ~1 ms: the queue holds up to 1000 messages.
 BACKLOG_US = 20000.0
 
@@ -242,7 +250,8 @@ def markdown(service_rows, latency, sustained, calls, seconds):
         lines.append(f'| {label} | {median:.0f} | {p99:.0f} | {ratio:.2f} | {same_text} |')
     echo = latency['echo']['latency_median_us']
     lines += ['', 'joint_states -> end_effector_pose latency at 200 Hz (median, stamp to '
-              'receipt, includes the publisher-to-node hop; UR5e):', '',
+              'receipt, includes the publisher-to-node hop; UR5e; the median run of '
+              f'{LATENCY_REPEATS} interleaved 3 s runs):', '',
               '| node | median (us) | ratio |', '| --- | ---: | ---: |']
     for key, result in latency.items():
         lines.append(f'| {LABELS[key]} | {result["latency_median_us"]:.0f} | '
