@@ -12,7 +12,7 @@ if [ -f /opt/ros/jazzy/setup.bash ]; then
   ros_source=system
   python=/usr/bin/python3
   venv_args=(--system-site-packages)
-  requirements=(requirements/build.txt requirements/test.txt requirements/bench.txt)
+  requirements=(requirements/system.txt)
 else
   ros_source=wheels
   python=$(command -v python3.11 || command -v python3)
@@ -33,6 +33,12 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
   echo "setup: installing ${requirements[*]}"
   args=()
   for r in "${requirements[@]}"; do args+=(-r "$r"); done
+  if [ "$ros_source" = system ]; then
+    # Keep the numpy that the system's ROS messages were built against.
+    /usr/bin/python3 -c 'import numpy; print(f"numpy=={numpy.__version__}")' \
+      > .venv/system-constraints.txt
+    args+=(-c .venv/system-constraints.txt)
+  fi
   mkdir -p build
   if ! .venv/bin/python -m pip install -q "${args[@]}" > build/pip-install.log 2>&1; then
     grep -v '^WARNING: Location' build/pip-install.log >&2
