@@ -96,7 +96,7 @@ def arm_demo(node):
             raise SystemExit('demo: dh_pose_publisher did not appear')
         rclpy.spin_once(node, timeout_sec=0.1)
     rclpy.spin_once(node, timeout_sec=0.5)
-    sweep = [(0.25 * k, 0.3 + 0.1 * k, -0.4 * k) for k in range(5)]
+    sweep = [(0.25 * k, 0.3 + 0.1 * k, 0.0 - 0.4 * k) for k in range(5)]
     for step, q in enumerate(sweep):
         msg = JointState(name=['joint1', 'joint2', 'joint3'], position=list(q))
         msg.header.stamp = node.get_clock().now().to_msg()
