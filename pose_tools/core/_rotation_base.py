@@ -91,19 +91,6 @@ def read_items(value, name, item_shape):
     return as_batch(arr, name, item_shape)  # raises the standard shape message
 
 
-def shaped_batch(value, name, item_shape):
-    """Like as_batch, but let non-finite values through (for predicates)."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        return as_batch(value, name, item_shape)  # raises the standard message
-    if arr.shape == item_shape:
-        return arr.reshape((1,) + item_shape), True
-    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
-        return arr, False
-    return as_batch(arr, name, item_shape)  # raises the standard shape message
-
-
 def floats4(value):
     """Return the 4 floats of a (4,) float64 array or a 4-sequence of floats, else None."""
     kind = type(value)

@@ -189,7 +189,7 @@ def is_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE):
 
     """
     tolerance = rb.check_tolerance(tolerance)
-    batch, single = rb.shaped_batch(R, 'R', (3, 3))
+    batch, single = rb.read_items(R, 'R', (3, 3))  # non-finite values pass: a predicate
     m = rb.cm(batch)
     with np.errstate(all='ignore'):
         ok = (rb.orthonormality_errors(m) <= tolerance) & (rb.determinant(m) > 0.0)
