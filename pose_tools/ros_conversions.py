@@ -111,20 +111,6 @@ def pose_msg_from_matrix(T):
     return pose_msgs_from_matrices(T)[0]
 
 
-def write_pose(msg, q, t):
-    """Set a ``geometry_msgs/Pose`` in place from xyzw ``q`` and translation ``t`` (floats)."""
-    position, orientation = msg.position, msg.orientation
-    position.x, position.y, position.z = t
-    orientation.x, orientation.y, orientation.z, orientation.w = q
-
-
-def write_transform(msg, q, t):
-    """Set a ``geometry_msgs/Transform`` in place from xyzw ``q`` and translation ``t``."""
-    translation, rotation = msg.translation, msg.rotation
-    translation.x, translation.y, translation.z = t
-    rotation.x, rotation.y, rotation.z, rotation.w = q
-
-
 def row_major(values):
     """Return the values of an array flattened row-major as a list of Python floats."""
     return np.asarray(values, dtype=np.float64).ravel().tolist()

@@ -25,6 +25,7 @@ import warnings
 from hypothesis import given
 from hypothesis import strategies as st
 import numpy as np
+from pose_tools.core import _rotation_base as rb
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
@@ -965,6 +966,48 @@ def test_batches_do_not_depend_on_block_boundaries():
                  rot.rotation_vector_from_quaternion):
         whole = func(q)
         np.testing.assert_array_equal(np.concatenate([func(q[:8191]), func(q[8191:])]), whole)
+
+
+def test_small_batches_equal_the_block_loop_rows():
+    """Batches of 1..16 items run item by item; they give the block loop's rows bit for bit."""
+    generator = rng()
+    q = generator.normal(size=(40, 4))
+    q[:3, 3] = 0.0  # w == 0: the canonical sign rule
+    q[3:6] *= 1e-3  # not unit
+    q[6] *= 1e200  # rescaled by the block loop
+    whole_m = rot.matrix_from_quaternion(q)
+    unit = q / np.abs(q).max(axis=1, keepdims=True)  # scipy overflows at 1e200
+    np.testing.assert_allclose(whole_m, Rotation.from_quat(unit).as_matrix(), atol=1e-15)
+    R = whole_m
+    whole_q = rot.quaternion_from_matrix(R)
+    assert len(q) > rb.SMALL_BATCH  # the reference runs the block loop
+    for start, stop in ((0, 1), (0, 2), (0, 16), (3, 10), (6, 7), (24, 40)):
+        small_m = rot.matrix_from_quaternion(q[start:stop])
+        small_q = rot.quaternion_from_matrix(R[start:stop])
+        assert small_m.shape == (stop - start, 3, 3) and small_q.shape == (stop - start, 4)
+        np.testing.assert_array_equal(small_m, whole_m[start:stop])
+        np.testing.assert_array_equal(small_q, whole_q[start:stop])
+        assert small_m.flags.writeable and small_q.flags.writeable
+
+
+def test_small_batches_raise_the_block_loop_errors():
+    q = rng().normal(size=(5, 4))
+    R = rot.matrix_from_quaternion(q)
+    q[3] = [0.0, float('nan'), 0.0, 1.0]
+    with pytest.raises(ValueError, match='^item 3: q_xyzw is not finite'):
+        rot.matrix_from_quaternion(q)
+    q[3] = 0.0
+    with pytest.raises(ValueError, match='^item 3: q_xyzw is zero'):
+        rot.matrix_from_quaternion(q)
+    R[2, 2] *= -1.0
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R)
+    R[2] = np.eye(3) * 1.001
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R)
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R, tolerance=1e-9)
+    assert rot.quaternion_from_matrix(R, tolerance=0.01).shape == (5, 4)
 
 
 def test_huge_and_tiny_quaternions_in_a_batch():

@@ -34,6 +34,7 @@ Validation
 """
 
 import math
+import struct
 
 import numpy as np
 
@@ -51,6 +52,12 @@ _SAFE_ABS_HIGH = 1e150
 _NDARRAY = np.ndarray
 _FLOAT64 = np.dtype(np.float64)
 _FLOAT = float
+_EMPTY = np.empty
+PACK4 = struct.Struct('4d').pack_into
+PACK9 = struct.Struct('9d').pack_into
+#: Batches of at most this many items take the float path item by item (same bits, and
+#: faster than the block loop's fixed cost of about 60 us).
+SMALL_BATCH = 16
 
 
 # --------------------------------------------------------------------------- input
@@ -139,6 +146,29 @@ def floats9(value):
                     return None
             rows.extend(row)
         return rows
+    return None
+
+
+def vector4(values):
+    """Return a new (4,) float64 array holding 4 floats (bit for bit; faster than np.array)."""
+    out = _EMPTY(4)
+    PACK4(out, 0, *values)
+    return out
+
+
+def matrix33(values):
+    """Return a new (3, 3) float64 array holding 9 row-major floats (bit for bit)."""
+    out = _EMPTY((3, 3))
+    PACK9(out, 0, *values)
+    return out
+
+
+def small_batch(value, item_shape):
+    """Return a float64 (N,) + item_shape ndarray with 1 <= N <= SMALL_BATCH, else None."""
+    if type(value) is _NDARRAY and value.dtype is _FLOAT64 \
+            and value.ndim == len(item_shape) + 1 and value.shape[1:] == item_shape \
+            and 1 <= value.shape[0] <= SMALL_BATCH:
+        return value
     return None
 
 

@@ -86,10 +86,11 @@ __all__ = [
 
 _DEFAULT_TOLERANCE = rb.DEFAULT_TOLERANCE
 _SAFE_LOW, _SAFE_HIGH = rb.SAFE_LOW, rb.SAFE_HIGH
-_array = np.array
 _floats4, _floats9 = rb.floats4, rb.floats9
 _matrix_entries, _shepperd_floats = rb.matrix_entries, rb.shepperd_floats
 _is_rotation_floats, _fast_tolerance = rb.is_rotation_floats, rb.fast_tolerance
+_vector4, _small_batch = rb.vector4, rb.small_batch
+_pack4, _pack9, _empty = rb.PACK4, rb.PACK9, np.empty
 
 
 def _angles_from_unit(q):
@@ -534,9 +535,19 @@ def matrix_from_quaternion(q_xyzw):
         x, y, z, w = values
         n = x * x + y * y + z * z + w * w  # rb.squared_norm, inlined
         if _SAFE_LOW < n < _SAFE_HIGH:
-            R = _array(_matrix_entries(x, y, z, w, 2.0 / n))
-            R.shape = (3, 3)
+            R = _empty((3, 3))  # rb.matrix33, inlined
+            _pack9(R, 0, *_matrix_entries(x, y, z, w, 2.0 / n))
             return R
+    small = _small_batch(q_xyzw, (4,))
+    if small is not None:
+        out = _empty((small.shape[0], 3, 3))
+        for index, (x, y, z, w) in enumerate(small.tolist()):
+            n = x * x + y * y + z * z + w * w
+            if not _SAFE_LOW < n < _SAFE_HIGH:
+                break  # the block loop below raises or rescales
+            _pack9(out, 72 * index, *_matrix_entries(x, y, z, w, 2.0 / n))
+        else:
+            return out
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 9))
     scratch = np.empty((9, min(arr.shape[0], rb.BLOCK)))
@@ -577,8 +588,18 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     if m is not None:
         tol = _fast_tolerance(tolerance)
         if tol is not None and _is_rotation_floats(m, tol):
-            return _array(_shepperd_floats(m))
+            return _vector4(_shepperd_floats(m))
     tol = _fast_tolerance(tolerance)
+    small = _small_batch(R, (3, 3)) if tol is not None else None
+    if small is not None:
+        out = _empty((small.shape[0], 4))
+        for index, (a, b, c) in enumerate(small.tolist()):
+            m = a + b + c
+            if not _is_rotation_floats(m, tol):
+                break  # the block loop below raises for the first bad matrix
+            _pack4(out, 32 * index, *_shepperd_floats(m))
+        else:
+            return out
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
     arr, single = rb.read_items(R, 'R', (3, 3))

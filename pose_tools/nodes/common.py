@@ -17,8 +17,16 @@
 import sys
 
 import rclpy
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+#: Event callbacks for high-rate publishers: none. rclpy's defaults add two QoS-event
+#: handlers (incompatible QoS, incompatible type) per publisher, and its executor polls every
+#: handler in Python on every wake-up: about 10 us each per message. The subscriber side of
+#: an incompatible pairing still logs the same warning (the event fires on both ends), and
+#: our own subscriptions keep their default handlers.
+PUBLISHER_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 
 
 def serve(node, srv_type, handler):

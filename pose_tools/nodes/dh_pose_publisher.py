@@ -28,9 +28,10 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TransformStamped
 import numpy as np
 from pose_tools import core
-from pose_tools.nodes.common import run_node, serve
+from pose_tools.nodes.common import PUBLISHER_EVENTS, run_node, serve
+from pose_tools.nodes.serialized import SerializedMessage
 from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
-                                        row_major, write_pose, write_transform)
+                                        row_major)
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy.node
@@ -122,31 +123,45 @@ class Config:
 
 
 class Outputs:
-    """The messages published for every joint state, built once per configuration."""
+    """The messages published for every joint state, serialized once per configuration."""
 
     def __init__(self, values, n_frames):
         base = values['base_frame']
-        self.pose = PoseStamped(header=Header(frame_id=base))
-        self.links = PoseArray(header=Header(frame_id=base),
-                               poses=[Pose() for _ in range(n_frames)])
+        self.header = Header(frame_id=base)
+        pose = PoseStamped(header=Header(frame_id=base))
+        self.pose = SerializedMessage(pose, [pose.header.stamp], [pose.pose])
+        links = PoseArray(header=Header(frame_id=base), poses=[Pose() for _ in range(n_frames)])
+        self.links = SerializedMessage(links, [links.header.stamp], links.poses)
         names = ([base] + [f'{values["link_frame_prefix"]}{i}' for i in range(1, n_frames)]
                  + [values['end_effector_frame']])
         self.tf = None
         if TFMessage is not None:
-            self.tf = TFMessage(transforms=[
+            tf = TFMessage(transforms=[
                 TransformStamped(header=Header(frame_id=parent), child_frame_id=child)
                 for parent, child in zip(names, names[1:])])
+            self.tf = SerializedMessage(tf, [t.header.stamp for t in tf.transforms],
+                                        [t.transform for t in tf.transforms])
 
 
-def with_relative_frames(frames):
+def relative_frames(frames):
     """
-    Return ``frames`` followed by each frame relative to the one before it.
+    Return each of ``frames`` relative to the one before it (the first relative to the base).
 
-    ``frames`` (n, 4, 4) are poses in the base frame; frame i relative to frame i-1 (the first
-    relative to the base) is what TF wants. One array lets one conversion serve both.
+    ``frames`` (n, 4, 4) are poses in the base frame; frame i relative to frame i-1 is what
+    TF wants: ``[[Rp^T R, Rp^T (t - tp)], [0, 0, 0, 1]]``, the rigid inverse of the parent
+    times the child (``core.invert_transform``), without its validation: the chain builds
+    rigid frames.
     """
-    parents = np.concatenate([np.eye(4)[np.newaxis], frames[:-1]])
-    return np.concatenate([frames, core.invert_transform(parents) @ frames])
+    rotations, translations = frames[:, :3, :3], frames[:, :3, 3]
+    parent_rotations = np.concatenate([np.eye(3)[np.newaxis], rotations[:-1]])
+    parent_translations = np.concatenate([np.zeros((1, 3)), translations[:-1]])
+    relative = np.zeros_like(frames)
+    transposed = parent_rotations.transpose(0, 2, 1)
+    relative[:, :3, :3] = transposed @ rotations
+    relative[:, :3, 3] = (transposed @ (translations - parent_translations)[:, :, np.newaxis])[
+        :, :, 0]
+    relative[:, 3, 3] = 1.0
+    return relative
 
 
 def stamp_is_zero(stamp):
@@ -172,13 +187,19 @@ class DHPosePublisher(rclpy.node.Node):
         self._unknown = set()
         self._last_marker_time = 0.0
 
-        self.pose_pub = self.create_publisher(PoseStamped, 'end_effector_pose', 10)
-        self.links_pub = self.create_publisher(PoseArray, 'link_poses', 10)
-        self.markers_pub = self.create_publisher(MarkerArray, 'robot_markers', 10)
-        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        # No QoS-event handlers on the publishers (see PUBLISHER_EVENTS).
+        self.pose_pub = self.create_publisher(PoseStamped, 'end_effector_pose', 10,
+                                              event_callbacks=PUBLISHER_EVENTS)
+        self.links_pub = self.create_publisher(PoseArray, 'link_poses', 10,
+                                               event_callbacks=PUBLISHER_EVENTS)
+        self.markers_pub = self.create_publisher(MarkerArray, 'robot_markers', 10,
+                                                 event_callbacks=PUBLISHER_EVENTS)
+        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10,
+                                              event_callbacks=PUBLISHER_EVENTS)
         self.tf_pub = None
         if TFMessage is not None:
-            self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100))
+            self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100),
+                                                event_callbacks=PUBLISHER_EVENTS)
         self.create_subscription(
             JointState, 'joint_states', self._on_joint_state, QoSProfile(depth=JOINT_STATES_DEPTH),
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
@@ -328,32 +349,31 @@ class DHPosePublisher(rclpy.node.Node):
         return self.config.chain.forward_kinematics(self._q)[np.newaxis]
 
     def _publish_state(self, frames, stamp, now):
-        """Publish the outputs of one joint state, reusing the messages of ``self._out``."""
+        """Publish the outputs of one joint state, rewriting the messages of ``self._out``."""
         values, out = self.config.values, self._out
-        publish_tf = values['publish_tf'] and self.tf_pub is not None and len(frames) > 1
-        quaternions, translations = quaternions_translations(
-            with_relative_frames(frames) if publish_tf else frames)
-        count = len(frames)
-        out.pose.header.stamp = stamp
-        write_pose(out.pose.pose, quaternions[count - 1], translations[count - 1])
-        self.pose_pub.publish(out.pose)
+        # The end-effector pose goes out first: the other outputs must not delay it.
+        (quaternion,), (translation,) = quaternions_translations(frames[-1:])
+        out.pose.set_stamps(stamp)
+        out.pose.set_pose(0, quaternion, translation)
+        self.pose_pub.publish(out.pose.data())
         self._stats['published'] += 1
         if len(frames) == 1:
             return
         if values['publish_link_poses']:
-            out.links.header.stamp = stamp
-            for pose, q, t in zip(out.links.poses, quaternions, translations):
-                write_pose(pose, q, t)
-            self.links_pub.publish(out.links)
-        if publish_tf:
-            for transform, q, t in zip(out.tf.transforms, quaternions[count:],
-                                       translations[count:]):
-                transform.header.stamp = stamp
-                write_transform(transform.transform, q, t)
-            self.tf_pub.publish(out.tf)
+            out.links.set_stamps(stamp)
+            for index, (q, t) in enumerate(zip(*quaternions_translations(frames))):
+                out.links.set_pose(index, q, t)
+            self.links_pub.publish(out.links.data())
+        if values['publish_tf'] and self.tf_pub is not None:
+            out.tf.set_stamps(stamp)
+            for index, (q, t) in enumerate(zip(*quaternions_translations(
+                    relative_frames(frames)))):
+                out.tf.set_pose(index, q, t)
+            self.tf_pub.publish(out.tf.data())
         if self._markers_due(now):
             self._last_marker_time = now
-            self.markers_pub.publish(robot_markers(out.pose.header, frames,
+            out.header.stamp = stamp
+            self.markers_pub.publish(robot_markers(out.header, frames,
                                                    self.get_fully_qualified_name()))
 
     # -- compute_fk ---------------------------------------------------------------------

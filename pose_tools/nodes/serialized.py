@@ -1,0 +1,125 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Messages serialized once and rewritten in place: publishing without per-field conversion.
+
+rclpy converts a Python message field by field on every ``publish``: about 40 us for a
+7-pose ``PoseArray`` or a 7-transform ``TFMessage`` here. A message whose strings and sizes do
+not change between publications has the same CDR bytes except for its stamps and its pose
+doubles, so ``SerializedMessage`` serializes it once (with marker values that locate those
+fields), then overwrites them with ``struct.pack_into`` and publishes the bytes, which
+rclpy hands to the middleware as they are. Subscribers decode exactly the message that
+would have been published field by field (tested; only alignment padding, which Fast CDR
+leaves uninitialized anyway, may differ).
+"""
+
+import struct
+
+from rclpy.serialization import serialize_message
+
+_STAMP = struct.Struct('<iI')    # builtin_interfaces/Time: int32 sec, uint32 nanosec
+_SEVEN = struct.Struct('<7d')    # Pose / Transform: x, y, z then qx, qy, qz, qw
+_CDR_LITTLE_ENDIAN = b'\x00\x01'  # encapsulation kind of the 4-byte CDR header
+
+
+def _marker_double(index):
+    """Return a float unlikely to occur by chance in a message (a tiny, odd-mantissa value)."""
+    return struct.unpack('<d', struct.pack('<Q', 0x0123456789000000 + 2 * index + 1))[0]
+
+
+def _marker_stamp(index):
+    return 0x2345_0000 + index, 0x3456_0000 + index
+
+
+def _parts(pose):
+    """Return the (position, orientation) of a Pose or (translation, rotation) of a Transform."""
+    if hasattr(pose, 'position'):
+        return pose.position, pose.orientation
+    return pose.translation, pose.rotation
+
+
+class SerializedMessage:
+    """
+    The CDR bytes of a message, with its stamps and poses rewritten in place.
+
+    ``stamps`` are the ``builtin_interfaces/Time`` objects inside ``msg`` to rewrite and
+    ``poses`` its ``geometry_msgs/Pose`` or ``Transform`` objects (position or translation,
+    then orientation or rotation: 7 doubles). When the layout cannot be located (or with
+    ``serialize=False``) the setters write into ``msg`` itself and ``data()`` returns it.
+    """
+
+    def __init__(self, msg, stamps=(), poses=(), serialize=True):
+        self._msg, self._stamps, self._poses = msg, list(stamps), list(poses)
+        self.buffer = None
+        if serialize:
+            try:
+                self._serialize()
+            except ValueError:
+                self.buffer = None
+
+    def _serialize(self):
+        for index, stamp in enumerate(self._stamps):
+            stamp.sec, stamp.nanosec = _marker_stamp(index)
+        for index, pose in enumerate(self._poses):
+            position, orientation = _parts(pose)
+            values = [_marker_double(7 * index + k) for k in range(7)]
+            position.x, position.y, position.z = values[:3]
+            orientation.x, orientation.y, orientation.z, orientation.w = values[3:]
+        data = serialize_message(self._msg)
+        if data[:2] != _CDR_LITTLE_ENDIAN:
+            raise ValueError('not little-endian CDR')
+        self._stamp_offsets = [_locate(data, _STAMP.pack(*_marker_stamp(index)))
+                               for index in range(len(self._stamps))]
+        # The 7 doubles of a pose are contiguous (all 8-byte aligned, no padding).
+        self._pose_offsets = [
+            _locate(data, _SEVEN.pack(*[_marker_double(7 * index + k) for k in range(7)]))
+            for index in range(len(self._poses))]
+        self.buffer = bytearray(data)
+
+    @property
+    def serialized(self):
+        """Whether ``data()`` returns CDR bytes (else the message object)."""
+        return self.buffer is not None
+
+    def set_stamps(self, stamp):
+        """Write ``builtin_interfaces/Time`` ``stamp`` into every stamp slot."""
+        sec, nanosec = stamp.sec, stamp.nanosec
+        if self.buffer is None:
+            for slot in self._stamps:
+                slot.sec, slot.nanosec = sec, nanosec
+            return
+        for offset in self._stamp_offsets:
+            _STAMP.pack_into(self.buffer, offset, sec, nanosec)
+
+    def set_pose(self, index, q, t):
+        """Write xyzw ``q`` and translation ``t`` (floats) into pose slot ``index``."""
+        if self.buffer is None:
+            position, orientation = _parts(self._poses[index])
+            position.x, position.y, position.z = t
+            orientation.x, orientation.y, orientation.z, orientation.w = q
+            return
+        _SEVEN.pack_into(self.buffer, self._pose_offsets[index], *t, *q)
+
+    def data(self):
+        """Return what to pass to ``Publisher.publish``: the bytes, or the message."""
+        return self._msg if self.buffer is None else bytes(self.buffer)
+
+
+def _locate(data, pattern):
+    """Return the offset of the one occurrence of pattern in data; ValueError otherwise."""
+    offset = data.find(pattern)
+    if offset < 0 or data.find(pattern, offset + 1) >= 0:
+        raise ValueError('marker not found exactly once')
+    return offset

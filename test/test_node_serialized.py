@@ -1,0 +1,116 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The serialized messages dh_pose_publisher publishes decode to the messages it means.
+
+No node runs here: the messages are built as the node builds them, rewritten with random
+poses and stamps, and decoded; the reference is the same message filled field by field.
+The end-to-end tests of the node check what subscribers receive.
+"""
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PoseArray
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import numpy as np
+from pose_tools import core
+from pose_tools.nodes import serialized
+from pose_tools.nodes.dh_pose_publisher import Outputs, relative_frames
+from pose_tools.nodes.serialized import SerializedMessage
+from rclpy.serialization import deserialize_message, serialize_message
+from tf2_msgs.msg import TFMessage
+
+VALUES = {'base_frame': 'base_link', 'link_frame_prefix': 'dh_link',
+          'end_effector_frame': 'tool0'}
+floats = st.floats(allow_nan=False, width=64)
+stamps = st.tuples(st.integers(-2**31, 2**31 - 1), st.integers(0, 2**32 - 1))
+
+
+def fill(messages, poses, stamp):
+    """Rewrite every slot of the messages (poses reused cyclically); return them."""
+    for message in messages:
+        message.set_stamps(stamp)
+        for index in range(len(message._poses)):
+            values = poses[index % len(poses)]
+            message.set_pose(index, values[3:], values[:3])
+    return messages
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 9), st.lists(st.lists(floats, min_size=7, max_size=7), min_size=1,
+                                   max_size=9), stamps)
+def test_rewritten_bytes_equal_serialize_message(n_frames, poses, stamp_values):
+    stamp = Time(sec=stamp_values[0], nanosec=stamp_values[1])
+    outputs = Outputs(VALUES, n_frames)
+    mine = fill([outputs.pose, outputs.links, outputs.tf], poses, stamp)
+    # The same messages, built again and filled field by field (the fallback path).
+    again = Outputs(VALUES, n_frames)
+    plain = fill([SerializedMessage(m._msg, m._stamps, m._poses, serialize=False)
+                  for m in (again.pose, again.links, again.tf)], poses, stamp)
+    for rewritten, field_by_field in zip(mine, plain):
+        assert rewritten.serialized and not field_by_field.serialized
+        assert field_by_field.data() is field_by_field._msg
+        expected = serialize_message(field_by_field.data())
+        data = rewritten.data()
+        assert len(data) == len(expected)
+        # Fast CDR leaves alignment padding uninitialized: compare what readers decode.
+        assert deserialize_message(data, type(field_by_field._msg)) == field_by_field._msg
+
+
+def test_subscribers_read_the_poses_and_stamps_written():
+    chain = core.chain_from_preset('ur5e')
+    frames = chain.link_transforms([0.1, -0.5, 0.6, 0.2, 0.3, 0.4])
+    outputs = Outputs(VALUES, len(frames))
+    stamp = Time(sec=1797074701, nanosec=659148713)
+    outputs.links.set_stamps(stamp)
+    q, t = core.quaternion_from_matrix(frames[:, :3, :3]), frames[:, :3, 3]
+    for index in range(len(frames)):
+        outputs.links.set_pose(index, q[index].tolist(), t[index].tolist())
+    received = deserialize_message(outputs.links.data(), PoseArray)
+    assert received.header.frame_id == 'base_link'
+    assert (received.header.stamp.sec, received.header.stamp.nanosec) == (1797074701, 659148713)
+    got = np.array([[p.position.x, p.position.y, p.position.z, p.orientation.x,
+                     p.orientation.y, p.orientation.z, p.orientation.w]
+                    for p in received.poses])
+    np.testing.assert_array_equal(got, np.hstack([t, q]))
+    tf = deserialize_message(outputs.tf.data(), TFMessage)
+    names = ['base_link'] + [f'dh_link{i}' for i in range(1, 7)] + ['tool0']
+    assert [x.header.frame_id for x in tf.transforms] == names[:-1]
+    assert [x.child_frame_id for x in tf.transforms] == names[1:]
+
+
+def test_a_marker_found_twice_falls_back_to_the_message(monkeypatch):
+    monkeypatch.setattr(serialized, '_marker_double', lambda index: 1e-300)
+    outputs = Outputs(VALUES, 3)
+    assert not outputs.links.serialized and not outputs.tf.serialized
+    assert outputs.pose.serialized  # one pose: its 7 equal markers still occur once
+    outputs.links.set_stamps(Time(sec=5, nanosec=6))
+    outputs.links.set_pose(2, [0.0, 0.0, 0.0, 1.0], [1.0, 2.0, 3.0])
+    message = outputs.links.data()
+    assert isinstance(message, PoseArray)
+    assert message.header.stamp.sec == 5 and message.poses[2].position.y == 2.0
+
+
+def test_relative_frames_are_the_parent_inverse_times_the_child():
+    chain = core.chain_from_preset('panda')
+    frames = chain.link_transforms(np.random.default_rng(3).uniform(-2, 2, 7))
+    relative = relative_frames(frames)
+    parents = np.concatenate([np.eye(4)[np.newaxis], frames[:-1]])
+    np.testing.assert_allclose(relative, core.invert_transform(parents) @ frames, atol=1e-15)
+    composed = np.eye(4)
+    for index, frame in enumerate(relative):
+        composed = composed @ frame
+        np.testing.assert_allclose(composed, frames[index], atol=1e-14)
+    assert (relative[:, 3] == [0.0, 0.0, 0.0, 1.0]).all()
