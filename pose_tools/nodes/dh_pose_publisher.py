@@ -413,7 +413,7 @@ class DHPosePublisher(rclpy.node.Node):
             frames = config.chain.link_transforms(q)
         if not np.isfinite(frames).all():
             raise ValueError('joint_state: the poses are not finite (positions too large)')
-        poses = pose_msgs_from_matrices(frames)
+        poses = pose_msgs_from_matrices(frames if request.include_link_poses else frames[-1:])
         response.end_effector_pose = PoseStamped(header=header, pose=poses[-1])
         response.matrix = row_major(frames[-1])
         if request.include_link_poses:
