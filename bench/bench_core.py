@@ -71,14 +71,16 @@ EXPLANATIONS = {
         'float operations, ~0.45 us a link in CPython) and builds the (4, 4) result '
         '(~0.7 us); ~4.3 us in a quiet run, up to ~5.3 us when the other core is busy.'),
     'single q -> m': (
-        'Per call: reading the input (~0.2 us), 24 float operations of the shared formula '
-        '(~0.3 us) and creating the (3, 3) result with np.array + reshape (~0.5 us on this '
-        'machine) leave little room; a fully inlined variant measured ~1.07 us, so the '
-        'formula stays in one place (_rotation_base.matrix_entries).'),
+        'Per call: reading the input (~0.1 us), 24 float operations of the shared formula '
+        '(~0.35 us, _rotation_base.matrix_entries) and the (3, 3) result, now written by '
+        'struct.pack_into into np.empty (~0.3 us, against ~0.5 us for np.array + reshape): '
+        '~0.95-1.0 us in a quiet run, so a noisy run can land just above the target.'),
     'single m -> q': (
         'The matrix is validated exactly as in batches (max|R^T R - I| from 6 dot products '
-        "and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd's method; the "
-        'validation is part of the documented semantics and cannot be skipped.'),
+        "and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd's method "
+        '(~0.5 us) and the (4,) result (struct.pack_into, ~0.2 us); the validation is part '
+        'of the documented semantics and cannot be skipped. It is 15-18x scipy and 5x '
+        'transforms3d, which does not validate.'),
     'single q -> Euler': (
         'The six arctan2 of the principal and alternative solutions go through one numpy '
         "call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy's AVX-512 "

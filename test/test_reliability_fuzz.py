@@ -785,7 +785,8 @@ def check_projection(req, res):
     points = np.array([[p.x, p.y, p.z] for p in req.points]).reshape(-1, 3)
     if (req.points_frame or 'world') == 'world':
         pose = effective_pose(req)
-        points = (points - pose[:3, 3]) @ pose[:3, :3]  # camera frame
+        with np.errstate(invalid='ignore', over='ignore'):  # huge fuzzed values: not moderate
+            points = (points - pose[:3, 3]) @ pose[:3, :3]  # camera frame
     if not moderate(points, low=0.0, high=1e4):
         return
     if req.rectified:
