@@ -935,6 +935,9 @@ def _fast_path_calls():
         (lambda q: rot.euler_from_quaternion(q, 'XZY'), 'q'),
         (lambda angles: rot.quaternion_from_euler(angles, 'ZYX'), 'angles'),
         (lambda angles: rot.quaternion_from_euler(angles, 'xzx', degrees=True), 'angles'),
+        (rot.axis_angle_from_quaternion, 'q'),
+        (lambda q: rot.axis_angle_from_quaternion(q, degrees=True), 'q'),
+        (rot.rotation_vector_from_quaternion, 'q'),
     ]
 
 
@@ -944,6 +947,8 @@ def test_float_fast_paths_equal_batch_rows_for_arrays_lists_and_tuples():
     q = generator.normal(size=(40, 4))
     q[:4, 3] = 0.0  # w == 0: the canonical sign rule
     q[4:8] *= 1e-3  # not unit
+    q[8], q[9] = [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -2.0]  # angle 0: the z axis
+    q[10] = [1e-170, 0.0, 0.0, 1.0]  # a tiny angle
     R = Rotation.from_quat(q).as_matrix()
     angles = generator.uniform(-4, 4, size=(40, 3))
     inputs = {'q': q, 'R': R, 'angles': angles}
@@ -966,6 +971,18 @@ def test_batches_do_not_depend_on_block_boundaries():
                  rot.rotation_vector_from_quaternion):
         whole = func(q)
         np.testing.assert_array_equal(np.concatenate([func(q[:8191]), func(q[8191:])]), whole)
+
+
+def test_tiny_angles_keep_a_unit_axis():
+    """|vec|^2 underflows below ~1e-154: the axis is still the unit direction of vec."""
+    q = np.array([[1e-170, 0.0, 0.0, 1.0], [0.0, -3e-200, 4e-200, -1.0], [0.1, 0.2, 0.3, 0.9]])
+    axes, angles = rot.axis_angle_from_quaternion(q)
+    np.testing.assert_array_equal(axes[:2], [[1.0, 0.0, 0.0], [0.0, 0.6, -0.8]])
+    np.testing.assert_allclose(angles[:2], [2e-170, 1e-199], rtol=1e-15)
+    for index in range(3):
+        axis, angle = rot.axis_angle_from_quaternion(q[index])
+        np.testing.assert_array_equal(axis, axes[index])
+        assert angle == angles[index]
 
 
 def test_small_batches_equal_the_block_loop_rows():

@@ -47,12 +47,13 @@ DEFAULT_TOLERANCE = 1e-6
 SAFE_LOW = 1e-280
 SAFE_HIGH = 1e280
 # Vectors with larger components are rescaled before their norm is taken.
-_SAFE_ABS_HIGH = 1e150
+SAFE_ABS_HIGH = 1e150
 
 _NDARRAY = np.ndarray
 _FLOAT64 = np.dtype(np.float64)
 _FLOAT = float
 _EMPTY = np.empty
+PACK3 = struct.Struct('3d').pack_into
 PACK4 = struct.Struct('4d').pack_into
 PACK9 = struct.Struct('9d').pack_into
 #: Batches of at most this many items take the float path item by item (same bits, and
@@ -149,6 +150,13 @@ def floats9(value):
     return None
 
 
+def vector3(values):
+    """Return a new (3,) float64 array holding 3 floats (bit for bit; faster than np.array)."""
+    out = _EMPTY(3)
+    PACK3(out, 0, *values)
+    return out
+
+
 def vector4(values):
     """Return a new (4,) float64 array holding 4 floats (bit for bit; faster than np.array)."""
     out = _EMPTY(4)
@@ -229,7 +237,7 @@ def norms(comp):
     """Return the Euclidean norms of the columns of (K, N), free of under/overflow."""
     if not comp.size:
         return np.zeros(comp.shape[1])
-    if np.abs(comp).max() < _SAFE_ABS_HIGH:  # squares cannot overflow
+    if np.abs(comp).max() < SAFE_ABS_HIGH:  # squares cannot overflow
         squared = sum_squares(comp)
         if squared.min() > SAFE_LOW:  # nor underflow
             return np.sqrt(squared)

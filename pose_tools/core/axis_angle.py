@@ -21,6 +21,8 @@ shape (3,), always radians. Outputs use the canonical quaternion (``w >= 0``), s
 angles lie in [0, pi] and at pi the axis sign follows the canonical rule.
 """
 
+import math
+
 import numpy as np
 
 from . import _rotation_base as rb
@@ -52,12 +54,36 @@ def _quaternion_from_axis_angle(axis, angle, degrees):
 def _axis_angle_from_unit(q):
     """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
     q = rb.canonicalize(q.copy())
-    norms = np.sqrt(rb.sum_squares(q[:3]))
+    squared = rb.sum_squares(q[:3])
+    norms = np.sqrt(squared)
+    tiny = squared <= rb.SAFE_LOW  # underflowed (|vec| < ~1e-140) or zero: rescale each
+    if tiny.any():
+        vec = q[:3, tiny]
+        scale = np.abs(vec).max(axis=0)
+        norms[tiny] = np.sqrt(rb.sum_squares(vec / np.where(scale > 0.0, scale, 1.0))) * scale
     angles = 2.0 * np.arctan2(norms, q[3])
     zero = norms == 0.0
     axes = q[:3] / np.where(zero, 1.0, norms)
     axes[2, zero] = 1.0
     return axes, angles
+
+
+def _unit_floats(values):
+    """Return the 4 floats of one quaternion divided by its norm as ``rb.norms`` does, or None.
+
+    None when the input is no single float quaternion or its norm needs rescaling (or it is
+    zero or not finite): the batch path then decides, with the reference messages.
+    """
+    values = rb.floats4(values)
+    if values is None:
+        return None
+    x, y, z, w = values
+    squared = x * x + y * y + z * z + w * w  # rb.sum_squares
+    if not rb.SAFE_LOW < squared < rb.SAFE_HIGH or max(abs(x), abs(y), abs(z), abs(w)) \
+            >= rb.SAFE_ABS_HIGH:
+        return None
+    length = math.sqrt(squared)
+    return x / length, y / length, z / length, w / length
 
 
 def _axis_angle_result(axes, angles, single, degrees):
@@ -148,6 +174,20 @@ def axis_angle_from_quaternion(q_xyzw, degrees=False):
         If a quaternion is zero or not finite.
 
     """
+    unit = _unit_floats(q_xyzw)
+    if unit is not None:  # the float path of _axis_angle_from_unit, bit for bit
+        x, y, z, w = rb.canonical_floats(*unit)
+        squared = x * x + y * y + z * z
+        if squared > rb.SAFE_LOW:
+            norm = math.sqrt(squared)
+        else:  # as the rows rescale a tiny vector
+            scale = max(abs(x), abs(y), abs(z))
+            safe = scale if scale > 0.0 else 1.0
+            norm = math.sqrt((x / safe) * (x / safe) + (y / safe) * (y / safe)
+                             + (z / safe) * (z / safe)) * scale
+        angle = 2.0 * float(np.arctan2(norm, w))
+        axis = (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
+        return rb.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
     q, single = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     return _axis_angle_result(*_axis_angle_from_unit(q), single, degrees)
 
@@ -316,6 +356,15 @@ def rotation_vector_from_quaternion(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
+    values = rb.floats4(q_xyzw)
+    if values is not None:
+        x, y, z, w = values
+        if rb.SAFE_LOW < x * x + y * y + z * z + w * w < rb.SAFE_HIGH:
+            # The float path of _rotvec_rows, bit for bit.
+            x, y, z, w = rb.canonical_floats(x, y, z, w)
+            length = math.sqrt(x * x + y * y + z * z)
+            scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
+            return rb.vector3((x * scale, y * scale, z * scale))
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 3))
     state = {}
