@@ -57,6 +57,7 @@ and Control", sections 2.8-2.9 and 3.1 (standard convention, geometric Jacobian)
 import dataclasses
 import math
 import pathlib
+import struct
 
 import numpy as np
 import yaml
@@ -94,6 +95,8 @@ TRANSFORM_TOLERANCE = 1e-6
 
 # Configurations per block of the batch paths (their (3, BLOCK) columns stay in cache).
 _BLOCK = 2048
+# The 16 floats of a single pose go into np.empty((4, 4)) (faster than np.array + reshape).
+_PACK16 = struct.Struct('16d').pack_into
 
 # cos/sin of a link twist below this magnitude are set to exactly 0 (cos(pi/2) = 6e-17).
 _TRIG_SNAP = 1e-15
@@ -576,7 +579,8 @@ class DHChain:
         q, vals = self._joint_values(q)
         tool = self._const.tool
         if vals is not None:
-            T = np.array(self._walk(vals) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
+            T = np.empty((4, 4))
+            _PACK16(T, 0, *self._walk(vals), 0.0, 0.0, 0.0, 1.0)
             return T if tool is None else T.dot(tool)
         out = np.empty((q.shape[0], 4, 4))
         for start in range(0, q.shape[0], _BLOCK):  # blocks keep the columns in cache
