@@ -19,8 +19,10 @@ Every node and peer runs as its own process on loopback (run through scripts/ros
 confines DDS to localhost). Service round trips are timed from this process for 2,000 calls
 each (after a warm-up); the peers are a bare ``std_srvs/Trigger`` service and bare services of
 our own types that answer without math. The DH topic path is timed against a bare echo node,
-and dh_pose_publisher is driven at fixed rates to find the highest it sustains.
-Writes bench/results/nodes.md and prints the same table.
+and dh_pose_publisher is driven at fixed rates to find the highest it sustains. The service
+scaling section times one request of N items (1 to 100,000) against the same-type peer.
+Writes bench/results/nodes.md and bench/service_scaling.png (or into --out) and prints the
+tables; ``--quick`` runs tiny sizes so a test can check the code (its numbers mean nothing).
 """
 
 import argparse
@@ -42,6 +44,7 @@ from rclpy.experimental import EventsExecutor
 from std_srvs.srv import Trigger
 
 HERE = pathlib.Path(__file__).resolve().parent
+RUN = os.getpid()  # every node of this run lives under /bench_<pid>_...: no leftover answers
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
         'wrist_2_joint', 'wrist_3_joint']
 
@@ -130,7 +133,7 @@ def requests():
 
 
 def service_benchmarks(bench, calls):
-    ours_ns, peer_ns = '/bench_ours', '/bench_peer'
+    ours_ns, peer_ns = f'/bench_{RUN}_ours', f'/bench_{RUN}_peer'
     ur5e = str(HERE.parent / 'config' / 'ur5e.yaml')
     processes = [
         start([executable('rotation_converter')], ours_ns),
@@ -142,12 +145,16 @@ def service_benchmarks(bench, calls):
     ]
     rows = []
     try:
-        trigger = bench.round_trips(Trigger, f'{peer_ns}/trigger', Trigger.Request(), calls)
+        warmup = min(100, calls)
+        trigger = bench.round_trips(Trigger, f'{peer_ns}/trigger', Trigger.Request(), calls,
+                                    warmup)
         t_med, t_p99 = stats(trigger)
         rows.append(('std_srvs/Trigger (bare peer)', t_med, t_p99, 1.0, None))
         for label, (srv_type, name, request) in requests().items():
-            ours = stats(bench.round_trips(srv_type, f'{ours_ns}/{name}', request, calls))
-            bare = stats(bench.round_trips(srv_type, f'{peer_ns}/{name}', request, calls))
+            ours = stats(bench.round_trips(srv_type, f'{ours_ns}/{name}', request, calls,
+                                           warmup))
+            bare = stats(bench.round_trips(srv_type, f'{peer_ns}/{name}', request, calls,
+                                           warmup))
             rows.append((label, ours[0], ours[1], ours[0] / t_med, ours[0] / bare[0]))
     finally:
         for process in processes:
@@ -192,9 +199,9 @@ def topic_run(bench, namespace, rate, seconds, chain=None):
     return result
 
 
-def topic_benchmarks(bench, seconds, rates):
-    ns = {'echo': '/bench_topic_echo', 'ours': '/bench_topic_ours',
-          'pose_only': '/bench_topic_pose'}
+def topic_benchmarks(bench, seconds, rates, repeats):
+    ns = {'echo': f'/bench_{RUN}_echo', 'ours': f'/bench_{RUN}_ours_topics',
+          'pose_only': f'/bench_{RUN}_pose_only'}
     ur5e = str(HERE.parent / 'config' / 'ur5e.yaml')
     dh = [executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e]
     processes = [start(dh, ns['ours']),
@@ -206,7 +213,7 @@ def topic_benchmarks(bench, seconds, rates):
         bench.spin_until(lambda: False, 2.0)
         # Interleaved repeats; a VM stall inside one run cannot move the median of medians.
         runs = {key: [] for key in ns}
-        for _ in range(LATENCY_REPEATS):
+        for _ in range(repeats):
             for key, name in ns.items():
                 runs[key].append(topic_run(bench, name, 200, 3,
                                            None if key == 'echo' else chain))
@@ -222,7 +229,99 @@ def topic_benchmarks(bench, seconds, rates):
     return latency, sustained
 
 
-LATENCY_REPEATS = 5
+SCALING_SIZES = {'convert_rotation': (1, 10, 100, 1000, 10000),
+                 'project_points': (1, 10, 100, 1000, 10000, 100000)}
+SCALING_SIZES_QUICK = {'convert_rotation': (1, 100), 'project_points': (1, 100)}
+
+
+def scaling_calls(count, quick):
+    """Return the calls timed for a batch of count items (fewer for big ones, up to ~0.4 s)."""
+    if quick:
+        return 10
+    return max(10, min(500, 200000 // count))
+
+
+def scaling_request(service, count, rng):
+    """Return (srv_type, request) of one call carrying count items."""
+    if service == 'convert_rotation':
+        q = rng.normal(size=(count, 4))
+        q /= np.linalg.norm(q, axis=1)[:, None]
+        return ConvertRotation, ConvertRotation.Request(
+            input_type='quaternion', quaternions=[
+                Quaternion(x=float(x), y=float(y), z=float(z), w=float(w)) for x, y, z, w in q])
+    points = rng.uniform(-0.5, 0.5, (count, 3)) + [0.0, 0.0, 2.0]
+    return ProjectPoints, ProjectPoints.Request(
+        points=[Point(x=float(x), y=float(y), z=float(z)) for x, y, z in points],
+        points_frame='camera')
+
+
+def service_scaling(bench, quick):
+    """Time round trips of one request of N items, ours and the same-type bare peer."""
+    ours_ns, peer_ns = f'/bench_{RUN}_scaling_ours', f'/bench_{RUN}_scaling_peer'
+    processes = [start([executable('rotation_converter')], ours_ns),
+                 start([executable('camera_projector')], ours_ns),
+                 start([sys.executable, str(HERE / 'peers' / 'bare_same_type.py')], peer_ns)]
+    rng = np.random.default_rng(5)
+    rows = []
+    try:
+        for service, sizes in (SCALING_SIZES_QUICK if quick else SCALING_SIZES).items():
+            for count in sizes:
+                srv_type, request = scaling_request(service, count, rng)
+                calls = scaling_calls(count, quick)
+                warmup = min(20, calls)
+                ours = stats(bench.round_trips(srv_type, f'{ours_ns}/{service}', request, calls,
+                                               warmup))[0]
+                bare = stats(bench.round_trips(srv_type, f'{peer_ns}/{service}', request, calls,
+                                               warmup))[0]
+                rows.append((service, count, calls, ours, bare))
+    finally:
+        for process in processes:
+            stop(process)
+    return rows
+
+
+def scaling_markdown(rows, plot_note):
+    lines = ['## Service call scaling with the batch size', '',
+             'One request carrying N quaternions (`convert_rotation`, every representation '
+             'back) or N camera-frame points (`project_points`); median round trip of the '
+             'calls shown (10 to 500, after up to 20 warm-up calls). `same type` is the bare '
+             'service answering zeros of the same sizes: the cost of moving the messages '
+             'through rclpy, which grows with N as ours does. ' + plot_note, '',
+             '| service | N | calls | ours (us) | same type (us) | ours per item (us) | ratio |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: |']
+    for service, count, calls, ours, bare in rows:
+        lines.append(f'| {service} | {count:,} | {calls} | {ours:,.0f} | {bare:,.0f} | '
+                     f'{ours / count:,.2f} | {ours / bare:.2f} |')
+    lines.append('')
+    return '\n'.join(lines)
+
+
+def scaling_plot(rows, out_dir):
+    """Write service_scaling.png; return the sentence naming it (or why there is none)."""
+    try:
+        import matplotlib
+        matplotlib.use('Agg')
+        from matplotlib import pyplot
+    except ImportError:
+        return 'matplotlib is not installed: no plot.'
+    figure, axes = pyplot.subplots(figsize=(6, 4))
+    for service, style in (('convert_rotation', 'o'), ('project_points', 's')):
+        mine = [r for r in rows if r[0] == service]
+        counts = [r[1] for r in mine]
+        axes.loglog(counts, [r[3] for r in mine], style + '-', label=f'{service} (pose_tools)')
+        axes.loglog(counts, [r[4] for r in mine], style + '--',
+                    label=f'{service} (bare, same type)')
+    axes.set(xlabel='items per request (N)', ylabel='round trip (us, median)',
+             title='Service call against batch size')
+    axes.grid(True, which='both', alpha=0.3)
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(out_dir / 'service_scaling.png', dpi=100)
+    pyplot.close(figure)
+    return 'Plot: `service_scaling.png`.'
+
+
+LATENCY_REPEATS = 9
 # A backlog shows as latency far above the hop's ~1 ms: the queue holds up to 1000 messages.
 BACKLOG_US = 20000.0
 
@@ -237,10 +336,10 @@ LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pos
           '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only'}
 
 
-def markdown(service_rows, latency, sustained, calls, seconds):
+def markdown(service_rows, latency, sustained, calls, seconds, repeats):
     lines = ['## Nodes (real processes on loopback)', '',
-             f'Service round trips from a separate rclpy process, {calls} calls each after 100 '
-             'warm-up calls (EventsExecutor client). `ratio vs Trigger` is our median over the '
+             f'Service round trips from a separate rclpy process, {calls} calls each after '
+             f'{min(100, calls)} warm-up calls (EventsExecutor client). `ratio vs Trigger` is our median over the '
              'bare Trigger median; `vs same type` is over a bare service of the same type that '
              'answers without math (the pure message cost).', '',
              '| call | median (us) | p99 (us) | ratio vs Trigger | ratio vs same type |',
@@ -251,7 +350,7 @@ def markdown(service_rows, latency, sustained, calls, seconds):
     echo = latency['echo']['latency_median_us']
     lines += ['', 'joint_states -> end_effector_pose latency at 200 Hz (median, stamp to '
               'receipt, includes the publisher-to-node hop; UR5e; the median run of '
-              f'{LATENCY_REPEATS} interleaved 3 s runs):', '',
+              f'{repeats} interleaved 3 s runs):', '',
               '| node | median (us) | ratio |', '| --- | ---: | ---: |']
     for key, result in latency.items():
         lines.append(f'| {LABELS[key]} | {result["latency_median_us"]:.0f} | '
@@ -278,21 +377,34 @@ def markdown(service_rows, latency, sustained, calls, seconds):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument('--calls', type=int, default=2000)
-    parser.add_argument('--seconds', type=float, default=10.0)
-    parser.add_argument('--rates', type=int, nargs='+', default=[500, 1000, 1500, 2000])
+    parser.add_argument('--calls', type=int, default=None, help='service calls (2000)')
+    parser.add_argument('--seconds', type=float, default=None, help='per rate (10 s)')
+    parser.add_argument('--rates', type=int, nargs='+', default=None,
+                        help='joint-state rates in Hz (500 1000 1500 2000)')
+    parser.add_argument('--quick', action='store_true',
+                        help='tiny sizes, to check that the code runs (numbers mean nothing)')
+    parser.add_argument('--out', type=pathlib.Path, default=None,
+                        help='directory for nodes.md and service_scaling.png '
+                             '(default bench/results and bench/)')
     args = parser.parse_args()
+    calls = args.calls or (20 if args.quick else 2000)
+    seconds = args.seconds or (1.0 if args.quick else 10.0)
+    rates = args.rates or ([200] if args.quick else [500, 1000, 1500, 2000])
+    repeats = 1 if args.quick else LATENCY_REPEATS
+    results_dir, plot_dir = (args.out, args.out) if args.out else (HERE / 'results', HERE)
+    results_dir.mkdir(parents=True, exist_ok=True)
     bench = Bench()
     try:
-        service_rows = service_benchmarks(bench, args.calls)
-        latency, sustained = topic_benchmarks(bench, args.seconds, args.rates)
+        service_rows = service_benchmarks(bench, calls)
+        scaling_rows = service_scaling(bench, args.quick)
+        latency, sustained = topic_benchmarks(bench, seconds, rates, repeats)
     finally:
         bench.close()
-    text = markdown(service_rows, latency, sustained, args.calls, args.seconds)
-    out = HERE / 'results'
-    out.mkdir(exist_ok=True)
-    (out / 'nodes.md').write_text(text)
+    text = markdown(service_rows, latency, sustained, calls, seconds, repeats) + '\n' + \
+        scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir))
+    (results_dir / 'nodes.md').write_text(text)
     print(text)
+    print(f'wrote {results_dir / "nodes.md"}')
 
 
 if __name__ == '__main__':

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Smoke run of bench/bench_core.py --quick, so the benchmark code cannot rot.
+Smoke runs of bench/bench_core.py and bench/bench_nodes.py --quick: the code cannot rot.
 
 Only the report's structure is checked (tables with ratios, plots written), never a timing:
 the numbers of a quick run on a shared machine mean nothing.
@@ -23,6 +23,8 @@ import pathlib
 import re
 import subprocess
 import sys
+
+from ros_harness import ros_env
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 TIME_BUDGET = 60.0  # seconds; the quick run takes ~10 s, the rest is slack for a busy machine
@@ -52,3 +54,33 @@ def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
         assert (tmp_path / plot).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n', plot
     # A quick run never touches the committed results.
     assert str(tmp_path) in result.stdout
+
+
+def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
+    """Real node processes and peers on this module's domain; only the structure is checked."""
+    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_nodes.py'), '--quick',
+                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
+                            timeout=240, env=ros_env(domain_id))
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    report = (tmp_path / 'nodes.md').read_text()
+    for heading in ('## Nodes (real processes on loopback)',
+                    '## Service call scaling with the batch size'):
+        assert heading in report, heading
+    for label in ('std_srvs/Trigger (bare peer)', 'convert_rotation (1 quaternion)',
+                  'compute_fk (UR5e)', 'project_points (10,000 points)'):
+        assert re.search(rf'^\| {re.escape(label)} \| \d+ \| \d+ \| [\d.]+ \|', report,
+                         re.MULTILINE), label
+    # One scaling row per service and size, with a positive ratio to the same-type peer.
+    rows = re.findall(r'^\| (convert_rotation|project_points) \| ([\d,]+) \| 10 \| [\d,]+ \| '
+                      r'[\d,]+ \| [\d,.]+ \| ([\d.]+) \|$', report, re.MULTILINE)
+    assert [(service, count) for service, count, _ in rows] == [
+        ('convert_rotation', '1'), ('convert_rotation', '100'), ('project_points', '1'),
+        ('project_points', '100')], report
+    assert all(float(ratio) > 0.0 for _, _, ratio in rows)
+    # The quick 200 Hz runs produced poses, the last one matching the last joint state sent.
+    for label in ('dh_pose_publisher, all outputs', 'dh_pose_publisher, end_effector_pose only'):
+        match = re.search(rf'^\| {re.escape(label)}[^|]* \| 200 \| (\d+) \| (\d+) \|'
+                          r'.* \| 0\.0e\+00 \| True \|$', report, re.MULTILINE)
+        assert match and int(match.group(2)) > 0, label
+    assert (tmp_path / 'service_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    assert 'wrote ' + str(tmp_path) in result.stdout

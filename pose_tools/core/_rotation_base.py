@@ -164,13 +164,6 @@ def vector4(values):
     return out
 
 
-def matrix33(values):
-    """Return a new (3, 3) float64 array holding 9 row-major floats (bit for bit)."""
-    out = _EMPTY((3, 3))
-    PACK9(out, 0, *values)
-    return out
-
-
 def small_batch(value, item_shape):
     """Return a float64 (N,) + item_shape ndarray with 1 <= N <= SMALL_BATCH, else None."""
     if type(value) is _NDARRAY and value.dtype is _FLOAT64 \

@@ -62,7 +62,8 @@ Modules
     ``pose_tools.core.axis_angle`` (axis-angle, rotation vectors), so its ``__all__`` is the
     whole rotation API. Batches run blockwise in numpy; one quaternion or matrix given as a
     (4,) / (3, 3) float64 array or as plain floats takes a float fast path with bitwise the
-    same result (see ``_rotation_base``).
+    same result (see ``_rotation_base``), and so do the items of a float64 batch of at most
+    16 (``SMALL_BATCH``) in the quaternion <-> matrix conversions.
 """
 
 import numpy as np
@@ -535,7 +536,7 @@ def matrix_from_quaternion(q_xyzw):
         x, y, z, w = values
         n = x * x + y * y + z * z + w * w  # rb.squared_norm, inlined
         if _SAFE_LOW < n < _SAFE_HIGH:
-            R = _empty((3, 3))  # rb.matrix33, inlined
+            R = _empty((3, 3))
             _pack9(R, 0, *_matrix_entries(x, y, z, w, 2.0 / n))
             return R
     small = _small_batch(q_xyzw, (4,))
