@@ -339,9 +339,9 @@ LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pos
 def markdown(service_rows, latency, sustained, calls, seconds, repeats):
     lines = ['## Nodes (real processes on loopback)', '',
              f'Service round trips from a separate rclpy process, {calls} calls each after '
-             f'{min(100, calls)} warm-up calls (EventsExecutor client). `ratio vs Trigger` is our median over the '
-             'bare Trigger median; `vs same type` is over a bare service of the same type that '
-             'answers without math (the pure message cost).', '',
+             f'{min(100, calls)} warm-up calls (EventsExecutor client). `ratio vs Trigger` is '
+             'our median over the bare Trigger median; `vs same type` is over a bare service of '
+             'the same type that answers without math (the pure message cost).', '',
              '| call | median (us) | p99 (us) | ratio vs Trigger | ratio vs same type |',
              '| --- | ---: | ---: | ---: | ---: |']
     for label, median, p99, ratio, same in service_rows:

@@ -69,7 +69,8 @@ def _axis_angle_from_unit(q):
 
 
 def _unit_floats(values):
-    """Return the 4 floats of one quaternion divided by its norm as ``rb.norms`` does, or None.
+    """
+    Return the 4 floats of one quaternion divided by its norm as ``rb.norms`` does, or None.
 
     None when the input is no single float quaternion or its norm needs rescaling (or it is
     zero or not finite): the batch path then decides, with the reference messages.
