@@ -331,9 +331,7 @@ def matrix_from_rotation_vector(rotvec):
 
     """
     q, single = _quaternions_from_rotvecs(rotvec)
-    x, y, z, w = q.T
-    m = np.stack(rb.matrix_entries(x, y, z, w, 2.0 / rb.squared_norm(x, y, z, w)), axis=1)
-    return unbatch(m.reshape(-1, 3, 3), single)
+    return unbatch(rb.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 
 
 def rotation_vector_from_quaternion(q_xyzw):

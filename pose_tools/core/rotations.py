@@ -585,12 +585,10 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
         If R is not a rotation matrix (see ``check_rotation_matrix``).
 
     """
-    m = _floats9(R)
-    if m is not None:
-        tol = _fast_tolerance(tolerance)
-        if tol is not None and _is_rotation_floats(m, tol):
-            return _vector4(_shepperd_floats(m))
     tol = _fast_tolerance(tolerance)
+    m = _floats9(R)
+    if m is not None and tol is not None and _is_rotation_floats(m, tol):
+        return _vector4(_shepperd_floats(m))
     small = _small_batch(R, (3, 3)) if tol is not None else None
     if small is not None:
         out = _empty((small.shape[0], 4))

@@ -361,7 +361,9 @@ class DHPosePublisher(rclpy.node.Node):
             return
         if values['publish_link_poses']:
             out.links.set_stamps(stamp)
-            for index, (q, t) in enumerate(zip(*quaternions_translations(frames))):
+            quaternions, translations = quaternions_translations(frames[:-1])
+            for index, (q, t) in enumerate(zip(quaternions + [quaternion],
+                                               translations + [translation])):
                 out.links.set_pose(index, q, t)
             self.links_pub.publish(out.links.data())
         if values['publish_tf'] and self.tf_pub is not None:
@@ -410,10 +412,11 @@ class DHPosePublisher(rclpy.node.Node):
             stamp = self.get_clock().now().to_msg()
         header = Header(stamp=stamp, frame_id=config.values['base_frame'])
         with np.errstate(over='ignore', invalid='ignore'):
-            frames = config.chain.link_transforms(q)
+            frames = config.chain.link_transforms(q) if request.include_link_poses else \
+                config.chain.forward_kinematics(q)[np.newaxis]
         if not np.isfinite(frames).all():
             raise ValueError('joint_state: the poses are not finite (positions too large)')
-        poses = pose_msgs_from_matrices(frames if request.include_link_poses else frames[-1:])
+        poses = pose_msgs_from_matrices(frames)
         response.end_effector_pose = PoseStamped(header=header, pose=poses[-1])
         response.matrix = row_major(frames[-1])
         if request.include_link_poses:

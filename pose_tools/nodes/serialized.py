@@ -72,9 +72,10 @@ class SerializedMessage:
     def _serialize(self):
         for index, stamp in enumerate(self._stamps):
             stamp.sec, stamp.nanosec = _marker_stamp(index)
-        for index, pose in enumerate(self._poses):
+        markers = [[_marker_double(7 * index + k) for k in range(7)]
+                   for index in range(len(self._poses))]
+        for pose, values in zip(self._poses, markers):
             position, orientation = _parts(pose)
-            values = [_marker_double(7 * index + k) for k in range(7)]
             position.x, position.y, position.z = values[:3]
             orientation.x, orientation.y, orientation.z, orientation.w = values[3:]
         data = serialize_message(self._msg)
@@ -83,9 +84,7 @@ class SerializedMessage:
         self._stamp_offsets = [_locate(data, _STAMP.pack(*_marker_stamp(index)))
                                for index in range(len(self._stamps))]
         # The 7 doubles of a pose are contiguous (all 8-byte aligned, no padding).
-        self._pose_offsets = [
-            _locate(data, _SEVEN.pack(*[_marker_double(7 * index + k) for k in range(7)]))
-            for index in range(len(self._poses))]
+        self._pose_offsets = [_locate(data, _SEVEN.pack(*values)) for values in markers]
         self.buffer = bytearray(data)
 
     @property
