@@ -322,6 +322,31 @@ def test_norm_and_normalize_avoid_overflow_and_underflow():
                         rot.matrix_about_z(math.pi / 2), atol=1e-15)
 
 
+def test_a_row_does_not_depend_on_its_neighbours():
+    """Huge and tiny items in a batch leave the bits of the ordinary items unchanged."""
+    from pose_tools.core import axis_angle, transforms
+    generator = rng()
+    q, other = generator.normal(size=(2, 6, 4))
+    q[1] *= 1e200  # rescaled on its own
+    q[3] *= 1e-200
+    v = generator.normal(size=(6, 3))
+    calls = [lambda s: rot.quaternion_norm(q[s]), lambda s: rot.quaternion_normalize(q[s]),
+             lambda s: rot.quaternion_inverse(q[s]), lambda s: rot.quaternion_canonical(q[s]),
+             lambda s: rot.rotate_vectors(q[s], v[s]),
+             lambda s: rot.quaternion_angular_distance(q[s], other[s]),
+             lambda s: rot.quaternion_multiply(q[s], other[s]),
+             lambda s: axis_angle.axis_angle_from_quaternion(q[s]),
+             lambda s: axis_angle.quaternion_from_axis_angle(q[s, :3], q[s, 3]),
+             lambda s: transforms.transform_from_quaternion(q[s], v[s])]
+    for call in calls:
+        whole = call(slice(None))
+        for index in (0, 2, 4, 5):
+            alone = call(slice(index, index + 1))
+            for mine, rows in zip(alone if isinstance(alone, tuple) else (alone,),
+                                  whole if isinstance(whole, tuple) else (whole,)):
+                np.testing.assert_array_equal(mine[0], rows[index])
+
+
 def test_quaternion_canonical_rule():
     """Canonical: w >= 0; for w == 0 the first nonzero of x, y, z is positive; norm kept."""
     q = rot.quaternion_canonical([[1, 2, 3, -4], [0, -1, 2, 0], [0, 0, -3, 0], [-5, 1, 0, 0],

@@ -227,16 +227,24 @@ def sum_squares(comp):
 
 
 def norms(comp):
-    """Return the Euclidean norms of the columns of (K, N), free of under/overflow."""
-    if not comp.size:
-        return np.zeros(comp.shape[1])
-    if np.abs(comp).max() < SAFE_ABS_HIGH:  # squares cannot overflow
+    """
+    Return the Euclidean norms of the columns of (K, N), free of under/overflow.
+
+    Each column stands alone: one whose squared norm leaves (SAFE_LOW, SAFE_HIGH) is
+    rescaled by its largest magnitude, the others are not, so a column's norm does not
+    depend on the rest of the batch (an item gives the same bits alone or in any batch).
+    """
+    with np.errstate(over='ignore', under='ignore', invalid='ignore'):
         squared = sum_squares(comp)
-        if squared.min() > SAFE_LOW:  # nor underflow
-            return np.sqrt(squared)
-    scale = np.abs(comp).max(axis=0)
-    scaled = comp / np.where(scale > 0.0, scale, 1.0)
-    return np.sqrt(sum_squares(scaled)) * scale
+    lengths = np.sqrt(squared)
+    unsafe = ~((squared > SAFE_LOW) & (squared < SAFE_HIGH))
+    if unsafe.any():
+        part = comp[:, unsafe]
+        scale = np.abs(part).max(axis=0)
+        with np.errstate(invalid='ignore'):
+            scaled = part / np.where(scale > 0.0, scale, 1.0)
+        lengths[unsafe] = np.sqrt(sum_squares(scaled)) * scale
+    return lengths
 
 
 def normalized(comp, name, what):

@@ -473,7 +473,9 @@ def rotate_vectors(q_xyzw, v):
     vecs, sv = as_batch(v, 'v', (3,))
     rb.common_count((q.shape[1], 'q_xyzw'), (vecs.shape[0], 'v'))
     m = rb.matrix_from_unit(q)
-    if q.shape[1] == 1:
+    if q.shape[1] == 1 and vecs.shape[0] > 1:
+        # One rotation, many vectors: a matrix product (about 9x faster on large clouds; its
+        # rows may differ from one-by-one calls in the last bit).
         out = vecs @ m[:, 0].reshape(3, 3).T
     else:
         x, y, z = vecs.T
