@@ -34,8 +34,12 @@ def quaternions_from_msgs(msgs):
 
 def msgs_from_quaternions(q_xyzw):
     """Return a list of ``geometry_msgs/Quaternion`` from an (N, 4) xyzw array."""
-    return [Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
-            for q in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4)]
+    out = []
+    for x, y, z, w in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4).tolist():
+        msg = Quaternion()  # then set: a third faster than keyword arguments
+        msg.x, msg.y, msg.z, msg.w = x, y, z, w
+        out.append(msg)
+    return out
 
 
 def vectors_from_msgs(msgs):
@@ -45,14 +49,21 @@ def vectors_from_msgs(msgs):
 
 def vector3_msgs_from_array(values):
     """Return a list of ``geometry_msgs/Vector3`` from an (N, 3) array."""
-    return [Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
-            for v in np.asarray(values, dtype=np.float64).reshape(-1, 3)]
+    return _xyz_msgs(Vector3, values)
 
 
 def point_msgs_from_array(values):
     """Return a list of ``geometry_msgs/Point`` from an (N, 3) array."""
-    return [Point(x=float(v[0]), y=float(v[1]), z=float(v[2]))
-            for v in np.asarray(values, dtype=np.float64).reshape(-1, 3)]
+    return _xyz_msgs(Point, values)
+
+
+def _xyz_msgs(msg_type, values):
+    out = []
+    for x, y, z in np.asarray(values, dtype=np.float64).reshape(-1, 3).tolist():
+        msg = msg_type()  # then set: a third faster than keyword arguments
+        msg.x, msg.y, msg.z = x, y, z
+        out.append(msg)
+    return out
 
 
 def matrix_from_transform_msg(msg):
