@@ -270,6 +270,20 @@ def test_nearest_rotation_matrix_rejects_reflections_and_nan():
     batch[2, 0, 0] = -1.0
     with pytest.raises(ValueError, match='^item 2: M is a reflection'):
         rot.nearest_rotation_matrix(batch)
+    with pytest.raises(ValueError, match=r'reflection \(det = -8e-06\)'):
+        rot.nearest_rotation_matrix(np.diag([0.02, 0.02, -0.02]))  # the input's det
+
+
+def test_nearest_rotation_matrix_of_huge_and_tiny_matrices():
+    """Scale does not matter: det M neither overflows nor underflows into 'singular'."""
+    R = rot.matrix_about_x(0.3) @ rot.matrix_about_z(1.1)
+    noisy = R + 1e-3 * rng().normal(size=(3, 3))
+    expected = rot.nearest_rotation_matrix(noisy)
+    for scale in (1e200, 1e-200, 1e-300):
+        np.testing.assert_allclose(rot.nearest_rotation_matrix(noisy * scale), expected,
+                                   atol=1e-15)
+    with pytest.raises(ValueError, match='reflection'):
+        rot.nearest_rotation_matrix(np.diag([1e200, 1e200, -1e200]))
 
 
 # ------------------------------------------------------------------ quaternions
@@ -330,6 +344,11 @@ def test_a_row_does_not_depend_on_its_neighbours():
     q[1] *= 1e200  # rescaled on its own
     q[3] *= 1e-200
     v = generator.normal(size=(6, 3))
+    w = v.copy()
+    w[1] *= 1e200
+    w[3] *= 1e-200
+    scales = np.array([1.0, 1e200, 1.0, 1e-200, 1.0, 1.0])
+    noisy = rot.matrix_from_quaternion(other) + 1e-3 * generator.normal(size=(6, 3, 3))
     calls = [lambda s: rot.quaternion_norm(q[s]), lambda s: rot.quaternion_normalize(q[s]),
              lambda s: rot.quaternion_inverse(q[s]), lambda s: rot.quaternion_canonical(q[s]),
              lambda s: rot.rotate_vectors(q[s], v[s]),
@@ -337,7 +356,13 @@ def test_a_row_does_not_depend_on_its_neighbours():
              lambda s: rot.quaternion_multiply(q[s], other[s]),
              lambda s: axis_angle.axis_angle_from_quaternion(q[s]),
              lambda s: axis_angle.quaternion_from_axis_angle(q[s, :3], q[s, 3]),
-             lambda s: transforms.transform_from_quaternion(q[s], v[s])]
+             lambda s: transforms.transform_from_quaternion(q[s], v[s]),
+             lambda s: rot.matrix_from_quaternion(q[s]),
+             lambda s: rot.euler_from_quaternion(q[s], 'zxz'),
+             lambda s: axis_angle.rotation_vector_from_quaternion(q[s]),
+             lambda s: axis_angle.quaternion_from_rotation_vector(w[s]),
+             lambda s: rot.quaternion_from_euler(v[s], 'ZYX'),
+             lambda s: rot.nearest_rotation_matrix(scales[s, None, None] * noisy[s])]
     for call in calls:
         whole = call(slice(None))
         for index in (0, 2, 4, 5):
@@ -345,6 +370,20 @@ def test_a_row_does_not_depend_on_its_neighbours():
             for mine, rows in zip(alone if isinstance(alone, tuple) else (alone,),
                                   whole if isinstance(whole, tuple) else (whole,)):
                 np.testing.assert_array_equal(mine[0], rows[index])
+
+
+def test_huge_rotation_vectors_give_their_rotation():
+    """|v|^2 overflows above ~1e154; the angle is still |v| (reduced by the C library)."""
+    from pose_tools.core import axis_angle
+    v = np.array([[1e200, 0.0, 0.0], [1e160, 1e160, 0.0], [0.3, 0.2, 0.1]])
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        q = axis_angle.quaternion_from_rotation_vector(v)
+    for row, (vector, quaternion) in enumerate(zip(v, q)):
+        angle = math.hypot(*vector)
+        s, c = math.sin(angle / 2.0), math.cos(angle / 2.0)
+        expected = np.append(vector / angle * s, c) * (1.0 if c >= 0.0 else -1.0)
+        np.testing.assert_allclose(quaternion, expected, atol=1e-15, err_msg=f'row {row}')
 
 
 def test_quaternion_canonical_rule():

@@ -237,7 +237,11 @@ def _quaternion_rows_from_rotvec(x, y, z):
     ``2 t / (1 + t^2)`` and ``(1 - t^2) / (1 + t^2)``. ``sin(angle/2) / angle`` uses its
     Taylor series ``1/2 - angle^2/48 + angle^4/3840`` below 1e-4 rad.
     """
-    angles = np.sqrt(x * x + y * y + z * z)
+    squared = x * x + y * y + z * z
+    if squared.max() < rb.SAFE_HIGH:
+        angles = np.sqrt(squared)
+    else:  # some squares overflowed: rb.norms rescales those columns
+        angles = rb.norms(np.stack([x, y, z]))
     t = np.tan(0.25 * angles)
     squared = t * t
     denominator = 1.0 + squared
@@ -259,7 +263,7 @@ def _quaternions_from_rotvecs(rotvec):
     """Return canonical unit quaternions (N, 4) of rotation vectors and the single flag."""
     arr, single = rb.read_items(rotvec, 'rotvec', (3,))
     out = np.empty((arr.shape[0], 4))
-    with np.errstate(divide='ignore', invalid='ignore'):
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
         for block in rb.blocks(arr.shape[0]):
             rows = arr[block].T
             if not np.isfinite(rows).all():

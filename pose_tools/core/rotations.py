@@ -258,12 +258,18 @@ def nearest_rotation_matrix(M):
 
 
 def _nearest_rotation_batch(M, name):
+    # The nearest rotation does not depend on the scale: each matrix is scaled by a power of
+    # two (exactly) so that its determinant neither overflows nor underflows.
+    _, exponents = np.frexp(np.abs(M).max(axis=(1, 2)))
+    M = np.ldexp(M, -exponents[:, None, None])
     dets = rb.determinant(rb.cm(M))
     bad = first_bad(~(dets > 0.0))
     if bad is not None:
         kind = 'a reflection' if dets[bad] < 0.0 else 'singular'
+        with np.errstate(over='ignore', under='ignore'):
+            det = float(np.ldexp(dets[bad], 3 * exponents[bad]))  # of the input
         raise ValueError(f'{item_prefix(bad, M.shape[0])}{name} is {kind} (det = '
-                         f'{dets[bad]:.6g}); only matrices with det > 0 can be '
+                         f'{det:.6g}); only matrices with det > 0 can be '
                          'orthonormalized to a rotation')
     u, _, vt = np.linalg.svd(M)
     R = np.matmul(u, vt)
