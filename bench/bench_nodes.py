@@ -75,6 +75,7 @@ class Bench:
         self.node = rclpy.create_node('pose_tools_bench')
         self.executor = EventsExecutor()
         self.executor.add_node(self.node)
+        self.lost = 0  # calls sent again after a lost response
 
     def spin_until(self, predicate, timeout):
         end = time.monotonic() + timeout
@@ -90,16 +91,30 @@ class Bench:
             raise SystemExit(f'bench: {name} did not appear')
         times = []
         for i in range(warmup + calls):
-            begin = time.perf_counter()
-            future = client.call_async(request)
-            self.executor.spin_until_future_complete(future, timeout_sec=10.0)
-            elapsed = time.perf_counter() - begin
-            if not future.done():
-                raise SystemExit(f'bench: {name} did not answer')
+            elapsed = self._call(client, request, name)
             if i >= warmup:
                 times.append(elapsed)
         self.node.destroy_client(client)
         return np.array(times)
+
+    def _call(self, client, request, name):
+        """
+        Return the round-trip time of one answered call.
+
+        A new client can see the service before the server's response writer has matched it
+        (a DDS discovery race), and that first response is lost: such a call is sent again,
+        up to twice, and only the answered one is timed.
+        """
+        for _ in range(3):
+            begin = time.perf_counter()
+            future = client.call_async(request)
+            self.executor.spin_until_future_complete(future, timeout_sec=10.0)
+            if future.done():
+                return time.perf_counter() - begin
+            client.remove_pending_request(future)
+            self.lost += 1
+            print(f'bench: {name} lost a response; sending again', file=sys.stderr)
+        raise SystemExit(f'bench: {name} did not answer')
 
     def close(self):
         self.executor.shutdown()
@@ -401,7 +416,9 @@ def main():
     finally:
         bench.close()
     text = markdown(service_rows, latency, sustained, calls, seconds, repeats) + '\n' + \
-        scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir))
+        scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir)) + '\n' + \
+        (f'Calls sent again after a lost response (a DDS discovery race on a new client, '
+         f'not timed): {bench.lost}.\n')
     (results_dir / 'nodes.md').write_text(text)
     print(text)
     print(f'wrote {results_dir / "nodes.md"}')
