@@ -1002,6 +1002,12 @@ def _fast_path_calls():
         (rot.axis_angle_from_quaternion, 'q'),
         (lambda q: rot.axis_angle_from_quaternion(q, degrees=True), 'q'),
         (rot.rotation_vector_from_quaternion, 'q'),
+        (rot.quaternion_from_rotation_vector, 'rotvec'),
+        (rot.matrix_from_rotation_vector, 'rotvec'),
+        (lambda axis: rot.quaternion_from_axis_angle(axis, 0.7), 'rotvec'),
+        (lambda axis: rot.matrix_from_axis_angle(axis, -250.0, degrees=True), 'rotvec'),
+        (lambda angles: rot.matrix_from_euler(angles, 'zyx'), 'angles'),
+        (lambda angles: rot.matrix_from_euler(angles, 'XZX', degrees=True), 'angles'),
     ]
 
 
@@ -1015,7 +1021,9 @@ def test_float_fast_paths_equal_batch_rows_for_arrays_lists_and_tuples():
     q[10] = [1e-170, 0.0, 0.0, 1.0]  # a tiny angle
     R = Rotation.from_quat(q).as_matrix()
     angles = generator.uniform(-4, 4, size=(40, 3))
-    inputs = {'q': q, 'R': R, 'angles': angles}
+    rotvec = generator.uniform(-7, 7, size=(40, 3))
+    rotvec[0], rotvec[1], rotvec[2] = [3e-5, 0.0, 0.0], [1e-170, 0.0, 0.0], [0.0, 0.0, 1e-5]
+    inputs = {'q': q, 'R': R, 'angles': angles, 'rotvec': rotvec}
     for func, kind in _fast_path_calls():
         batch = inputs[kind]
         out = func(batch)

@@ -355,6 +355,14 @@ def matrix_from_unit(q):
     return np.stack(matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w)))
 
 
+def matrix_from_floats(q):
+    """Return a new (3, 3) array: matrix_from_unit of one nonzero quaternion of 4 floats."""
+    x, y, z, w = q
+    R = _EMPTY((3, 3))
+    PACK9(R, 0, *matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w)))
+    return R
+
+
 # --------------------------------------------------------------------------- matrices
 
 def orthonormality_terms(m):

@@ -51,6 +51,28 @@ def _quaternion_from_axis_angle(axis, angle, degrees):
     return rb.canonicalize(q), single_axis and single_angle
 
 
+def _axis_angle_floats(axis, angle, degrees):
+    """
+    Return the canonical quaternion of one float axis and angle as the batch row, or None.
+
+    None for anything else (and for zero, tiny, huge or non-finite values): the batch path
+    then decides, with the reference messages.
+    """
+    values = rb.floats3(axis)
+    if values is None or not isinstance(angle, float):
+        return None
+    x, y, z = values
+    squared = x * x + y * y + z * z  # rb.norms of a column that needs no rescaling
+    if not rb.SAFE_LOW < squared < rb.SAFE_HIGH:
+        return None
+    norm = math.sqrt(squared)
+    half = 0.5 * (float(np.deg2rad(angle)) if degrees else angle)
+    if not math.isfinite(half):
+        return None
+    sin = math.sin(half)  # math's sin and cos are numpy's bit for bit (tested)
+    return rb.canonical_floats(x / norm * sin, y / norm * sin, z / norm * sin, math.cos(half))
+
+
 def _axis_angle_from_unit(q):
     """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
     q = rb.canonicalize(q.copy())
@@ -118,6 +140,9 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
         If an axis is zero or a value is not finite, or the batch lengths differ.
 
     """
+    q = _axis_angle_floats(axis, angle, degrees)
+    if q is not None:
+        return rb.vector4(q)
     q, single = _quaternion_from_axis_angle(axis, angle, degrees)
     return unbatch(rb.rm(q, (4,)), single)
 
@@ -146,6 +171,9 @@ def matrix_from_axis_angle(axis, angle, degrees=False):
         If an axis is zero or a value is not finite, or the batch lengths differ.
 
     """
+    q = _axis_angle_floats(axis, angle, degrees)
+    if q is not None:
+        return rb.matrix_from_floats(q)
     q, single = _quaternion_from_axis_angle(axis, angle, degrees)
     return unbatch(rb.rm(rb.matrix_from_unit(q), (3, 3)), single)
 
@@ -259,6 +287,34 @@ def _quaternion_rows_from_rotvec(x, y, z):
     return rb.canonicalize(q)
 
 
+def _rotvec_floats(rotvec):
+    """
+    Return the canonical quaternion of one float rotation vector as its batch row, or None.
+
+    The float path of _quaternion_rows_from_rotvec; tan goes through numpy (math.tan differs
+    in the last bit for about 0.5% of angles). None for a non-float input or a vector whose
+    squared norm overflows or is not finite (the batch path decides).
+    """
+    values = rb.floats3(rotvec)
+    if values is None:
+        return None
+    x, y, z = values
+    squared = x * x + y * y + z * z
+    if not squared < rb.SAFE_HIGH:
+        return None
+    angle = math.sqrt(squared)
+    t = float(np.tan(0.25 * angle))
+    t_squared = t * t
+    denominator = 1.0 + t_squared
+    if angle < 1e-4:
+        tiny = angle * angle
+        scale = 0.5 - tiny / 48.0 + tiny * tiny / 3840.0
+    else:
+        scale = (t + t) / (denominator * angle)
+    return rb.canonical_floats(x * scale, y * scale, z * scale,
+                               (1.0 - t_squared) / denominator)
+
+
 def _quaternions_from_rotvecs(rotvec):
     """Return canonical unit quaternions (N, 4) of rotation vectors and the single flag."""
     arr, single = rb.read_items(rotvec, 'rotvec', (3,))
@@ -310,6 +366,9 @@ def quaternion_from_rotation_vector(rotvec):
         If a value is not finite or the shape is wrong.
 
     """
+    q = _rotvec_floats(rotvec)
+    if q is not None:
+        return rb.vector4(q)
     q, single = _quaternions_from_rotvecs(rotvec)
     return unbatch(q, single)
 
@@ -334,6 +393,9 @@ def matrix_from_rotation_vector(rotvec):
         If a value is not finite or the shape is wrong.
 
     """
+    q = _rotvec_floats(rotvec)
+    if q is not None:
+        return rb.matrix_from_floats(q)
     q, single = _quaternions_from_rotvecs(rotvec)
     return unbatch(rb.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 

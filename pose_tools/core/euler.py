@@ -389,6 +389,11 @@ def matrix_from_euler(angles, seq, degrees=False):
         If seq is unknown or angles are not finite or have the wrong shape.
 
     """
+    values = rb.floats3(angles)
+    if values is not None:
+        q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
+        if q is not None:
+            return rb.matrix_from_floats(q)
     q, single = _quaternions_from_angles(angles, seq, degrees)
     return unbatch(rb.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 

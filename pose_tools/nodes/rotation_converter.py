@@ -76,9 +76,12 @@ def matrices_from_request(request, sequence):
         if len(request.axes) != len(request.angles):
             raise ValueError(f'axes has {len(request.axes)} entries but angles has '
                              f'{len(request.angles)}; give one angle per axis')
-        return core.matrix_from_axis_angle(vectors_from_msgs(request.axes),
-                                           np.asarray(request.angles, dtype=np.float64),
-                                           degrees=request.degrees)
+        axes = vectors_from_msgs(request.axes)
+        angles = np.asarray(request.angles, dtype=np.float64)
+        if len(axes) == 1:  # the core's single-item path, as each() takes
+            return core.matrix_from_axis_angle(axes[0], float(angles[0]),
+                                               degrees=request.degrees)[np.newaxis]
+        return core.matrix_from_axis_angle(axes, angles, degrees=request.degrees)
     if kind == ConvertRotation.Request.ROTATION_VECTOR:
         return each(core.matrix_from_rotation_vector,
                     vectors_from_msgs(request.rotation_vectors))
