@@ -1008,6 +1008,17 @@ def _fast_path_calls():
         (lambda axis: rot.matrix_from_axis_angle(axis, -250.0, degrees=True), 'rotvec'),
         (lambda angles: rot.matrix_from_euler(angles, 'zyx'), 'angles'),
         (lambda angles: rot.matrix_from_euler(angles, 'XZX', degrees=True), 'angles'),
+        (lambda q: rot.quaternion_multiply(q, [0.3, -0.1, 0.2, -0.9]), 'q'),
+        (lambda q: rot.quaternion_multiply([0.3, -0.1, 0.2, -0.9], q), 'q'),
+        (rot.quaternion_inverse, 'q'),
+        (lambda q: rot.rotate_vectors(q, [0.5, -2.0, 1.5]), 'q'),
+        (lambda angles: rot.quaternion_from_rpy(*(np.asarray(angles).T if np.ndim(angles) == 2
+                                                  else map(float, angles))), 'angles'),
+        (lambda R: rot.euler_from_matrix(R, 'xyz'), 'R'),
+        (lambda R: rot.euler_from_matrix(R, 'rzxz', degrees=True), 'R'),
+        (rot.axis_angle_from_matrix, 'R'),
+        (lambda R: rot.axis_angle_from_matrix(R, degrees=True), 'R'),
+        (rot.rotation_vector_from_matrix, 'R'),
     ]
 
 
@@ -1124,6 +1135,32 @@ def test_outer_angles_that_round_to_minus_pi_are_wrapped():
         for solution, rows in zip(single[:2], batch[:2]):
             assert ((solution > -math.pi) & (solution <= math.pi)).all(), solution
             np.testing.assert_array_equal(rows[0], solution)
+
+
+def test_new_float_paths_raise_the_batch_errors():
+    """Bad single items leave the float paths and raise what the batch path raises."""
+    nan_q, zero_q = [0.0, float('nan'), 0.0, 1.0], [0.0, 0.0, 0.0, 0.0]
+    reflection = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]
+    cases = [(lambda q: rot.quaternion_multiply(q, [0.0, 0.0, 0.0, 1.0]), nan_q, 'not finite'),
+             (rot.quaternion_inverse, zero_q, 'is zero'),
+             (lambda q: rot.rotate_vectors(q, [1.0, 0.0, 0.0]), zero_q, 'is zero'),
+             (lambda v: rot.rotate_vectors([0.0, 0.0, 0.0, 1.0], v), [1.0, float('inf'), 0.0],
+              'not finite'),
+             (rot.quaternion_from_rotation_vector, [float('nan'), 0.0, 0.0], 'not finite'),
+             (lambda axis: rot.quaternion_from_axis_angle(axis, 0.5), [0.0, 0.0, 0.0],
+              'is zero'),
+             (lambda angle: rot.matrix_from_axis_angle([1.0, 0.0, 0.0], angle), float('inf'),
+              'not finite'),
+             (lambda roll: rot.quaternion_from_rpy(roll, 0.0, 0.0), float('nan'), 'not finite'),
+             (lambda R: rot.euler_from_matrix(R, 'xyz'), reflection, 'reflection'),
+             (rot.axis_angle_from_matrix, reflection, 'reflection'),
+             (rot.rotation_vector_from_matrix, reflection, 'reflection')]
+    for func, bad, words in cases:
+        with pytest.raises(ValueError, match=words) as single:
+            func(bad)
+        with pytest.raises(ValueError) as batch:
+            func(np.asarray([bad]) if np.ndim(bad) else np.asarray(bad))
+        assert str(single.value) == str(batch.value)
 
 
 def test_fast_path_errors_are_the_batch_errors():

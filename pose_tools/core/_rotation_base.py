@@ -46,8 +46,6 @@ DEFAULT_TOLERANCE = 1e-6
 # Squared norms outside this range could have under- or overflowed: rescale or reject.
 SAFE_LOW = 1e-280
 SAFE_HIGH = 1e280
-# Vectors with larger components are rescaled before their norm is taken.
-SAFE_ABS_HIGH = 1e150
 
 _NDARRAY = np.ndarray
 _FLOAT64 = np.dtype(np.float64)
@@ -247,6 +245,32 @@ def norms(comp):
     return lengths
 
 
+def norm_floats(values):
+    """
+    Return (x, y, z, w, norm) of one float quaternion as ``norms`` gives it, or None.
+
+    None when the input is no single float quaternion or its norm needs rescaling (or it is
+    zero or not finite): the batch path then decides, with the reference messages.
+    """
+    values = floats4(values)
+    if values is None:
+        return None
+    x, y, z, w = values
+    squared = x * x + y * y + z * z + w * w  # sum_squares
+    if not SAFE_LOW < squared < SAFE_HIGH:
+        return None
+    return x, y, z, w, math.sqrt(squared)
+
+
+def unit_floats(values):
+    """Return the 4 floats of one quaternion divided by its norm as ``normalized`` does."""
+    values = norm_floats(values)
+    if values is None:
+        return None
+    x, y, z, w, length = values
+    return x / length, y / length, z / length, w / length
+
+
 def normalized(comp, name, what):
     """Return (K, N) divided by its column norms; a zero column raises ValueError."""
     lengths = norms(comp)
@@ -286,16 +310,19 @@ def canonical_floats(x, y, z, w):
     return [x + 0.0, y + 0.0, z + 0.0, w + 0.0]
 
 
-def multiply(q1, q2):
-    """Return the Hamilton products of broadcastable (4, N) xyzw arrays."""
+def hamilton(q1, q2):
+    """Return the 4 components (x, y, z, w) of the Hamilton product q1 q2 (floats or rows)."""
     x1, y1, z1, w1 = q1
     x2, y2, z2, w2 = q2
-    return np.stack([
-        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-    ])
+    return (w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2)
+
+
+def multiply(q1, q2):
+    """Return the Hamilton products of broadcastable (4, N) xyzw arrays."""
+    return np.stack(hamilton(q1, q2))
 
 
 def conjugate(q):

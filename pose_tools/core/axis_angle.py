@@ -73,6 +73,31 @@ def _axis_angle_floats(axis, angle, degrees):
     return rb.canonical_floats(x / norm * sin, y / norm * sin, z / norm * sin, math.cos(half))
 
 
+def _axis_angle_floats_of_unit(unit, degrees):
+    """Return the (3,) axis and the angle of a unit quaternion of 4 floats, as the rows do."""
+    x, y, z, w = rb.canonical_floats(*unit)  # the float path of _axis_angle_from_unit
+    squared = x * x + y * y + z * z
+    if squared > rb.SAFE_LOW:
+        norm = math.sqrt(squared)
+    else:  # as the rows rescale a tiny vector
+        scale = max(abs(x), abs(y), abs(z))
+        safe = scale if scale > 0.0 else 1.0
+        norm = math.sqrt((x / safe) * (x / safe) + (y / safe) * (y / safe)
+                         + (z / safe) * (z / safe)) * scale
+    angle = 2.0 * float(np.arctan2(norm, w))
+    axis = (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
+    return rb.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
+
+
+def _valid_matrix_floats(R, tolerance):
+    """Return the 9 floats of one float rotation matrix that passes the check, else None."""
+    tol = rb.fast_tolerance(tolerance)
+    m = rb.floats9(R)
+    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
+        return m
+    return None
+
+
 def _axis_angle_from_unit(q):
     """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
     q = rb.canonicalize(q.copy())
@@ -88,25 +113,6 @@ def _axis_angle_from_unit(q):
     axes = q[:3] / np.where(zero, 1.0, norms)
     axes[2, zero] = 1.0
     return axes, angles
-
-
-def _unit_floats(values):
-    """
-    Return the 4 floats of one quaternion divided by its norm as ``rb.norms`` does, or None.
-
-    None when the input is no single float quaternion or its norm needs rescaling (or it is
-    zero or not finite): the batch path then decides, with the reference messages.
-    """
-    values = rb.floats4(values)
-    if values is None:
-        return None
-    x, y, z, w = values
-    squared = x * x + y * y + z * z + w * w  # rb.sum_squares
-    if not rb.SAFE_LOW < squared < rb.SAFE_HIGH or max(abs(x), abs(y), abs(z), abs(w)) \
-            >= rb.SAFE_ABS_HIGH:
-        return None
-    length = math.sqrt(squared)
-    return x / length, y / length, z / length, w / length
 
 
 def _axis_angle_result(axes, angles, single, degrees):
@@ -203,20 +209,9 @@ def axis_angle_from_quaternion(q_xyzw, degrees=False):
         If a quaternion is zero or not finite.
 
     """
-    unit = _unit_floats(q_xyzw)
-    if unit is not None:  # the float path of _axis_angle_from_unit, bit for bit
-        x, y, z, w = rb.canonical_floats(*unit)
-        squared = x * x + y * y + z * z
-        if squared > rb.SAFE_LOW:
-            norm = math.sqrt(squared)
-        else:  # as the rows rescale a tiny vector
-            scale = max(abs(x), abs(y), abs(z))
-            safe = scale if scale > 0.0 else 1.0
-            norm = math.sqrt((x / safe) * (x / safe) + (y / safe) * (y / safe)
-                             + (z / safe) * (z / safe)) * scale
-        angle = 2.0 * float(np.arctan2(norm, w))
-        axis = (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
-        return rb.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
+    unit = rb.unit_floats(q_xyzw)
+    if unit is not None:
+        return _axis_angle_floats_of_unit(unit, degrees)
     q, single = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     return _axis_angle_result(*_axis_angle_from_unit(q), single, degrees)
 
@@ -250,6 +245,9 @@ def axis_angle_from_matrix(R, degrees=False, tolerance=rb.DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
+    m = _valid_matrix_floats(R, tolerance)
+    if m is not None:
+        return _axis_angle_floats_of_unit(rb.shepperd_floats(m), degrees)
     m, single = rb.rotation_cm(R, tolerance, 'R')
     return _axis_angle_result(*_axis_angle_from_unit(rb.quaternion_from_valid_matrix(m)),
                               single, degrees)
@@ -326,6 +324,14 @@ def _quaternions_from_rotvecs(rotvec):
                 as_batch(rotvec, 'rotvec', (3,))  # raises for the first bad item
             out[block] = _quaternion_rows_from_rotvec(*rows).T
     return out, single
+
+
+def _rotvec_of_floats(q):
+    """Return the (3,) rotation vector of one quaternion of 4 floats (_rotvec_rows' float path)."""
+    x, y, z, w = rb.canonical_floats(*q)
+    length = math.sqrt(x * x + y * y + z * z)
+    scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
+    return rb.vector3((x * scale, y * scale, z * scale))
 
 
 def _rotvec_rows(q):
@@ -425,11 +431,7 @@ def rotation_vector_from_quaternion(q_xyzw):
     if values is not None:
         x, y, z, w = values
         if rb.SAFE_LOW < x * x + y * y + z * z + w * w < rb.SAFE_HIGH:
-            # The float path of _rotvec_rows, bit for bit.
-            x, y, z, w = rb.canonical_floats(x, y, z, w)
-            length = math.sqrt(x * x + y * y + z * z)
-            scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
-            return rb.vector3((x * scale, y * scale, z * scale))
+            return _rotvec_of_floats(values)
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 3))
     state = {}
@@ -462,6 +464,9 @@ def rotation_vector_from_matrix(R, tolerance=rb.DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
+    m = _valid_matrix_floats(R, tolerance)
+    if m is not None:
+        return _rotvec_of_floats(rb.shepperd_floats(m))
     tol = rb.fast_tolerance(tolerance)
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order

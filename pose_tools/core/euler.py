@@ -466,6 +466,11 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
     """
     plan = _sequence(seq)[2]
     tol = rb.fast_tolerance(tolerance)
+    m = rb.floats9(R)
+    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
+        result = _euler_floats(m, plan, degrees)
+        if result is not None:
+            return result
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
     arr, single = rb.read_items(R, 'R', (3, 3))
@@ -540,6 +545,11 @@ def quaternion_from_rpy(roll, pitch, yaw):
         If a value is not finite or the batch lengths differ.
 
     """
+    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):
+        q = _quaternion_floats((float(roll), float(pitch), float(yaw)), _quaternion_plan('xyz'),
+                               False)
+        if q is not None:
+            return rb.vector4(q)
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
     count = rb.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))

@@ -66,6 +66,8 @@ Modules
     16 (``SMALL_BATCH``) in the quaternion <-> matrix conversions.
 """
 
+import math
+
 import numpy as np
 
 from . import _rotation_base as rb
@@ -334,6 +336,11 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
         If a shape is wrong, a value is not finite or the batch lengths differ.
 
     """
+    a, b = _floats4(q1_xyzw), _floats4(q2_xyzw)
+    if a is not None and b is not None:
+        product = rb.hamilton(a, b)
+        if math.isfinite(sum(a) + sum(b)) and math.isfinite(sum(product)):
+            return _vector4(product)
     q1, s1 = rb.batch_cm(q1_xyzw, 'q1_xyzw', (4,))
     q2, s2 = rb.batch_cm(q2_xyzw, 'q2_xyzw', (4,))
     rb.common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
@@ -399,6 +406,11 @@ def quaternion_inverse(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
+    values = rb.norm_floats(q_xyzw)
+    if values is not None:  # the float path of the rows below
+        x, y, z, w, n = values
+        return _vector4(((0.0 - x / n) / n, (0.0 - y / n) / n, (0.0 - z / n) / n,
+                         (w / n) / n))
     comp, single = rb.batch_cm(q_xyzw, 'q_xyzw', (4,))
     norms = rb.norms(comp)
     unit = rb.normalized(comp, 'q_xyzw', 'a quaternion to invert')
@@ -475,6 +487,12 @@ def rotate_vectors(q_xyzw, v):
         lengths differ.
 
     """
+    unit, vector = rb.unit_floats(q_xyzw), rb.floats3(v)
+    if unit is not None and vector is not None and math.isfinite(sum(vector)):
+        m = _matrix_entries(*unit, 2.0 / rb.squared_norm(*unit))  # the rows below, as floats
+        x, y, z = vector
+        return rb.vector3([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
+                           for a in range(3)])
     q, sq = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     vecs, sv = as_batch(v, 'v', (3,))
     rb.common_count((q.shape[1], 'q_xyzw'), (vecs.shape[0], 'v'))
