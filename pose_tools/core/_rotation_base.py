@@ -54,6 +54,7 @@ _EMPTY = np.empty
 PACK3 = struct.Struct('3d').pack_into
 PACK4 = struct.Struct('4d').pack_into
 PACK9 = struct.Struct('9d').pack_into
+PACK16 = struct.Struct('16d').pack_into
 #: Batches of at most this many items take the float path item by item (same bits, and
 #: faster than the block loop's fixed cost of about 60 us).
 SMALL_BATCH = 16
@@ -111,6 +112,22 @@ def floats4(value):
                 and type(w) is _FLOAT:
             return value
     return None
+
+
+def floats16(value):
+    """Return the 16 floats of a (4, 4) float64 array, else None."""
+    if type(value) is _NDARRAY and value.shape == (4, 4) and value.dtype is _FLOAT64:
+        a, b, c, d = value.tolist()
+        return a + b + c + d
+    return None
+
+
+def finite_floats(value, reader):
+    """Return reader(value) (a list of floats, or None) when it is not None and all finite."""
+    values = reader(value)
+    if values is None or not math.isfinite(sum(values)):
+        return None  # a non-finite value (or an overflowing sum): the reference path decides
+    return values
 
 
 def floats3(value):

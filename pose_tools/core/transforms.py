@@ -82,6 +82,30 @@ def _transform_cm(T, tolerance, name):
     return batch, c, single
 
 
+def _valid_floats(T, tolerance):
+    """
+    Return the 16 floats of one float64 (4, 4) transform that passes the check, else None.
+
+    Decides exactly as _check_transform does; None sends every other input (and every
+    invalid one) to the reference path, which raises its message.
+    """
+    tol = rb.fast_tolerance(tolerance)
+    c = rb.finite_floats(T, rb.floats16)
+    if c is None or tol is None:
+        return None
+    if max(abs(c[12]), abs(c[13]), abs(c[14]), abs(c[15] - 1.0)) > tol:
+        return None
+    return c if rb.is_rotation_floats(c[0:3] + c[4:7] + c[8:11], tol) else None
+
+
+def _transform_floats(m, t):
+    """Return a new (4, 4) array from 9 rotation floats and 3 translation floats."""
+    T = np.empty((4, 4))
+    rb.PACK16(T, 0, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8], t[2],
+              0.0, 0.0, 0.0, 1.0)
+    return T
+
+
 def _assemble(m, t):
     """Return (N, 4, 4) transforms from broadcastable (9, N) rotations and (3, N) translations."""
     c = np.zeros((16, max(m.shape[1], t.shape[1])))
@@ -116,6 +140,11 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
         differ.
 
     """
+    tol = rb.fast_tolerance(tolerance)
+    m, vector = rb.floats9(R), rb.finite_floats(t, rb.floats3)
+    if m is not None and vector is not None and tol is not None \
+            and rb.is_rotation_floats(m, tol):
+        return _transform_floats(m, vector)
     m, single_r = rb.rotation_cm(R, tolerance, 'R')
     translations, single_t = as_batch(t, 't', (3,))
     rb.common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
@@ -145,6 +174,10 @@ def transform_from_quaternion(q_xyzw, t):
         lengths differ.
 
     """
+    unit, vector = rb.unit_floats(q_xyzw), rb.finite_floats(t, rb.floats3)
+    if unit is not None and vector is not None:
+        return _transform_floats(rb.matrix_entries(*unit, 2.0 / rb.squared_norm(*unit)),
+                                 vector)
     q, single_q = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     translations, single_t = as_batch(t, 't', (3,))
     rb.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
@@ -234,6 +267,9 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
+    c = _valid_floats(T, tolerance)
+    if c is not None:
+        return T[:3, :3].copy(), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
     return (unbatch(rb.rm(c[_ROTATION_ROWS], (3, 3)), single),
             unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single))
@@ -263,6 +299,9 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
+    c = _valid_floats(T, tolerance)
+    if c is not None:
+        return rb.vector4(rb.shepperd_floats(c[0:3] + c[4:7] + c[8:11])), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
     q = rb.quaternion_from_valid_matrix(c[_ROTATION_ROWS])
     return unbatch(rb.rm(q, (4,)), single), unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single)
@@ -293,6 +332,11 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
+    c = _valid_floats(T, tolerance)
+    if c is not None:  # the rows below, as floats
+        m = [c[4 * b + a] for a in range(3) for b in range(3)]
+        t = [-(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11]) for a in range(3)]
+        return _transform_floats(m, t)
     _, c, single = _transform_cm(T, tolerance, 'T')
     inverse = np.zeros_like(c)
     for a in range(3):
@@ -374,10 +418,17 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
         lengths differ.
 
     """
+    c, point = _valid_floats(T, tolerance), rb.finite_floats(points, rb.floats3)
+    if c is not None and point is not None:  # the rows below, as floats
+        x, y, z = point
+        return rb.vector3([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
+                           for a in range(3)])
     batch, c, single_t = _transform_cm(T, tolerance, 'T')
     pts, single_p = as_batch(points, 'points', (3,))
     rb.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
-    if batch.shape[0] == 1:
+    if batch.shape[0] == 1 and pts.shape[0] > 1:
+        # One transform, many points: a matrix product (rows may differ from one-by-one calls
+        # in the last bit).
         out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
     else:
         x, y, z = pts.T
