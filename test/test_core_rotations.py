@@ -1011,6 +1011,14 @@ def _fast_path_calls():
         (lambda q: rot.quaternion_multiply(q, [0.3, -0.1, 0.2, -0.9]), 'q'),
         (lambda q: rot.quaternion_multiply([0.3, -0.1, 0.2, -0.9], q), 'q'),
         (rot.quaternion_inverse, 'q'),
+        (rot.quaternion_normalize, 'q'),
+        (rot.quaternion_canonical, 'q'),
+        (rot.quaternion_norm, 'q'),
+        (lambda q: rot.quaternion_angular_distance(q, [0.3, -0.1, 0.2, -0.9]), 'q'),
+        (lambda q: rot.quaternion_angular_distance([0.3, -0.1, 0.2, -0.9], q), 'q'),
+        (rot.is_rotation_matrix, 'R'),
+        (lambda R: rot.is_rotation_matrix(np.multiply(R, 1.0 + 1e-6)), 'R'),
+        (rot.check_rotation_matrix, 'R'),
         (lambda q: rot.rotate_vectors(q, [0.5, -2.0, 1.5]), 'q'),
         (lambda angles: rot.quaternion_from_rpy(*(np.asarray(angles).T if np.ndim(angles) == 2
                                                   else map(float, angles))), 'angles'),
@@ -1154,7 +1162,13 @@ def test_new_float_paths_raise_the_batch_errors():
              (lambda roll: rot.quaternion_from_rpy(roll, 0.0, 0.0), float('nan'), 'not finite'),
              (lambda R: rot.euler_from_matrix(R, 'xyz'), reflection, 'reflection'),
              (rot.axis_angle_from_matrix, reflection, 'reflection'),
-             (rot.rotation_vector_from_matrix, reflection, 'reflection')]
+             (rot.rotation_vector_from_matrix, reflection, 'reflection'),
+             (rot.check_rotation_matrix, reflection, 'reflection'),
+             (rot.quaternion_normalize, zero_q, 'is zero'),
+             (rot.quaternion_canonical, nan_q, 'not finite'),
+             (rot.quaternion_norm, nan_q, 'not finite'),
+             (lambda q: rot.quaternion_angular_distance(q, [0.0, 0.0, 0.0, 1.0]), zero_q,
+              'is zero')]
     for func, bad, words in cases:
         with pytest.raises(ValueError, match=words) as single:
             func(bad)

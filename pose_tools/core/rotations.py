@@ -192,6 +192,9 @@ def is_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE):
         If R does not have shape (3, 3) or (N, 3, 3), or tolerance is invalid.
 
     """
+    m, tol = _floats9(R), rb.fast_tolerance(tolerance)
+    if m is not None and tol is not None:
+        return rb.is_rotation_floats(m, tol)  # as the rows below decide (False for NaN)
     tolerance = rb.check_tolerance(tolerance)
     batch, single = rb.read_items(R, 'R', (3, 3))  # non-finite values pass: a predicate
     m = rb.cm(batch)
@@ -226,6 +229,11 @@ def check_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE, name='matrix'):
         reflection). Batch messages start with ``item K: ``.
 
     """
+    m, tol = rb.finite_floats(R, _floats9), rb.fast_tolerance(tolerance)
+    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
+        out = _empty((3, 3))
+        _pack9(out, 0, *m)
+        return out
     batch, single = as_batch(R, name, (3, 3))
     rb.check_rotation(rb.cm(batch), rb.check_tolerance(tolerance), name)
     return unbatch(batch, single)
@@ -382,6 +390,9 @@ def quaternion_norm(q_xyzw):
         ``sqrt(x^2 + y^2 + z^2 + w^2)``, computed without overflow or underflow.
 
     """
+    values = rb.norm_floats(q_xyzw)
+    if values is not None:
+        return np.float64(values[4])
     comp, single = rb.batch_cm(q_xyzw, 'q_xyzw', (4,))
     return unbatch(rb.norms(comp), single)
 
@@ -437,6 +448,9 @@ def quaternion_normalize(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
+    unit = rb.unit_floats(q_xyzw)
+    if unit is not None:
+        return _vector4(unit)
     q, single = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     return unbatch(rb.rm(q, (4,)), single)
 
@@ -459,6 +473,9 @@ def quaternion_canonical(q_xyzw):
         q or -q, whichever satisfies the rule (the zero quaternion stays zero).
 
     """
+    values = rb.finite_floats(q_xyzw, _floats4)
+    if values is not None:
+        return _vector4(rb.canonical_floats(*values))
     comp, single = rb.batch_cm(q_xyzw, 'q_xyzw', (4,))
     return unbatch(rb.rm(rb.canonicalize(comp), (4,)), single)
 
@@ -531,6 +548,10 @@ def quaternion_angular_distance(q1_xyzw, q2_xyzw):
         If a quaternion is zero or not finite, or the batch lengths differ.
 
     """
+    u1, u2 = rb.unit_floats(q1_xyzw), rb.unit_floats(q2_xyzw)
+    if u1 is not None and u2 is not None:  # the rows below, as floats
+        x, y, z, w = rb.hamilton((0.0 - u1[0], 0.0 - u1[1], 0.0 - u1[2], u1[3]), u2)
+        return np.float64(2.0 * float(np.arctan2(math.sqrt(x * x + y * y + z * z), abs(w))))
     q1, s1 = rb.quaternion_cm(q1_xyzw, 'q1_xyzw')
     q2, s2 = rb.quaternion_cm(q2_xyzw, 'q2_xyzw')
     rb.common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
