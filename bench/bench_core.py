@@ -248,6 +248,57 @@ def rotation_singles(core, scipy_rotation, t3d, sizes, report):
                         'transforms3d (us)', 'vs transforms3d'), rows))
 
 
+def more_singles(core, scipy_rotation, t3d, sizes, report):
+    """One call of the other everyday functions against the closest peer call (no target)."""
+    rng = np.random.default_rng(3)
+    q, q2 = random_quaternions(rng, 2)
+    R = scipy_rotation.from_quat(q).as_matrix()
+    wxyz, wxyz2 = (np.array([p[3], p[0], p[1], p[2]]) for p in (q, q2))
+    v, axis = rng.normal(size=3), np.array([0.0, 0.6, 0.8])
+    T = core.transform_from(R, v)
+    point = np.append(v, 1.0)
+    cases = [  # (ours, what, peer, peer call)
+        ('quaternion_multiply', lambda: core.quaternion_multiply(q, q2), 'transforms3d qmult',
+         (lambda: t3d.quaternions.qmult(wxyz, wxyz2)) if t3d else None),
+        ('quaternion_inverse', lambda: core.quaternion_inverse(q), 'transforms3d qinverse',
+         (lambda: t3d.quaternions.qinverse(wxyz)) if t3d else None),
+        ('rotate_vectors', lambda: core.rotate_vectors(q, v), 'transforms3d rotate_vector',
+         (lambda: t3d.quaternions.rotate_vector(v, wxyz)) if t3d else None),
+        ('quaternion_from_rpy', lambda: core.quaternion_from_rpy(0.1, 0.2, 0.3),
+         'transforms3d euler2quat', (lambda: t3d.euler.euler2quat(0.1, 0.2, 0.3, 'sxyz'))
+         if t3d else None),
+        ('euler_from_matrix xyz', lambda: core.euler_from_matrix(R, 'xyz'),
+         'transforms3d mat2euler', (lambda: t3d.euler.mat2euler(R, 'sxyz')) if t3d else None),
+        ('axis_angle_from_matrix', lambda: core.axis_angle_from_matrix(R),
+         'transforms3d mat2axangle', (lambda: t3d.axangles.mat2axangle(R)) if t3d else None),
+        ('quaternion_from_axis_angle', lambda: core.quaternion_from_axis_angle(axis, 0.3),
+         'transforms3d axangle2quat', (lambda: t3d.quaternions.axangle2quat(axis, 0.3))
+         if t3d else None),
+        ('matrix_from_rotation_vector', lambda: core.matrix_from_rotation_vector(v),
+         'scipy from_rotvec().as_matrix()',
+         lambda: scipy_rotation.from_rotvec(v).as_matrix()),
+        ('quaternion_angular_distance', lambda: core.quaternion_angular_distance(q, q2),
+         'scipy (inv(a) * b).magnitude()',
+         lambda: (scipy_rotation.from_quat(q).inv() * scipy_rotation.from_quat(q2)).magnitude()),
+        ('invert_transform', lambda: core.invert_transform(T), 'numpy linalg.inv',
+         lambda: np.linalg.inv(T)),
+        ('apply_transform', lambda: core.apply_transform(T, v), 'numpy T @ [p, 1]',
+         lambda: (T @ point)[:3]),
+    ]
+    rows = []
+    for name, ours, peer_name, peer in cases:
+        if peer is None:
+            continue
+        medians = interleaved({'ours': ours, 'peer': peer}, sizes['repeats'], sizes['loop'])
+        rows.append((name, fmt_us(medians['ours']), peer_name, fmt_us(medians['peer']),
+                     f'{medians["peer"] / medians["ours"]:.1f}x'))
+    report.add(f'More functions, one per call (loop of {sizes["loop"]:,} calls, no targets)',
+               'Everyday single calls against the closest call of a peer; ours validate their '
+               'input (the peers mostly do not) and return the same bits as a batch row. '
+               'Speed-ups are peer / ours.\n\n'
+               + table(('function', 'ours (us)', 'peer', 'peer (us)', 'speed-up'), rows))
+
+
 # --------------------------------------------------------------------------- kinematics
 
 def rtb_robot(rtb, chain):
@@ -549,6 +600,7 @@ def main(argv=None):
     report.add('Machine', machine_section(libraries))
     rotation_batches(core, Rotation, sizes, report)
     rotation_singles(core, Rotation, t3d, sizes, report)
+    more_singles(core, Rotation, t3d, sizes, report)
     kinematics(core, rtb, sizes, report)
     fk_results = fk_scaling(core, rtb, sizes, report)
     camera_section(core, cv2, sizes, report)

@@ -364,7 +364,8 @@ def test_single_transforms_equal_their_batch_rows():
              (lambda i: tf.rotation_translation_from_transform(T[i]),
               lambda: tf.rotation_translation_from_transform(T)),
              (lambda i: tf.quaternion_translation_from_transform(T[i]),
-              lambda: tf.quaternion_translation_from_transform(T))]
+              lambda: tf.quaternion_translation_from_transform(T)),
+             (lambda i: tf.check_transform(T[i]), lambda: tf.check_transform(T))]
     for single, batch in calls:
         whole = batch()
         for index in range(len(q)):

@@ -208,6 +208,8 @@ def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
         block is not orthonormal or is a reflection. Batch messages start with ``item K: ``.
 
     """
+    if _valid_floats(T, tolerance) is not None:
+        return T.copy()
     batch, _, single = _transform_cm(T, tolerance, 'T')
     return unbatch(batch, single)
 
