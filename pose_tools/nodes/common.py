@@ -15,6 +15,7 @@
 """Pieces every pose_tools node shares: service error handling and the ``main`` idiom."""
 
 import sys
+import time
 
 import rclpy
 from rclpy.event_handler import PublisherEventCallbacks
@@ -49,6 +50,16 @@ def serve(node, srv_type, handler):
         response.success = True
         return response
     return callback
+
+
+def _context_shut_down(within):
+    """Tell whether the default context is shut down now or within ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while rclpy.ok():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.005)
+    return True
 
 
 def run_node(node_class, args=None):
@@ -86,8 +97,10 @@ def run_nodes(node_classes, args=None, default_args=()):
     except Exception:
         # SIGINT can land in the middle of a callback or of the start-up: rclpy's handler shuts
         # the context down, so the next publish or create fails, and a KeyboardInterrupt inside
-        # a message conversion in C++ comes out as a SystemError. That is Ctrl-C, not a bug.
-        if rclpy.ok():
+        # a message conversion in C++ comes out as a SystemError or RuntimeError. That is
+        # Ctrl-C, not a bug. rclpy shuts the context down from its own signal thread, which
+        # can be a few milliseconds behind the interrupt: give it that time.
+        if not _context_shut_down(within=0.5):
             raise
     finally:
         for node in nodes:
