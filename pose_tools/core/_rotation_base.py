@@ -393,17 +393,21 @@ def matrix_entries(x, y, z, w, s):
             xz - wy, yz + wx, 1.0 - (xx + yy))
 
 
+def quaternion_matrix_entries(q):
+    """Return the 9 row-major matrix entries of a nonzero xyzw quaternion (floats or rows)."""
+    x, y, z, w = q
+    return matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w))
+
+
 def matrix_from_unit(q):
     """Return the (9, N) matrices of nonzero (4, N) xyzw quaternions."""
-    x, y, z, w = q
-    return np.stack(matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w)))
+    return np.stack(quaternion_matrix_entries(q))
 
 
 def matrix_from_floats(q):
     """Return a new (3, 3) array: matrix_from_unit of one nonzero quaternion of 4 floats."""
-    x, y, z, w = q
     R = _EMPTY((3, 3))
-    PACK9(R, 0, *matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w)))
+    PACK9(R, 0, *quaternion_matrix_entries(q))
     return R
 
 
@@ -442,6 +446,19 @@ def is_rotation_floats(m, tolerance):
         if not -tolerance <= term <= tolerance:
             return False
     return determinant(m) > 0.0
+
+
+def rotation_floats(R, tolerance):
+    """
+    Return the 9 floats of one float rotation matrix that passes the check, else None.
+
+    None for any other input, an invalid tolerance or a matrix that fails (NaN and inf fail):
+    the reference path then decides, with its messages.
+    """
+    m, tol = floats9(R), fast_tolerance(tolerance)
+    if m is not None and tol is not None and is_rotation_floats(m, tol):
+        return m
+    return None
 
 
 def rotation_block_ok(m, tolerance):

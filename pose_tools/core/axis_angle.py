@@ -89,15 +89,6 @@ def _axis_angle_floats_of_unit(unit, degrees):
     return rb.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
 
 
-def _valid_matrix_floats(R, tolerance):
-    """Return the 9 floats of one float rotation matrix that passes the check, else None."""
-    tol = rb.fast_tolerance(tolerance)
-    m = rb.floats9(R)
-    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
-        return m
-    return None
-
-
 def _axis_angle_from_unit(q):
     """Return axes (3, N) and angles (N,) of unit (4, N) quaternions; z axis at angle 0."""
     q = rb.canonicalize(q.copy())
@@ -245,7 +236,7 @@ def axis_angle_from_matrix(R, degrees=False, tolerance=rb.DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
-    m = _valid_matrix_floats(R, tolerance)
+    m = rb.rotation_floats(R, tolerance)
     if m is not None:
         return _axis_angle_floats_of_unit(rb.shepperd_floats(m), degrees)
     m, single = rb.rotation_cm(R, tolerance, 'R')
@@ -427,11 +418,9 @@ def rotation_vector_from_quaternion(q_xyzw):
         If a quaternion is zero or not finite.
 
     """
-    values = rb.floats4(q_xyzw)
+    values = rb.norm_floats(q_xyzw)
     if values is not None:
-        x, y, z, w = values
-        if rb.SAFE_LOW < x * x + y * y + z * z + w * w < rb.SAFE_HIGH:
-            return _rotvec_of_floats(values)
+        return _rotvec_of_floats(values[:4])
     arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 3))
     state = {}
@@ -464,7 +453,7 @@ def rotation_vector_from_matrix(R, tolerance=rb.DEFAULT_TOLERANCE):
         If R is not a rotation matrix.
 
     """
-    m = _valid_matrix_floats(R, tolerance)
+    m = rb.rotation_floats(R, tolerance)
     if m is not None:
         return _rotvec_of_floats(rb.shepperd_floats(m))
     tol = rb.fast_tolerance(tolerance)

@@ -465,12 +465,12 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
 
     """
     plan = _sequence(seq)[2]
-    tol = rb.fast_tolerance(tolerance)
-    m = rb.floats9(R)
-    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
+    m = rb.rotation_floats(R, tolerance)
+    if m is not None:
         result = _euler_floats(m, plan, degrees)
         if result is not None:
             return result
+    tol = rb.fast_tolerance(tolerance)
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
     arr, single = rb.read_items(R, 'R', (3, 3))

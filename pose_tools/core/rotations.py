@@ -229,8 +229,8 @@ def check_rotation_matrix(R, tolerance=_DEFAULT_TOLERANCE, name='matrix'):
         reflection). Batch messages start with ``item K: ``.
 
     """
-    m, tol = rb.finite_floats(R, _floats9), rb.fast_tolerance(tolerance)
-    if m is not None and tol is not None and rb.is_rotation_floats(m, tol):
+    m = rb.rotation_floats(R, tolerance)
+    if m is not None:
         out = _empty((3, 3))
         _pack9(out, 0, *m)
         return out
@@ -347,7 +347,7 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
     a, b = _floats4(q1_xyzw), _floats4(q2_xyzw)
     if a is not None and b is not None:
         product = rb.hamilton(a, b)
-        if math.isfinite(sum(a) + sum(b)) and math.isfinite(sum(product)):
+        if math.isfinite(sum(product)):  # else a value was not finite or the product overflowed
             return _vector4(product)
     q1, s1 = rb.batch_cm(q1_xyzw, 'q1_xyzw', (4,))
     q2, s2 = rb.batch_cm(q2_xyzw, 'q2_xyzw', (4,))
@@ -506,7 +506,7 @@ def rotate_vectors(q_xyzw, v):
     """
     unit, vector = rb.unit_floats(q_xyzw), rb.floats3(v)
     if unit is not None and vector is not None and math.isfinite(sum(vector)):
-        m = _matrix_entries(*unit, 2.0 / rb.squared_norm(*unit))  # the rows below, as floats
+        m = rb.quaternion_matrix_entries(unit)  # the rows below, as floats
         x, y, z = vector
         return rb.vector3([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
                            for a in range(3)])

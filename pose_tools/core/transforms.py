@@ -95,7 +95,12 @@ def _valid_floats(T, tolerance):
         return None
     if max(abs(c[12]), abs(c[13]), abs(c[14]), abs(c[15] - 1.0)) > tol:
         return None
-    return c if rb.is_rotation_floats(c[0:3] + c[4:7] + c[8:11], tol) else None
+    return c if rb.is_rotation_floats(_rotation_block(c), tol) else None
+
+
+def _rotation_block(c):
+    """Return the 9 rotation entries of the 16 floats of a transform."""
+    return [c[row] for row in _ROTATION_ROWS]
 
 
 def _transform_floats(m, t):
@@ -140,10 +145,8 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
         differ.
 
     """
-    tol = rb.fast_tolerance(tolerance)
-    m, vector = rb.floats9(R), rb.finite_floats(t, rb.floats3)
-    if m is not None and vector is not None and tol is not None \
-            and rb.is_rotation_floats(m, tol):
+    m, vector = rb.rotation_floats(R, tolerance), rb.finite_floats(t, rb.floats3)
+    if m is not None and vector is not None:
         return _transform_floats(m, vector)
     m, single_r = rb.rotation_cm(R, tolerance, 'R')
     translations, single_t = as_batch(t, 't', (3,))
@@ -176,8 +179,7 @@ def transform_from_quaternion(q_xyzw, t):
     """
     unit, vector = rb.unit_floats(q_xyzw), rb.finite_floats(t, rb.floats3)
     if unit is not None and vector is not None:
-        return _transform_floats(rb.matrix_entries(*unit, 2.0 / rb.squared_norm(*unit)),
-                                 vector)
+        return _transform_floats(rb.quaternion_matrix_entries(unit), vector)
     q, single_q = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     translations, single_t = as_batch(t, 't', (3,))
     rb.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
@@ -269,8 +271,7 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
         If T is not a valid transform.
 
     """
-    c = _valid_floats(T, tolerance)
-    if c is not None:
+    if _valid_floats(T, tolerance) is not None:
         return T[:3, :3].copy(), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
     return (unbatch(rb.rm(c[_ROTATION_ROWS], (3, 3)), single),
@@ -303,7 +304,7 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
     c = _valid_floats(T, tolerance)
     if c is not None:
-        return rb.vector4(rb.shepperd_floats(c[0:3] + c[4:7] + c[8:11])), T[:3, 3].copy()
+        return rb.vector4(rb.shepperd_floats(_rotation_block(c))), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
     q = rb.quaternion_from_valid_matrix(c[_ROTATION_ROWS])
     return unbatch(rb.rm(q, (4,)), single), unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single)

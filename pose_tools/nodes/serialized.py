@@ -43,11 +43,14 @@ def _marker_stamp(index):
     return 0x2345_0000 + index, 0x3456_0000 + index
 
 
-def _parts(pose):
-    """Return the (position, orientation) of a Pose or (translation, rotation) of a Transform."""
+def _write_pose(pose, q, t):
+    """Write xyzw q and translation t into a Pose or a Transform message."""
     if hasattr(pose, 'position'):
-        return pose.position, pose.orientation
-    return pose.translation, pose.rotation
+        position, orientation = pose.position, pose.orientation
+    else:
+        position, orientation = pose.translation, pose.rotation
+    position.x, position.y, position.z = t
+    orientation.x, orientation.y, orientation.z, orientation.w = q
 
 
 class SerializedMessage:
@@ -75,9 +78,7 @@ class SerializedMessage:
         markers = [[_marker_double(7 * index + k) for k in range(7)]
                    for index in range(len(self._poses))]
         for pose, values in zip(self._poses, markers):
-            position, orientation = _parts(pose)
-            position.x, position.y, position.z = values[:3]
-            orientation.x, orientation.y, orientation.z, orientation.w = values[3:]
+            _write_pose(pose, values[3:], values[:3])
         data = serialize_message(self._msg)
         if data[:2] != _CDR_LITTLE_ENDIAN:
             raise ValueError('not little-endian CDR')
@@ -105,9 +106,7 @@ class SerializedMessage:
     def set_pose(self, index, q, t):
         """Write xyzw ``q`` and translation ``t`` (floats) into pose slot ``index``."""
         if self.buffer is None:
-            position, orientation = _parts(self._poses[index])
-            position.x, position.y, position.z = t
-            orientation.x, orientation.y, orientation.z, orientation.w = q
+            _write_pose(self._poses[index], q, t)
             return
         _SEVEN.pack_into(self.buffer, self._pose_offsets[index], *t, *q)
 
