@@ -187,6 +187,20 @@ def test_axis_angle_and_rotation_vector_inputs(ros):
     np.testing.assert_allclose([v.x, v.y, v.z], rotvec, atol=1e-12)
 
 
+def test_huge_rotation_vector_gives_its_rotation(ros):
+    """|v|^2 overflows; the node still answers with the rotation of angle |v| (not NaN)."""
+    response = convert(ros, input_type=REQ.ROTATION_VECTOR,
+                       rotation_vectors=[vec_msg([1e200, 0, 0])])
+    assert response.success, response.message
+    half = 0.5e200
+    sign = 1.0 if math.cos(half) >= 0.0 else -1.0
+    q = response.quaternions[0]
+    np.testing.assert_allclose([q.x, q.y, q.z, q.w],
+                               [sign * math.sin(half), 0.0, 0.0, sign * math.cos(half)],
+                               atol=1e-15)
+    assert_valid_after(ros)
+
+
 def test_empty_batch_succeeds(ros):
     response = convert(ros, input_type=REQ.QUATERNION)
     assert response.success, response.message
@@ -210,6 +224,8 @@ def test_empty_batch_succeeds(ros):
     ({'input_type': REQ.AXIS_ANGLE, 'axes': [vec_msg([1, 0, 0])], 'angles': []},
      'axes has 1 entries but angles has 0'),
     ({'input_type': REQ.AXIS_ANGLE, 'axes': [vec_msg([0, 0, 0])], 'angles': [1.0]}, 'axis'),
+    ({'input_type': REQ.AXIS_ANGLE, 'axes': [vec_msg([1, 0, 0])], 'angles': [math.inf]},
+     'angle is not finite'),
     ({'input_type': 'euler_angles'}, 'unknown input_type .*rotation_vector'),
 ])
 def test_bad_requests_are_answered_and_node_keeps_serving(ros, fields, needle):
