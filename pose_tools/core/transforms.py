@@ -42,9 +42,10 @@ Validation
 
 import numpy as np
 
-from . import _rotation_base as rb
-from ._validation import as_batch, first_bad, format_values, item_prefix, unbatch
-from .rotations import _nearest_rotation_batch
+from . import _arrays as ar
+from ._arrays import as_batch, first_bad, format_values, item_prefix, unbatch
+from .rotations import _kernels as rb
+from .rotations.matrices import _nearest_rotation_batch
 
 __all__ = [
     'transform_from', 'transform_from_quaternion', 'rotation_translation_from_transform',
@@ -78,7 +79,7 @@ def _check_transform(c, tolerance, name, check_rotation=True):
 def _transform_cm(T, tolerance, name):
     """Return the validated (N, 4, 4) batch, its (16, N) components and the single flag."""
     batch, single = as_batch(T, name, (4, 4))
-    c = _check_transform(rb.cm(batch), rb.check_tolerance(tolerance), name)
+    c = _check_transform(ar.cm(batch), ar.check_tolerance(tolerance), name)
     return batch, c, single
 
 
@@ -89,8 +90,8 @@ def _valid_floats(T, tolerance):
     Decides exactly as _check_transform does; None sends every other input (and every
     invalid one) to the reference path, which raises its message.
     """
-    tol = rb.fast_tolerance(tolerance)
-    c = rb.finite_floats(T, rb.floats16)
+    tol = ar.fast_tolerance(tolerance)
+    c = ar.finite_floats(T, ar.floats16)
     if c is None or tol is None:
         return None
     if max(abs(c[12]), abs(c[13]), abs(c[14]), abs(c[15] - 1.0)) > tol:
@@ -106,7 +107,7 @@ def _rotation_block(c):
 def _transform_floats(m, t):
     """Return a new (4, 4) array from 9 rotation floats and 3 translation floats."""
     T = np.empty((4, 4))
-    rb.PACK16(T, 0, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8], t[2],
+    ar.PACK16(T, 0, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8], t[2],
               0.0, 0.0, 0.0, 1.0)
     return T
 
@@ -117,7 +118,7 @@ def _assemble(m, t):
     c[_ROTATION_ROWS] = m
     c[_TRANSLATION_ROWS] = t
     c[15] = 1.0
-    return rb.rm(c, (4, 4))
+    return ar.rm(c, (4, 4))
 
 
 def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
@@ -145,13 +146,13 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
         differ.
 
     """
-    m, vector = rb.rotation_floats(R, tolerance), rb.finite_floats(t, rb.floats3)
+    m, vector = rb.rotation_floats(R, tolerance), ar.finite_floats(t, ar.floats3)
     if m is not None and vector is not None:
         return _transform_floats(m, vector)
     m, single_r = rb.rotation_cm(R, tolerance, 'R')
     translations, single_t = as_batch(t, 't', (3,))
-    rb.common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
-    return unbatch(_assemble(m, rb.cm(translations)), single_r and single_t)
+    ar.common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
+    return unbatch(_assemble(m, ar.cm(translations)), single_r and single_t)
 
 
 def transform_from_quaternion(q_xyzw, t):
@@ -177,13 +178,13 @@ def transform_from_quaternion(q_xyzw, t):
         lengths differ.
 
     """
-    unit, vector = rb.unit_floats(q_xyzw), rb.finite_floats(t, rb.floats3)
+    unit, vector = rb.unit_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
     if unit is not None and vector is not None:
         return _transform_floats(rb.quaternion_matrix_entries(unit), vector)
     q, single_q = rb.quaternion_cm(q_xyzw, 'q_xyzw')
     translations, single_t = as_batch(t, 't', (3,))
-    rb.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
-    return unbatch(_assemble(rb.matrix_from_unit(q), rb.cm(translations)), single_q and single_t)
+    ar.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
+    return unbatch(_assemble(rb.matrix_from_unit(q), ar.cm(translations)), single_q and single_t)
 
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -242,9 +243,9 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     batch, single = as_batch(T, 'T', (4, 4))
-    c = _check_transform(rb.cm(batch), rb.check_tolerance(tolerance), 'T', check_rotation=False)
+    c = _check_transform(ar.cm(batch), ar.check_tolerance(tolerance), 'T', check_rotation=False)
     rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T rotation block')
-    return unbatch(_assemble(rb.cm(rotations), c[_TRANSLATION_ROWS]), single)
+    return unbatch(_assemble(ar.cm(rotations), c[_TRANSLATION_ROWS]), single)
 
 
 def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -274,8 +275,8 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     if _valid_floats(T, tolerance) is not None:
         return T[:3, :3].copy(), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
-    return (unbatch(rb.rm(c[_ROTATION_ROWS], (3, 3)), single),
-            unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single))
+    return (unbatch(ar.rm(c[_ROTATION_ROWS], (3, 3)), single),
+            unbatch(ar.rm(c[_TRANSLATION_ROWS], (3,)), single))
 
 
 def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -304,10 +305,10 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
     c = _valid_floats(T, tolerance)
     if c is not None:
-        return rb.vector4(rb.shepperd_floats(_rotation_block(c))), T[:3, 3].copy()
+        return ar.vector4(rb.shepperd_floats(_rotation_block(c))), T[:3, 3].copy()
     batch, c, single = _transform_cm(T, tolerance, 'T')
     q = rb.quaternion_from_valid_matrix(c[_ROTATION_ROWS])
-    return unbatch(rb.rm(q, (4,)), single), unbatch(rb.rm(c[_TRANSLATION_ROWS], (3,)), single)
+    return unbatch(ar.rm(q, (4,)), single), unbatch(ar.rm(c[_TRANSLATION_ROWS], (3,)), single)
 
 
 def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -347,7 +348,7 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
             inverse[4 * a + b] = c[4 * b + a]
         inverse[4 * a + 3] = -(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11])
     inverse[15] = 1.0
-    return unbatch(rb.rm(inverse, (4, 4)), single)
+    return unbatch(ar.rm(inverse, (4, 4)), single)
 
 
 def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
@@ -421,20 +422,20 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
         lengths differ.
 
     """
-    c, point = _valid_floats(T, tolerance), rb.finite_floats(points, rb.floats3)
+    c, point = _valid_floats(T, tolerance), ar.finite_floats(points, ar.floats3)
     if c is not None and point is not None:  # the rows below, as floats
         x, y, z = point
-        return rb.vector3([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
+        return ar.vector3([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
                            for a in range(3)])
     batch, c, single_t = _transform_cm(T, tolerance, 'T')
     pts, single_p = as_batch(points, 'points', (3,))
-    rb.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
+    ar.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
     if batch.shape[0] == 1 and pts.shape[0] > 1:
         # One transform, many points: a matrix product (rows may differ from one-by-one calls
         # in the last bit).
         out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
     else:
         x, y, z = pts.T
-        out = rb.rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
+        out = ar.rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
                               for a in range(3)]), (3,))
     return unbatch(out, single_t and single_p)

@@ -35,7 +35,7 @@ from ros_harness import Client, NodeProcess, ScriptProcess
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 K_DEFAULT = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])
 # Optical frame in the world: columns x = +y_world, y = -z_world, z = -x_world.
 R_WORLD_CAMERA = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])

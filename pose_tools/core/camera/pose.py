@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 
-from ._rotation_base import matrix_entries
-from ._validation import as_batch, format_values
-from .camera_model import _check_rotation, _EXACT_TOLERANCE, _matrix, _ROTATION_TOLERANCE
+from .model import _check_rotation, _EXACT_TOLERANCE, _matrix, _ROTATION_TOLERANCE
+from .._arrays import as_batch, format_values
+from ..rotations._kernels import matrix_entries
 
 __all__ = [
     'camera_pose_from_extrinsics',

@@ -34,8 +34,9 @@ import math
 
 import numpy as np
 
-from . import _rotation_base as rb
-from ._validation import as_batch, unbatch
+from . import _kernels as rb
+from .. import _arrays as ar
+from .._arrays import as_batch, unbatch
 
 __all__ = [
     'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE', 'parse_euler_sequence', 'describe_euler_sequence',
@@ -53,7 +54,7 @@ _TWO_PI = 2.0 * math.pi
 _DEGREES = 180.0 / math.pi
 _RADIANS = math.pi / 180.0
 _sqrt, _array, _arctan2 = math.sqrt, np.array, np.arctan2
-_DEFAULT_TOLERANCE = rb.DEFAULT_TOLERANCE
+_DEFAULT_TOLERANCE = ar.DEFAULT_TOLERANCE
 
 
 # --------------------------------------------------------------------------- sequences
@@ -352,9 +353,9 @@ def _angles_block(arr, block, full):
 def _quaternions_from_angles(angles, seq, degrees):
     """Return the canonical quaternions (N, 4) of Euler angles and the single flag."""
     plan = _quaternion_plan(seq)
-    arr, single = rb.read_items(angles, 'angles', (3,))
+    arr, single = ar.read_items(angles, 'angles', (3,))
     out = np.empty((arr.shape[0], 4))
-    for block in rb.blocks(arr.shape[0]):
+    for block in ar.blocks(arr.shape[0]):
         a1, a2, a3 = _angles_block(arr, block, angles)
         if degrees:
             a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
@@ -389,13 +390,13 @@ def matrix_from_euler(angles, seq, degrees=False):
         If seq is unknown or angles are not finite or have the wrong shape.
 
     """
-    values = rb.floats3(angles)
+    values = ar.floats3(angles)
     if values is not None:
         q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
         if q is not None:
             return rb.matrix_from_floats(q)
     q, single = _quaternions_from_angles(angles, seq, degrees)
-    return unbatch(rb.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
+    return unbatch(ar.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 
 
 def quaternion_from_euler(angles, seq, degrees=False):
@@ -422,7 +423,7 @@ def quaternion_from_euler(angles, seq, degrees=False):
         If seq is unknown or angles are not finite or have the wrong shape.
 
     """
-    values = rb.floats3(angles)
+    values = ar.floats3(angles)
     if values is not None:
         q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
         if q is not None:
@@ -470,13 +471,13 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
         result = _euler_floats(m, plan, degrees)
         if result is not None:
             return result
-    tol = rb.fast_tolerance(tolerance)
+    tol = ar.fast_tolerance(tolerance)
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
-    arr, single = rb.read_items(R, 'R', (3, 3))
+    arr, single = ar.read_items(R, 'R', (3, 3))
     flat = arr.reshape(-1, 9)
     out = _EulerOutput(arr.shape[0], degrees)
-    for block in rb.blocks(arr.shape[0]):
+    for block in ar.blocks(arr.shape[0]):
         out.write(block, rb.rotation_rows(flat, block, tol, 'R', arr), plan)
     return out.result(single)
 
@@ -506,7 +507,7 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
 
     """
     plan = _euler_plan(seq)
-    values = rb.floats4(q_xyzw)
+    values = ar.floats4(q_xyzw)
     if values is not None:
         x, y, z, w = values
         n = x * x + y * y + z * z + w * w  # rb.squared_norm, inlined
@@ -514,11 +515,11 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
             result = _euler_floats(rb.matrix_entries(x, y, z, w, 2.0 / n), plan, degrees)
             if result is not None:
                 return result
-    arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
+    arr, single = ar.read_items(q_xyzw, 'q_xyzw', (4,))
     out = _EulerOutput(arr.shape[0], degrees)
     state = {}
     with np.errstate(over='ignore', invalid='ignore'):
-        for block in rb.blocks(arr.shape[0]):
+        for block in ar.blocks(arr.shape[0]):
             x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
             out.write(block, rb.matrix_entries(x, y, z, w, 2.0 / n), plan)
     return out.result(single)
@@ -549,10 +550,10 @@ def quaternion_from_rpy(roll, pitch, yaw):
         q = _quaternion_floats((float(roll), float(pitch), float(yaw)), _quaternion_plan('xyz'),
                                False)
         if q is not None:
-            return rb.vector4(q)
+            return ar.vector4(q)
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
-    count = rb.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
+    count = ar.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
     angles = np.empty((count, 3))
     for column, (batch, _) in enumerate(parts):
         angles[:, column] = batch

@@ -26,7 +26,7 @@ import sys
 
 from ros_harness import ros_env
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 TIME_BUDGET = 60.0  # seconds; the quick run takes ~10 s, the rest is slack for a busy machine
 
 

@@ -52,11 +52,23 @@ and the private ``_distortion`` (lens maps and their Newton inverses); this modu
 re-exports all of them, so its ``__all__`` is the whole camera API.
 """
 
-from .camera_model import *  # noqa: F401,F403
-from .camera_model import __all__ as _MODEL_NAMES
-from .camera_pose import *  # noqa: F401,F403
-from .camera_pose import __all__ as _POSE_NAMES
-from .projection import *  # noqa: F401,F403
-from .projection import __all__ as _PROJECTION_NAMES
+from .model import (camera_from_camera_info_fields, camera_from_intrinsics, CameraModel,
+                    DISTORTION_COEFFICIENTS, field_of_view, field_of_view_from_mm,
+                    focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
+                    ifov_approximate, MAX_UNDISTORT_ITERATIONS, R_BODY_OPTICAL,
+                    UNDISTORT_TOLERANCE)
+from .pose import (camera_pose_from_extrinsics, camera_pose_from_translation_quat,
+                   extrinsics_from_camera_pose, extrinsics_from_rotation_translation,
+                   rotation_translation_from_extrinsics)
+from .projection import (backproject_pixels, project_points, unconverged_message)
 
-__all__ = sorted(_MODEL_NAMES + _POSE_NAMES + _PROJECTION_NAMES)
+__all__ = [
+    'camera_from_camera_info_fields', 'camera_from_intrinsics', 'CameraModel',
+    'DISTORTION_COEFFICIENTS', 'field_of_view', 'field_of_view_from_mm',
+    'focal_length_mm_from_pixels', 'focal_length_pixels_from_mm', 'ifov', 'ifov_approximate',
+    'MAX_UNDISTORT_ITERATIONS', 'R_BODY_OPTICAL', 'UNDISTORT_TOLERANCE',
+    'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat',
+    'extrinsics_from_camera_pose', 'extrinsics_from_rotation_translation',
+    'rotation_translation_from_extrinsics', 'backproject_pixels', 'project_points',
+    'unconverged_message',
+]

@@ -14,15 +14,15 @@
 
 import pathlib
 
-from ament_pep257.main import main
+from ament_flake8.main import main_with_errors
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SOURCES = ('pose_tools', 'test', 'scripts', 'bench', 'setup.py')
 
 
+@pytest.mark.flake8
 @pytest.mark.linter
-@pytest.mark.pep257
-def test_pep257():
-    rc = main(argv=[str(ROOT / d) for d in SOURCES])
-    assert rc == 0, 'Found code style errors / warnings'
+def test_flake8():
+    rc, errors = main_with_errors(argv=[str(ROOT / d) for d in SOURCES])
+    assert rc == 0, 'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)

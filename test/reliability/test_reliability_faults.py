@@ -43,7 +43,7 @@ from ros_harness import Client, NodeProcess, ScriptProcess, unique_namespace
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 PARAMS = ROOT / 'test' / 'params'
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
         'wrist_2_joint', 'wrist_3_joint']

@@ -25,8 +25,9 @@ import math
 
 import numpy as np
 
-from . import _rotation_base as rb
-from ._validation import as_batch, unbatch
+from . import _kernels as rb
+from .. import _arrays as ar
+from .._arrays import as_batch, unbatch
 
 __all__ = [
     'matrix_from_axis_angle', 'axis_angle_from_matrix', 'quaternion_from_axis_angle',
@@ -40,9 +41,9 @@ __all__ = [
 
 def _quaternion_from_axis_angle(axis, angle, degrees):
     """Return canonical unit quaternions (4, N) of axis-angle input and the single flag."""
-    axes, single_axis = rb.batch_cm(axis, 'axis', (3,))
-    angles, single_angle = rb.batch_cm(angle, 'angle', ())
-    count = rb.common_count((axes.shape[1], 'axis'), (angles.shape[1], 'angle'))
+    axes, single_axis = ar.batch_cm(axis, 'axis', (3,))
+    angles, single_angle = ar.batch_cm(angle, 'angle', ())
+    count = ar.common_count((axes.shape[1], 'axis'), (angles.shape[1], 'angle'))
     unit = rb.normalized(axes, 'axis', 'a rotation axis')
     half = 0.5 * (np.deg2rad(angles[0]) if degrees else angles[0])
     q = np.empty((4, count))
@@ -58,7 +59,7 @@ def _axis_angle_floats(axis, angle, degrees):
     None for anything else (and for zero, tiny, huge or non-finite values): the batch path
     then decides, with the reference messages.
     """
-    values = rb.floats3(axis)
+    values = ar.floats3(axis)
     if values is None or not isinstance(angle, float):
         return None
     x, y, z = values
@@ -86,7 +87,7 @@ def _axis_angle_floats_of_unit(unit, degrees):
                          + (z / safe) * (z / safe)) * scale
     angle = 2.0 * float(np.arctan2(norm, w))
     axis = (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
-    return rb.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
+    return ar.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
 
 
 def _axis_angle_from_unit(q):
@@ -109,7 +110,7 @@ def _axis_angle_from_unit(q):
 def _axis_angle_result(axes, angles, single, degrees):
     if degrees:
         angles = np.rad2deg(angles)
-    return unbatch(rb.rm(axes, (3,)), single), unbatch(angles, single)
+    return unbatch(ar.rm(axes, (3,)), single), unbatch(angles, single)
 
 
 def quaternion_from_axis_angle(axis, angle, degrees=False):
@@ -139,9 +140,9 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
     """
     q = _axis_angle_floats(axis, angle, degrees)
     if q is not None:
-        return rb.vector4(q)
+        return ar.vector4(q)
     q, single = _quaternion_from_axis_angle(axis, angle, degrees)
-    return unbatch(rb.rm(q, (4,)), single)
+    return unbatch(ar.rm(q, (4,)), single)
 
 
 def matrix_from_axis_angle(axis, angle, degrees=False):
@@ -172,7 +173,7 @@ def matrix_from_axis_angle(axis, angle, degrees=False):
     if q is not None:
         return rb.matrix_from_floats(q)
     q, single = _quaternion_from_axis_angle(axis, angle, degrees)
-    return unbatch(rb.rm(rb.matrix_from_unit(q), (3, 3)), single)
+    return unbatch(ar.rm(rb.matrix_from_unit(q), (3, 3)), single)
 
 
 def axis_angle_from_quaternion(q_xyzw, degrees=False):
@@ -207,7 +208,7 @@ def axis_angle_from_quaternion(q_xyzw, degrees=False):
     return _axis_angle_result(*_axis_angle_from_unit(q), single, degrees)
 
 
-def axis_angle_from_matrix(R, degrees=False, tolerance=rb.DEFAULT_TOLERANCE):
+def axis_angle_from_matrix(R, degrees=False, tolerance=ar.DEFAULT_TOLERANCE):
     """
     Return the axis and angle of rotation matrices.
 
@@ -284,7 +285,7 @@ def _rotvec_floats(rotvec):
     in the last bit for about 0.5% of angles). None for a non-float input or a vector whose
     squared norm overflows or is not finite (the batch path decides).
     """
-    values = rb.floats3(rotvec)
+    values = ar.floats3(rotvec)
     if values is None:
         return None
     x, y, z = values
@@ -306,10 +307,10 @@ def _rotvec_floats(rotvec):
 
 def _quaternions_from_rotvecs(rotvec):
     """Return canonical unit quaternions (N, 4) of rotation vectors and the single flag."""
-    arr, single = rb.read_items(rotvec, 'rotvec', (3,))
+    arr, single = ar.read_items(rotvec, 'rotvec', (3,))
     out = np.empty((arr.shape[0], 4))
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        for block in rb.blocks(arr.shape[0]):
+        for block in ar.blocks(arr.shape[0]):
             rows = arr[block].T
             if not np.isfinite(rows).all():
                 as_batch(rotvec, 'rotvec', (3,))  # raises for the first bad item
@@ -322,7 +323,7 @@ def _rotvec_of_floats(q):
     x, y, z, w = rb.canonical_floats(*q)
     length = math.sqrt(x * x + y * y + z * z)
     scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
-    return rb.vector3((x * scale, y * scale, z * scale))
+    return ar.vector3((x * scale, y * scale, z * scale))
 
 
 def _rotvec_rows(q):
@@ -365,7 +366,7 @@ def quaternion_from_rotation_vector(rotvec):
     """
     q = _rotvec_floats(rotvec)
     if q is not None:
-        return rb.vector4(q)
+        return ar.vector4(q)
     q, single = _quaternions_from_rotvecs(rotvec)
     return unbatch(q, single)
 
@@ -394,7 +395,7 @@ def matrix_from_rotation_vector(rotvec):
     if q is not None:
         return rb.matrix_from_floats(q)
     q, single = _quaternions_from_rotvecs(rotvec)
-    return unbatch(rb.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
+    return unbatch(ar.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 
 
 def rotation_vector_from_quaternion(q_xyzw):
@@ -421,17 +422,17 @@ def rotation_vector_from_quaternion(q_xyzw):
     values = rb.norm_floats(q_xyzw)
     if values is not None:
         return _rotvec_of_floats(values[:4])
-    arr, single = rb.read_items(q_xyzw, 'q_xyzw', (4,))
+    arr, single = ar.read_items(q_xyzw, 'q_xyzw', (4,))
     out = np.empty((arr.shape[0], 3))
     state = {}
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
-        for block in rb.blocks(arr.shape[0]):
+        for block in ar.blocks(arr.shape[0]):
             x, y, z, w, _ = rb.quaternion_block(arr, block, 'q_xyzw', state)
             out[block] = _rotvec_rows(np.stack([x, y, z, w])).T
     return unbatch(out, single)
 
 
-def rotation_vector_from_matrix(R, tolerance=rb.DEFAULT_TOLERANCE):
+def rotation_vector_from_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     """
     Return the rotation vectors of rotation matrices.
 
@@ -456,14 +457,14 @@ def rotation_vector_from_matrix(R, tolerance=rb.DEFAULT_TOLERANCE):
     m = rb.rotation_floats(R, tolerance)
     if m is not None:
         return _rotvec_of_floats(rb.shepperd_floats(m))
-    tol = rb.fast_tolerance(tolerance)
+    tol = ar.fast_tolerance(tolerance)
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
-    arr, single = rb.read_items(R, 'R', (3, 3))
+    arr, single = ar.read_items(R, 'R', (3, 3))
     flat = arr.reshape(-1, 9)
     out = np.empty((arr.shape[0], 3))
     with np.errstate(divide='ignore', invalid='ignore'):
-        for block in rb.blocks(arr.shape[0]):
+        for block in ar.blocks(arr.shape[0]):
             m = rb.rotation_rows(flat, block, tol, 'R', arr)
             out[block] = _rotvec_rows(rb.shepperd_rows(m)).T
     return unbatch(out, single)

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from ._validation import format_values
+from .._arrays import format_values
 
 __all__ = [
     'DISTORTION_COEFFICIENTS',

@@ -20,7 +20,7 @@ from pose_tools import core
 from pose_tools.nodes import camera_projector, dh_pose_publisher
 import yaml
 
-CONFIG = pathlib.Path(__file__).resolve().parent.parent / 'config'
+CONFIG = pathlib.Path(__file__).resolve().parents[2] / 'config'
 
 
 def parameters(name):

@@ -50,7 +50,7 @@ from ros_harness import Client, NodeProcess, Subscription
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, JointState, RegionOfInterest
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 CALL_TIMEOUT = 30.0
 HUGE = 100_000
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',

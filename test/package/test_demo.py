@@ -22,7 +22,7 @@ import sys
 
 from ros_harness import ros_env
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_demo_prints_correct_conversions_poses_and_pixels(domain_id):

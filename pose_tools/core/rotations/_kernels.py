@@ -34,203 +34,15 @@ Validation
 """
 
 import math
-import struct
 
 import numpy as np
 
-from ._validation import as_batch, first_bad, format_values, item_prefix
+from .. import _arrays as ar
+from .._arrays import first_bad, format_values, item_prefix
 
-#: Items per block of the batch loops (one float64 row of a block is 64 KiB).
-BLOCK = 8192
-DEFAULT_TOLERANCE = 1e-6
 # Squared norms outside this range could have under- or overflowed: rescale or reject.
 SAFE_LOW = 1e-280
 SAFE_HIGH = 1e280
-
-_NDARRAY = np.ndarray
-_FLOAT64 = np.dtype(np.float64)
-_FLOAT = float
-_EMPTY = np.empty
-PACK3 = struct.Struct('3d').pack_into
-PACK4 = struct.Struct('4d').pack_into
-PACK9 = struct.Struct('9d').pack_into
-PACK16 = struct.Struct('16d').pack_into
-#: Batches of at most this many items take the float path item by item (same bits, and
-#: faster than the block loop's fixed cost of about 60 us).
-SMALL_BATCH = 16
-
-
-# --------------------------------------------------------------------------- input
-
-def check_tolerance(tolerance):
-    """Return tolerance as a float, or raise ValueError unless it is finite and >= 0."""
-    value = float(tolerance)
-    if not math.isfinite(value) or value < 0.0:
-        raise ValueError(f'tolerance must be a finite number >= 0, got {tolerance!r}')
-    return value
-
-
-def fast_tolerance(tolerance):
-    """Return a valid tolerance as a float, or None (the reference path then raises)."""
-    if tolerance is DEFAULT_TOLERANCE:
-        return tolerance
-    try:
-        return check_tolerance(tolerance)
-    except (TypeError, ValueError):
-        return None
-
-
-def read_items(value, name, item_shape):
-    """
-    Return value as a float64 (N,) + item_shape array (no copy when possible), single flag.
-
-    Only the shape is checked here; the values are checked by the callers' formulas.
-    Never write into the result: it may be the caller's array.
-    """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        return as_batch(value, name, item_shape)  # raises the standard message
-    if arr.shape == item_shape:
-        return arr.reshape((1,) + item_shape), True
-    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
-        return arr, False
-    return as_batch(arr, name, item_shape)  # raises the standard shape message
-
-
-def floats4(value):
-    """Return the 4 floats of a (4,) float64 array or a 4-sequence of floats, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.dtype is not _FLOAT64 or value.size != 4:
-            return None
-        values = value.tolist()
-        return values if type(values[0]) is _FLOAT else None  # else not of shape (4,)
-    if (kind is list or kind is tuple) and len(value) == 4:
-        x, y, z, w = value
-        if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT \
-                and type(w) is _FLOAT:
-            return value
-    return None
-
-
-def floats16(value):
-    """Return the 16 floats of a (4, 4) float64 array, else None."""
-    if type(value) is _NDARRAY and value.shape == (4, 4) and value.dtype is _FLOAT64:
-        a, b, c, d = value.tolist()
-        return a + b + c + d
-    return None
-
-
-def finite_floats(value, reader):
-    """Return reader(value) (a list of floats, or None) when it is not None and all finite."""
-    values = reader(value)
-    if values is None or not math.isfinite(sum(values)):
-        return None  # a non-finite value (or an overflowing sum): the reference path decides
-    return values
-
-
-def floats3(value):
-    """Return the 3 floats of a (3,) float64 array or a 3-sequence of floats, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.shape != (3,) or value.dtype is not _FLOAT64:
-            return None
-        return value.tolist()
-    if (kind is list or kind is tuple) and len(value) == 3:
-        x, y, z = value
-        if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT:
-            return value
-    return None
-
-
-def floats9(value):
-    """Return the 9 floats of a (3, 3) float64 array or nested 3x3 float lists, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.shape != (3, 3) or value.dtype is not _FLOAT64:
-            return None
-        a, b, c = value.tolist()
-        return a + b + c
-    if (kind is list or kind is tuple) and len(value) == 3:
-        rows = []
-        for row in value:
-            if (type(row) is not list and type(row) is not tuple) or len(row) != 3:
-                return None
-            for entry in row:
-                if type(entry) is not _FLOAT:
-                    return None
-            rows.extend(row)
-        return rows
-    return None
-
-
-def vector3(values):
-    """Return a new (3,) float64 array holding 3 floats (bit for bit; faster than np.array)."""
-    out = _EMPTY(3)
-    PACK3(out, 0, *values)
-    return out
-
-
-def vector4(values):
-    """Return a new (4,) float64 array holding 4 floats (bit for bit; faster than np.array)."""
-    out = _EMPTY(4)
-    PACK4(out, 0, *values)
-    return out
-
-
-def small_batch(value, item_shape):
-    """Return a float64 (N,) + item_shape ndarray with 1 <= N <= SMALL_BATCH, else None."""
-    if type(value) is _NDARRAY and value.dtype is _FLOAT64 \
-            and value.ndim == len(item_shape) + 1 and value.shape[1:] == item_shape \
-            and 1 <= value.shape[0] <= SMALL_BATCH:
-        return value
-    return None
-
-
-def blocks(count):
-    """Yield the slices of consecutive blocks of at most BLOCK items covering range(count)."""
-    for start in range(0, count, BLOCK):
-        yield slice(start, min(start + BLOCK, count))
-
-
-def put(out, rows, scratch):
-    """Write K component rows into out, shape (b, K), through a (K, BLOCK) scratch array."""
-    block = scratch[:, :out.shape[0]]
-    for index, row in enumerate(rows):
-        block[index] = row
-    out[...] = block.T  # one transposing copy beats K strided column writes
-
-
-# --------------------------------------------------------------------------- component-major
-
-def cm(batch):
-    """Return a C-contiguous component-major (K, N) copy of an (N, ...) batch."""
-    return np.ascontiguousarray(batch.reshape(batch.shape[0], math.prod(batch.shape[1:])).T)
-
-
-def rm(comp, item_shape):
-    """Return the C-contiguous (N,) + item_shape array of a component-major (K, N) array."""
-    return np.ascontiguousarray(comp.T).reshape((comp.shape[1],) + tuple(item_shape))
-
-
-def batch_cm(value, name, item_shape):
-    """Return the validated component-major (K, N) copy of value and the single flag."""
-    batch, single = as_batch(value, name, item_shape)
-    return cm(batch), single
-
-
-def common_count(*counts_and_names):
-    """Return the broadcast batch length of (count, name) pairs (each N or 1)."""
-    total = 1
-    for count, _ in counts_and_names:
-        if count != 1:
-            if total not in (1, count):
-                listing = ', '.join(f'{name} has {n} items' for n, name in counts_and_names)
-                raise ValueError(f'batch lengths do not match: {listing} '
-                                 '(expected equal lengths, or one item for all)')
-            total = count
-    return total
 
 
 def sum_squares(comp):
@@ -269,7 +81,7 @@ def norm_floats(values):
     None when the input is no single float quaternion or its norm needs rescaling (or it is
     zero or not finite): the batch path then decides, with the reference messages.
     """
-    values = floats4(values)
+    values = ar.floats4(values)
     if values is None:
         return None
     x, y, z, w = values
@@ -300,7 +112,7 @@ def normalized(comp, name, what):
 
 def quaternion_cm(q_xyzw, name):
     """Return validated unit quaternions (4, N) and the single flag (the reference checks)."""
-    comp, single = batch_cm(q_xyzw, name, (4,))
+    comp, single = ar.batch_cm(q_xyzw, name, (4,))
     return normalized(comp, name, 'a rotation quaternion'), single
 
 
@@ -406,8 +218,8 @@ def matrix_from_unit(q):
 
 def matrix_from_floats(q):
     """Return a new (3, 3) array: matrix_from_unit of one nonzero quaternion of 4 floats."""
-    R = _EMPTY((3, 3))
-    PACK9(R, 0, *quaternion_matrix_entries(q))
+    R = np.empty((3, 3))
+    ar.PACK9(R, 0, *quaternion_matrix_entries(q))
     return R
 
 
@@ -455,7 +267,7 @@ def rotation_floats(R, tolerance):
     None for any other input, an invalid tolerance or a matrix that fails (NaN and inf fail):
     the reference path then decides, with its messages.
     """
-    m, tol = floats9(R), fast_tolerance(tolerance)
+    m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
     if m is not None and tol is not None and is_rotation_floats(m, tol):
         return m
     return None
@@ -490,8 +302,8 @@ def check_rotation(m, tolerance, name):
 
 def rotation_cm(R, tolerance, name):
     """Return validated rotation matrices (9, N) and the single flag (the reference checks)."""
-    comp, single = batch_cm(R, name, (3, 3))
-    return check_rotation(comp, check_tolerance(tolerance), name), single
+    comp, single = ar.batch_cm(R, name, (3, 3))
+    return check_rotation(comp, ar.check_tolerance(tolerance), name), single
 
 
 def rotation_rows(arr, block, tolerance, name, full):
@@ -554,6 +366,11 @@ def shepperd_rows(m):
     np.copyto(q, np.stack([xx, xy, xz, xw]), where=use_x)
     q /= np.sqrt(sum_squares(q))
     return canonicalize(q)
+
+
+def angles_from_unit(q):
+    """Return the rotation angles in [0, pi] of unit (4, N) quaternions."""
+    return 2.0 * np.arctan2(np.sqrt(sum_squares(q[:3])), np.abs(q[3]))
 
 
 def quaternion_from_valid_matrix(m):

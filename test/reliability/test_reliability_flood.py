@@ -35,7 +35,7 @@ from rclpy.qos import QoSProfile
 from ros_harness import Client, NodeProcess, ScriptProcess
 from scipy.spatial.transform import Rotation
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
         'wrist_2_joint', 'wrist_3_joint']
 FLOOD = 20_000

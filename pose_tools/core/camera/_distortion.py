@@ -22,14 +22,14 @@ of a block (temporaries stay in cache) and never on single Python floats.
 
 import numpy as np
 
-from .camera_model import UNDISTORT_TOLERANCE
+from .model import UNDISTORT_TOLERANCE
 
 _CHUNK = 16384  # points per block in the distortion loops (temporaries stay in cache)
 
 
 def iteration_limit():
     """Return ``camera.MAX_UNDISTORT_ITERATIONS`` as it is now (it may be changed at run time)."""
-    from . import camera  # the public module owns the setting
+    from .. import camera  # the public package owns the setting
     return camera.MAX_UNDISTORT_ITERATIONS
 
 

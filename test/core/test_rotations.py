@@ -25,7 +25,7 @@ import warnings
 from hypothesis import given
 from hypothesis import strategies as st
 import numpy as np
-from pose_tools.core import _rotation_base as rb
+from pose_tools.core import _arrays as ar
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
@@ -338,7 +338,8 @@ def test_norm_and_normalize_avoid_overflow_and_underflow():
 
 def test_a_row_does_not_depend_on_its_neighbours():
     """Huge and tiny items in a batch leave the bits of the ordinary items unchanged."""
-    from pose_tools.core import axis_angle, transforms
+    from pose_tools.core import transforms
+    from pose_tools.core.rotations import axis_angle
     generator = rng()
     q, other = generator.normal(size=(2, 6, 4))
     q[1] *= 1e200  # rescaled on its own
@@ -374,7 +375,7 @@ def test_a_row_does_not_depend_on_its_neighbours():
 
 def test_huge_rotation_vectors_give_their_rotation():
     """|v|^2 overflows above ~1e154; the angle is still |v| (reduced by the C library)."""
-    from pose_tools.core import axis_angle
+    from pose_tools.core.rotations import axis_angle
     v = np.array([[1e200, 0.0, 0.0], [1e160, 1e160, 0.0], [0.3, 0.2, 0.1]])
     with warnings.catch_warnings():
         warnings.simplefilter('error')
@@ -1088,7 +1089,7 @@ def test_small_batches_equal_the_block_loop_rows():
     np.testing.assert_allclose(whole_m, Rotation.from_quat(unit).as_matrix(), atol=1e-15)
     R = whole_m
     whole_q = rot.quaternion_from_matrix(R)
-    assert len(q) > rb.SMALL_BATCH  # the reference runs the block loop
+    assert len(q) > ar.SMALL_BATCH  # the reference runs the block loop
     for start, stop in ((0, 1), (0, 2), (0, 16), (3, 10), (6, 7), (24, 40)):
         small_m = rot.matrix_from_quaternion(q[start:stop])
         small_q = rot.quaternion_from_matrix(R[start:stop])

@@ -192,7 +192,7 @@ def test_preset_names_and_default():
 
 def test_preset_files_cite_their_source():
     for name in kin.preset_names():
-        text = (kin.PRESET_DIR / f'{name}.yaml').read_text(encoding='utf-8')
+        text = (kin.chain.PRESET_DIR / f'{name}.yaml').read_text(encoding='utf-8')
         comments = '\n'.join(line for line in text.splitlines() if line.startswith('#'))
         assert 'Source' in comments, name
 

@@ -62,7 +62,7 @@ import struct
 import numpy as np
 import yaml
 
-from ._validation import format_values, item_prefix
+from .._arrays import format_values, item_prefix
 
 __all__ = [
     'DEFAULT_DH_PRESET',
@@ -83,7 +83,7 @@ DH_CONVENTIONS = ('standard', 'modified')
 DH_JOINT_TYPES = ('revolute', 'prismatic', 'fixed')
 DEFAULT_DH_PRESET = 'three_link'
 
-PRESET_DIR = pathlib.Path(__file__).parent.parent / 'presets'
+PRESET_DIR = pathlib.Path(__file__).resolve().parents[2] / 'presets'
 
 # Keys of a parameter dict (ROS parameter names); 'description' is informative only.
 PARAMETER_KEYS = ('dh_convention', 'joint_names', 'joint_types', 'a', 'alpha', 'd', 'theta',

@@ -24,9 +24,9 @@ import numpy as np
 
 from ._distortion import (_distort_equidistant, _distort_radial_tangential, _undistort,
                           iteration_limit)
-from ._validation import as_batch, check_finite, first_bad, item_prefix, unbatch
-from .camera_model import _check_camera, UNDISTORT_TOLERANCE
-from .camera_pose import _rotation_translation
+from .model import _check_camera, UNDISTORT_TOLERANCE
+from .pose import _rotation_translation
+from .._arrays import as_batch, check_finite, first_bad, item_prefix, unbatch
 
 __all__ = ['backproject_pixels', 'project_points', 'unconverged_message']
 

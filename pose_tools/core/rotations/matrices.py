@@ -1,0 +1,249 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Rotation matrices: elementary rotations, the rotation check, the nearest rotation, distances.
+
+Conventions: see ``pose_tools.core.rotations`` and docs/CONVENTIONS.md.
+"""
+
+import numpy as np
+
+from . import _kernels as rb
+from .. import _arrays as ar
+from .._arrays import as_batch, first_bad, item_prefix, unbatch
+
+__all__ = [
+    'matrix_about_x', 'matrix_about_y', 'matrix_about_z',
+    'is_rotation_matrix', 'check_rotation_matrix', 'nearest_rotation_matrix',
+    'matrix_angular_distance',
+]
+
+
+def _elementary(angle, axis):
+    comp, single = ar.batch_cm(angle, 'angle', ())
+    c, s = np.cos(comp[0]), np.sin(comp[0])
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    m = np.zeros((9, comp.shape[1]))
+    m[4 * axis] = 1.0
+    m[4 * i] = c
+    m[4 * j] = c
+    m[3 * i + j] = -s
+    m[3 * j + i] = s
+    return unbatch(ar.rm(m, (3, 3)), single)
+
+
+def matrix_about_x(angle):
+    """
+    Return the elementary rotation about the x axis.
+
+    Parameters
+    ----------
+    angle : float or array-like, shape (N,)
+        Rotation angle in radians (right-hand rule).
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        ``[[1, 0, 0], [0, c, -s], [0, s, c]]``.
+
+    """
+    return _elementary(angle, 0)
+
+
+def matrix_about_y(angle):
+    """
+    Return the elementary rotation about the y axis.
+
+    Parameters
+    ----------
+    angle : float or array-like, shape (N,)
+        Rotation angle in radians (right-hand rule).
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        ``[[c, 0, s], [0, 1, 0], [-s, 0, c]]``.
+
+    """
+    return _elementary(angle, 1)
+
+
+def matrix_about_z(angle):
+    """
+    Return the elementary rotation about the z axis.
+
+    Parameters
+    ----------
+    angle : float or array-like, shape (N,)
+        Rotation angle in radians (right-hand rule).
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        ``[[c, -s, 0], [s, c, 0], [0, 0, 1]]``.
+
+    """
+    return _elementary(angle, 2)
+
+
+def is_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
+    """
+    Test whether R is a rotation matrix.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Candidate matrices.
+    tolerance : float
+        Largest accepted ``max|R^T R - I|``.
+
+    Returns
+    -------
+    ok : bool or ndarray of bool, shape (N,)
+        True where R is finite, orthonormal within tolerance and ``det R > 0``.
+
+    Raises
+    ------
+    ValueError
+        If R does not have shape (3, 3) or (N, 3, 3), or tolerance is invalid.
+
+    """
+    m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
+    if m is not None and tol is not None:
+        return rb.is_rotation_floats(m, tol)  # as the rows below decide (False for NaN)
+    tolerance = ar.check_tolerance(tolerance)
+    batch, single = ar.read_items(R, 'R', (3, 3))  # non-finite values pass: a predicate
+    m = ar.cm(batch)
+    with np.errstate(all='ignore'):
+        ok = (rb.orthonormality_errors(m) <= tolerance) & (rb.determinant(m) > 0.0)
+    return bool(ok[0]) if single else ok
+
+
+def check_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE, name='matrix'):
+    """
+    Validate rotation matrices and return them as a float64 copy.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Candidate matrices.
+    tolerance : float
+        Largest accepted ``max|R^T R - I|``.
+    name : str
+        Name used in error messages.
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        A new float64 array (same layout as the input).
+
+    Raises
+    ------
+    ValueError
+        If R has the wrong shape, is not finite, is not orthonormal within tolerance (the
+        message quotes ``max|R^T R - I|`` and the tolerance) or has ``det <= 0`` (a
+        reflection). Batch messages start with ``item K: ``.
+
+    """
+    m = rb.rotation_floats(R, tolerance)
+    if m is not None:
+        out = np.empty((3, 3))
+        ar.PACK9(out, 0, *m)
+        return out
+    batch, single = as_batch(R, name, (3, 3))
+    rb.check_rotation(ar.cm(batch), ar.check_tolerance(tolerance), name)
+    return unbatch(batch, single)
+
+
+def nearest_rotation_matrix(M):
+    """
+    Return the rotation matrix nearest to M in the Frobenius norm.
+
+    Uses the SVD ``M = U S V^T`` and returns ``U diag(1, 1, det(U V^T)) V^T`` (the
+    orthogonal Procrustes solution with the determinant corrected).
+
+    Parameters
+    ----------
+    M : array-like, shape (3, 3) or (N, 3, 3)
+        Approximately orthonormal matrices, e.g. accumulated products or noisy estimates.
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices.
+
+    Raises
+    ------
+    ValueError
+        If M is not finite or has ``det M <= 0`` (a reflection or singular matrix has no
+        meaningful nearest rotation).
+
+    """
+    batch, single = as_batch(M, 'M', (3, 3))
+    return unbatch(_nearest_rotation_batch(batch, 'M'), single)
+
+
+def _nearest_rotation_batch(M, name):
+    # The nearest rotation does not depend on the scale: each matrix is scaled by a power of
+    # two (exactly) so that its determinant neither overflows nor underflows.
+    _, exponents = np.frexp(np.abs(M).max(axis=(1, 2)))
+    M = np.ldexp(M, -exponents[:, None, None])
+    dets = rb.determinant(ar.cm(M))
+    bad = first_bad(~(dets > 0.0))
+    if bad is not None:
+        kind = 'a reflection' if dets[bad] < 0.0 else 'singular'
+        with np.errstate(over='ignore', under='ignore'):
+            det = float(np.ldexp(dets[bad], 3 * exponents[bad]))  # of the input
+        raise ValueError(f'{item_prefix(bad, M.shape[0])}{name} is {kind} (det = '
+                         f'{det:.6g}); only matrices with det > 0 can be '
+                         'orthonormalized to a rotation')
+    u, _, vt = np.linalg.svd(M)
+    R = np.matmul(u, vt)
+    flip = rb.determinant(ar.cm(R)) < 0.0
+    if flip.any():  # defensive: det M > 0 already implies det(U V^T) = +1
+        u[flip, :, 2] *= -1.0
+        R[flip] = np.matmul(u[flip], vt[flip])
+    return R
+
+
+def matrix_angular_distance(R1, R2, tolerance=ar.DEFAULT_TOLERANCE):
+    """
+    Return the angle of the rotation ``R1^T R2`` between two orientations.
+
+    Parameters
+    ----------
+    R1, R2 : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices; one matrix is compared with each of N.
+    tolerance : float
+        Orthonormality tolerance of the validation.
+
+    Returns
+    -------
+    angle : float or ndarray, shape (N,)
+        Radians in [0, pi].
+
+    Raises
+    ------
+    ValueError
+        If a matrix is not a rotation or the batch lengths differ.
+
+    """
+    m1, s1 = rb.rotation_cm(R1, tolerance, 'R1')
+    m2, s2 = rb.rotation_cm(R2, tolerance, 'R2')
+    ar.common_count((m1.shape[1], 'R1'), (m2.shape[1], 'R2'))
+    # R1^T R2, entry (a, b) = sum_k R1[k, a] R2[k, b].
+    relative = np.stack([m1[a] * m2[b] + m1[3 + a] * m2[3 + b] + m1[6 + a] * m2[6 + b]
+                         for a in range(3) for b in range(3)])
+    return unbatch(rb.angles_from_unit(rb.quaternion_from_valid_matrix(relative)), s1 and s2)
