@@ -22,6 +22,7 @@ vectors, frames are right-handed (REP 103). T_target_source maps points from fra
 source into frame target.
 """
 
+from ._arrays import InputError  # noqa: F401
 from .camera import *  # noqa: F401,F403
 from .kinematics import *  # noqa: F401,F403
 from .rotations import *  # noqa: F401,F403

@@ -13,18 +13,46 @@
 # limitations under the License.
 
 """
-Input checks shared by the core modules.
+The one input reader of the core: arrays, tolerances, batch layout and the error type.
 
 Every public core function accepts one item or an (N, ...) batch. The helpers here turn
-the input into a fresh float64 array (never a view of the caller's data), check its trailing
-shape and finiteness, and raise ValueError with a message that names the argument and,
-for batches, the 0-based index of the first bad item (item 5: ...).
+the input into a float64 array, check its trailing shape and finiteness, and raise
+``InputError`` (a ``ValueError``) whose message names the argument and, for batches, the
+0-based index of the first bad item (``item 5: ...``); ``field`` and ``index`` carry the
+same facts as attributes, so callers relabel errors without reading the text.
 """
 
 import math
 import struct
 
 import numpy as np
+
+__all__ = ['InputError']
+
+
+class InputError(ValueError):
+    """
+    Invalid input to a core function: a ValueError that carries its field and item.
+
+    ``str(err)`` is ``'item 5: q_xyzw is zero (...)'``: the item prefix (batches of more
+    than one item only), the field name, then the problem. ``field`` is the argument or
+    parameter name, ``index`` the 0-based batch item (None for a single item or a whole
+    argument) and ``problem`` the text after the field name.
+    """
+
+    def __init__(self, field, problem, index=None):
+        self.field, self.problem, self.index = field, problem, index
+        prefix = '' if index is None else f'item {index}: '
+        super().__init__(f'{prefix}{field}{problem}')
+
+    def renamed(self, field):
+        """Return the same error about another field name (a ROS parameter, a request field)."""
+        return InputError(field, self.problem, self.index)
+
+
+def batch_error(field, problem, index, count):
+    """Return the InputError of item index of a batch of count items (no prefix when 1)."""
+    return InputError(field, problem, index if count > 1 else None)
 
 
 def as_batch(value, name, item_shape):
@@ -56,7 +84,7 @@ def as_batch(value, name, item_shape):
     try:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
     item_shape = tuple(item_shape)
     if arr.shape == item_shape:
         single = True
@@ -64,8 +92,8 @@ def as_batch(value, name, item_shape):
     elif arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
         single = False
     else:
-        raise ValueError(
-            f'{name}: expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
+        raise InputError(
+            name, f': expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
             f', got shape {arr.shape}')
     check_finite(arr, name)
     return arr, single
@@ -80,8 +108,8 @@ def check_finite(batch, name):
     if batch.size and not np.isfinite(batch).all():
         bad = ~np.isfinite(batch.reshape(batch.shape[0], -1)).all(axis=1)
         index = int(np.argmax(bad))
-        raise ValueError(f'{item_prefix(index, batch.shape[0])}{name} is not finite '
-                         f'({format_values(batch[index])})')
+        raise batch_error(name, f' is not finite ({format_values(batch[index])})', index,
+                          batch.shape[0])
 
 
 def first_bad(mask):
@@ -131,7 +159,7 @@ def check_tolerance(tolerance):
     """Return tolerance as a float, or raise ValueError unless it is finite and >= 0."""
     value = float(tolerance)
     if not math.isfinite(value) or value < 0.0:
-        raise ValueError(f'tolerance must be a finite number >= 0, got {tolerance!r}')
+        raise InputError('tolerance', f' must be a finite number >= 0, got {tolerance!r}')
     return value
 
 
@@ -288,11 +316,11 @@ def batch_cm(value, name, item_shape):
 def common_count(*counts_and_names):
     """Return the broadcast batch length of (count, name) pairs (each N or 1)."""
     total = 1
-    for count, _ in counts_and_names:
+    for count, name in counts_and_names:
         if count != 1:
             if total not in (1, count):
                 listing = ', '.join(f'{name} has {n} items' for n, name in counts_and_names)
-                raise ValueError(f'batch lengths do not match: {listing} '
+                raise InputError(name, f': batch lengths do not match: {listing} '
                                  '(expected equal lengths, or one item for all)')
             total = count
     return total

@@ -43,7 +43,7 @@ Validation
 import numpy as np
 
 from . import _arrays as ar
-from ._arrays import as_batch, first_bad, format_values, item_prefix, unbatch
+from ._arrays import as_batch, first_bad, format_values, unbatch
 from .rotations import _kernels as rb
 from .rotations.matrices import _nearest_rotation_batch
 
@@ -68,11 +68,10 @@ def _check_transform(c, tolerance, name, check_rotation=True):
     row_errors = np.abs(bottom - _BOTTOM_ROW[:, None]).max(axis=0, initial=0.0)
     bad = first_bad(row_errors > tolerance)
     if bad is not None:
-        raise ValueError(f'{item_prefix(bad, c.shape[1])}{name} bottom row must be '
-                         f'[0, 0, 0, 1] (within {tolerance:g}), got '
-                         f'{format_values(bottom[:, bad])}')
+        raise ar.batch_error(name, f' bottom row must be [0, 0, 0, 1] (within {tolerance:g}),'
+                             f' got {format_values(bottom[:, bad])}', bad, c.shape[1])
     if check_rotation:
-        rb.check_rotation(c[_ROTATION_ROWS], tolerance, f'{name} rotation block')
+        rb.check_rotation(c[_ROTATION_ROWS], tolerance, name, ' rotation block')
     return c
 
 
@@ -244,7 +243,7 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
     batch, single = as_batch(T, 'T', (4, 4))
     c = _check_transform(ar.cm(batch), ar.check_tolerance(tolerance), 'T', check_rotation=False)
-    rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T rotation block')
+    rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T', ' rotation block')
     return unbatch(_assemble(ar.cm(rotations), c[_TRANSLATION_ROWS]), single)
 
 

@@ -38,7 +38,7 @@ import math
 import numpy as np
 
 from .. import _arrays as ar
-from .._arrays import first_bad, format_values, item_prefix
+from .._arrays import first_bad, format_values
 
 # Squared norms outside this range could have under- or overflowed: rescale or reject.
 SAFE_LOW = 1e-280
@@ -105,8 +105,8 @@ def normalized(comp, name, what):
     lengths = norms(comp)
     bad = first_bad(lengths == 0.0)
     if bad is not None:
-        raise ValueError(f'{item_prefix(bad, comp.shape[1])}{name} is zero '
-                         f'({format_values(comp[:, bad])}); {what} must be nonzero')
+        raise ar.batch_error(name, f' is zero ({format_values(comp[:, bad])}); {what} must '
+                             'be nonzero', bad, comp.shape[1])
     return comp / lengths
 
 
@@ -280,24 +280,27 @@ def rotation_block_ok(m, tolerance):
                      & (determinant(m) > 0.0)).all())
 
 
-def check_rotation(m, tolerance, name):
-    """Raise ValueError for the first matrix of a finite (9, N) array that is no rotation."""
+def check_rotation(m, tolerance, name, part=''):
+    """
+    Raise InputError for the first matrix of a finite (9, N) array that is no rotation.
+
+    part names the block of the field checked (' rotation block'), so ``field`` stays name.
+    """
     errors = orthonormality_errors(m)
     dets = determinant(m)
     bad = first_bad(~(errors <= tolerance) | ~(dets > 0.0))
     if bad is None:
         return m
-    prefix = item_prefix(bad, m.shape[1])
     error, det = errors[bad], dets[bad]
     orthonormal = error <= tolerance
     if det <= 0.0:
         kind = 'a reflection' if det < 0.0 else 'singular'
         detail = '' if orthonormal else (f'; also max|R^T R - I| = {error:.3g} exceeds the '
                                          f'tolerance {tolerance:g}')
-        raise ValueError(f'{prefix}{name} is {kind}, not a rotation: det = {det:.6g} '
-                         f'(a rotation has det = +1){detail}')
-    raise ValueError(f'{prefix}{name} is not orthonormal: max|R^T R - I| = {error:.3g} '
-                     f'exceeds the tolerance {tolerance:g}')
+        raise ar.batch_error(name, f'{part} is {kind}, not a rotation: det = {det:.6g} '
+                             f'(a rotation has det = +1){detail}', bad, m.shape[1])
+    raise ar.batch_error(name, f'{part} is not orthonormal: max|R^T R - I| = {error:.3g} exceeds '
+                         f'the tolerance {tolerance:g}', bad, m.shape[1])
 
 
 def rotation_cm(R, tolerance, name):

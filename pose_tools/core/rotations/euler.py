@@ -36,7 +36,7 @@ import numpy as np
 
 from . import _kernels as rb
 from .. import _arrays as ar
-from .._arrays import as_batch, unbatch
+from .._arrays import as_batch, InputError, unbatch
 
 __all__ = [
     'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE', 'parse_euler_sequence', 'describe_euler_sequence',
@@ -122,7 +122,7 @@ _VALID_FORMS = (
 def _sequence(seq):
     entry = _SEQUENCE_TABLE.get(seq) if isinstance(seq, str) else None
     if entry is None:
-        raise ValueError(f'seq: unknown Euler sequence {seq!r}; {_VALID_FORMS}')
+        raise InputError('seq', f': unknown Euler sequence {seq!r}; {_VALID_FORMS}')
     return entry
 
 

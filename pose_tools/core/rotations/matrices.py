@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _kernels as rb
 from .. import _arrays as ar
-from .._arrays import as_batch, first_bad, item_prefix, unbatch
+from .._arrays import as_batch, first_bad, unbatch
 
 __all__ = [
     'matrix_about_x', 'matrix_about_y', 'matrix_about_z',
@@ -195,7 +195,7 @@ def nearest_rotation_matrix(M):
     return unbatch(_nearest_rotation_batch(batch, 'M'), single)
 
 
-def _nearest_rotation_batch(M, name):
+def _nearest_rotation_batch(M, name, part=''):
     # The nearest rotation does not depend on the scale: each matrix is scaled by a power of
     # two (exactly) so that its determinant neither overflows nor underflows.
     _, exponents = np.frexp(np.abs(M).max(axis=(1, 2)))
@@ -206,9 +206,8 @@ def _nearest_rotation_batch(M, name):
         kind = 'a reflection' if dets[bad] < 0.0 else 'singular'
         with np.errstate(over='ignore', under='ignore'):
             det = float(np.ldexp(dets[bad], 3 * exponents[bad]))  # of the input
-        raise ValueError(f'{item_prefix(bad, M.shape[0])}{name} is {kind} (det = '
-                         f'{det:.6g}); only matrices with det > 0 can be '
-                         'orthonormalized to a rotation')
+        raise ar.batch_error(name, f'{part} is {kind} (det = {det:.6g}); only matrices with '
+                             'det > 0 can be orthonormalized to a rotation', bad, M.shape[0])
     u, _, vt = np.linalg.svd(M)
     R = np.matmul(u, vt)
     flip = rb.determinant(ar.cm(R)) < 0.0
