@@ -173,6 +173,37 @@ def fast_tolerance(tolerance):
         return None
 
 
+class CheckMemo:
+    """
+    The last float64 array that passed a check, recognised again by its shape and bytes.
+
+    A single-item fast path asks ``recall`` first: the same matrix given again (a transform
+    applied to one point after another) is not checked again. The check is a pure function
+    of the bytes and the tolerance, so the answer is the same; a changed array has other
+    bytes. One entry, replaced whole (safe across threads).
+    """
+
+    __slots__ = ('_entry',)
+
+    def __init__(self):
+        self._entry = (None, None, None, None)
+
+    def recall(self, value, tolerance):
+        """Return (floats, key) for value: floats remembered for it (else None), its key."""
+        if type(value) is not _NDARRAY or value.dtype is not _FLOAT64:
+            return None, None
+        key = (value.shape, value.tobytes())
+        shape, data, tol, floats = self._entry
+        if tol is tolerance and shape == key[0] and data == key[1]:
+            return floats, key
+        return None, key
+
+    def store(self, key, tolerance, floats):
+        """Remember that the array of key passed the check with tolerance (as floats)."""
+        if key is not None and type(tolerance) is _FLOAT:
+            self._entry = (key[0], key[1], tolerance, floats)
+
+
 def read_items(value, name, item_shape):
     """
     Return value as a float64 (N,) + item_shape array (no copy when possible), single flag.

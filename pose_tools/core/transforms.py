@@ -89,13 +89,36 @@ def _valid_floats(T, tolerance):
     Decides exactly as _check_transform does; None sends every other input (and every
     invalid one) to the reference path, which raises its message.
     """
+    c, key = _TRANSFORMS.recall(T, tolerance)
+    if c is not None:
+        return c
     tol = ar.fast_tolerance(tolerance)
     c = ar.finite_floats(T, ar.floats16)
     if c is None or tol is None:
         return None
     if max(abs(c[12]), abs(c[13]), abs(c[14]), abs(c[15] - 1.0)) > tol:
         return None
-    return c if rb.is_rotation_floats(_rotation_block(c), tol) else None
+    if not rb.is_rotation_floats(_rotation_block(c), tol):
+        return None
+    _TRANSFORMS.store(key, tolerance, c)
+    return c
+
+
+_TRANSFORMS = ar.CheckMemo()  # the last single transform that passed _valid_floats
+
+
+def _inverse_entries(c):
+    """Return the top 12 row-major entries of the inverse of a transform (floats or rows)."""
+    r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z = c[:12]
+    return (r00, r10, r20, -(r00 * x + r10 * y + r20 * z),
+            r01, r11, r21, -(r01 * x + r11 * y + r21 * z),
+            r02, r12, r22, -(r02 * x + r12 * y + r22 * z))
+
+
+def _mapped_point(c, x, y, z):
+    """Return ``R p + t`` of a transform's entries and a point (floats or rows)."""
+    return (c[0] * x + c[1] * y + c[2] * z + c[3], c[4] * x + c[5] * y + c[6] * z + c[7],
+            c[8] * x + c[9] * y + c[10] * z + c[11])
 
 
 def _rotation_block(c):
@@ -336,16 +359,14 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
     """
     c = _valid_floats(T, tolerance)
-    if c is not None:  # the rows below, as floats
-        m = [c[4 * b + a] for a in range(3) for b in range(3)]
-        t = [-(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11]) for a in range(3)]
-        return _transform_floats(m, t)
+    if c is not None:
+        out = np.empty((4, 4))
+        ar.PACK16(out, 0, *_inverse_entries(c), 0.0, 0.0, 0.0, 1.0)
+        return out
     _, c, single = _transform_cm(T, tolerance, 'T')
     inverse = np.zeros_like(c)
-    for a in range(3):
-        for b in range(3):
-            inverse[4 * a + b] = c[4 * b + a]
-        inverse[4 * a + 3] = -(c[a] * c[3] + c[4 + a] * c[7] + c[8 + a] * c[11])
+    for row, entry in enumerate(_inverse_entries(c)):
+        inverse[row] = entry
     inverse[15] = 1.0
     return unbatch(ar.rm(inverse, (4, 4)), single)
 
@@ -422,10 +443,10 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
 
     """
     c, point = _valid_floats(T, tolerance), ar.finite_floats(points, ar.floats3)
-    if c is not None and point is not None:  # the rows below, as floats
-        x, y, z = point
-        return ar.vector3([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
-                           for a in range(3)])
+    if c is not None and point is not None:
+        out = np.empty(3)
+        ar.PACK3(out, 0, *_mapped_point(c, *point))
+        return out
     batch, c, single_t = _transform_cm(T, tolerance, 'T')
     pts, single_p = as_batch(points, 'points', (3,))
     ar.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
@@ -434,7 +455,5 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
         # in the last bit).
         out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
     else:
-        x, y, z = pts.T
-        out = ar.rm(np.stack([c[4 * a] * x + c[4 * a + 1] * y + c[4 * a + 2] * z + c[4 * a + 3]
-                              for a in range(3)]), (3,))
+        out = ar.rm(np.stack(_mapped_point(c, *pts.T)), (3,))
     return unbatch(out, single_t and single_p)

@@ -267,10 +267,17 @@ def rotation_floats(R, tolerance):
     None for any other input, an invalid tolerance or a matrix that fails (NaN and inf fail):
     the reference path then decides, with its messages.
     """
+    m, key = _ROTATIONS.recall(R, tolerance)
+    if m is not None:
+        return m
     m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
     if m is not None and tol is not None and is_rotation_floats(m, tol):
+        _ROTATIONS.store(key, tolerance, m)
         return m
     return None
+
+
+_ROTATIONS = ar.CheckMemo()  # the last single matrix that passed rotation_floats
 
 
 def rotation_block_ok(m, tolerance):

@@ -54,6 +54,7 @@ _TWO_PI = 2.0 * math.pi
 _DEGREES = 180.0 / math.pi
 _RADIANS = math.pi / 180.0
 _sqrt, _array, _arctan2 = math.sqrt, np.array, np.arctan2
+_sin, _cos = math.sin, math.cos
 _DEFAULT_TOLERANCE = ar.DEFAULT_TOLERANCE
 
 
@@ -65,9 +66,10 @@ def _plan(ints, intrinsic):
 
     ``R = R_i(x) R_j(y) R_k(z)``; n is the axis other than i and j, s the sign of the
     permutation (i, j, n) of (0, 1, 2). The plan is ``(tait_bryan, hypotenuse, middle,
-    first_y, first_x, third_y, third_x, lock_y, lock_x)``: ``hypotenuse`` holds the two
-    entries whose root sum square is the middle angle's x (Tait-Bryan) or y (proper Euler)
-    argument, every other argument is ``(entry index, sign)`` of R's row-major entries.
+    first_y, first_x, third_y, third_x, lock_y, lock_x)``, flattened but for the lock pairs:
+    ``hypotenuse`` is the two entries whose root sum square is the middle angle's x
+    (Tait-Bryan) or y (proper Euler) argument, every other argument is an entry index of R's
+    row-major entries and its sign.
     """
     i, j, k = ints if intrinsic else ints[::-1]
     n = 3 - i - j
@@ -95,7 +97,23 @@ def _plan(ints, intrinsic):
         lock = (entry(j, i, s), entry(j, j))
     else:
         lock = (entry(j, n, -s), entry(j, j))
-    return (i != k, hypotenuse, middle) + first + third + lock
+    return (i != k,) + hypotenuse + middle + first[0] + first[1] + third[0] + third[1] + lock
+
+
+def _product_plan(i, j, k, intrinsic):
+    """
+    Return the plan of ``q = q_i(x) q_j(y) q_k(z)`` for _quaternion_rows.
+
+    ``(sign, intrinsic, roles, order)``: sign is that of the permutation (i, j, n) with n the
+    third axis; roles gives where v_k, v_p, v_r sit in (v_i, v_j, v_n) for the cyclic
+    (k, p, r); order gives where the x, y, z components sit in (k, p, r).
+    """
+    n = 3 - i - j
+    p, r = (k + 1) % 3, (k + 2) % 3
+    by_axis = {i: 0, j: 1, n: 2}
+    roles = (by_axis[k], by_axis[p], by_axis[r])
+    order = tuple((k, p, r).index(axis) for axis in range(3))
+    return (1.0 if (j - i) % 3 == 1 else -1.0, intrinsic, roles, order)
 
 
 def _build_sequence_table():
@@ -105,8 +123,8 @@ def _build_sequence_table():
         for spelling, intrinsic in ((axes, False), (axes.upper(), True),
                                     ('s' + axes, False), ('r' + axes, True)):
             i, j, k = ints if intrinsic else ints[::-1]
-            product = (i, j, k, 3 - i - j, 1.0 if (j - i) % 3 == 1 else -1.0)
-            table[spelling] = (axes, intrinsic, _plan(ints, intrinsic), product)
+            table[spelling] = (axes, intrinsic, _plan(ints, intrinsic),
+                               _product_plan(i, j, k, intrinsic))
     return table
 
 
@@ -135,9 +153,8 @@ def _euler_plan(seq):
 
 
 def _quaternion_plan(seq):
-    """Return (i, j, k, n, s, intrinsic) of the product form of seq (see _plan)."""
-    _, intrinsic, _, product = _sequence(seq)
-    return product + (intrinsic,)
+    """Return the product plan of seq (see _product_plan)."""
+    return _sequence(seq)[3]
 
 
 def parse_euler_sequence(seq):
@@ -216,8 +233,8 @@ def _arguments(m, plan, sqrt):
     sequences the alternative middle angle is replaced by the negated middle angle after
     the call.
     """
-    tait_bryan, (a, b), (mid, mid_sign), (y1, y1_sign), (x1, x1_sign), (y3, y3_sign), \
-        (x3, x3_sign) = plan[:7]
+    tait_bryan, a, b, mid, mid_sign, y1, y1_sign, x1, x1_sign, y3, y3_sign, x3, x3_sign, \
+        _, _ = plan
     root = sqrt(m[a] * m[a] + m[b] * m[b])
     # Signed entries inline (as _signed does, without a call per argument).
     if tait_bryan:
@@ -265,7 +282,7 @@ class _EulerOutput:
             np.subtract(0.0, middle, out=columns[4])
         lock = _locked(middle, tait_bryan)
         if lock.any():
-            y, x = _signed(m, plan[7]), _signed(m, plan[8])
+            y, x = _signed(m, plan[13]), _signed(m, plan[14])
             columns[0][lock] = np.arctan2(y[lock], x[lock])
             columns[2][lock] = 0.0
             alternative[lock] = angles[lock]
@@ -311,25 +328,21 @@ def _quaternion_rows(a1, a2, a3, plan):
     ``q = q_i(x) q_j(y) q_k(z)`` with ``q_a(t) = (sin(t/2) e_a, cos(t/2))``. Works on floats
     (math) and rows (numpy); sin and cos of both agree bitwise (the C library's).
     """
-    i, j, k, n, s, intrinsic = plan
+    sign, intrinsic, (rk, rp, rr), (ox, oy, oz) = plan
     x, y, z = (a1, a2, a3) if intrinsic else (a3, a2, a1)
-    if type(x) is float:
-        sin, cos = math.sin, math.cos
-    else:
-        sin, cos = np.sin, np.cos
+    sin, cos = (_sin, _cos) if type(x) is float else (np.sin, np.cos)
     hx, hy, hz = 0.5 * x, 0.5 * y, 0.5 * z
     c1, s1, c2, s2, c3, s3 = cos(hx), sin(hx), cos(hy), sin(hy), cos(hz), sin(hz)
-    v = [None, None, None]
-    v[i], v[j] = s1 * c2, c1 * s2
-    v[n] = s1 * s2 if s > 0.0 else 0.0 - s1 * s2
-    w = c1 * c2
+    # q_i(x) q_j(y) = (v, w0) with v = s1 c2 e_i + c1 s2 e_j + sign s1 s2 e_n.
+    v = (s1 * c2, c1 * s2, s1 * s2 if sign > 0.0 else 0.0 - s1 * s2)
+    w0 = c1 * c2
     # times q_k(z): with (k, p, r) cyclic, v x e_k = v_r e_p - v_p e_r.
-    p, r = (k + 1) % 3, (k + 2) % 3
-    out = [None, None, None, c3 * w - s3 * v[k]]
-    out[k] = c3 * v[k] + s3 * w
-    out[p] = c3 * v[p] + s3 * v[r]
-    out[r] = c3 * v[r] - s3 * v[p]
-    return out
+    vk, vp, vr = v[rk], v[rp], v[rr]
+    out = (c3 * vk + s3 * w0, c3 * vp + s3 * vr, c3 * vr - s3 * vp)
+    return out[ox], out[oy], out[oz], c3 * w0 - s3 * vk
+
+
+_RPY_PLAN = _quaternion_plan('xyz')  # roll-pitch-yaw is 'xyz'
 
 
 def _quaternion_floats(angles, plan, degrees):
@@ -547,10 +560,11 @@ def quaternion_from_rpy(roll, pitch, yaw):
 
     """
     if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):
-        q = _quaternion_floats((float(roll), float(pitch), float(yaw)), _quaternion_plan('xyz'),
-                               False)
-        if q is not None:
-            return ar.vector4(q)
+        if type(roll) is not float or type(pitch) is not float or type(yaw) is not float:
+            roll, pitch, yaw = float(roll), float(pitch), float(yaw)  # e.g. np.float64
+        if math.isfinite(roll + pitch + yaw):
+            return ar.vector4(rb.canonical_floats(*_quaternion_rows(roll, pitch, yaw,
+                                                                    _RPY_PLAN)))
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
     count = ar.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
