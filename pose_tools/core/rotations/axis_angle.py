@@ -260,21 +260,34 @@ def _quaternion_rows_from_rotvec(x, y, z):
         angles = np.sqrt(squared)
     else:  # some squares overflowed: rb.norms rescales those columns
         angles = rb.norms(np.stack([x, y, z]))
-    t = np.tan(0.25 * angles)
-    squared = t * t
-    denominator = 1.0 + squared
-    scale = (t + t) / (denominator * angles)
+    scale, w = _half_angle_parts(angles, np.tan(0.25 * angles))
     small = angles < 1e-4
     if small.any():
-        tiny = angles[small] * angles[small]
-        scale[small] = 0.5 - tiny / 48.0 + tiny * tiny / 3840.0
+        scale[small] = _small_angle_scale(angles[small])
     q = np.empty((4, x.shape[0]))
     np.multiply(x, scale, out=q[0])
     np.multiply(y, scale, out=q[1])
     np.multiply(z, scale, out=q[2])
-    np.subtract(1.0, squared, out=q[3])
-    q[3] /= denominator
+    q[3] = w
     return rb.canonicalize(q)
+
+
+def _half_angle_parts(angle, t):
+    """
+    Return ``sin(angle/2) / angle`` and ``cos(angle/2)`` from ``t = tan(angle/4)``.
+
+    ``sin(angle/2) = 2 t / (1 + t^2)`` and ``cos(angle/2) = (1 - t^2) / (1 + t^2)``: one
+    tangent gives both. Floats or numpy rows.
+    """
+    t_squared = t * t
+    denominator = 1.0 + t_squared
+    return (t + t) / (denominator * angle), (1.0 - t_squared) / denominator
+
+
+def _small_angle_scale(angle):
+    """Return ``sin(angle/2) / angle`` by its Taylor series, for angles below 1e-4 rad."""
+    tiny = angle * angle
+    return 0.5 - tiny / 48.0 + tiny * tiny / 3840.0
 
 
 def _rotvec_floats(rotvec):
@@ -293,16 +306,11 @@ def _rotvec_floats(rotvec):
     if not squared < rb.SAFE_HIGH:
         return None
     angle = math.sqrt(squared)
-    t = float(np.tan(0.25 * angle))
-    t_squared = t * t
-    denominator = 1.0 + t_squared
-    if angle < 1e-4:
-        tiny = angle * angle
-        scale = 0.5 - tiny / 48.0 + tiny * tiny / 3840.0
-    else:
-        scale = (t + t) / (denominator * angle)
-    return rb.canonical_floats(x * scale, y * scale, z * scale,
-                               (1.0 - t_squared) / denominator)
+    small = angle < 1e-4
+    scale, w = _half_angle_parts(1.0 if small else angle, float(np.tan(0.25 * angle)))
+    if small:
+        scale = _small_angle_scale(angle)
+    return rb.canonical_floats(x * scale, y * scale, z * scale, w)
 
 
 def _quaternions_from_rotvecs(rotvec):

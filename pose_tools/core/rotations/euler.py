@@ -477,6 +477,16 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
     ValueError
         If seq is unknown or R is not a rotation matrix.
 
+    Examples
+    --------
+    A proper Euler sequence locks at a middle angle of 0: the third angle is 0 and the first
+    carries the sum.
+
+    >>> angles, alternative, lock = euler_from_matrix(
+    ...     matrix_from_euler([0.3, 0.0, 0.2], 'zyz'), 'zyz')
+    >>> print(angles.round(6), lock)
+    [0.5 0.  0. ] True
+
     """
     plan = _sequence(seq)[2]
     m = rb.rotation_floats(R, tolerance)
@@ -589,13 +599,21 @@ def rpy_from_quaternion(q_xyzw):
     -------
     roll, pitch, yaw : float or ndarray, shape (N,)
         Principal solution in radians: pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi];
-        at gimbal lock (pitch = +-pi/2) roll is 0 and yaw carries the combined angle
+        at gimbal lock (pitch = +-pi/2) yaw is 0 and roll carries the combined angle
         (use ``euler_from_quaternion`` to get the flag).
 
     Raises
     ------
     ValueError
         If a quaternion is zero or not finite.
+
+    Examples
+    --------
+    At pitch = pi/2 only roll - yaw is defined: yaw is 0 and roll is 0.3 - 0.2.
+
+    >>> roll, pitch, yaw = rpy_from_quaternion(quaternion_from_rpy(0.3, math.pi / 2, 0.2))
+    >>> print(f'{roll:.6f} {pitch:.6f} {yaw:.6f}')
+    0.100000 1.570796 0.000000
 
     """
     angles, _, _ = euler_from_quaternion(q_xyzw, 'xyz')
