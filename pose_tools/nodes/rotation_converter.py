@@ -17,6 +17,7 @@
 import numpy as np
 
 from pose_tools import core
+from pose_tools.core import InputError
 from pose_tools.nodes.common import run_node, serve
 from pose_tools.ros_conversions import (matrix_from_transform_msg, msgs_from_quaternions,
                                         quaternions_from_msgs, row_major,
@@ -30,6 +31,18 @@ import rclpy.node
 INPUT_TYPES = (ConvertRotation.Request.QUATERNION, ConvertRotation.Request.MATRIX,
                ConvertRotation.Request.EULER, ConvertRotation.Request.AXIS_ANGLE,
                ConvertRotation.Request.ROTATION_VECTOR)
+
+
+#: Request fields of the core's argument names, by input type (errors are renamed to them).
+_REQUEST_FIELDS = {
+    ConvertRotation.Request.QUATERNION: {'q_xyzw': 'quaternions'},
+    ConvertRotation.Request.MATRIX: {'matrix': 'matrices', 'M': 'matrices'},
+    ConvertRotation.Request.EULER: {'angles': 'euler_angles'},
+    ConvertRotation.Request.AXIS_ANGLE: {'axis': 'axes', 'angle': 'angles'},
+    ConvertRotation.Request.ROTATION_VECTOR: {'rotvec': 'rotation_vectors'},
+}
+#: Fields of geometry_msgs/Transform of the core's argument names.
+_TRANSFORM_FIELDS = {'q_xyzw': 'rotation', 't': 'translation'}
 
 
 def _per_item(values, width, field):
@@ -131,8 +144,9 @@ def compose_request(request):
     for index, msg in enumerate(request.transforms):
         try:
             matrix = matrix_from_transform_msg(msg)
-        except ValueError as err:
-            raise ValueError(f'item {index}: transforms[{index}]: {err}') from None
+        except InputError as err:
+            field = _TRANSFORM_FIELDS.get(err.field, err.field)
+            raise InputError(f'transforms[{index}].{field}', err.problem, index) from None
         matrices[index] = core.invert_transform(matrix) if invert and invert[index] else matrix
     return core.compose_transforms(matrices, fixed_frame=request.fixed_frame)
 
@@ -158,15 +172,19 @@ class RotationConverter(rclpy.node.Node):
             if parameter.name == 'default_euler_sequence':
                 try:
                     core.parse_euler_sequence(parameter.value)
-                except ValueError as err:
-                    return SetParametersResult(successful=False,
-                                               reason=f'default_euler_sequence: {err}')
+                except InputError as err:
+                    return SetParametersResult(
+                        successful=False, reason=str(err.renamed('default_euler_sequence')))
         return SetParametersResult(successful=True)
 
     def _convert(self, request, response):
         sequence = request.euler_sequence or self.get_parameter('default_euler_sequence').value
-        core.parse_euler_sequence(sequence)
-        matrices = matrices_from_request(request, sequence)
+        try:
+            core.parse_euler_sequence(sequence)
+            matrices = matrices_from_request(request, sequence)
+        except InputError as err:
+            fields = dict(_REQUEST_FIELDS.get(request.input_type, {}), seq='euler_sequence')
+            raise err.renamed(fields.get(err.field, err.field)) from None
         fill_conversion(response, matrices, sequence, request.degrees)
         response.conventions = conventions_text(sequence, request.degrees)
         response.message = f'converted {matrices.shape[0]} rotation(s)'
