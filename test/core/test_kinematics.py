@@ -22,10 +22,12 @@ when installed (requirements-test-extra.txt), roboticstoolbox-python's DHRobot.
 
 import dataclasses
 import math
+import re
 
 from hypothesis import given, settings, strategies as st
 import numpy as np
-from pose_tools.core import kinematics as kin
+from pose_tools.core import (InputError, kinematics as kin, matrix_from_quaternion,
+                             transform_from_quaternion)
 from pose_tools.core.kinematics import DHChain
 import pytest
 from scipy.spatial.transform import Rotation
@@ -192,7 +194,7 @@ def test_preset_names_and_default():
 
 def test_preset_files_cite_their_source():
     for name in kin.preset_names():
-        text = (kin.chain.PRESET_DIR / f'{name}.yaml').read_text(encoding='utf-8')
+        text = (kin.presets.PRESET_DIR / f'{name}.yaml').read_text(encoding='utf-8')
         comments = '\n'.join(line for line in text.splitlines() if line.startswith('#'))
         assert 'Source' in comments, name
 
@@ -630,9 +632,10 @@ def test_non_finite_joint_values_name_the_joint(bad):
             function(chain, q)
         batch = np.zeros((5, 6))
         batch[3, 4] = bad
-        with pytest.raises(ValueError,
-                           match=r'^item 3: q\[4\] \(joint wrist_2_joint\) is not finite'):
+        with pytest.raises(InputError,
+                           match=r'^item 3: q\[4\] \(joint wrist_2_joint\) is not finite') as info:
             function(chain, batch)
+        assert (info.value.field, info.value.index) == ('q', 3)
 
 
 def test_large_finite_joint_values_are_accepted():
@@ -684,41 +687,44 @@ TABLE = {'a': [0.0, 0.4, 0.3], 'alpha': [HALF_PI, 0.0, 0.0], 'd': [0.5, 0.0, 0.0
     ({'joint_names': ['a', 'b', 'a']}, r"^joint_names\[2\]: duplicate name 'a'"),
     ({'joint_names': ['a', '', 'c']}, r'^joint_names\[1\] is empty'),
     ({'base_transform': np.eye(3)}, r'^base_transform: expected a \(4, 4\)'),
-    ({'base_transform': np.diag([1.0, 1.0, -1.0, 1.0])}, r'^base_transform: .*det <= 0'),
-    ({'tool_transform': np.diag([1.0, 2.0, 1.0, 1.0])}, r'^tool_transform: .*not orthonormal'),
+    ({'base_transform': np.diag([1.0, 1.0, -1.0, 1.0])}, r'^base_transform rotation block is a reflection'),
+    ({'tool_transform': np.diag([1.0, 2.0, 1.0, 1.0])}, r'^tool_transform rotation block is not orthonormal'),
     ({'tool_transform': np.vstack([np.eye(4)[:3], [0, 0, 1, 1]])},
-     r'^tool_transform: bottom row must be \[0, 0, 0, 1\]'),
+     r'^tool_transform bottom row must be \[0, 0, 0, 1\]'),
     ({'base_transform': np.full((4, 4), math.nan)}, r'^base_transform is not finite'),
 ])
 def test_invalid_chains_name_the_field(change, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match) as info:
         DHChain(**dict(TABLE, **change))
+    assert info.value.field == re.match(r'\^(\w+)', match).group(1)
+    assert info.value.index is None
 
 
 @pytest.mark.parametrize('change, match', [
     ({'base_transform': [0.0] * 7}, r'^base_transform: the quaternion .* is zero'),
     ({'tool_transform': [0.0, 0.0, 1.0]}, r'^tool_transform: expected 7 values'),
-    ({'tool_transform': [0, 0, 0, 0, 0, 0, math.nan]}, r'^tool_transform\[6\] is not finite'),
-    ({'lower_limit': [0.0]}, r'^unknown DH parameter\(s\) lower_limit \(expected '),
+    ({'tool_transform': [0, 0, 0, 0, 0, 0, math.nan]}, r'^tool_transform: the quaternion \[qx, qy, qz, qw\] is not finite'),
+    ({'lower_limit': [0.0]}, r'^parameters: unknown DH parameter\(s\) lower_limit \(expected '),
     ({'dh_convention': 'craig'}, r"^convention: unknown DH convention 'craig'"),
 ])
 def test_invalid_parameters(change, match):
     params = dict(kin.load_preset('three_link'), **change)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match) as info:
         kin.chain_from_parameters(params)
+    assert info.value.field == re.match(r'\^(\w+)', match).group(1)
 
 
 def test_missing_parameters_and_non_mappings():
     params = kin.load_preset('three_link')
     del params['theta'], params['d']
-    with pytest.raises(ValueError, match=r'^missing DH parameter\(s\) d, theta'):
+    with pytest.raises(ValueError, match=r'^parameters: missing DH parameter\(s\) d, theta'):
         kin.chain_from_parameters(params)
     with pytest.raises(ValueError, match=r'^parameters: expected a mapping'):
         kin.chain_from_parameters([('a', [1.0])])
 
 
 def test_unknown_preset_lists_the_available_ones():
-    match = r"^unknown preset 'ur10' \(available: panda, three_link, ur5e\)"
+    match = r"^name: unknown preset 'ur10' \(available: panda, three_link, ur5e\)"
     with pytest.raises(ValueError, match=match):
         kin.load_preset('ur10')
     with pytest.raises(ValueError, match=match):
@@ -801,3 +807,59 @@ def test_all_fixed_chain_has_no_joints():
                                                        joint_types=['fixed', 'fixed']),
                                                   [])[-1], atol=1e-15)
     assert chain.jacobian([]).shape == (6, 0)
+
+
+# -- quaternions of base_transform and tool_transform (the core's one conversion) ---------------
+
+@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
+@pytest.mark.parametrize('quaternion', [[0.0, 0.0, 0.0, 1e-13], [0.0, 0.0, 0.0, 1e-170],
+                                        [0.0, 0.0, 0.0, 1e200], [0.0, 0.0, -1e-300, 0.0]])
+def test_tiny_and_huge_quaternions_are_rescaled(field, quaternion):
+    chain = kin.chain_from_preset('three_link', **{field: [0.1, -0.2, 0.3] + quaternion})
+    T = getattr(chain, field)
+    np.testing.assert_array_equal(T, transform_from_quaternion(quaternion, [0.1, -0.2, 0.3]))
+    expected = np.eye(3) if quaternion[2] == 0.0 else np.diag([-1.0, -1.0, 1.0])
+    np.testing.assert_allclose(T[:3, :3], expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(T[:3, :3], matrix_from_quaternion(quaternion), rtol=0, atol=1e-15)
+    if quaternion[2] == 0.0:
+        np.testing.assert_array_equal(T[:3, :3], matrix_from_quaternion(quaternion))
+    np.testing.assert_array_equal(T[3], [0.0, 0.0, 0.0, 1.0])
+    assert np.isfinite(chain.forward_kinematics([0.2, 0.4, -0.6])).all()
+
+
+@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
+def test_tiny_quaternions_keep_their_rotation(field):
+    tiny = [1e-170, 0.0, 0.0, 1e-170]   # 90 degrees about x
+    chain = kin.chain_from_preset('three_link', **{field: [0.0] * 3 + tiny})
+    np.testing.assert_array_equal(getattr(chain, field)[:3, :3], matrix_from_quaternion(tiny))
+    np.testing.assert_allclose(getattr(chain, field)[:3, :3],
+                               Rotation.from_quat([1.0, 0.0, 0.0, 1.0]).as_matrix(), atol=1e-15)
+
+
+@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
+@pytest.mark.parametrize('pose7, problem', [
+    ([0.0] * 7, r'the quaternion \[qx, qy, qz, qw\] is zero'),
+    ([1.0, 2.0, 3.0, 0.0, 0.0, 0.0, -0.0], r'the quaternion \[qx, qy, qz, qw\] is zero'),
+    ([0.0] * 6 + [math.nan], r'the quaternion \[qx, qy, qz, qw\] is not finite'),
+    ([0.0] * 3 + [math.inf, 0.0, 0.0, 1.0], r'the quaternion \[qx, qy, qz, qw\] is not finite'),
+    ([0.0] * 3 + [1e200, 1e200, 1e200, 1e308], r'the quaternion \[qx, qy, qz, qw\]'),
+    ([math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], r'the translation \[x, y, z\] is not finite'),
+])
+def test_zero_and_non_finite_pose7_are_rejected_with_the_field(field, pose7, problem):
+    finite = all(math.isfinite(v) for v in pose7)
+    if finite and max(pose7) == 1e308:   # finite but huge: rescaled, accepted
+        chain = kin.chain_from_preset('three_link', **{field: pose7})
+        np.testing.assert_array_equal(getattr(chain, field)[:3, :3],
+                                      matrix_from_quaternion(pose7[3:]))
+        return
+    with pytest.raises(InputError, match=f'^{field}: {problem}') as info:
+        kin.chain_from_preset('three_link', **{field: pose7})
+    assert info.value.field == field and info.value.index is None
+
+
+def test_compiled_links_name_their_fields():
+    chain = kin.chain_from_preset('ur5e')
+    first = chain._const.links[0]
+    assert first._fields[:4] == ('kind', 'joint', 'theta', 'd')
+    assert (first.joint, first.d, first.a) == (0, 0.1625, 0.0)
+    assert [link.joint for link in chain._const.links] == list(range(6))

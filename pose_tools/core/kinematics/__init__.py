@@ -12,14 +12,31 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Denavit-Hartenberg kinematics: chains, evaluation (FK, Jacobian), presets."""
 
-from .chain import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, DH_CONVENTIONS,
-                    DH_JOINT_TYPES, DHChain, forward_kinematics, jacobian, link_transforms,
-                    load_preset, out_of_limits, preset_names)
+"""
+Denavit-Hartenberg kinematics: chains, evaluation (FK, Jacobian), presets, joint states.
+
+Modules
+-------
+``chain``
+    The DH table check, ``DHChain`` and the compiled plan its evaluation walks.
+``evaluation``
+    The one chain walker (floats for one configuration, numpy rows for a batch), the pose,
+    link frames, geometric Jacobian and limit flags.
+``presets``
+    YAML presets and ROS-style parameter dicts.
+``joint_states``
+    Merging partial joint states by name.
+"""
+
+from .chain import DH_CONVENTIONS, DH_JOINT_TYPES, DHChain
+from .evaluation import forward_kinematics, jacobian, link_transforms, out_of_limits
+from .joint_states import JointStateMerger
+from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
+                      PARAMETER_KEYS, preset_names)
 
 __all__ = [
-    'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'DH_CONVENTIONS',
-    'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian', 'link_transforms',
-    'load_preset', 'out_of_limits', 'preset_names',
+    'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian',
+    'link_transforms', 'out_of_limits', 'JointStateMerger', 'chain_from_parameters',
+    'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset', 'PARAMETER_KEYS', 'preset_names',
 ]
