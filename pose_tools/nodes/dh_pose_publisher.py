@@ -50,8 +50,9 @@ except ImportError:  # pragma: no cover - depends on the installation
 # joint_states queue: these machines stall for 5-90 ms a few times a second, and a 1 kHz
 # publisher must not lose messages meanwhile (override with qos_overrides.<topic>.depth).
 JOINT_STATES_DEPTH = 1000
-TABLE_PARAMETERS = ('dh_convention', 'joint_names', 'joint_types', 'a', 'alpha', 'd', 'theta',
-                    'base_transform', 'tool_transform', 'lower_limits', 'upper_limits')
+TABLE_PARAMETERS = core.PARAMETER_KEYS
+# The core's names of fields that are parameters under another name here.
+_PARAMETER_OF_FIELD = {'convention': 'dh_convention', 'name': 'robot_model'}
 _TYPES = {
     'dh_convention': Parameter.Type.STRING,
     'joint_names': Parameter.Type.STRING_ARRAY,
@@ -92,6 +93,11 @@ _DEFAULTS = {'base_frame': 'base_link', 'end_effector_frame': 'tool0',
              'stale_timeout': 1.0}
 
 
+def parameter_error(err):
+    """Return a core InputError about the parameter that holds its field."""
+    return err.renamed(_PARAMETER_OF_FIELD.get(err.field, err.field))
+
+
 def check_settings(values):
     """Return a reason string when a non-table parameter value is invalid, else None."""
     for name in ('base_frame', 'end_effector_frame'):
@@ -113,10 +119,8 @@ class Config:
         table = {key: values[key] for key in TABLE_PARAMETERS}
         try:
             self.chain = core.chain_from_parameters(table)
-        except ValueError as err:
-            if str(err).startswith('convention'):  # the core's name of dh_convention
-                raise ValueError(f'dh_convention: {err}') from None
-            raise
+        except core.InputError as err:
+            raise parameter_error(err) from None
         self.joint_names = list(self.chain.joint_names)
         self.index = {name: i for i, name in enumerate(self.joint_names)}
         self.values = dict(values)
@@ -184,7 +188,6 @@ class DHPosePublisher(rclpy.node.Node):
         self._stats = {'received': 0, 'published': 0, 'dropped': 0}
         self._rate_mark = (time.monotonic(), 0)
         self._last_drop_reason = ''
-        self._unknown = set()
         self._last_marker_time = 0.0
 
         # No QoS-event handlers on the publishers (see PUBLISHER_EVENTS).
@@ -266,8 +269,8 @@ class DHPosePublisher(rclpy.node.Node):
             if parameter.name == 'robot_model' and parameter.value:
                 try:
                     core.load_preset(parameter.value)
-                except ValueError as err:
-                    return f'robot_model: {err}'
+                except core.InputError as err:
+                    return str(parameter_error(err))
             if parameter.name == 'dh_convention' and parameter.value not in core.DH_CONVENTIONS:
                 return (f'dh_convention: unknown convention {parameter.value!r} (expected '
                         f'{" or ".join(core.DH_CONVENTIONS)})')
@@ -287,11 +290,7 @@ class DHPosePublisher(rclpy.node.Node):
 
     def _reset_joint_state(self):
         self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
-        count = self.config.chain.n_joints
-        self._q = np.zeros(count)
-        self._known = np.zeros(count, dtype=bool)
-        self._updated = np.full(count, -math.inf)
-        self._unknown = set()
+        self._joints = core.JointStateMerger(self.config.joint_names, MAX_UNKNOWN_NAMES)
 
     # -- joint states -------------------------------------------------------------------
 
@@ -304,31 +303,15 @@ class DHPosePublisher(rclpy.node.Node):
     def _on_joint_state(self, msg):
         self._stats['received'] += 1
         now = time.monotonic()
-        names, positions = msg.name, msg.position
-        if not names:
-            return self._drop('no joint names')
-        if len(names) != len(positions):
-            return self._drop(f'{len(names)} names but {len(positions)} positions')
-        values = np.asarray(positions, dtype=np.float64)
-        if not np.isfinite(values).all():
-            bad = names[int(np.argmax(~np.isfinite(values)))]
-            return self._drop(f'joint {bad} has a non-finite position')
-        index = self.config.index
-        previous = self._q.copy()
-        for name, value in zip(names, values.tolist()):
-            i = index.get(name)
-            if i is None:
-                if len(self._unknown) < MAX_UNKNOWN_NAMES:  # a stream of new names stays bounded
-                    self._unknown.add(name)
-                continue
-            self._q[i] = value
-            self._known[i] = True
-            self._updated[i] = now
-        if self._known.all():
+        try:
+            complete = self._joints.update(msg.name, msg.position, now)
+        except core.InputError as err:
+            return self._drop(str(err))
+        if complete:
             with np.errstate(over='ignore', invalid='ignore'):
-                frames = self._frames()
+                frames = self._frames(self._joints.positions)
             if not np.isfinite(frames).all():
-                self._q = previous
+                self._joints.revert()
                 return self._drop('the poses are not finite (positions too large)')
             self._publish_state(frames, msg.header.stamp, now)
 
@@ -342,11 +325,11 @@ class DHPosePublisher(rclpy.node.Node):
         return values['publish_markers'] and \
             now - self._last_marker_time >= 1.0 / values['markers_max_rate']
 
-    def _frames(self):
+    def _frames(self, q):
         """Return the link frames and end effector, or just the end effector when that is all."""
         if self._wants_links(time.monotonic()):
-            return self.config.chain.link_transforms(self._q)
-        return self.config.chain.forward_kinematics(self._q)[np.newaxis]
+            return self.config.chain.link_transforms(q)
+        return self.config.chain.forward_kinematics(q)[np.newaxis]
 
     def _publish_state(self, frames, stamp, now):
         """Publish the outputs of one joint state, rewriting the messages of ``self._out``."""
@@ -441,14 +424,13 @@ class DHPosePublisher(rclpy.node.Node):
         mark_time, mark_count = self._rate_mark
         rate = (self._stats['received'] - mark_count) / max(now - mark_time, 1e-9)
         self._rate_mark = (now, self._stats['received'])
-        config = self.config
+        config, joints = self.config, self._joints
         names = config.joint_names
-        missing = [n for n, known in zip(names, self._known) if not known]
-        stale = [n for n, t, known in zip(names, self._updated, self._known)
-                 if known and now - t > config.values['stale_timeout']]
+        missing = joints.missing()
+        stale = joints.stale(now, config.values['stale_timeout'])
         limits = np.zeros(len(names), dtype=bool)
-        if self._known.all():
-            limits = config.chain.out_of_limits(self._q)
+        if joints.complete:
+            limits = config.chain.out_of_limits(joints.positions)
         out = [n for n, bad in zip(names, limits) if bad]
         level, problems = DiagnosticStatus.OK, []
         if missing:
@@ -460,7 +442,7 @@ class DHPosePublisher(rclpy.node.Node):
         if out:
             level = DiagnosticStatus.WARN
             problems.append('joints out of limits')
-        if self._unknown:
+        if joints.unknown:
             problems.append('unknown joints ignored')
         status = DiagnosticStatus(
             level=level, name=f'{self.get_fully_qualified_name()}: joint states',
@@ -472,7 +454,7 @@ class DHPosePublisher(rclpy.node.Node):
                 ('published', self._stats['published']),
                 ('dropped', self._stats['dropped']),
                 ('last_drop_reason', self._last_drop_reason),
-                ('unknown_joints', ', '.join(sorted(self._unknown))),
+                ('unknown_joints', ', '.join(joints.unknown)),
                 ('missing_joints', ', '.join(missing)),
                 ('stale_joints', ', '.join(stale)),
                 ('out_of_limits_joints', ', '.join(out)))])

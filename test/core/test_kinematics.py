@@ -687,8 +687,10 @@ TABLE = {'a': [0.0, 0.4, 0.3], 'alpha': [HALF_PI, 0.0, 0.0], 'd': [0.5, 0.0, 0.0
     ({'joint_names': ['a', 'b', 'a']}, r"^joint_names\[2\]: duplicate name 'a'"),
     ({'joint_names': ['a', '', 'c']}, r'^joint_names\[1\] is empty'),
     ({'base_transform': np.eye(3)}, r'^base_transform: expected a \(4, 4\)'),
-    ({'base_transform': np.diag([1.0, 1.0, -1.0, 1.0])}, r'^base_transform rotation block is a reflection'),
-    ({'tool_transform': np.diag([1.0, 2.0, 1.0, 1.0])}, r'^tool_transform rotation block is not orthonormal'),
+    ({'base_transform': np.diag([1.0, 1.0, -1.0, 1.0])},
+     r'^base_transform rotation block is a reflection'),
+    ({'tool_transform': np.diag([1.0, 2.0, 1.0, 1.0])},
+     r'^tool_transform rotation block is not orthonormal'),
     ({'tool_transform': np.vstack([np.eye(4)[:3], [0, 0, 1, 1]])},
      r'^tool_transform bottom row must be \[0, 0, 0, 1\]'),
     ({'base_transform': np.full((4, 4), math.nan)}, r'^base_transform is not finite'),
@@ -703,7 +705,8 @@ def test_invalid_chains_name_the_field(change, match):
 @pytest.mark.parametrize('change, match', [
     ({'base_transform': [0.0] * 7}, r'^base_transform: the quaternion .* is zero'),
     ({'tool_transform': [0.0, 0.0, 1.0]}, r'^tool_transform: expected 7 values'),
-    ({'tool_transform': [0, 0, 0, 0, 0, 0, math.nan]}, r'^tool_transform: the quaternion \[qx, qy, qz, qw\] is not finite'),
+    ({'tool_transform': [0, 0, 0, 0, 0, 0, math.nan]},
+     r'^tool_transform: the quaternion \[qx, qy, qz, qw\] is not finite'),
     ({'lower_limit': [0.0]}, r'^parameters: unknown DH parameter\(s\) lower_limit \(expected '),
     ({'dh_convention': 'craig'}, r"^convention: unknown DH convention 'craig'"),
 ])

@@ -61,11 +61,11 @@ import typing
 
 import numpy as np
 
-from .._arrays import batch_error, InputError
-from ..transforms import check_transform
 from .evaluation import (FIXED, forward_kinematics, jacobian, link_transforms, out_of_limits,
                          PRISMATIC, REVOLUTE, RX_180, RX_GENERAL, RX_MINUS_90, RX_NONE,
                          RX_PLUS_90, walk)
+from .._arrays import batch_error, InputError
+from ..transforms import check_transform
 
 __all__ = ['DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain']
 

@@ -25,9 +25,9 @@ import pathlib
 import numpy as np
 import yaml
 
+from .chain import DHChain, float_vector
 from .._arrays import InputError
 from ..transforms import transform_from_quaternion
-from .chain import DHChain, float_vector
 
 __all__ = ['chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
            'PARAMETER_KEYS', 'preset_names']
