@@ -118,7 +118,7 @@ def _string_tuple(value, name):
     return items
 
 
-def _rigid_transform(value, name):
+def _transform_field(value, name):
     """Return value as a read-only (4, 4) rigid transform (core.check_transform decides)."""
     if value is None:
         return _readonly(np.eye(4))
@@ -295,8 +295,8 @@ class DHChain:
             raise InputError('convention', f': unknown DH convention {self.convention!r} '
                              f'(expected one of {", ".join(DH_CONVENTIONS)})')
         put('convention', self.convention.strip().lower())
-        put('base_transform', _rigid_transform(self.base_transform, 'base_transform'))
-        put('tool_transform', _rigid_transform(self.tool_transform, 'tool_transform'))
+        put('base_transform', _transform_field(self.base_transform, 'base_transform'))
+        put('tool_transform', _transform_field(self.tool_transform, 'tool_transform'))
 
         joint_links = np.array([i for i, t in enumerate(types) if t != 'fixed'], dtype=np.intp)
         n_joints = joint_links.shape[0]

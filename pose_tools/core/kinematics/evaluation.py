@@ -171,23 +171,13 @@ def link_transforms(chain, q):
     """
     Compute the pose of the frame after every link, then of the end effector.
 
-    Parameters
-    ----------
-    chain : DHChain
-        The chain.
-    q : array-like, shape (n_joints,) or (N, n_joints)
-        Joint values in chain order.
+    ``chain`` and ``q`` are as in :func:`forward_kinematics`; so are the errors.
 
     Returns
     -------
     T_base_frames : ndarray, shape (n_links + 1, 4, 4) or (N, n_links + 1, 4, 4)
         ``T_0^b A_1 ... A_i`` for i = 1 ... n_links, then the end effector (after
         ``tool_transform``), all in the base frame.
-
-    Raises
-    ------
-    InputError
-        As :func:`forward_kinematics`.
 
     """
     q, vals = chain._joint_values(q)
@@ -209,23 +199,13 @@ def jacobian(chain, q):
     """
     Compute the geometric Jacobian at the end-effector point, in the base frame.
 
-    Parameters
-    ----------
-    chain : DHChain
-        The chain.
-    q : array-like, shape (n_joints,) or (N, n_joints)
-        Joint values in chain order.
+    Arguments and errors as in :func:`forward_kinematics`.
 
     Returns
     -------
     J : ndarray, shape (6, n_joints) or (N, 6, n_joints)
         Rows ``[vx, vy, vz, wx, wy, wz]``: ``[v; w] = J dq``. A revolute joint with unit
         axis z through o contributes ``[z x (p_e - o); z]``, a prismatic one ``[z; 0]``.
-
-    Raises
-    ------
-    InputError
-        As :func:`forward_kinematics`.
 
     """
     q, vals = chain._joint_values(q)
@@ -249,22 +229,12 @@ def out_of_limits(chain, q):
     """
     Flag the joints outside [lower_limits, upper_limits] (the values are not clamped).
 
-    Parameters
-    ----------
-    chain : DHChain
-        The chain.
-    q : array-like, shape (n_joints,) or (N, n_joints)
-        Joint values in chain order.
+    The chain and q are those of :func:`forward_kinematics`, which also lists the errors.
 
     Returns
     -------
     flags : ndarray of bool, shape (n_joints,) or (N, n_joints)
         True where ``q < lower`` or ``q > upper``; a value equal to a limit is inside.
-
-    Raises
-    ------
-    InputError
-        As :func:`forward_kinematics`.
 
     """
     q = chain._joint_values(q)[0]
