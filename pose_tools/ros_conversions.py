@@ -23,8 +23,8 @@ messages they are given.
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
 
-from pose_tools.core import (camera_from_camera_info_fields, matrix_from_quaternion,
-                             quaternion_from_matrix, transform_from)
+from pose_tools.core import (camera_from_camera_info_fields, InputError,
+                             matrix_from_quaternion, quaternion_from_matrix, transform_from)
 
 
 def quaternions_from_msgs(msgs):
@@ -127,15 +127,23 @@ def row_major(values):
     return np.asarray(values, dtype=np.float64).ravel().tolist()
 
 
+#: CameraModel field names of the core that CameraInfo spells differently.
+_CAMERA_INFO_FIELDS = {'K': 'k', 'D': 'd', 'R': 'r', 'P': 'p'}
+
+
 def camera_from_camera_info(msg):
     """
     Return the ``CameraModel`` of a ``sensor_msgs/CameraInfo`` (ROI and binning applied).
 
-    Raises ``ValueError`` naming the field of an invalid message (e.g. an all-zero ``k``).
+    Raises ``InputError`` (a ``ValueError``) whose ``field`` is the message field of an
+    invalid message (``k`` for an all-zero ``k``, ``d``, ``roi``, ``binning_x``, ...).
     """
     roi = msg.roi
-    return camera_from_camera_info_fields(
-        k=list(msg.k), d=list(msg.d), r=list(msg.r), p=list(msg.p),
-        distortion_model=msg.distortion_model, width=msg.width, height=msg.height,
-        binning_x=msg.binning_x, binning_y=msg.binning_y,
-        roi=(roi.x_offset, roi.y_offset, roi.height, roi.width, roi.do_rectify))
+    try:
+        return camera_from_camera_info_fields(
+            k=list(msg.k), d=list(msg.d), r=list(msg.r), p=list(msg.p),
+            distortion_model=msg.distortion_model, width=msg.width, height=msg.height,
+            binning_x=msg.binning_x, binning_y=msg.binning_y,
+            roi=(roi.x_offset, roi.y_offset, roi.height, roi.width, roi.do_rectify))
+    except InputError as err:
+        raise err.renamed(_CAMERA_INFO_FIELDS.get(err.field, err.field)) from None

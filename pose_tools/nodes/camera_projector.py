@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 from pose_tools import core
+from pose_tools.core import InputError
 from pose_tools.nodes.common import run_node, serve
 from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
                                         point_msgs_from_array, row_major, vectors_from_msgs)
@@ -63,32 +64,40 @@ _FLOAT_RANGES = {'fx': FloatingPointRange(from_value=1e-9, to_value=1e9),
                  'fy': FloatingPointRange(from_value=1e-9, to_value=1e9)}
 
 
+#: Core argument names that differ from the parameter carrying the value (the other
+#: intrinsics, fx to distortion_model, are called the same in both).
+_PARAMETER_OF_FIELD = {'D': 'distortion_coefficients'}
+#: Core argument names of a camera pose (camera_pose_from_translation_quat and the
+#: ros_conversions pose adapter) and the part of ``camera_pose`` they are.
+_POSE_PART_OF_FIELD = {'q_xyzw': 'orientation', 'translation': 'position', 't': 'position'}
+
+
 def camera_from_parameters(values):
-    """Build the CameraModel of a parameter dict; ValueError names the bad parameter."""
+    """Build the CameraModel of a parameter dict; the InputError names the bad parameter."""
     try:
         return core.camera_from_intrinsics(
             values['fx'], values['fy'], values['cx'], values['cy'], values['width'],
             values['height'], skew=values['skew'], distortion_model=values['distortion_model'],
             d=list(values['distortion_coefficients']))
-    except ValueError as err:
-        if str(err).startswith('D'):  # the core's name of distortion_coefficients
-            raise ValueError(f'distortion_coefficients: {err}') from None
-        raise
+    except InputError as err:
+        raise err.renamed(_PARAMETER_OF_FIELD.get(err.field, err.field)) from None
+
+
+def pose_error(err):
+    """Return a core InputError about a camera pose as one about ``camera_pose``."""
+    part = err.renamed(_POSE_PART_OF_FIELD.get(err.field, err.field))
+    return InputError('camera_pose', f': {part}')
 
 
 def camera_pose_from_parameter(value):
-    """Return T_world_camera of a 7-value camera_pose parameter."""
+    """Return T_world_camera of a 7-value camera_pose parameter [x, y, z, qx, qy, qz, qw]."""
     if len(value) != 7:
-        raise ValueError(f'camera_pose: expected 7 values [x, y, z, qx, qy, qz, qw], got '
+        raise InputError('camera_pose', ': expected 7 values [x, y, z, qx, qy, qz, qw], got '
                          f'{len(value)}')
-    quaternion = np.asarray(value[3:], dtype=np.float64)
-    largest = float(np.max(np.abs(quaternion)))
-    if math.isfinite(largest) and largest > 0.0:
-        quaternion = quaternion / largest  # else the core's norm overflows or underflows
     try:
-        return core.camera_pose_from_translation_quat(value[:3], quaternion)
-    except ValueError as err:
-        raise ValueError(f'camera_pose: {err}') from None
+        return core.camera_pose_from_translation_quat(value[:3], value[3:])
+    except InputError as err:
+        raise pose_error(err) from None
 
 
 class Settings:
@@ -100,13 +109,13 @@ class Settings:
         self.T_world_camera = camera_pose_from_parameter(values['camera_pose'])
         for name in ('camera_frame', 'world_frame'):
             if not values[name]:
-                raise ValueError(f'{name}: must not be empty')
+                raise InputError(name, ': must not be empty')
 
 
 def _choice(value, default, choices, field):
     value = value or default
     if value not in choices:
-        raise ValueError(f'{field}: unknown value {value!r}; expected one of '
+        raise InputError(field, f': unknown value {value!r}; expected one of '
                          f'{", ".join(repr(c) for c in choices)}')
     return value
 
@@ -178,20 +187,22 @@ class CameraProjector(rclpy.node.Node):
     # -- services -----------------------------------------------------------------------
 
     def _camera_for(self, request):
-        if request.use_camera_info:
-            try:
-                return camera_from_camera_info(request.camera_info)
-            except ValueError as err:
-                raise ValueError(f'camera_info: {err}') from None
-        return self.camera
+        """Return the request's camera_info override, else the current camera."""
+        if not request.use_camera_info:
+            return self.camera
+        try:
+            return camera_from_camera_info(request.camera_info)
+        except InputError as err:  # its field is the CameraInfo field ('k', 'd', 'roi', ...)
+            raise InputError('camera_info', f': {err}') from None
 
     def _pose_for(self, request):
-        if request.use_camera_pose:
-            try:
-                return matrix_from_pose_msg(request.camera_pose)
-            except ValueError as err:
-                raise ValueError(f'camera_pose: {err}') from None
-        return self.settings.T_world_camera
+        """Return the request's camera_pose override, else the camera_pose parameter's."""
+        if not request.use_camera_pose:
+            return self.settings.T_world_camera
+        try:
+            return matrix_from_pose_msg(request.camera_pose)
+        except InputError as err:
+            raise pose_error(err) from None
 
     def _project(self, request, response):
         camera = self._camera_for(request)
@@ -202,11 +213,9 @@ class CameraProjector(rclpy.node.Node):
         extrinsics = None
         if frame == ProjectPoints.Request.WORLD:
             extrinsics = core.extrinsics_from_camera_pose(self._pose_for(request))
-        try:
-            uv, depth, in_front, in_image = core.project_points(
-                camera, points, T_camera_world=extrinsics, rectified=request.rectified)
-        except ValueError as err:
-            raise ValueError(f'points: {err}') from None
+        # InputErrors name the request field 'points' (and the item) as the core does.
+        uv, depth, in_front, in_image = core.project_points(
+            camera, points, T_camera_world=extrinsics, rectified=request.rectified)
         response.u = uv[:, 0].tolist()
         response.v = uv[:, 1].tolist()
         response.depth = depth.tolist()
@@ -221,10 +230,10 @@ class CameraProjector(rclpy.node.Node):
         camera = self._camera_for(request)
         count = len(request.u)
         if len(request.v) != count:
-            raise ValueError(f'u has {count} values but v has {len(request.v)}')
+            raise InputError('u', f' has {count} values but v has {len(request.v)}')
         if len(request.depth) not in (0, count):
-            raise ValueError(f'depth has {len(request.depth)} values for {count} pixels; give '
-                             'none (unit rays) or one per pixel')
+            raise InputError('depth', f' has {len(request.depth)} values for {count} pixels; '
+                             'give none (unit rays) or one per pixel')
         depth_type = _choice(request.depth_type, BackprojectPixels.Request.DEPTH_Z,
                              (BackprojectPixels.Request.DEPTH_Z,
                               BackprojectPixels.Request.DEPTH_RANGE), 'depth_type')
@@ -234,9 +243,12 @@ class CameraProjector(rclpy.node.Node):
         pose = self._pose_for(request) if frame == BackprojectPixels.Request.WORLD else None
         uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
         depth = np.asarray(request.depth, float) if len(request.depth) else None
-        points, converged = core.backproject_pixels(
-            camera, uv.reshape(-1, 2), depth=depth, depth_type=depth_type, T_world_camera=pose,
-            rectified=request.rectified)
+        try:
+            points, converged = core.backproject_pixels(
+                camera, uv.reshape(-1, 2), depth=depth, depth_type=depth_type,
+                T_world_camera=pose, rectified=request.rectified)
+        except InputError as err:  # the core's uv is the request's u and v
+            raise err.renamed('(u, v)') if err.field == 'uv' else err from None
         response.points = point_msgs_from_array(points)
         response.converged = np.atleast_1d(converged).tolist()
         kind = 'unit rays' if depth is None else 'points'
@@ -248,7 +260,7 @@ class CameraProjector(rclpy.node.Node):
         pitches = (request.pixel_pitch_x, request.pixel_pitch_y)
         for name, pitch in zip(('pixel_pitch_x', 'pixel_pitch_y'), pitches):
             if not (math.isfinite(pitch) and pitch >= 0.0):
-                raise ValueError(f'{name}: must be a finite pixel size in mm (0 = unknown), '
+                raise InputError(name, ': must be a finite pixel size in mm (0 = unknown), '
                                  f'got {pitch}')
         response.k = row_major(camera.K)
         response.width, response.height = camera.width, camera.height

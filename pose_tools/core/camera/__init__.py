@@ -41,22 +41,28 @@ Conventions
   exact inverse, including P's ``Tx``, ``Ty`` column.
 - Units: pixels for image quantities, radians for angles, millimetres where a name says
   ``_mm``, and the caller's length unit (usually metres) for 3-D points.
-- Arrays: one item or an (N, ...) batch; a single item returns unbatched results. Inputs are
+- Arrays: points, pixels and depths are one item or an (N, ...) batch, and a single item
+  returns unbatched results; transforms and camera poses are one (4, 4) each. Inputs are
   never modified and outputs are fresh arrays (possibly transposed views of one buffer).
+- Errors: invalid input raises ``InputError`` (a ``ValueError``); its ``field`` is the
+  argument or CameraModel field (``K``, ``D``, ``points``, ``T_camera_world``, ...) and its
+  ``index`` the batch item, so callers relabel errors without parsing the message.
+
+The conventions shared by the whole core are in docs/CONVENTIONS.md.
 
 Modules
 -------
-``camera_model`` (``CameraModel``, its constructors, field of view), ``camera_pose``
-(extrinsics and camera poses), ``projection`` (``project_points``, ``backproject_pixels``)
-and the private ``_distortion`` (lens maps and their Newton inverses); this module
-re-exports all of them, so its ``__all__`` is the whole camera API.
+``model`` (``CameraModel``, its constructors, field of view), ``pose`` (extrinsics and
+camera poses, built on ``pose_tools.core.transforms``), ``projection`` (``project_points``,
+``backproject_pixels``) and the private ``_distortion`` (lens maps and their Newton
+inverses); this package re-exports the public names of all of them, so its ``__all__`` is
+the whole camera API.
 """
 
 from .model import (camera_from_camera_info_fields, camera_from_intrinsics, CameraModel,
                     DISTORTION_COEFFICIENTS, field_of_view, field_of_view_from_mm,
                     focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
-                    ifov_approximate, MAX_UNDISTORT_ITERATIONS, R_BODY_OPTICAL,
-                    UNDISTORT_TOLERANCE)
+                    ifov_approximate, R_BODY_OPTICAL, UNDISTORT_TOLERANCE)
 from .pose import (camera_pose_from_extrinsics, camera_pose_from_translation_quat,
                    extrinsics_from_camera_pose, extrinsics_from_rotation_translation,
                    rotation_translation_from_extrinsics)
@@ -66,7 +72,7 @@ __all__ = [
     'camera_from_camera_info_fields', 'camera_from_intrinsics', 'CameraModel',
     'DISTORTION_COEFFICIENTS', 'field_of_view', 'field_of_view_from_mm',
     'focal_length_mm_from_pixels', 'focal_length_pixels_from_mm', 'ifov', 'ifov_approximate',
-    'MAX_UNDISTORT_ITERATIONS', 'R_BODY_OPTICAL', 'UNDISTORT_TOLERANCE',
+    'R_BODY_OPTICAL', 'UNDISTORT_TOLERANCE',
     'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat',
     'extrinsics_from_camera_pose', 'extrinsics_from_rotation_translation',
     'rotation_translation_from_extrinsics', 'backproject_pixels', 'project_points',

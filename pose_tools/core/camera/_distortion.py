@@ -22,15 +22,7 @@ of a block (temporaries stay in cache) and never on single Python floats.
 
 import numpy as np
 
-from .model import UNDISTORT_TOLERANCE
-
 _CHUNK = 16384  # points per block in the distortion loops (temporaries stay in cache)
-
-
-def iteration_limit():
-    """Return ``camera.MAX_UNDISTORT_ITERATIONS`` as it is now (it may be changed at run time)."""
-    from .. import camera  # the public package owns the setting
-    return camera.MAX_UNDISTORT_ITERATIONS
 
 
 def _horner(t, coeffs):
@@ -93,24 +85,26 @@ def _distort_radial_tangential(camera, x, y):
     return x_d, y_d
 
 
-def _newton(step, unknowns, targets):
+def _newton(step, unknowns, targets, tolerance, max_iterations):
     """
     Solve per-item equations by vectorized Newton iterations over the unconverged items.
 
     step(unknowns, targets) returns (updated unknowns, squared update norm, valid) for the
-    active items; an item is done once its update is below UNDISTORT_TOLERANCE, and converged
-    when valid too. Returns the solutions (NaN where not converged) and the converged mask.
+    active items; an item is done once the norm of its update is below tolerance (within
+    max_iterations steps), and converged when valid too. Returns the solutions (NaN where not
+    converged) and the converged mask.
     """
     count = targets[0].size
     solutions = [np.full(count, np.nan) for _ in unknowns]
     converged = np.zeros(count, dtype=bool)
     active = np.arange(count)
     current, targets = list(unknowns), list(targets)
-    for _ in range(iteration_limit()):
+    squared_tolerance = tolerance * tolerance
+    for _ in range(max_iterations):
         if active.size == 0:
             break
         current, update, valid = step(current, targets)
-        done = update < UNDISTORT_TOLERANCE * UNDISTORT_TOLERANCE
+        done = update < squared_tolerance
         if done.any():
             good = done & valid
             for solution, value in zip(solutions, current):
@@ -205,8 +199,8 @@ def _plumb_bob_step(camera):
     return step
 
 
-def _undistort(camera, x_d, y_d):
-    """Return undistorted normalized (x, y) and the converged mask."""
+def _undistort(camera, x_d, y_d, tolerance, max_iterations):
+    """Return undistorted normalized (x, y) and the converged mask (see _newton)."""
     count = x_d.size
     if not camera.has_distortion:
         return x_d, y_d, np.ones(count, dtype=bool)
@@ -222,7 +216,7 @@ def _undistort(camera, x_d, y_d):
                 theta_d = x_d[block] * x_d[block]
                 theta_d += y_d[block] * y_d[block]
                 np.sqrt(theta_d, out=theta_d)
-                (theta,), ok = _newton(step, [theta_d], [theta_d])
+                (theta,), ok = _newton(step, [theta_d], [theta_d], tolerance, max_iterations)
                 ok &= theta >= 0.0
                 ok &= theta < 0.5 * np.pi
                 theta[~ok] = np.nan
@@ -234,6 +228,7 @@ def _undistort(camera, x_d, y_d):
                 np.multiply(y_d[block], scale, out=y[block])
             else:
                 (x[block], y[block]), ok = _newton(step, [x_d[block], y_d[block]],
-                                                   [x_d[block], y_d[block]])
+                                                   [x_d[block], y_d[block]], tolerance,
+                                                   max_iterations)
             converged[block] = ok
     return x, y, converged

@@ -15,9 +15,11 @@
 """
 The pinhole camera model: intrinsics, distortion coefficients, rectification, field of view.
 
-Conventions: see ``pose_tools.core.camera``. ``CameraModel`` is immutable and validated on
-construction; projection lives in ``pose_tools.core.projection`` and the extrinsics helpers
-in ``pose_tools.core.camera_pose``.
+Conventions: see the ``pose_tools.core.camera`` package docstring and docs/CONVENTIONS.md.
+``CameraModel`` is immutable and validated on construction; projection lives in
+``camera.projection``, the lens maps in ``camera._distortion`` and the extrinsics helpers in
+``camera.pose``. Invalid input raises ``InputError`` (a ``ValueError``) whose ``field`` is the
+argument or CameraModel field it names.
 """
 
 from dataclasses import dataclass
@@ -25,11 +27,11 @@ import math
 
 import numpy as np
 
-from .._arrays import format_values
+from .._arrays import format_values, InputError
+from ..rotations.matrices import check_rotation_matrix
 
 __all__ = [
     'DISTORTION_COEFFICIENTS',
-    'MAX_UNDISTORT_ITERATIONS',
     'R_BODY_OPTICAL',
     'UNDISTORT_TOLERANCE',
     'CameraModel',
@@ -51,17 +53,15 @@ DISTORTION_COEFFICIENTS = {
     'equidistant': ('k1', 'k2', 'k3', 'k4'),
 }
 
-#: Undistortion stops when the update in normalized coordinates is below this.
+#: The default ``tolerance`` of ``backproject_pixels``: undistortion stops when the Newton
+#: update in normalized coordinates is below it. Read only: pass ``tolerance=`` to change it.
 UNDISTORT_TOLERANCE = 1e-12
-#: Undistortion gives up (NaN, reported) after this many iterations.
-MAX_UNDISTORT_ITERATIONS = 100
 
 #: Rotation taking optical-frame vectors (z forward, x right, y down) into the REP 103 body
 #: frame (x forward, y left, z up): ``v_body = R_BODY_OPTICAL @ v_optical``.
 R_BODY_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 R_BODY_OPTICAL.setflags(write=False)
 
-_ROTATION_TOLERANCE = 1e-6  # CONVENTIONS: max|R^T R - I| for rigid transforms
 _RECTIFICATION_TOLERANCE = 1e-5  # calibration files often print R with 6 decimals
 _EXACT_TOLERANCE = 1e-9  # structural zeros and ones of K, P and homogeneous rows
 
@@ -71,50 +71,65 @@ def _matrix(value, name, shape):
     try:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
     if arr.shape == (shape[0] * shape[1],):
         arr = arr.reshape(shape)
     if arr.shape != shape:
-        raise ValueError(f'{name}: expected shape {shape} or ({shape[0] * shape[1]},), '
+        raise InputError(name, f': expected shape {shape} or ({shape[0] * shape[1]},), '
                          f'got shape {arr.shape}')
     if not np.isfinite(arr).all():
-        raise ValueError(f'{name} is not finite ({format_values(arr)})')
+        raise InputError(name, f' is not finite ({format_values(arr)})')
     return arr
 
 
-def _check_rotation(rotation, name, tolerance):
-    """Raise ValueError unless rotation is a proper rotation within tolerance."""
-    error = float(np.max(np.abs(rotation.T @ rotation - np.eye(3))))
-    if error > tolerance:
-        raise ValueError(f'{name} is not a rotation (max|R^T R - I| = {error:.3g} > '
-                         f'{tolerance:g})')
-    det = float(np.linalg.det(rotation))
-    if det <= 0.0:
-        raise ValueError(f'{name} is not a rotation (det = {det:.6g}, a reflection)')
+def _number(value):
+    """Return value as a float, or None when it cannot be read as one."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return None
 
 
 def _positive_int(value, name):
-    """Return value as a positive int or raise ValueError naming it."""
-    if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f'{name} must be a positive integer, got {value!r}')
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a positive integer, got {value!r}') from None
-    if not math.isfinite(number) or number != int(number) or number <= 0:
-        raise ValueError(f'{name} must be a positive integer, got {value!r}')
+    """Return value as a positive int (integral floats too) or raise InputError naming it."""
+    number = None if isinstance(value, (bool, np.bool_)) else _number(value)
+    if number is None or not math.isfinite(number) or number != int(number) or number <= 0:
+        raise InputError(name, f' must be a positive integer, got {value!r}')
     return int(number)
 
 
 def _positive_float(value, name):
-    """Return value as a positive finite float or raise ValueError naming it."""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a positive number, got {value!r}') from None
-    if not math.isfinite(number) or number <= 0.0:
-        raise ValueError(f'{name} must be a positive finite number, got {value!r}')
+    """Return value as a positive finite float or raise InputError naming it."""
+    number = _number(value)
+    if number is None or not math.isfinite(number) or number <= 0.0:
+        raise InputError(name, f' must be a positive finite number, got {value!r}')
     return number
+
+
+def _read_k(value):
+    """Return K read by _matrix; all zero (an uncalibrated camera) raises InputError."""
+    k_matrix = _matrix(value, 'K', (3, 3))
+    if not np.any(k_matrix):
+        raise InputError('K', ' is all zero (an uncalibrated camera)')
+    return k_matrix
+
+
+def _read_p(value, k_matrix):
+    """Return P read by _matrix, ``[K | 0]`` when value is None or all zero."""
+    p_matrix = np.zeros((3, 4)) if value is None else _matrix(value, 'P', (3, 4))
+    return p_matrix if np.any(p_matrix) else np.hstack([k_matrix, np.zeros((3, 1))])
+
+
+def _check_upper_triangular(matrix, name, labels, layout):
+    """Raise InputError unless the focal lengths are > 0 and the structural entries exact."""
+    for label, value in zip(labels, (matrix[0, 0], matrix[1, 1])):
+        if not value > 0.0:
+            raise InputError(name, f': {label} must be positive, got {value:.6g}')
+    # K[1][0], K[2][0], K[2][1], K[2][2] - 1 (and P[2][3] for P) must be zero.
+    structure = np.concatenate([matrix[1:, 0], matrix[2, 1:2], matrix[2, 2:3] - 1.0,
+                                matrix[2, 3:]])
+    if np.any(np.abs(structure) > _EXACT_TOLERANCE):
+        raise InputError(name, f': expected {layout}, got {format_values(matrix)}')
 
 
 def _distortion_coefficients(model, coefficients):
@@ -123,25 +138,31 @@ def _distortion_coefficients(model, coefficients):
         model = 'none'
     if not isinstance(model, str) or model not in DISTORTION_COEFFICIENTS:
         known = ', '.join(repr(m) for m in DISTORTION_COEFFICIENTS)
-        raise ValueError(f'distortion_model: unknown model {model!r}; expected one of {known}')
+        raise InputError('distortion_model',
+                         f': unknown model {model!r}; expected one of {known}')
     try:
         coeffs = np.array(coefficients, dtype=np.float64).ravel()
     except (TypeError, ValueError) as err:
-        raise ValueError(f'D: cannot be read as numbers ({err})') from None
+        raise InputError('D', f': cannot be read as numbers ({err})') from None
     if not np.isfinite(coeffs).all():
-        raise ValueError(f'D is not finite ({format_values(coeffs)})')
+        raise InputError('D', f' is not finite ({format_values(coeffs)})')
     names = DISTORTION_COEFFICIENTS[model]
     if model == 'none':
         if np.any(coeffs != 0.0):
-            raise ValueError(f"D: distortion_model 'none' takes no coefficients, got "
+            raise InputError('D', ": distortion_model 'none' takes no coefficients, got "
                              f'{format_values(coeffs)}')
         return model, np.zeros(0)
     if coeffs.size == 0:
         return model, np.zeros(len(names))
     if coeffs.size != len(names):
-        raise ValueError(f'D: distortion_model {model!r} needs {len(names)} coefficients '
+        raise InputError('D', f': distortion_model {model!r} needs {len(names)} coefficients '
                          f'({", ".join(names)}), got {coeffs.size}')
     return model, coeffs
+
+
+def _k_entry(row, column, doc):
+    """Return the read-only property K[row][column] as a Python float."""
+    return property(lambda camera: float(camera.K[row, column]), doc=doc)
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,10 +195,11 @@ class CameraModel:
 
     Raises
     ------
-    ValueError
-        Naming the field: non-finite or non-positive fx/fy, a K that is not upper triangular
-        with ``K[2][2] = 1`` (this covers a singular K), a bad width or height, an unknown
-        model, a wrong coefficient count, a non-rotation R or a malformed P.
+    InputError
+        A ValueError whose ``field`` is the bad field: non-finite or non-positive fx/fy, a K
+        that is not upper triangular with ``K[2][2] = 1`` (this covers a singular K), a bad
+        width or height, an unknown model, a wrong coefficient count, a non-rotation R or a
+        malformed P.
 
     """
 
@@ -191,17 +213,9 @@ class CameraModel:
 
     def __post_init__(self):
         """Validate and normalize every field (arrays become read-only float64 copies)."""
-        k_matrix = _matrix(self.K, 'K', (3, 3))
-        if not np.any(k_matrix):
-            raise ValueError('K is all zero (an uncalibrated camera)')
-        for label, value in (('fx', k_matrix[0, 0]), ('fy', k_matrix[1, 1])):
-            if not value > 0.0:
-                raise ValueError(f'K: {label} must be positive, got {value:.6g}')
-        structure = np.array([k_matrix[1, 0], k_matrix[2, 0], k_matrix[2, 1],
-                              k_matrix[2, 2] - 1.0])
-        if np.any(np.abs(structure) > _EXACT_TOLERANCE):
-            raise ValueError('K: expected [[fx, skew, cx], [0, fy, cy], [0, 0, 1]], got '
-                             f'{format_values(k_matrix)}')
+        k_matrix = _read_k(self.K)
+        _check_upper_triangular(k_matrix, 'K', ('fx', 'fy'),
+                                '[[fx, skew, cx], [0, fy, cy], [0, 0, 1]]')
         width = _positive_int(self.width, 'width')
         height = _positive_int(self.height, 'height')
         model, d_coeffs = _distortion_coefficients(self.distortion_model, self.D)
@@ -212,22 +226,11 @@ class CameraModel:
             r_matrix = _matrix(self.R, 'R', (3, 3))
             if not np.any(r_matrix):
                 r_matrix = np.eye(3)
-            _check_rotation(r_matrix, 'R', _RECTIFICATION_TOLERANCE)
+            r_matrix = check_rotation_matrix(r_matrix, _RECTIFICATION_TOLERANCE, 'R')
 
-        if self.P is None:
-            p_matrix = np.zeros((3, 4))
-        else:
-            p_matrix = _matrix(self.P, 'P', (3, 4))
-        if not np.any(p_matrix):
-            p_matrix = np.hstack([k_matrix, np.zeros((3, 1))])
-        for label, value in (("fx'", p_matrix[0, 0]), ("fy'", p_matrix[1, 1])):
-            if not value > 0.0:
-                raise ValueError(f'P: {label} must be positive, got {value:.6g}')
-        structure = np.array([p_matrix[1, 0], p_matrix[2, 0], p_matrix[2, 1],
-                              p_matrix[2, 2] - 1.0, p_matrix[2, 3]])
-        if np.any(np.abs(structure) > _EXACT_TOLERANCE):
-            raise ValueError("P: expected [[fx', s', cx', Tx], [0, fy', cy', Ty], [0, 0, 1, 0]]"
-                             f', got {format_values(p_matrix)}')
+        p_matrix = _read_p(self.P, k_matrix)
+        _check_upper_triangular(p_matrix, 'P', ("fx'", "fy'"),
+                                "[[fx', s', cx', Tx], [0, fy', cy', Ty], [0, 0, 1, 0]]")
 
         for arr in (k_matrix, d_coeffs, r_matrix, p_matrix):
             arr.setflags(write=False)
@@ -250,30 +253,11 @@ class CameraModel:
         return hash((self.width, self.height, self.distortion_model, self.K.tobytes(),
                      self.D.tobytes(), self.R.tobytes(), self.P.tobytes()))
 
-    @property
-    def fx(self):
-        """Focal length along x in pixels, K[0][0]."""
-        return float(self.K[0, 0])
-
-    @property
-    def fy(self):
-        """Focal length along y in pixels, K[1][1]."""
-        return float(self.K[1, 1])
-
-    @property
-    def cx(self):
-        """Principal point u in pixels, K[0][2]."""
-        return float(self.K[0, 2])
-
-    @property
-    def cy(self):
-        """Principal point v in pixels, K[1][2]."""
-        return float(self.K[1, 2])
-
-    @property
-    def skew(self):
-        """Skew K[0][1] in pixels (u = fx x + skew y + cx)."""
-        return float(self.K[0, 1])
+    fx = _k_entry(0, 0, 'Focal length along x in pixels, K[0][0].')
+    fy = _k_entry(1, 1, 'Focal length along y in pixels, K[1][1].')
+    cx = _k_entry(0, 2, 'Principal point u in pixels, K[0][2].')
+    cy = _k_entry(1, 2, 'Principal point v in pixels, K[1][2].')
+    skew = _k_entry(0, 1, 'Skew K[0][1] in pixels (u = fx x + skew y + cx).')
 
     @property
     def has_distortion(self):
@@ -308,20 +292,19 @@ def camera_from_intrinsics(fx, fy, cx, cy, width, height, skew=0.0, distortion_m
 
     Raises
     ------
-    ValueError
-        Naming the bad field (see CameraModel).
+    InputError
+        A ValueError naming the bad argument (``fx``, ``cx``, ``D``, ...; see CameraModel).
 
     """
     fx = _positive_float(fx, 'fx')
     fy = _positive_float(fy, 'fy')
+    finite = {}
     for label, value in (('cx', cx), ('cy', cy), ('skew', skew)):
-        try:
-            ok = math.isfinite(float(value))
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:
-            raise ValueError(f'{label} must be a finite number, got {value!r}')
-    k_matrix = np.array([[fx, float(skew), float(cx)], [0.0, fy, float(cy)], [0.0, 0.0, 1.0]])
+        finite[label] = _number(value)
+        if finite[label] is None or not math.isfinite(finite[label]):
+            raise InputError(label, f' must be a finite number, got {value!r}')
+    k_matrix = np.array([[fx, finite['skew'], finite['cx']], [0.0, fy, finite['cy']],
+                         [0.0, 0.0, 1.0]])
     return CameraModel(K=k_matrix, width=width, height=height,
                        distortion_model=distortion_model, D=d)
 
@@ -365,16 +348,13 @@ def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, 
 
     Raises
     ------
-    ValueError
-        Naming the field: see CameraModel, plus negative binning or an ROI outside the image.
+    InputError
+        A ValueError naming the field (see CameraModel), also ``binning_x``, ``binning_y`` for
+        negative binning and ``roi`` for an ROI outside the image.
 
     """
-    k_matrix = _matrix(k, 'K', (3, 3))
-    if not np.any(k_matrix):
-        raise ValueError('K is all zero (an uncalibrated camera)')
-    p_matrix = _matrix(p, 'P', (3, 4))
-    if not np.any(p_matrix):
-        p_matrix = np.hstack([k_matrix, np.zeros((3, 1))])
+    k_matrix = _read_k(k)
+    p_matrix = _read_p(p, k_matrix)
     width = _positive_int(width, 'width')
     height = _positive_int(height, 'height')
     factors = []
@@ -386,19 +366,20 @@ def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, 
         roi = (0, 0, 0, 0)
     roi = tuple(roi)
     if len(roi) not in (4, 5):
-        raise ValueError('roi: expected (x_offset, y_offset, height, width[, do_rectify]), got '
-                         f'{len(roi)} values')
+        raise InputError('roi', ': expected (x_offset, y_offset, height, width[, do_rectify]), '
+                         f'got {len(roi)} values')
     try:
         x_off, y_off, roi_h, roi_w = (int(v) for v in roi[:4])
         ok = min(x_off, y_off, roi_h, roi_w) >= 0 and roi[:4] == (x_off, y_off, roi_h, roi_w)
     except (TypeError, ValueError):
         ok = False
     if not ok:
-        raise ValueError(f'roi: offsets and size must be non-negative integers, got {roi[:4]}')
+        raise InputError('roi', f': offsets and size must be non-negative integers, got '
+                         f'{roi[:4]}')
     if roi_h == 0 and roi_w == 0 and x_off == 0 and y_off == 0:
         roi_w, roi_h = width, height
     if roi_w == 0 or roi_h == 0 or x_off + roi_w > width or y_off + roi_h > height:
-        raise ValueError(f'roi: x_offset={x_off}, y_offset={y_off}, height={roi_h}, '
+        raise InputError('roi', f': x_offset={x_off}, y_offset={y_off}, height={roi_h}, '
                          f'width={roi_w} does not fit in the {width} x {height} image')
 
     for matrix in (k_matrix, p_matrix):
@@ -408,8 +389,8 @@ def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, 
         matrix[1] /= bin_y
     out_width, out_height = roi_w // bin_x, roi_h // bin_y
     if out_width == 0 or out_height == 0:
-        raise ValueError(f'binning_x={bin_x}, binning_y={bin_y} leave no pixels of the '
-                         f'{roi_w} x {roi_h} image')
+        raise InputError('binning_x', f' and binning_y ({bin_x}, {bin_y}) leave no pixels of '
+                         f'the {roi_w} x {roi_h} image')
     return CameraModel(K=k_matrix, width=out_width, height=out_height,
                        distortion_model=distortion_model, D=d, R=r, P=p_matrix)
 
@@ -459,13 +440,13 @@ def focal_length_pixels_from_mm(f_mm, pixel_pitch_mm):
 
 
 def _positive_array(value, name):
-    """Return value as a float64 array of positive finite numbers or raise ValueError."""
+    """Return value as a float64 array of positive finite numbers or raise InputError."""
     try:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
     if not (np.isfinite(arr).all() and (arr > 0).all()):
-        raise ValueError(f'{name} must be positive and finite, got {format_values(arr)}')
+        raise InputError(name, f' must be positive and finite, got {format_values(arr)}')
     return arr
 
 

@@ -17,17 +17,21 @@ Camera extrinsics: ``T_camera_world`` (world to optical frame) and the camera po
 
 ``T_camera_world = [R | t]`` maps world points into the camera frame, ``p_camera = R p_world
 + t``; its inverse ``T_world_camera`` is the optical frame's pose in the world (a TF lookup).
-Transforms are accepted as (4, 4) or (3, 4) matrices or as ``(R, t)`` pairs; R must be a
-rotation within 1e-6.
+Transforms are accepted as (4, 4) or (3, 4) matrices or as ``(R, t)`` pairs and checked by
+``pose_tools.core.transforms`` (``check_transform``, ``transform_from``) at its default
+tolerance 1e-6: ``max|R^T R - I| <= 1e-6``, ``det R > 0`` and, for a (4, 4) matrix, a bottom
+row within 1e-6 of ``[0, 0, 0, 1]``. Inverses are ``invert_transform``'s. Quaternions go
+through ``matrix_from_quaternion``: a tiny or huge one is rescaled, a zero or non-finite one
+rejected, exactly as there. Errors are ``InputError`` instances whose ``field`` is the
+argument name (``T_camera_world``, ``q_xyzw``, ...); the parts of an ``(R, t)`` pair are
+``<name> rotation`` and ``<name> translation``. Conventions: docs/CONVENTIONS.md.
 """
-
-import math
 
 import numpy as np
 
-from .model import _check_rotation, _EXACT_TOLERANCE, _matrix, _ROTATION_TOLERANCE
-from .._arrays import as_batch, format_values
-from ..rotations._kernels import matrix_entries
+from .._arrays import InputError
+from ..rotations.quaternions import matrix_from_quaternion
+from ..transforms import check_transform, invert_transform, transform_from
 
 __all__ = [
     'camera_pose_from_extrinsics',
@@ -37,45 +41,48 @@ __all__ = [
     'rotation_translation_from_extrinsics',
 ]
 
+_BOTTOM_ROW = np.array([[0.0, 0.0, 0.0, 1.0]])
+_PARTS = {'R': 'rotation', 't': 'translation'}
+
+
+def _single(matrix, name, what):
+    """Return matrix (a result of the rotations or transforms builders) unless a batch."""
+    if matrix.ndim == 3:
+        raise InputError(name, f': expected one {what}, got a batch of {matrix.shape[0]}')
+    return matrix
+
+
+def _rigid_transform(transform, name):
+    """
+    Return a validated fresh (4, 4) transform from a (4, 4), (3, 4) or ``(R, t)`` input.
+
+    InputError names ``name`` (``name rotation`` / ``name translation`` for a pair).
+    """
+    if isinstance(transform, (tuple, list)) and len(transform) == 2:
+        try:
+            matrix = transform_from(transform[0], transform[1])
+        except InputError as err:
+            raise err.renamed(f'{name} {_PARTS.get(err.field, err.field)}') from None
+        return _single(matrix, name, 'transform')
+    try:
+        matrix = np.array(transform, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
+    if matrix.shape == (3, 4):
+        matrix = np.concatenate([matrix, _BOTTOM_ROW])
+    elif matrix.shape != (4, 4):
+        raise InputError(name, ': expected a (4, 4) or (3, 4) matrix or an (R, t) pair, got '
+                         f'shape {matrix.shape}')
+    try:
+        return check_transform(matrix)
+    except InputError as err:
+        raise err.renamed(name) from None
+
 
 def _rotation_translation(transform, name):
-    """Return (R, t) from a 4 x 4 / 3 x 4 rigid transform or an (R, t) pair, validated."""
-    if isinstance(transform, (tuple, list)) and len(transform) == 2:
-        rotation = _matrix(transform[0], f'{name} rotation', (3, 3))
-        try:
-            translation = np.array(transform[1], dtype=np.float64).reshape(-1)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f'{name} translation: cannot be read as numbers ({err})') from None
-        if translation.shape != (3,):
-            raise ValueError(f'{name} translation: expected 3 values, got {translation.size}')
-        if not np.isfinite(translation).all():
-            raise ValueError(f'{name} translation is not finite '
-                             f'({format_values(translation)})')
-    else:
-        try:
-            matrix = np.array(transform, dtype=np.float64)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
-        if matrix.shape not in ((4, 4), (3, 4)):
-            raise ValueError(f'{name}: expected a (4, 4) or (3, 4) matrix or an (R, t) pair, '
-                             f'got shape {matrix.shape}')
-        if not np.isfinite(matrix).all():
-            raise ValueError(f'{name} is not finite ({format_values(matrix)})')
-        if matrix.shape == (4, 4) and np.any(
-                np.abs(matrix[3] - [0.0, 0.0, 0.0, 1.0]) > _EXACT_TOLERANCE):
-            raise ValueError(f'{name}: bottom row must be [0, 0, 0, 1], got '
-                             f'{format_values(matrix[3])}')
-        rotation, translation = matrix[:3, :3].copy(), matrix[:3, 3].copy()
-    _check_rotation(rotation, name, _ROTATION_TOLERANCE)
-    return rotation, translation
-
-
-def _homogeneous(rotation, translation):
-    """Stack R (3, 3) and t (3,) into a fresh 4 x 4 transform."""
-    matrix = np.eye(4)
-    matrix[:3, :3] = rotation
-    matrix[:3, 3] = translation
-    return matrix
+    """Return fresh (R, t) arrays of a transform accepted by _rigid_transform."""
+    matrix = _rigid_transform(transform, name)
+    return matrix[:3, :3].copy(), matrix[:3, 3].copy()
 
 
 def extrinsics_from_rotation_translation(R_camera_world, t_camera_world):
@@ -95,9 +102,7 @@ def extrinsics_from_rotation_translation(R_camera_world, t_camera_world):
         Maps world points into the camera frame.
 
     """
-    rotation, translation = _rotation_translation((R_camera_world, t_camera_world),
-                                                  'T_camera_world')
-    return _homogeneous(rotation, translation)
+    return _rigid_transform((R_camera_world, t_camera_world), 'T_camera_world')
 
 
 def rotation_translation_from_extrinsics(T_camera_world):
@@ -120,11 +125,6 @@ def rotation_translation_from_extrinsics(T_camera_world):
     return _rotation_translation(T_camera_world, 'T_camera_world')
 
 
-def _invert(transform, name):
-    rotation, translation = _rotation_translation(transform, name)
-    return _homogeneous(rotation.T, -(rotation.T @ translation))
-
-
 def camera_pose_from_extrinsics(T_camera_world):
     """
     Invert the extrinsics into the camera pose in the world.
@@ -141,7 +141,7 @@ def camera_pose_from_extrinsics(T_camera_world):
         (world, camera_optical) returns it.
 
     """
-    return _invert(T_camera_world, 'T_camera_world')
+    return invert_transform(_rigid_transform(T_camera_world, 'T_camera_world'))
 
 
 def extrinsics_from_camera_pose(T_world_camera):
@@ -156,23 +156,10 @@ def extrinsics_from_camera_pose(T_world_camera):
     Returns
     -------
     T_camera_world : ndarray, shape (4, 4)
-        Maps world points into the camera frame.
+        ``[R^T | -R^T t]``, which maps world points into the camera frame.
 
     """
-    return _invert(T_world_camera, 'T_world_camera')
-
-
-def _matrix_from_quat_xyzw(q_xyzw):
-    """Return the rotation matrix of a quaternion (x, y, z, w), normalized first."""
-    x, y, z, w = (float(c) for c in q_xyzw)
-    squared = x * x + y * y + z * z + w * w
-    if squared == 0.0:
-        raise ValueError('q_xyzw: zero quaternion is not a rotation')
-    if not 1e-280 < squared < 1e280:  # rescale (exactly) so the squares cannot under/overflow
-        scale = 2.0 ** -math.frexp(max(abs(x), abs(y), abs(z), abs(w)))[1]
-        x, y, z, w = x * scale, y * scale, z * scale, w * scale
-        squared = x * x + y * y + z * z + w * w
-    return np.array(matrix_entries(x, y, z, w, 2.0 / squared)).reshape(3, 3)
+    return invert_transform(_rigid_transform(T_world_camera, 'T_world_camera'))
 
 
 def camera_pose_from_translation_quat(translation, q_xyzw):
@@ -184,17 +171,24 @@ def camera_pose_from_translation_quat(translation, q_xyzw):
     translation : array-like, shape (3,)
         Optical-frame origin in the world.
     q_xyzw : array-like, shape (4,)
-        Optical-frame orientation in the world, scalar last ``(x, y, z, w)``; normalized,
-        zero rejected.
+        Optical-frame orientation in the world, scalar last ``(x, y, z, w)``; normalized as
+        ``matrix_from_quaternion`` does (any finite nonzero scale, 1e-170 or 1e200 too).
 
     Returns
     -------
     T_world_camera : ndarray, shape (4, 4)
         Camera pose; pass ``extrinsics_from_camera_pose`` of it to ``project_points``.
 
+    Raises
+    ------
+    InputError
+        Field ``q_xyzw`` for a zero, non-finite or misshapen quaternion, ``translation`` for
+        a non-finite or misshapen translation (one pose only, no batches).
+
     """
-    quat, _ = as_batch(q_xyzw, 'q_xyzw', (4,))
-    position, _ = as_batch(translation, 'translation', (3,))
-    if quat.shape[0] != 1 or position.shape[0] != 1:
-        raise ValueError('camera_pose_from_translation_quat takes one pose')
-    return _homogeneous(_matrix_from_quat_xyzw(quat[0]), position[0])
+    rotation = _single(matrix_from_quaternion(q_xyzw), 'q_xyzw', 'quaternion')
+    try:
+        matrix = transform_from(rotation, translation)
+    except InputError as err:
+        raise err.renamed('translation') from None
+    return _single(matrix, 'translation', 'translation')

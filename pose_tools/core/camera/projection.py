@@ -22,46 +22,16 @@ cache, and written straight into the (3, N) output buffer whose rows are u, v an
 
 import numpy as np
 
-from ._distortion import (_distort_equidistant, _distort_radial_tangential, _undistort,
-                          iteration_limit)
-from .model import _check_camera, UNDISTORT_TOLERANCE
+from ._distortion import _distort_equidistant, _distort_radial_tangential, _undistort
+from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLERANCE
 from .pose import _rotation_translation
-from .._arrays import as_batch, check_finite, first_bad, item_prefix, unbatch
+from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, read_items
+from .._arrays import unbatch
 
 __all__ = ['backproject_pixels', 'project_points', 'unconverged_message']
 
 _BLOCK = 16384  # points per block (a few (BLOCK,) float64 rows fit in L2)
-
-
-def _as_items(value, name, size):
-    """Return value as a finite float64 (N, size) array without copying; single flag."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
-    single = arr.shape == (size,)
-    if single:
-        arr = arr.reshape(1, size)
-    elif arr.ndim != 2 or arr.shape[1] != size:
-        raise ValueError(f'{name}: expected shape ({size},) or (N, {size}), got shape '
-                         f'{arr.shape}')
-    if not np.isfinite(arr).all():
-        check_finite(arr, name)
-    return arr, single
-
-
-def _read_points(value, name, size):
-    """Return value as a float64 (N, size) array without copying (finiteness not checked)."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ValueError(f'{name}: cannot be read as numbers ({err})') from None
-    if arr.shape == (size,):
-        return arr.reshape(1, size), True
-    if arr.ndim != 2 or arr.shape[1] != size:
-        raise ValueError(f'{name}: expected shape ({size},) or (N, {size}), got shape '
-                         f'{arr.shape}')
-    return arr, False
+_MAX_ITERATIONS = 100  # the default max_iterations of backproject_pixels
 
 
 class _Projector:
@@ -198,8 +168,9 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
 
     Raises
     ------
-    ValueError
-        For a malformed or non-finite point (naming the item) or transform.
+    InputError
+        A ValueError whose ``field`` is ``points`` (and ``index`` the item) for a malformed
+        or non-finite point, or ``T_camera_world`` for an invalid transform.
 
     Notes
     -----
@@ -210,7 +181,7 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
 
     """
     _check_camera(camera)
-    pts, single = _read_points(points, 'points', 3)
+    pts, single = read_items(points, 'points', (3,))
     if T_camera_world is None:
         rotation, translation = None, None
     else:
@@ -242,16 +213,16 @@ def _depth_values(depth, count, single):
     if depth_single:
         values = np.full(count, values[0])
     elif single or values.shape[0] != count:
-        raise ValueError(f'depth: expected one value or {count}, got {values.shape[0]}')
+        raise InputError('depth', f': expected one value or {count}, got {values.shape[0]}')
     bad = first_bad(values <= 0.0)
     if bad is not None:
-        raise ValueError(f'{item_prefix(bad, count)}depth must be positive, got '
-                         f'{values[bad]:.6g}')
+        raise batch_error('depth', f' must be positive, got {values[bad]:.6g}', bad, count)
     return values
 
 
 def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=None,
-                       rectified=False):
+                       rectified=False, tolerance=UNDISTORT_TOLERANCE,
+                       max_iterations=_MAX_ITERATIONS):
     """
     Back-project pixels to 3-D points (with depth) or unit rays (without).
 
@@ -272,6 +243,11 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
         rotated.
     rectified : bool, optional
         Invert the rectified projection: P (including Tx, Ty), then R^-1; no distortion.
+    tolerance : float, optional
+        Undistortion stops when the Newton update of the normalized coordinates (equidistant:
+        of the angle theta) is smaller than this (> 0, default 1e-12).
+    max_iterations : int, optional
+        Newton iterations at most before a pixel counts as unconverged (> 0, default 100).
 
     Returns
     -------
@@ -279,24 +255,28 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
         Points, or unit direction vectors when depth is None (camera frame, or world frame).
         NaN where undistortion did not converge.
     converged : ndarray of bool, shape (N,) or bool
-        False where undistortion failed: no update below 1e-12 within 100 Newton iterations,
+        False where undistortion failed: no update below tolerance within max_iterations,
         or the root lies where the lens map folds over (Jacobian not positive definite), or
         (equidistant) the ray is 90 degrees or more off axis. ``unconverged_message`` words it.
 
     Raises
     ------
-    ValueError
-        For malformed or non-finite uv or depth (naming the item), a bad depth_type or
-        transform.
+    InputError
+        A ValueError whose ``field`` is ``uv`` or ``depth`` (with the item ``index``),
+        ``depth_type``, ``T_world_camera``, ``tolerance`` or ``max_iterations``.
 
     """
     _check_camera(camera)
-    pixels, single = _as_items(uv, 'uv', 2)
+    pixels, single = read_items(uv, 'uv', (2,))
+    if not np.isfinite(pixels).all():
+        check_finite(pixels, 'uv')
     count = pixels.shape[0]
+    tolerance = _positive_float(tolerance, 'tolerance')
+    max_iterations = _positive_int(max_iterations, 'max_iterations')
     if depth_type == '':
         depth_type = 'z'
     if depth_type not in ('z', 'range'):
-        raise ValueError(f"depth_type must be 'z' or 'range', got {depth_type!r}")
+        raise InputError('depth_type', f" must be 'z' or 'range', got {depth_type!r}")
     values = None if depth is None else _depth_values(depth, count, single)
     if T_world_camera is None:
         rotation, translation = np.eye(3), np.zeros(3)
@@ -325,7 +305,8 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
         if rectified:
             converged = np.ones(count, dtype=bool)
         else:
-            buf[0], buf[1], converged = _undistort(camera, buf[0], buf[1])
+            buf[0], buf[1], converged = _undistort(camera, buf[0], buf[1], tolerance,
+                                                   max_iterations)
         buf[2] = 1.0
         if not converged.all():
             buf[2, ~converged] = np.nan
@@ -348,7 +329,8 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
     return unbatch(result, single), (bool(converged[0]) if single else converged)
 
 
-def unconverged_message(converged):
+def unconverged_message(converged, tolerance=UNDISTORT_TOLERANCE,
+                        max_iterations=_MAX_ITERATIONS):
     """
     Describe the pixels whose undistortion failed, or return '' when all converged.
 
@@ -356,6 +338,8 @@ def unconverged_message(converged):
     ----------
     converged : array-like of bool
         The mask returned by ``backproject_pixels``.
+    tolerance, max_iterations : optional
+        The values given to ``backproject_pixels`` (quoted in the message).
 
     Returns
     -------
@@ -370,5 +354,5 @@ def unconverged_message(converged):
         return ''
     listed = ', '.join(str(i) for i in failed[:10]) + (', ...' if failed.size > 10 else '')
     return (f'{failed.size} of {mask.size} pixels did not converge in undistortion '
-            f'({iteration_limit()} iterations, tolerance {UNDISTORT_TOLERANCE:g}): '
+            f'({max_iterations} iterations, tolerance {tolerance:g}): '
             f'items {listed}')

@@ -12,102 +12,22 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""
-Tests of pose_tools.core.camera against closed forms, hand values and OpenCV.
-
-OpenCV (opencv-python-headless) is a test-only reference. Its projectPoints and undistortPoints
-ignore skew, so the references below add skew themselves (CONVENTIONS, Camera).
-"""
+"""Tests of projection and back-projection (and the lens maps) against closed forms and OpenCV."""
 
 import dataclasses
 import math
 import warnings
 
+from camera_samples import (CRITERIA, HEIGHT, MODELS, opencv_project, opencv_undistort,
+                            random_camera, random_camera_points, random_pose, WIDTH)
 import cv2
 import numpy as np
 from pose_tools.core import camera as cam
+from pose_tools.core import InputError
 import pytest
 
-MODELS = ('none', 'plumb_bob', 'rational_polynomial', 'equidistant')
-WIDTH, HEIGHT = 640, 480
-CRITERIA = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 200, 1e-15)
 
-
-def random_coefficients(rng, model):
-    """Return moderate random coefficients of a model (the lens map stays unfolded)."""
-    if model == 'none':
-        return []
-    if model == 'equidistant':
-        return list(rng.uniform([-0.05, -0.01, -0.002, -0.001], [0.05, 0.01, 0.002, 0.001]))
-    coeffs = list(rng.uniform([-0.3, -0.1, -0.002, -0.002, -0.01],
-                              [0.3, 0.1, 0.002, 0.002, 0.01]))
-    if model == 'rational_polynomial':
-        coeffs += list(rng.uniform([-0.05, -0.02, -0.005], [0.05, 0.02, 0.005]))
-    return coeffs
-
-
-def random_camera(rng, model, skew=True):
-    """Return a random 640 x 480 camera of a model, with skew unless told otherwise."""
-    fx = rng.uniform(300.0, 900.0)
-    return cam.camera_from_intrinsics(
-        fx, fx * rng.uniform(0.9, 1.1), rng.uniform(0.3, 0.7) * WIDTH,
-        rng.uniform(0.3, 0.7) * HEIGHT, WIDTH, HEIGHT,
-        skew=rng.uniform(-2.0, 2.0) if skew else 0.0, distortion_model=model,
-        d=random_coefficients(rng, model))
-
-
-def random_camera_points(rng, count, spread=0.5):
-    """Return camera-frame points with |x/z|, |y/z| <= spread and z in [0.5, 10]."""
-    z = rng.uniform(0.5, 10.0, count)
-    xy = rng.uniform(-spread, spread, (count, 2)) * z[:, None]
-    return np.column_stack([xy, z])
-
-
-def random_pose(rng):
-    """Return a random T_world_camera (rotation from a random rotation vector)."""
-    rotation, _ = cv2.Rodrigues(rng.uniform(-math.pi, math.pi, 3) / math.sqrt(3.0))
-    return cam.extrinsics_from_rotation_translation(rotation, rng.uniform(-5.0, 5.0, 3))
-
-
-def skew_free(camera):
-    """Return K without skew, as OpenCV's projectPoints/undistortPoints use it."""
-    k_matrix = camera.K.copy()
-    k_matrix[0, 1] = 0.0
-    return k_matrix
-
-
-def opencv_project(camera, points_world, T_camera_world):
-    """Project with OpenCV and add the skew term ``skew * y'`` that projectPoints ignores."""
-    rvec, _ = cv2.Rodrigues(T_camera_world[:3, :3])
-    tvec = T_camera_world[:3, 3].copy()
-    objects = points_world.reshape(-1, 1, 3)
-    if camera.distortion_model == 'equidistant':
-        # cv2.fisheye applies skew itself as u = fx (x' + alpha y') + cx.
-        uv, _ = cv2.fisheye.projectPoints(objects, rvec, tvec, skew_free(camera), camera.D,
-                                          alpha=camera.skew / camera.fx)
-        return uv.reshape(-1, 2)
-    uv, _ = cv2.projectPoints(objects, rvec, tvec, skew_free(camera), camera.D)
-    uv = uv.reshape(-1, 2)
-    y_distorted = (uv[:, 1] - camera.cy) / camera.fy
-    uv[:, 0] += camera.skew * y_distorted
-    return uv
-
-
-def opencv_undistort(camera, uv):
-    """Return OpenCV's undistorted normalized coordinates of skewed pixels."""
-    y_distorted = (uv[:, 1] - camera.cy) / camera.fy
-    plain = uv.copy()
-    plain[:, 0] -= camera.skew * y_distorted  # the pixel the skew-free camera would give
-    plain = plain.reshape(-1, 1, 2)
-    if camera.distortion_model == 'equidistant':
-        out = cv2.fisheye.undistortPoints(plain, skew_free(camera), camera.D,
-                                          criteria=CRITERIA)
-    else:
-        out = cv2.undistortPoints(plain, skew_free(camera), camera.D, criteria=CRITERIA)
-    return out.reshape(-1, 2)
-
-
-# Hand values and closed forms -----------------------------------------------------------
+# Hand values ----------------------------------------------------------------------------------
 
 
 def test_pinhole_hand_value():
@@ -134,65 +54,7 @@ def test_plumb_bob_hand_value():
     np.testing.assert_allclose(uv, [50.0 + 52.75, 40.0 + 0.25], rtol=0, atol=1e-12)
 
 
-def test_pixel_mm_conversion():
-    assert cam.focal_length_mm_from_pixels(1000.0, 0.0032) == pytest.approx(3.2)
-    assert cam.focal_length_pixels_from_mm(3.2, 0.0032) == pytest.approx(1000.0)
-    np.testing.assert_allclose(cam.focal_length_pixels_from_mm([4.0, 8.0], 0.002), [2000, 4000])
-    with pytest.raises(ValueError, match='pixel_pitch_mm'):
-        cam.focal_length_mm_from_pixels(1000.0, 0.0)
-    with pytest.raises(ValueError, match='f_mm'):
-        cam.focal_length_pixels_from_mm(-1.0, 0.003)
-
-
-def test_field_of_view_centred_matches_closed_form_and_mm():
-    pitch = 0.005
-    camera = cam.camera_from_intrinsics(800.0, 600.0, WIDTH / 2, HEIGHT / 2, WIDTH, HEIGHT)
-    fov_x, fov_y = cam.field_of_view(camera)
-    assert fov_x == pytest.approx(2.0 * math.atan(WIDTH / 1600.0), abs=1e-15)
-    assert fov_y == pytest.approx(2.0 * math.atan(HEIGHT / 1200.0), abs=1e-15)
-    # The same lens in mm: f = fx * pitch, sensor = width * pitch (ERRATA 3.1).
-    fov_mm = cam.field_of_view_from_mm([800.0 * pitch, 600.0 * pitch],
-                                       [WIDTH * pitch, HEIGHT * pitch])
-    np.testing.assert_allclose(fov_mm, [fov_x, fov_y], rtol=1e-14)
-    assert cam.field_of_view_from_mm(4.0, 6.4) == pytest.approx(2.0 * math.atan(0.8))
-
-
-def test_field_of_view_off_centre_matches_opencv():
-    camera = cam.camera_from_intrinsics(500.0, 520.0, 100.0, 400.0, WIDTH, HEIGHT)
-    fov_x, fov_y = cam.field_of_view(camera)
-    # Left and right half-angles differ: atan(cx / fx) + atan((width - cx) / fx).
-    assert fov_x == pytest.approx(math.atan(100.0 / 500.0) + math.atan(540.0 / 500.0))
-    assert fov_y == pytest.approx(math.atan(400.0 / 520.0) + math.atan(80.0 / 520.0))
-    assert fov_x < 2.0 * math.atan(WIDTH / 1000.0)  # the centred formula would be wrong
-    ref_x, ref_y, _, _, _ = cv2.calibrationMatrixValues(camera.K, (WIDTH, HEIGHT), 1.0, 1.0)
-    assert math.degrees(fov_x) == pytest.approx(ref_x, rel=1e-12)
-    assert math.degrees(fov_y) == pytest.approx(ref_y, rel=1e-12)
-
-
-def test_field_of_view_rectified_uses_p():
-    camera = cam.CameraModel(K=[[500, 0, 320], [0, 500, 240], [0, 0, 1]], width=WIDTH,
-                             height=HEIGHT, P=[[400, 0, 300, 0], [0, 410, 250, 0], [0, 0, 1, 0]])
-    fov_x, fov_y = cam.field_of_view(camera, rectified=True)
-    assert fov_x == pytest.approx(math.atan(300 / 400) + math.atan(340 / 400))
-    assert fov_y == pytest.approx(math.atan(250 / 410) + math.atan(230 / 410))
-
-
-def test_ifov_exact_and_approximate():
-    camera = cam.camera_from_intrinsics(300.0, 310.0, 320.0, 240.0, WIDTH, HEIGHT)
-    ifov_x, ifov_y = cam.ifov(camera)
-    assert ifov_x == pytest.approx(2.0 * math.atan(0.5 / 300.0), rel=1e-15)
-    assert ifov_y == pytest.approx(2.0 * math.atan(0.5 / 310.0), rel=1e-15)
-    # The pixel at u = cx spans exactly u in [cx - 0.5, cx + 0.5].
-    left, right = (cam.backproject_pixels(camera, [[319.5, 240.0], [320.5, 240.0]])[0])
-    assert math.acos(left @ right) == pytest.approx(ifov_x, rel=1e-9)
-    approx_x, approx_y = cam.ifov_approximate(camera)
-    fov_x, fov_y = cam.field_of_view(camera)
-    assert (approx_x, approx_y) == pytest.approx((fov_x / WIDTH, fov_y / HEIGHT))
-    # A wide lens: the centre pixel sees more than the average pixel.
-    assert ifov_x > approx_x * 1.05 and ifov_y > approx_y * 1.05
-
-
-# Against OpenCV ---------------------------------------------------------------------------
+# Against OpenCV -------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize('model', MODELS)
@@ -238,7 +100,7 @@ def test_rectified_projection_matches_opencv_undistort_with_r_and_p():
     np.testing.assert_allclose(depth, (points @ rect.T)[:, 2], rtol=1e-12)
 
 
-# Round trips ------------------------------------------------------------------------------
+# Round trips ----------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize('model', MODELS)
@@ -328,16 +190,15 @@ def test_rectified_with_rounded_r():
     ('rational_polynomial', [-0.4, 0.15, 0.001, -0.001, -0.02, 0.1, 0.02, 0.001], 1.0),
     ('equidistant', [0.1, -0.05, 0.01, -0.002], 8.0),
 ])
-def test_strong_distortion_round_trip(model, d, spread, monkeypatch):
+def test_strong_distortion_round_trip(model, d, spread):
     # A wide lens to the image corners (fisheye: up to 83 degrees off axis). Newton converges
     # quadratically, so 10 iterations suffice (a fixed-point scheme needs dozens).
-    monkeypatch.setattr(cam, 'MAX_UNDISTORT_ITERATIONS', 10)
     camera = cam.camera_from_intrinsics(300.0, 300.0, 320.0, 240.0, WIDTH, HEIGHT,
                                         distortion_model=model, d=d)
     rng = np.random.default_rng(24)
     points = random_camera_points(rng, 2000, spread=spread)
     uv, depth, _, _ = cam.project_points(camera, points)
-    back, converged = cam.backproject_pixels(camera, uv, depth)
+    back, converged = cam.backproject_pixels(camera, uv, depth, max_iterations=10)
     assert converged.all()
     np.testing.assert_allclose(back, points, rtol=1e-10, atol=1e-10)
 
@@ -358,7 +219,7 @@ def test_many_points_cross_chunks():
     np.testing.assert_allclose(back, points[ok], rtol=0, atol=1e-9)
 
 
-# Flags, degenerate points, shapes ---------------------------------------------------------
+# Flags, degenerate points, shapes -------------------------------------------------------------
 
 
 @pytest.mark.parametrize('model', MODELS)
@@ -421,7 +282,7 @@ def test_scalar_depth_broadcasts():
     np.testing.assert_allclose(points[:, 2], 2.5, rtol=1e-15)
 
 
-# Non-convergence -------------------------------------------------------------------------
+# Non-convergence and the Newton keywords ------------------------------------------------------
 
 
 def test_no_preimage_does_not_converge():
@@ -461,219 +322,99 @@ def test_equidistant_beyond_90_degrees_does_not_converge():
     np.testing.assert_allclose(rays[1], [math.sin(1.5), 0.0, math.cos(1.5)], atol=1e-12)
 
 
-def test_iteration_cap(monkeypatch):
+def test_iteration_cap():
     camera = random_camera(np.random.default_rng(41), 'plumb_bob')
     uv = [[camera.cx, camera.cy], [camera.cx + 200.0, camera.cy + 150.0]]
     _, converged = cam.backproject_pixels(camera, uv)
     assert converged.all()
-    monkeypatch.setattr(cam, 'MAX_UNDISTORT_ITERATIONS', 1)
-    rays, converged = cam.backproject_pixels(camera, uv)
+    rays, converged = cam.backproject_pixels(camera, uv, max_iterations=1)
     # The principal point needs no update; the corner needs more than one Newton step.
     np.testing.assert_array_equal(converged, [True, False])
-    assert np.isnan(rays[1]).all()
+    assert np.isnan(rays[1]).all() and np.isfinite(rays[0]).all()
+    message = cam.unconverged_message(converged, max_iterations=1)
+    assert message == ('1 of 2 pixels did not converge in undistortion (1 iterations, '
+                       'tolerance 1e-12): items 1')
+    assert '(100 iterations, tolerance 1e-12)' in cam.unconverged_message(converged)
+    # Depth and the equidistant model take the same keywords.
+    points, converged_z = cam.backproject_pixels(camera, uv, [1.0, 2.0], max_iterations=1)
+    np.testing.assert_array_equal(converged_z, converged)
+    assert np.isnan(points[1]).all()
+    fisheye = random_camera(np.random.default_rng(42), 'equidistant')
+    corner = [[fisheye.cx + 250.0, fisheye.cy + 200.0]]
+    assert not cam.backproject_pixels(fisheye, corner, max_iterations=1)[1].any()
+    assert cam.backproject_pixels(fisheye, corner, max_iterations=20)[1].all()
 
 
-# Construction and validation -------------------------------------------------------------
+def test_tolerance_keyword():
+    camera = random_camera(np.random.default_rng(43), 'rational_polynomial')
+    uv = [[camera.cx + 250.0, camera.cy - 200.0]]
+    exact, converged = cam.backproject_pixels(camera, uv)
+    assert converged.all()
+    # A loose tolerance stops after the first Newton step, which is not yet the root.
+    loose, converged = cam.backproject_pixels(camera, uv, tolerance=1.0, max_iterations=1)
+    assert converged.all()
+    assert 1e-9 < np.abs(loose - exact).max() < 1e-1
+    message = cam.unconverged_message([False], tolerance=0.5, max_iterations=3)
+    assert '(3 iterations, tolerance 0.5)' in message
 
 
-def test_camera_info_roi_and_binning():
-    k = [600.0, 0.0, 320.0, 0.0, 610.0, 240.0, 0.0, 0.0, 1.0]
-    p = [500.0, 0.0, 330.0, -60.0, 0.0, 505.0, 250.0, 4.0, 0.0, 0.0, 1.0, 0.0]
-    camera = cam.camera_from_camera_info_fields(
-        k, [0.1, -0.05, 0.001, 0.002, 0.0], [0.0] * 9, p, 'plumb_bob', WIDTH, HEIGHT,
-        binning_x=2, binning_y=4, roi=(100, 40, 200, 300, False))
-    # cx = (320 - 100) / 2, cy = (240 - 40) / 4; size = ROI size / binning.
-    np.testing.assert_allclose(camera.K, [[300.0, 0.0, 110.0], [0.0, 152.5, 50.0],
-                                          [0.0, 0.0, 1.0]])
-    np.testing.assert_allclose(camera.P, [[250.0, 0.0, 115.0, -30.0], [0.0, 126.25, 52.5, 1.0],
-                                          [0.0, 0.0, 1.0, 0.0]])
-    assert (camera.width, camera.height) == (150, 50)
-    np.testing.assert_array_equal(camera.R, np.eye(3))
-    np.testing.assert_array_equal(camera.D, [0.1, -0.05, 0.001, 0.002, 0.0])
-
-
-def test_camera_info_defaults():
-    k = [600.0, 0.0, 320.0, 0.0, 610.0, 240.0, 0.0, 0.0, 1.0]
-    camera = cam.camera_from_camera_info_fields(k, [], [0.0] * 9, [0.0] * 12, 'plumb_bob',
-                                                WIDTH, HEIGHT, roi=(0, 0, 0, 0, False))
-    # Binning 0 means 1, an all-zero ROI the full image, all-zero P means [K | 0].
-    np.testing.assert_array_equal(camera.K, np.reshape(k, (3, 3)))
-    np.testing.assert_array_equal(camera.P, np.hstack([camera.K, np.zeros((3, 1))]))
-    np.testing.assert_array_equal(camera.D, np.zeros(5))
-    assert (camera.width, camera.height) == (WIDTH, HEIGHT)
-    uncalibrated = cam.camera_from_camera_info_fields(k, [], [0.0] * 9, [0.0] * 12, '',
-                                                      WIDTH, HEIGHT)
-    assert uncalibrated.distortion_model == 'none' and uncalibrated.D.shape == (0,)
-
-
-@pytest.mark.parametrize('roi, binning, match', [
-    ((600, 0, 100, 100, False), (0, 0), 'roi'),
-    ((0, 0, 480, 0, False), (0, 0), 'roi'),
-    ((-1, 0, 10, 10, False), (0, 0), 'roi'),
-    ((0, 0, 0, 0), (-2, 0), 'binning_x'),
-    ((0, 0, 0, 0), (0, 1000), 'binning_y'),
+@pytest.mark.parametrize('kwargs, field', [
+    ({'tolerance': 0.0}, 'tolerance'),
+    ({'tolerance': -1e-12}, 'tolerance'),
+    ({'tolerance': float('nan')}, 'tolerance'),
+    ({'tolerance': 'tight'}, 'tolerance'),
+    ({'max_iterations': 0}, 'max_iterations'),
+    ({'max_iterations': 2.5}, 'max_iterations'),
+    ({'max_iterations': True}, 'max_iterations'),
+    ({'max_iterations': None}, 'max_iterations'),
 ])
-def test_camera_info_bad_roi_or_binning(roi, binning, match):
-    k = [600.0, 0.0, 320.0, 0.0, 610.0, 240.0, 0.0, 0.0, 1.0]
-    with pytest.raises(ValueError, match=match):
-        cam.camera_from_camera_info_fields(k, [], [0.0] * 9, [0.0] * 12, 'plumb_bob', WIDTH,
-                                           HEIGHT, binning_x=binning[0], binning_y=binning[1],
-                                           roi=roi)
+def test_newton_keywords_are_validated(kwargs, field):
+    # Checked on every call, also when the camera has no distortion to invert.
+    for model in ('none', 'plumb_bob'):
+        camera = random_camera(np.random.default_rng(44), model)
+        with pytest.raises(InputError, match=f'^{field} must be a positive') as err:
+            cam.backproject_pixels(camera, [[10.0, 20.0]], **kwargs)
+        assert err.value.field == field
 
 
-def test_empty_d_means_zeros():
-    for model, count in (('plumb_bob', 5), ('rational_polynomial', 8), ('equidistant', 4)):
-        camera = cam.camera_from_intrinsics(500, 500, 320, 240, WIDTH, HEIGHT,
-                                            distortion_model=model)
-        np.testing.assert_array_equal(camera.D, np.zeros(count))
-    plain = cam.camera_from_intrinsics(500, 500, 320, 240, WIDTH, HEIGHT)
-    assert not plain.has_distortion
-    # Zero equidistant coefficients are still a fisheye (theta_d = atan(r)), as in OpenCV.
-    fisheye = cam.camera_from_intrinsics(500, 500, 320, 240, WIDTH, HEIGHT,
-                                         distortion_model='equidistant')
-    point = np.array([[0.5, 0.2, 1.0]])
-    uv, _, _, _ = cam.project_points(fisheye, point)
-    np.testing.assert_allclose(uv, opencv_project(fisheye, point, np.eye(4)), atol=1e-10)
-    assert abs(uv[0, 0] - 570.0) > 1.0
+# Validation and inputs ------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize('kwargs, match', [
-    ({'fx': 0.0}, 'fx'),
-    ({'fx': float('nan')}, 'fx'),
-    ({'fy': -1.0}, 'fy'),
-    ({'cx': float('inf')}, 'cx'),
-    ({'width': 0}, 'width'),
-    ({'height': -480}, 'height'),
-    ({'width': 640.5}, 'width'),
-    ({'distortion_model': 'fisheye'}, 'distortion_model'),
-    ({'d': [0.1, 0.0, 0.0, 0.0]}, r'D: .*5 coefficients'),
-    ({'distortion_model': 'rational_polynomial', 'd': [0.1] * 5}, r'D: .*8 coefficients'),
-    ({'distortion_model': 'equidistant', 'd': [0.1] * 5}, r'D: .*4 coefficients'),
-    ({'distortion_model': 'none', 'd': [0.1, 0, 0, 0, 0]}, 'D'),
-    ({'d': [0.1, float('nan'), 0, 0, 0]}, 'D is not finite'),
+@pytest.mark.parametrize('kwargs, field, index, match', [
+    ({'depth': [1.0, float('nan')]}, 'depth', 1, '^item 1: depth is not finite'),
+    ({'depth': [1.0, -2.0]}, 'depth', 1, '^item 1: depth must be positive'),
+    ({'depth': [1.0, 0.0]}, 'depth', 1, '^item 1: depth must be positive'),
+    ({'depth': [1.0, 2.0, 3.0]}, 'depth', None, '^depth: expected one value or 2'),
+    ({'depth': 1.0, 'depth_type': 'euclidean'}, 'depth_type', None, '^depth_type must be'),
+    ({'T_world_camera': np.diag([1.0, 1.0, -1.0, 1.0])}, 'T_world_camera', None,
+     '^T_world_camera rotation block is a reflection, not a rotation'),
+    ({'T_world_camera': np.ones((2, 2))}, 'T_world_camera', None, '^T_world_camera: expected'),
 ])
-def test_intrinsics_validation(kwargs, match):
-    args = {'fx': 500.0, 'fy': 500.0, 'cx': 320.0, 'cy': 240.0, 'width': WIDTH,
-            'height': HEIGHT}
-    args.update(kwargs)
-    with pytest.raises(ValueError, match=match):
-        cam.camera_from_intrinsics(**args)
-
-
-@pytest.mark.parametrize('fields, match', [
-    ({'K': np.zeros((3, 3))}, 'uncalibrated'),
-    ({'K': [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 0]]}, '^K: expected'),
-    ({'K': [[1.0, 0, 0], [1.0, 1.0, 0], [0, 0, 1]]}, '^K: expected'),
-    ({'K': [[-1.0, 0, 0], [0, 1.0, 0], [0, 0, 1]]}, '^K: fx'),
-    ({'K': np.eye(4)}, '^K: expected shape'),
-    ({'R': np.diag([1.0, 1.0, -1.0])}, '^R is not a rotation'),
-    ({'R': 2.0 * np.eye(3)}, '^R is not a rotation'),
-    ({'P': [[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 1.0]]}, '^P: expected'),
-    ({'P': [[0.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0]]}, "^P: fx'"),
-])
-def test_camera_model_validation(fields, match):
-    args = {'K': np.diag([500.0, 500.0, 1.0]), 'width': WIDTH, 'height': HEIGHT}
-    args.update(fields)
-    with pytest.raises(ValueError, match=match):
-        cam.CameraModel(**args)
-
-
-def test_camera_model_normalizes_and_is_immutable():
-    k_matrix = np.array([[500.0, 0.0, 320.0], [0.0, 500.0, 240.0], [0.0, 0.0, 1.0]])
-    camera = cam.CameraModel(K=k_matrix.ravel(), width=640.0, height=480, R=np.zeros(9),
-                             P=np.zeros((3, 4)))
-    np.testing.assert_array_equal(camera.R, np.eye(3))
-    np.testing.assert_array_equal(camera.P[:, :3], k_matrix)
-    assert camera.width == 640 and isinstance(camera.width, int)
-    assert camera.distortion_model == 'none'
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        camera.width = 10
-    with pytest.raises(ValueError):
-        camera.K[0, 0] = 1.0
-    same = cam.camera_from_intrinsics(500, 500, 320, 240, 640, 480, distortion_model='')
-    assert same == camera and hash(same) == hash(camera)
-    assert same != dataclasses.replace(camera, width=641)
-
-
-@pytest.mark.parametrize('kwargs, match', [
-    ({'depth': [1.0, float('nan')]}, 'item 1: depth is not finite'),
-    ({'depth': [1.0, -2.0]}, 'item 1: depth must be positive'),
-    ({'depth': [1.0, 0.0]}, 'item 1: depth must be positive'),
-    ({'depth': [1.0, 2.0, 3.0]}, 'depth: expected one value or 2'),
-    ({'depth': 1.0, 'depth_type': 'euclidean'}, 'depth_type'),
-    ({'T_world_camera': np.diag([1.0, 1.0, -1.0, 1.0])}, 'T_world_camera is not a rotation'),
-    ({'T_world_camera': np.ones((2, 2))}, 'T_world_camera: expected'),
-])
-def test_backproject_validation(kwargs, match):
+def test_backproject_validation(kwargs, field, index, match):
     camera = random_camera(np.random.default_rng(51), 'plumb_bob')
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InputError, match=match) as err:
         cam.backproject_pixels(camera, [[10.0, 20.0], [30.0, 40.0]], **kwargs)
+    assert (err.value.field, err.value.index) == (field, index)
 
 
 def test_project_validation():
     camera = random_camera(np.random.default_rng(52), 'plumb_bob')
-    with pytest.raises(ValueError, match='item 2: points is not finite'):
+    with pytest.raises(InputError, match='^item 2: points is not finite') as err:
         cam.project_points(camera, [[0, 0, 1], [0, 0, 2], [0, np.nan, 3]])
-    with pytest.raises(ValueError, match=r'points: expected shape \(3,\)'):
+    assert (err.value.field, err.value.index) == ('points', 2)
+    with pytest.raises(InputError, match=r'^points: expected shape \(3,\)'):
         cam.project_points(camera, [[0, 0], [1, 1]])
-    with pytest.raises(ValueError, match='uv: expected'):
+    with pytest.raises(InputError, match='^uv: expected'):
         cam.backproject_pixels(camera, [1.0, 2.0, 3.0])
+    with pytest.raises(InputError, match='^item 1: uv is not finite') as err:
+        cam.backproject_pixels(camera, [[1.0, 2.0], [np.inf, 3.0]])
+    assert (err.value.field, err.value.index) == ('uv', 1)
     bad_bottom = np.eye(4)
     bad_bottom[3, 0] = 1.0
-    with pytest.raises(ValueError, match='T_camera_world: bottom row'):
+    with pytest.raises(InputError, match=r'^T_camera_world bottom row must be \[0, 0, 0, 1\]'):
         cam.project_points(camera, [0, 0, 1], bad_bottom)
     with pytest.raises(TypeError, match='CameraModel'):
         cam.project_points(camera.K, [0, 0, 1])
-
-
-# Extrinsics ------------------------------------------------------------------------------
-
-
-def test_extrinsics_helpers():
-    rng = np.random.default_rng(61)
-    T_world_camera = random_pose(rng)
-    T_camera_world = cam.extrinsics_from_camera_pose(T_world_camera)
-    np.testing.assert_allclose(T_camera_world @ T_world_camera, np.eye(4), atol=1e-12)
-    np.testing.assert_allclose(cam.camera_pose_from_extrinsics(T_camera_world), T_world_camera,
-                               atol=1e-12)
-    rotation, translation = cam.rotation_translation_from_extrinsics(T_camera_world)
-    np.testing.assert_array_equal(cam.extrinsics_from_rotation_translation(rotation,
-                                                                           translation),
-                                  T_camera_world)
-    # The camera centre maps to the camera origin.
-    centre = T_world_camera[:3, 3]
-    np.testing.assert_allclose(rotation @ centre + translation, 0.0, atol=1e-12)
-    # (R, t) pairs and 3 x 4 matrices give the same projection as the 4 x 4 matrix.
-    camera = random_camera(rng, 'plumb_bob')
-    points = random_camera_points(rng, 20) @ T_world_camera[:3, :3].T + centre
-    uv = cam.project_points(camera, points, T_camera_world)[0]
-    np.testing.assert_array_equal(cam.project_points(camera, points,
-                                                     (rotation, translation))[0], uv)
-    np.testing.assert_array_equal(cam.project_points(camera, points,
-                                                     T_camera_world[:3])[0], uv)
-
-
-def test_optical_frame_quaternion_hand_value():
-    # The usual camera_link -> camera_optical_frame rotation, rpy (-pi/2, 0, -pi/2):
-    # q_xyzw = (-0.5, 0.5, -0.5, 0.5); optical z is body x, optical x is body -y.
-    T_body_optical = cam.camera_pose_from_translation_quat([0.1, 0.0, 0.2],
-                                                           [-0.5, 0.5, -0.5, 0.5])
-    np.testing.assert_allclose(T_body_optical[:3, :3], cam.R_BODY_OPTICAL, atol=1e-15)
-    np.testing.assert_array_equal(T_body_optical[:3, 3], [0.1, 0.0, 0.2])
-    # Not normalized on input: scaled quaternions give the same rotation.
-    scaled = cam.camera_pose_from_translation_quat([0, 0, 0], [-1.0, 1.0, -1.0, 1.0])
-    np.testing.assert_allclose(scaled[:3, :3], cam.R_BODY_OPTICAL, atol=1e-15)
-    with pytest.raises(ValueError, match='q_xyzw'):
-        cam.camera_pose_from_translation_quat([0, 0, 0], [0, 0, 0, 0])
-    # A point 2 m ahead of a camera_link at the origin lands on the principal point.
-    camera = cam.camera_from_intrinsics(500, 500, 320, 240, WIDTH, HEIGHT)
-    uv, depth, _, _ = cam.project_points(camera, [2.1, 0.0, 0.2],
-                                         cam.extrinsics_from_camera_pose(T_body_optical))
-    np.testing.assert_allclose(uv, [320.0, 240.0], atol=1e-12)
-    assert depth == pytest.approx(2.0)
-
-
-# Inputs are never modified -----------------------------------------------------------------
 
 
 def test_inputs_unchanged():
