@@ -83,7 +83,7 @@ def camera_from_parameters(values):
         raise err.renamed(_PARAMETER_OF_FIELD.get(err.field, err.field)) from None
 
 
-def pose_error(err):
+def _pose_error(err):
     """Return a core InputError about a camera pose as one about ``camera_pose``."""
     part = err.renamed(_POSE_PART_OF_FIELD.get(err.field, err.field))
     return InputError('camera_pose', f': {part}')
@@ -97,7 +97,7 @@ def camera_pose_from_parameter(value):
     try:
         return core.camera_pose_from_translation_quat(value[:3], value[3:])
     except InputError as err:
-        raise pose_error(err) from None
+        raise _pose_error(err) from None
 
 
 class Settings:
@@ -202,7 +202,7 @@ class CameraProjector(rclpy.node.Node):
         try:
             return matrix_from_pose_msg(request.camera_pose)
         except InputError as err:
-            raise pose_error(err) from None
+            raise _pose_error(err) from None
 
     def _project(self, request, response):
         camera = self._camera_for(request)

@@ -66,6 +66,16 @@ def random_pose(rng):
     return cam.extrinsics_from_rotation_translation(rotation, rng.uniform(-5.0, 5.0, 3))
 
 
+def random_scene(rng, model, count, spread=0.5):
+    """Return a random camera, T_world_camera, T_camera_world and its points (camera, world)."""
+    camera = random_camera(rng, model)
+    T_world_camera = random_pose(rng)
+    points_camera = random_camera_points(rng, count, spread=spread)
+    points_world = points_camera @ T_world_camera[:3, :3].T + T_world_camera[:3, 3]
+    return (camera, T_world_camera, cam.extrinsics_from_camera_pose(T_world_camera),
+            points_camera, points_world)
+
+
 def skew_free(camera):
     """Return K without skew, as OpenCV's projectPoints/undistortPoints use it."""
     k_matrix = camera.K.copy()

@@ -19,7 +19,8 @@ import math
 import warnings
 
 from camera_samples import (CRITERIA, HEIGHT, MODELS, opencv_project, opencv_undistort,
-                            random_camera, random_camera_points, random_pose, WIDTH)
+                            random_camera, random_camera_points, random_pose, random_scene,
+                            WIDTH)
 import cv2
 import numpy as np
 from pose_tools.core import camera as cam
@@ -61,11 +62,8 @@ def test_plumb_bob_hand_value():
 def test_project_matches_opencv(model):
     rng = np.random.default_rng(11)
     for _ in range(20):
-        camera = random_camera(rng, model)
-        T_world_camera = random_pose(rng)
-        T_camera_world = cam.extrinsics_from_camera_pose(T_world_camera)
-        points_camera = random_camera_points(rng, 200, spread=0.7)
-        points_world = points_camera @ T_world_camera[:3, :3].T + T_world_camera[:3, 3]
+        camera, _, T_camera_world, points_camera, points_world = random_scene(
+            rng, model, 200, spread=0.7)
         uv, depth, in_front, _ = cam.project_points(camera, points_world, T_camera_world)
         np.testing.assert_allclose(uv, opencv_project(camera, points_world, T_camera_world),
                                    rtol=0, atol=1e-9)
@@ -107,11 +105,8 @@ def test_rectified_projection_matches_opencv_undistort_with_r_and_p():
 def test_round_trip_world_frame(model):
     rng = np.random.default_rng(21)
     for _ in range(10):
-        camera = random_camera(rng, model)
-        T_world_camera = random_pose(rng)
-        T_camera_world = cam.extrinsics_from_camera_pose(T_world_camera)
-        points_camera = random_camera_points(rng, 300)
-        points_world = points_camera @ T_world_camera[:3, :3].T + T_world_camera[:3, 3]
+        camera, T_world_camera, T_camera_world, points_camera, points_world = random_scene(
+            rng, model, 300)
         uv, depth, _, _ = cam.project_points(camera, points_world, T_camera_world)
         back, converged = cam.backproject_pixels(camera, uv, depth,
                                                  T_world_camera=T_world_camera)

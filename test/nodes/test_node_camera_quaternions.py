@@ -21,18 +21,15 @@ rejects zero and non-finite ones, naming camera_pose.
 """
 
 import math
-import pathlib
 import re
 
+from camera_node import call, camera_projector, CAMERA_YAML, set_parameters
 from geometry_msgs.msg import Point, Pose, Quaternion
 import numpy as np
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
-from ros_harness import Client, NodeProcess
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 POSITION = [2.0, 0.0, 0.5]
 Q_XYZW = [-0.5, -0.5, 0.5, 0.5]  # config/camera.yaml: the optical frame looks along -x
 T_WORLD_CAMERA = np.array([[0.0, 0.0, -1.0, 2.0], [1.0, 0.0, 0.0, 0.0],
@@ -45,37 +42,17 @@ POINTS = [[1.0, 0.0, 0.5], [0.5, 0.3, 0.8], [-0.2, -0.4, 0.1]]
 def ros(domain_id, tmp_path_factory):
     # Start up with a tiny quaternion: the parameter is read through the core at start-up too.
     params = tmp_path_factory.mktemp('camera') / 'tiny_quaternion.yaml'
-    text = (ROOT / 'config' / 'camera.yaml').read_text()
     tiny = ', '.join(repr(q * 1e-170) for q in Q_XYZW)
     params.write_text(re.sub(r'camera_pose: \[.*\]', f'camera_pose: [2.0, 0.0, 0.5, {tiny}]',
-                             text))
-    node = NodeProcess('camera_projector', domain_id, ros_args=['--params-file', str(params)])
-    client = Client(domain_id)
-    try:
-        for srv_type, name in ((ProjectPoints, 'project_points'),
-                               (BackprojectPixels, 'backproject_pixels'),
-                               (GetCameraModel, 'get_camera_model'),
-                               (SetParameters, 'camera_projector/set_parameters')):
-            client.wait_for_service(srv_type, node.name(name))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
-
-
-def call(ros, srv_type, name, **fields):
-    node, client = ros
-    return client.call(srv_type, node.name(name), srv_type.Request(**fields))
+                             CAMERA_YAML.read_text()))
+    with camera_projector(domain_id, params) as node_and_client:
+        yield node_and_client
 
 
 def set_camera_pose(ros, values):
-    node, client = ros
-    parameter = Parameter(name='camera_pose', value=ParameterValue(
-        type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(v) for v in values]))
-    result = client.call(SetParameters, node.name('camera_projector/set_parameters'),
-                         SetParameters.Request(parameters=[parameter]))
-    return result.results[0]
+    result, = set_parameters(ros, Parameter(name='camera_pose', value=ParameterValue(
+        type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(v) for v in values])))
+    return result
 
 
 def world_to_camera(ros):

@@ -412,31 +412,24 @@ def focal_length_mm_from_pixels(f_px, pixel_pitch_mm):
         Focal length(s) in mm.
 
     """
-    f_px = _positive_array(f_px, 'f_px')
-    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
-    return _scalar_or_array(f_px * pitch)
+    return _with_pitch(f_px, 'f_px', pixel_pitch_mm, np.multiply)
 
 
 def focal_length_pixels_from_mm(f_mm, pixel_pitch_mm):
     """
     Convert a focal length from millimetres to pixels: ``f_px = f_mm / pixel_pitch_mm``.
 
-    Parameters
-    ----------
-    f_mm : float or array-like
-        Focal length(s) in mm (> 0).
-    pixel_pitch_mm : float or array-like
-        Physical pixel size on the sensor in mm (> 0), broadcast against f_mm.
-
-    Returns
-    -------
-    f_px : float or ndarray
-        Focal length(s) in pixels.
-
+    The inverse of ``focal_length_mm_from_pixels``: f_mm (> 0) and the pixel pitch in mm
+    (> 0) broadcast against each other, and a float comes back for scalar inputs, else an
+    ndarray. InputError names ``f_mm`` or ``pixel_pitch_mm``.
     """
-    f_mm = _positive_array(f_mm, 'f_mm')
-    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
-    return _scalar_or_array(f_mm / pitch)
+    return _with_pitch(f_mm, 'f_mm', pixel_pitch_mm, np.divide)
+
+
+def _with_pitch(value, name, pixel_pitch_mm, operation):
+    """Return operation(value, pixel_pitch_mm) of checked positive inputs (float for 0-d)."""
+    value = _positive_array(value, name)
+    return _scalar_or_array(operation(value, _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')))
 
 
 def _positive_array(value, name):
@@ -495,7 +488,7 @@ def field_of_view_from_mm(f_mm, sensor_mm):
     """
     Compute the field of view from a focal length and sensor size in mm (centred lens).
 
-    ``fov = 2 atan(sensor_mm / (2 f_mm))`` (ERRATA 3.1: the sensor size in mm, not pixels).
+    ``fov = 2 atan(sensor_mm / (2 f_mm))``, with the sensor size in mm (not in pixels).
 
     Parameters
     ----------
@@ -543,18 +536,9 @@ def ifov_approximate(camera, rectified=False):
     """
     Compute the mean angle per pixel, ``fov / pixels`` (the notes' approximation).
 
-    Parameters
-    ----------
-    camera : CameraModel
-        The camera.
-    rectified : bool, optional
-        Use P instead of K.
-
-    Returns
-    -------
-    ifov_x, ifov_y : float
-        ``fov_x / width`` and ``fov_y / height`` in radians.
-
+    Returns ``(fov_x / width, fov_y / height)`` in radians, with ``field_of_view(camera,
+    rectified)``; the arguments are those of ``ifov``, which gives the exact angle of the
+    pixel at the principal point.
     """
     fov_x, fov_y = field_of_view(camera, rectified)
     return fov_x / camera.width, fov_y / camera.height
