@@ -46,6 +46,7 @@ from . import _arrays as ar
 from ._arrays import as_batch, first_bad, format_values, unbatch
 from .rotations import _kernels as rb
 from .rotations.matrices import _nearest_rotation_batch
+from .rotations.quaternions import matrix_from_quaternion
 
 __all__ = [
     'transform_from', 'transform_from_quaternion', 'rotation_translation_from_transform',
@@ -200,13 +201,15 @@ def transform_from_quaternion(q_xyzw, t):
         lengths differ.
 
     """
-    unit, vector = rb.unit_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
-    if unit is not None and vector is not None:
-        return _transform_floats(rb.quaternion_matrix_entries(unit), vector)
-    q, single_q = rb.quaternion_cm(q_xyzw, 'q_xyzw')
+    m, vector = rb.matrix_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
+    if m is not None and vector is not None:
+        return _transform_floats(m, vector)
+    R = matrix_from_quaternion(q_xyzw)  # the one quaternion -> matrix path, rescaling included
+    single_q = R.ndim == 2
     translations, single_t = as_batch(t, 't', (3,))
-    ar.common_count((q.shape[1], 'q_xyzw'), (translations.shape[0], 't'))
-    return unbatch(_assemble(rb.matrix_from_unit(q), ar.cm(translations)), single_q and single_t)
+    R = R.reshape(-1, 3, 3)
+    ar.common_count((R.shape[0], 'q_xyzw'), (translations.shape[0], 't'))
+    return unbatch(_assemble(ar.cm(R), ar.cm(translations)), single_q and single_t)
 
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):

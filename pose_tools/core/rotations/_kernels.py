@@ -211,6 +211,23 @@ def quaternion_matrix_entries(q):
     return matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w))
 
 
+def matrix_floats(values):
+    """
+    Return the 9 matrix entries of one quaternion given as 4 floats, or None.
+
+    The float path of ``matrix_from_quaternion``: None when values are no 4 floats or the
+    squared norm needs rescaling (tiny, huge, zero, not finite), which the batch path decides.
+    """
+    values = ar.floats4(values)
+    if values is None:
+        return None
+    x, y, z, w = values
+    n = x * x + y * y + z * z + w * w  # squared_norm, inlined
+    if SAFE_LOW < n < SAFE_HIGH:
+        return matrix_entries(x, y, z, w, 2.0 / n)
+    return None
+
+
 def matrix_from_unit(q):
     """Return the (9, N) matrices of nonzero (4, N) xyzw quaternions."""
     return np.stack(quaternion_matrix_entries(q))

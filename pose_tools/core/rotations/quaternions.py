@@ -299,14 +299,11 @@ def matrix_from_quaternion(q_xyzw):
         If a quaternion is zero or not finite, or the shape is wrong.
 
     """
-    values = _floats4(q_xyzw)
-    if values is not None:
-        x, y, z, w = values
-        n = x * x + y * y + z * z + w * w  # rb.squared_norm, inlined
-        if _SAFE_LOW < n < _SAFE_HIGH:
-            R = _empty((3, 3))
-            _pack9(R, 0, *_matrix_entries(x, y, z, w, 2.0 / n))
-            return R
+    m = rb.matrix_floats(q_xyzw)
+    if m is not None:
+        R = _empty((3, 3))
+        _pack9(R, 0, *m)
+        return R
     small = _small_batch(q_xyzw, (4,))
     if small is not None:
         out = _empty((small.shape[0], 3, 3))
