@@ -21,6 +21,7 @@ bug in pose_tools cannot hide in its own test data.
 
 import itertools
 import math
+import warnings
 
 from hypothesis import settings
 from hypothesis import strategies as st
@@ -102,6 +103,29 @@ def sample_matrices():
     return sample_rotations().as_matrix()
 
 
+def scipy_euler(R, scipy_seq):
+    """Return scipy's Euler angles, without its gimbal-lock warning."""
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', UserWarning)
+        return Rotation.from_matrix(R).as_euler(scipy_seq)
+
+
+def array_inputs():
+    """Return 5-item float64 batches (q, R, noisy, angles, vectors, scalars) with edge cases."""
+    generator = rng()
+    q = generator.normal(size=(5, 4)) * 3.0
+    q[:, 3] = -np.abs(q[:, 3])  # negative w: canonicalization would flip these in place
+    q[2, 3] = 0.0
+    R = Rotation.from_quat(q).as_matrix()
+    noisy = R + 1e-4
+    angles = generator.uniform(-3, 3, size=(5, 3))
+    angles[1, 1] = math.pi / 2
+    vectors = generator.normal(size=(5, 3)) * 2.0
+    scalars = generator.uniform(-3, 3, size=5)
+    return {'q': q, 'R': R, 'noisy': noisy, 'angles': angles, 'vectors': vectors,
+            'scalars': scalars}
+
+
 # ------------------------------------------------------------------ hypothesis strategies
 
 ADVERSARIAL_ANGLES = (0.0, 1e-12, -1e-12, 1e-8, -1e-8, math.pi, -math.pi, math.pi / 2,
@@ -177,6 +201,20 @@ def assert_matrix_equal(R1, R2, atol=1e-12):
     """Assert element-wise equality of matrices within an absolute tolerance."""
     np.testing.assert_allclose(np.asarray(R1, dtype=float), np.asarray(R2, dtype=float),
                                rtol=0, atol=atol)
+
+
+def assert_input_unchanged_and_not_aliased(func, args):
+    """Assert that func(*args) leaves its array arguments as they were and shares no memory."""
+    copies = [arg.copy() if isinstance(arg, np.ndarray) else arg for arg in args]
+    result = func(*args)
+    for arg, copy in zip(args, copies):
+        if isinstance(arg, np.ndarray):
+            np.testing.assert_array_equal(arg, copy)
+    outputs = result if isinstance(result, tuple) else (result,)
+    for out in outputs:
+        for arg in args:
+            if isinstance(out, np.ndarray) and isinstance(arg, np.ndarray):
+                assert not np.shares_memory(out, arg)
 
 
 def wrapped_difference(a, b):

@@ -22,8 +22,8 @@ import numpy as np
 from pose_tools.core import transforms as tf
 import pytest
 from rotation_samples import (
-    assert_matrix_equal, assert_quat_equal, assert_so3, batches, floats, QUATERNION_BATCHES,
-    rng, sample_rotations, SETTINGS,
+    assert_input_unchanged_and_not_aliased, assert_matrix_equal, assert_quat_equal, assert_so3,
+    batches, floats, QUATERNION_BATCHES, rng, sample_rotations, SETTINGS,
 )
 from scipy.spatial.transform import Rotation
 
@@ -327,13 +327,7 @@ def _array_calls():
 @pytest.mark.parametrize('func, args', _array_calls(),
                          ids=[func.__name__ for func, _ in _array_calls()])
 def test_input_unchanged_and_not_aliased(func, args):
-    copies = [arg.copy() for arg in args]
-    result = func(*args)
-    for arg, copy in zip(args, copies):
-        np.testing.assert_array_equal(arg, copy)
-    for out in (result if isinstance(result, tuple) else (result,)):
-        for arg in args:
-            assert not np.shares_memory(out, arg)
+    assert_input_unchanged_and_not_aliased(func, args)
 
 
 def test_empty_batches():
@@ -342,65 +336,3 @@ def test_empty_batches():
     assert tf.apply_transform(empty, np.zeros((0, 3))).shape == (0, 3)
     assert tf.transform_from(np.zeros((0, 3, 3)), np.zeros((0, 3))).shape == (0, 4, 4)
     assert tf.quaternion_translation_from_transform(empty)[0].shape == (0, 4)
-
-
-# -- single-item float paths ---------------------------------------------------------------
-
-def test_single_transforms_equal_their_batch_rows():
-    """One float64 transform (or R, q, t, point) gives its batch row bit for bit."""
-    generator = rng()
-    q = generator.normal(size=(30, 4))
-    q[:3, 3] = 0.0  # 180 degrees
-    R = Rotation.from_quat(q).as_matrix()
-    t = generator.normal(size=(30, 3)) * [1.0, 1e3, 1e-3]
-    points = generator.normal(size=(30, 3))
-    T = tf.transform_from(R, t)
-    calls = [(lambda i: tf.transform_from(R[i], t[i]), lambda: tf.transform_from(R, t)),
-             (lambda i: tf.transform_from_quaternion(q[i], t[i]),
-              lambda: tf.transform_from_quaternion(q, t)),
-             (lambda i: tf.invert_transform(T[i]), lambda: tf.invert_transform(T)),
-             (lambda i: tf.apply_transform(T[i], points[i]),
-              lambda: tf.apply_transform(T, points)),
-             (lambda i: tf.rotation_translation_from_transform(T[i]),
-              lambda: tf.rotation_translation_from_transform(T)),
-             (lambda i: tf.quaternion_translation_from_transform(T[i]),
-              lambda: tf.quaternion_translation_from_transform(T)),
-             (lambda i: tf.check_transform(T[i]), lambda: tf.check_transform(T))]
-    for single, batch in calls:
-        whole = batch()
-        for index in range(len(q)):
-            mine = single(index)
-            for part, rows in zip(mine if isinstance(mine, tuple) else (mine,),
-                                  whole if isinstance(whole, tuple) else (whole,)):
-                np.testing.assert_array_equal(part, rows[index])
-                assert part.flags.writeable and not np.shares_memory(part, T)
-
-
-def test_single_transform_errors_are_the_batch_errors():
-    good = tf.transform_from(np.eye(3), [1.0, 2.0, 3.0])
-    bad_bottom, bad_rotation, not_finite = good.copy(), good.copy(), good.copy()
-    bad_bottom[3, 0] = 0.1
-    bad_rotation[0, 0] = -1.0
-    not_finite[1, 3] = np.inf
-    for T, words in ((bad_bottom, 'bottom row'), (bad_rotation, 'reflection'),
-                     (not_finite, 'not finite')):
-        for func in (tf.invert_transform, tf.check_transform,
-                     lambda x: tf.apply_transform(x, [0.0, 0.0, 0.0]),
-                     tf.quaternion_translation_from_transform,
-                     tf.rotation_translation_from_transform):
-            with pytest.raises(ValueError, match=words) as single:
-                func(T)
-            with pytest.raises(ValueError) as batch:
-                func(T[np.newaxis])
-            assert str(single.value) == str(batch.value)
-    with pytest.raises(ValueError, match='points is not finite'):
-        tf.apply_transform(good, [0.0, np.nan, 0.0])
-    with pytest.raises(ValueError, match='t is not finite'):
-        tf.transform_from(np.eye(3), [0.0, np.inf, 0.0])
-    with pytest.raises(ValueError, match='t is not finite'):
-        tf.transform_from_quaternion([0.0, 0.0, 0.0, 1.0], [0.0, np.inf, 0.0])
-    # A transform within the tolerance is accepted as is, like the batch path does.
-    nearly = good.copy()
-    nearly[3, 2] = 5e-7
-    np.testing.assert_array_equal(tf.invert_transform(nearly), tf.invert_transform(
-        nearly[np.newaxis])[0])

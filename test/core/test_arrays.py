@@ -1,0 +1,133 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Tests of the batch machinery (pose_tools.core._arrays) through the rotations.
+
+Batches read by the one input reader: rows independent of their neighbours and
+of block boundaries, empty batches, and errors naming the bad item. That a single
+item equals its batch row is test_single_equals_batch.py.
+"""
+
+import numpy as np
+from pose_tools.core import rotations as rot
+import pytest
+from rotation_samples import (
+    rng,
+)
+
+
+# ------------------------------------------------------------------ batches
+
+def test_a_row_does_not_depend_on_its_neighbours():
+    """Huge and tiny items in a batch leave the bits of the ordinary items unchanged."""
+    from pose_tools.core import transforms
+    from pose_tools.core.rotations import axis_angle
+    generator = rng()
+    q, other = generator.normal(size=(2, 6, 4))
+    q[1] *= 1e200  # rescaled on its own
+    q[3] *= 1e-200
+    v = generator.normal(size=(6, 3))
+    w = v.copy()
+    w[1] *= 1e200
+    w[3] *= 1e-200
+    scales = np.array([1.0, 1e200, 1.0, 1e-200, 1.0, 1.0])
+    noisy = rot.matrix_from_quaternion(other) + 1e-3 * generator.normal(size=(6, 3, 3))
+    calls = [lambda s: rot.quaternion_norm(q[s]), lambda s: rot.quaternion_normalize(q[s]),
+             lambda s: rot.quaternion_inverse(q[s]), lambda s: rot.quaternion_canonical(q[s]),
+             lambda s: rot.rotate_vectors(q[s], v[s]),
+             lambda s: rot.quaternion_angular_distance(q[s], other[s]),
+             lambda s: rot.quaternion_multiply(q[s], other[s]),
+             lambda s: axis_angle.axis_angle_from_quaternion(q[s]),
+             lambda s: axis_angle.quaternion_from_axis_angle(q[s, :3], q[s, 3]),
+             lambda s: transforms.transform_from_quaternion(q[s], v[s]),
+             lambda s: rot.matrix_from_quaternion(q[s]),
+             lambda s: rot.euler_from_quaternion(q[s], 'zxz'),
+             lambda s: axis_angle.rotation_vector_from_quaternion(q[s]),
+             lambda s: axis_angle.quaternion_from_rotation_vector(w[s]),
+             lambda s: rot.quaternion_from_euler(v[s], 'ZYX'),
+             lambda s: rot.nearest_rotation_matrix(scales[s, None, None] * noisy[s])]
+    for call in calls:
+        whole = call(slice(None))
+        for index in (0, 2, 4, 5):
+            alone = call(slice(index, index + 1))
+            for mine, rows in zip(alone if isinstance(alone, tuple) else (alone,),
+                                  whole if isinstance(whole, tuple) else (whole,)):
+                np.testing.assert_array_equal(mine[0], rows[index])
+
+
+def test_batches_do_not_depend_on_block_boundaries():
+    q = rng().normal(size=(20000, 4))
+    for func in (rot.matrix_from_quaternion, lambda x: rot.euler_from_quaternion(x, 'zyz')[1],
+                 rot.rotation_vector_from_quaternion):
+        whole = func(q)
+        np.testing.assert_array_equal(np.concatenate([func(q[:8191]), func(q[8191:])]), whole)
+
+
+def test_empty_batches_give_empty_results():
+    empty_q, empty_R = np.zeros((0, 4)), np.zeros((0, 3, 3))
+    assert rot.matrix_from_quaternion(empty_q).shape == (0, 3, 3)
+    assert rot.quaternion_from_matrix(empty_R).shape == (0, 4)
+    angles, alternative, lock = rot.euler_from_matrix(empty_R, 'xyz')
+    assert angles.shape == alternative.shape == (0, 3) and lock.shape == (0,)
+    assert rot.matrix_from_euler(np.zeros((0, 3)), 'ZYZ').shape == (0, 3, 3)
+    assert rot.rotation_vector_from_matrix(empty_R).shape == (0, 3)
+    assert rot.nearest_rotation_matrix(empty_R).shape == (0, 3, 3)
+    assert rot.is_rotation_matrix(empty_R).shape == (0,)
+    assert rot.quaternion_canonical(empty_q).shape == (0, 4)
+    assert rot.rotate_vectors(empty_q, np.zeros((0, 3))).shape == (0, 3)
+
+
+# ------------------------------------------------------------------ errors
+
+def test_batch_errors_name_the_item():
+    q = np.tile([0.0, 0.0, 0.0, 1.0], (4, 1))
+    q[2] = 0.0
+    with pytest.raises(ValueError, match='^item 2: q_xyzw is zero'):
+        rot.matrix_from_quaternion(q)
+    q[2] = [0.0, np.nan, 0.0, 1.0]
+    with pytest.raises(ValueError, match='^item 2: q_xyzw is not finite'):
+        rot.euler_from_quaternion(q, 'zyz')
+    R = np.stack([np.eye(3)] * 3)
+    R[2, 1, 1] = 1.01
+    with pytest.raises(ValueError, match='^item 2: R is not orthonormal'):
+        rot.euler_from_matrix(R, 'XYZ')
+    axes = np.eye(3)
+    axes[2] = 0.0
+    with pytest.raises(ValueError, match='^item 2: axis is zero'):
+        rot.matrix_from_axis_angle(axes, 0.1)
+    angles = np.zeros((3, 3))
+    angles[2, 0] = np.inf
+    with pytest.raises(ValueError, match='^item 2: angles is not finite'):
+        rot.quaternion_from_euler(angles, 'sxyz')
+
+
+def test_small_batches_raise_the_block_loop_errors():
+    q = rng().normal(size=(5, 4))
+    R = rot.matrix_from_quaternion(q)
+    q[3] = [0.0, float('nan'), 0.0, 1.0]
+    with pytest.raises(ValueError, match='^item 3: q_xyzw is not finite'):
+        rot.matrix_from_quaternion(q)
+    q[3] = 0.0
+    with pytest.raises(ValueError, match='^item 3: q_xyzw is zero'):
+        rot.matrix_from_quaternion(q)
+    R[2, 2] *= -1.0
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R)
+    R[2] = np.eye(3) * 1.001
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R)
+    with pytest.raises(ValueError, match='^item 2: R'):
+        rot.quaternion_from_matrix(R, tolerance=1e-9)
+    assert rot.quaternion_from_matrix(R, tolerance=0.01).shape == (5, 4)
