@@ -110,22 +110,6 @@ def scipy_euler(R, scipy_seq):
         return Rotation.from_matrix(R).as_euler(scipy_seq)
 
 
-def array_inputs():
-    """Return 5-item float64 batches (q, R, noisy, angles, vectors, scalars) with edge cases."""
-    generator = rng()
-    q = generator.normal(size=(5, 4)) * 3.0
-    q[:, 3] = -np.abs(q[:, 3])  # negative w: canonicalization would flip these in place
-    q[2, 3] = 0.0
-    R = Rotation.from_quat(q).as_matrix()
-    noisy = R + 1e-4
-    angles = generator.uniform(-3, 3, size=(5, 3))
-    angles[1, 1] = math.pi / 2
-    vectors = generator.normal(size=(5, 3)) * 2.0
-    scalars = generator.uniform(-3, 3, size=5)
-    return {'q': q, 'R': R, 'noisy': noisy, 'angles': angles, 'vectors': vectors,
-            'scalars': scalars}
-
-
 # ------------------------------------------------------------------ hypothesis strategies
 
 ADVERSARIAL_ANGLES = (0.0, 1e-12, -1e-12, 1e-8, -1e-8, math.pi, -math.pi, math.pi / 2,

@@ -15,17 +15,18 @@
 """
 Tests of the batch machinery (pose_tools.core._arrays) through the rotations.
 
-Batches read by the one input reader: rows independent of their neighbours and
-of block boundaries, empty batches, and errors naming the bad item. That a single
-item equals its batch row is test_single_equals_batch.py.
+Batches read by the one input reader: rows independent of their neighbours and of block
+boundaries, empty batches, errors naming the bad item, inputs never modified or aliased.
+That a single item equals its batch row is test_single_equals_batch.py.
 """
+
+import math
 
 import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
-from rotation_samples import (
-    rng,
-)
+from rotation_samples import assert_input_unchanged_and_not_aliased, rng
+from scipy.spatial.transform import Rotation
 
 
 # ------------------------------------------------------------------ batches
@@ -131,3 +132,48 @@ def test_small_batches_raise_the_block_loop_errors():
     with pytest.raises(ValueError, match='^item 2: R'):
         rot.quaternion_from_matrix(R, tolerance=1e-9)
     assert rot.quaternion_from_matrix(R, tolerance=0.01).shape == (5, 4)
+
+
+# ------------------------------------------------------------------ inputs
+
+def _array_calls():
+    generator = rng()
+    q = generator.normal(size=(5, 4)) * 3.0
+    q[:, 3] = -np.abs(q[:, 3])  # negative w: canonicalization would flip these in place
+    q[2, 3] = 0.0
+    R = Rotation.from_quat(q).as_matrix()
+    noisy = R + 1e-4
+    angles = generator.uniform(-3, 3, size=(5, 3))
+    angles[1, 1] = math.pi / 2
+    vectors = generator.normal(size=(5, 3)) * 2.0
+    scalars = generator.uniform(-3, 3, size=5)
+    return [
+        (rot.matrix_about_x, (scalars,)), (rot.matrix_about_y, (scalars,)),
+        (rot.matrix_about_z, (scalars,)), (rot.is_rotation_matrix, (noisy,)),
+        (rot.check_rotation_matrix, (R,)), (rot.nearest_rotation_matrix, (noisy,)),
+        (rot.quaternion_multiply, (q, q[::-1].copy())), (rot.quaternion_conjugate, (q,)),
+        (rot.quaternion_norm, (q,)), (rot.quaternion_inverse, (q,)),
+        (rot.quaternion_normalize, (q,)), (rot.quaternion_canonical, (q,)),
+        (rot.rotate_vectors, (q, vectors)), (rot.quaternion_angular_distance, (q, q[::-1].copy())),
+        (rot.matrix_angular_distance, (R, R[::-1].copy())), (rot.matrix_from_quaternion, (q,)),
+        (rot.quaternion_from_matrix, (R,)), (rot.matrix_from_euler, (angles, 'xyz', True)),
+        (rot.quaternion_from_euler, (angles, 'ZYZ', True)),
+        (rot.euler_from_matrix, (R, 'xyz', True)), (rot.euler_from_quaternion, (q, 'rzyx')),
+        (rot.quaternion_from_rpy, (scalars, scalars[::-1].copy(), scalars + 1)),
+        (rot.rpy_from_quaternion, (q,)),
+        (rot.matrix_from_axis_angle, (vectors, scalars * 50, True)),
+        (rot.axis_angle_from_matrix, (R, True)),
+        (rot.quaternion_from_axis_angle, (vectors, scalars * 50, True)),
+        (rot.axis_angle_from_quaternion, (q, True)),
+        (rot.matrix_from_rotation_vector, (vectors,)), (rot.rotation_vector_from_matrix, (R,)),
+        (rot.quaternion_from_rotation_vector, (vectors,)),
+        (rot.rotation_vector_from_quaternion, (q,)),
+        (rot.quaternion_wxyz_from_xyzw, (q,)), (rot.quaternion_xyzw_from_wxyz, (q,)),
+    ]
+
+
+@pytest.mark.parametrize('func, args', _array_calls(),
+                         ids=[func.__name__ for func, _ in _array_calls()])
+def test_input_unchanged_and_not_aliased(func, args):
+    """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
+    assert_input_unchanged_and_not_aliased(func, args)

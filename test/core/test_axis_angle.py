@@ -27,9 +27,9 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    array_inputs, assert_input_unchanged_and_not_aliased, assert_matrix_equal,
-    assert_quat_equal, assert_so3, AXIS_BATCHES, DIRECTIONS, HALF_TURN_ROTVECS,
-    NEAR_HALF_TURN_ROTVECS, ROTVEC_BATCHES, SETTINGS, TINY_ANGLES, TINY_ROTVECS,
+    assert_matrix_equal, assert_quat_equal, assert_so3, AXIS_BATCHES, DIRECTIONS,
+    HALF_TURN_ROTVECS, NEAR_HALF_TURN_ROTVECS, ROTVEC_BATCHES, SETTINGS, TINY_ANGLES,
+    TINY_ROTVECS,
 )
 from scipy.spatial.transform import Rotation
 
@@ -192,28 +192,3 @@ def test_huge_rotation_vectors_give_their_rotation():
 def test_invalid_input_raises_value_error(call, pattern):
     with pytest.raises(ValueError, match=pattern):
         call()
-
-
-# ------------------------------------------------------------------ inputs
-
-def _array_calls(q, R, noisy, angles, vectors, scalars):
-    return [
-        (rot.matrix_from_axis_angle, (vectors, scalars * 50, True)),
-        (rot.axis_angle_from_matrix, (R, True)),
-        (rot.quaternion_from_axis_angle, (vectors, scalars * 50, True)),
-        (rot.axis_angle_from_quaternion, (q, True)),
-        (rot.matrix_from_rotation_vector, (vectors,)),
-        (rot.rotation_vector_from_matrix, (R,)),
-        (rot.quaternion_from_rotation_vector, (vectors,)),
-        (rot.rotation_vector_from_quaternion, (q,)),
-    ]
-
-
-ARRAY_CALLS = _array_calls(**array_inputs())
-
-
-@pytest.mark.parametrize('func, args', ARRAY_CALLS,
-                         ids=[func.__name__ for func, _ in ARRAY_CALLS])
-def test_input_unchanged_and_not_aliased(func, args):
-    """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
-    assert_input_unchanged_and_not_aliased(func, args)

@@ -27,10 +27,9 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    array_inputs, assert_input_unchanged_and_not_aliased, assert_matrix_equal,
-    assert_quat_equal, assert_so3, EULER_ANGLE_BATCHES, EULER_GRID, FEW, is_tait_bryan,
-    sample_matrices, scipy_euler, singular_middle_angles, SPELLING_IDS, SPELLINGS,
-    wrapped_difference,
+    assert_matrix_equal, assert_quat_equal, assert_so3, EULER_ANGLE_BATCHES, EULER_GRID, FEW,
+    is_tait_bryan, sample_matrices, scipy_euler, singular_middle_angles, SPELLING_IDS,
+    SPELLINGS, wrapped_difference,
 )
 from scipy.spatial.transform import Rotation
 
@@ -307,26 +306,3 @@ def test_euler_grid_round_trip_all_sequences():
 def test_invalid_input_raises_value_error(call, pattern):
     with pytest.raises(ValueError, match=pattern):
         call()
-
-
-# ------------------------------------------------------------------ inputs
-
-def _array_calls(q, R, noisy, angles, vectors, scalars):
-    return [
-        (rot.matrix_from_euler, (angles, 'xyz', True)),
-        (rot.quaternion_from_euler, (angles, 'ZYZ', True)),
-        (rot.euler_from_matrix, (R, 'xyz', True)),
-        (rot.euler_from_quaternion, (q, 'rzyx')),
-        (rot.quaternion_from_rpy, (scalars, scalars[::-1].copy(), scalars + 1)),
-        (rot.rpy_from_quaternion, (q,)),
-    ]
-
-
-ARRAY_CALLS = _array_calls(**array_inputs())
-
-
-@pytest.mark.parametrize('func, args', ARRAY_CALLS,
-                         ids=[func.__name__ for func, _ in ARRAY_CALLS])
-def test_input_unchanged_and_not_aliased(func, args):
-    """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
-    assert_input_unchanged_and_not_aliased(func, args)

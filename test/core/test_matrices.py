@@ -24,8 +24,7 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    array_inputs, assert_input_unchanged_and_not_aliased, assert_matrix_equal, assert_so3,
-    DIRECTIONS, rng, sample_matrices,
+    assert_matrix_equal, assert_so3, DIRECTIONS, rng, sample_matrices,
 )
 from scipy.spatial.transform import Rotation
 
@@ -171,27 +170,3 @@ def test_nearest_rotation_matrix_of_huge_and_tiny_matrices():
 def test_invalid_input_raises_value_error(call, pattern):
     with pytest.raises(ValueError, match=pattern):
         call()
-
-
-# ------------------------------------------------------------------ inputs
-
-def _array_calls(q, R, noisy, angles, vectors, scalars):
-    return [
-        (rot.matrix_about_x, (scalars,)),
-        (rot.matrix_about_y, (scalars,)),
-        (rot.matrix_about_z, (scalars,)),
-        (rot.is_rotation_matrix, (noisy,)),
-        (rot.check_rotation_matrix, (R,)),
-        (rot.nearest_rotation_matrix, (noisy,)),
-        (rot.matrix_angular_distance, (R, R[::-1].copy())),
-    ]
-
-
-ARRAY_CALLS = _array_calls(**array_inputs())
-
-
-@pytest.mark.parametrize('func, args', ARRAY_CALLS,
-                         ids=[func.__name__ for func, _ in ARRAY_CALLS])
-def test_input_unchanged_and_not_aliased(func, args):
-    """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
-    assert_input_unchanged_and_not_aliased(func, args)

@@ -28,9 +28,8 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    array_inputs, assert_input_unchanged_and_not_aliased, assert_matrix_equal,
-    assert_quat_equal, assert_so3, DIRECTIONS, HALF_TURN_ROTVECS, QUATERNION_BATCHES, rng,
-    sample_rotations, scipy_euler, SETTINGS, TINY_ANGLES,
+    assert_matrix_equal, assert_quat_equal, assert_so3, DIRECTIONS, HALF_TURN_ROTVECS,
+    QUATERNION_BATCHES, rng, sample_rotations, scipy_euler, SETTINGS, TINY_ANGLES,
 )
 from scipy.spatial.transform import Rotation
 
@@ -349,32 +348,3 @@ def test_single_quaternion_edge_inputs():
         rot.quaternion_from_matrix(np.eye(3), tolerance=-1.0)
     np.testing.assert_array_equal(rot.matrix_from_quaternion([0, 0, 1, 1]),
                                   rot.matrix_from_quaternion([0.0, 0.0, 1.0, 1.0]))
-
-
-# ------------------------------------------------------------------ inputs
-
-def _array_calls(q, R, noisy, angles, vectors, scalars):
-    return [
-        (rot.quaternion_multiply, (q, q[::-1].copy())),
-        (rot.quaternion_conjugate, (q,)),
-        (rot.quaternion_norm, (q,)),
-        (rot.quaternion_inverse, (q,)),
-        (rot.quaternion_normalize, (q,)),
-        (rot.quaternion_canonical, (q,)),
-        (rot.rotate_vectors, (q, vectors)),
-        (rot.quaternion_angular_distance, (q, q[::-1].copy())),
-        (rot.matrix_from_quaternion, (q,)),
-        (rot.quaternion_from_matrix, (R,)),
-        (rot.quaternion_wxyz_from_xyzw, (q,)),
-        (rot.quaternion_xyzw_from_wxyz, (q,)),
-    ]
-
-
-ARRAY_CALLS = _array_calls(**array_inputs())
-
-
-@pytest.mark.parametrize('func, args', ARRAY_CALLS,
-                         ids=[func.__name__ for func, _ in ARRAY_CALLS])
-def test_input_unchanged_and_not_aliased(func, args):
-    """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
-    assert_input_unchanged_and_not_aliased(func, args)

@@ -140,67 +140,58 @@ def case(module, name, kinds, batched=None, last_bit=False, **kwargs):
                         id=f'{name}({label}{options})')
 
 
-def pairs(module, name, kinds, **kwargs):
-    """Return the cases of a two-argument function: both batched, the first, the second."""
-    return [case(module, name, kinds, batched, **kwargs) for batched in ((0, 1), (0,), (1,))]
+def cases(module, names, kinds, **kwargs):
+    """Return the cases of each of the space-separated function names, batched in every kind."""
+    return [case(module, name, kinds, **kwargs) for name in names.split()]
+
+
+def pairs(module, names, kinds, **kwargs):
+    """Return the cases of two-argument functions: both batched, the first, the second."""
+    return [case(module, name, kinds, batched, **kwargs)
+            for name in names.split() for batched in ((0, 1), (0,), (1,))]
 
 
 CASES = [
-    case(matrices, 'matrix_about_x', ['angle']),
-    case(matrices, 'matrix_about_y', ['angle']),
-    case(matrices, 'matrix_about_z', ['angle']),
-    case(matrices, 'is_rotation_matrix', ['R']),
+    *cases(matrices, 'matrix_about_x matrix_about_y matrix_about_z', ['angle']),
+    *cases(matrices, 'is_rotation_matrix check_rotation_matrix', ['R']),
     case(matrices, 'is_rotation_matrix', ['R near tolerance']),
-    case(matrices, 'check_rotation_matrix', ['R']),
     case(matrices, 'check_rotation_matrix', ['R near tolerance'], tolerance=1e-5),
     case(matrices, 'nearest_rotation_matrix', ['noisy R']),
     *pairs(matrices, 'matrix_angular_distance', ['R', 'R2']),
-    *pairs(quaternions, 'quaternion_multiply', ['q', 'q2']),
-    case(quaternions, 'quaternion_conjugate', ['q']),
-    case(quaternions, 'quaternion_norm', ['q']),
-    case(quaternions, 'quaternion_inverse', ['q']),
-    case(quaternions, 'quaternion_normalize', ['q']),
-    case(quaternions, 'quaternion_canonical', ['q']),
+    *pairs(quaternions, 'quaternion_multiply quaternion_angular_distance', ['q', 'q2']),
+    *cases(quaternions, 'quaternion_conjugate quaternion_norm quaternion_inverse '
+           'quaternion_normalize quaternion_canonical matrix_from_quaternion '
+           'quaternion_wxyz_from_xyzw quaternion_xyzw_from_wxyz', ['q']),
     case(quaternions, 'rotate_vectors', ['q', 'vector']),
     case(quaternions, 'rotate_vectors', ['q', 'vector'], batched=(0,)),
     # One quaternion and N vectors is a matrix product: its rows may differ from one-by-one
     # calls in the last bit (rotate_vectors says so).
     case(quaternions, 'rotate_vectors', ['q', 'vector'], batched=(1,), last_bit=True),
-    *pairs(quaternions, 'quaternion_angular_distance', ['q', 'q2']),
-    case(quaternions, 'matrix_from_quaternion', ['q']),
     case(quaternions, 'quaternion_from_matrix', ['R']),
     case(quaternions, 'quaternion_from_matrix', ['R near tolerance'], tolerance=1e-5),
-    case(quaternions, 'quaternion_wxyz_from_xyzw', ['q']),
-    case(quaternions, 'quaternion_xyzw_from_wxyz', ['q']),
-    case(euler, 'matrix_from_euler', ['angles'], seq='zyx'),
-    case(euler, 'matrix_from_euler', ['angles'], seq='XZX', degrees=True),
-    case(euler, 'quaternion_from_euler', ['angles'], seq='ZYX'),
-    case(euler, 'quaternion_from_euler', ['angles'], seq='xzx', degrees=True),
-    case(euler, 'euler_from_matrix', ['R'], seq='xyz'),
-    case(euler, 'euler_from_matrix', ['R'], seq='rzxz', degrees=True),
-    case(euler, 'euler_from_quaternion', ['q'], seq='xyz'),
-    case(euler, 'euler_from_quaternion', ['q'], seq='rzyz', degrees=True),
-    case(euler, 'euler_from_quaternion', ['q'], seq='XZY'),
+    *cases(euler, 'matrix_from_euler quaternion_from_euler', ['angles'], seq='ZYX'),
+    *cases(euler, 'matrix_from_euler quaternion_from_euler', ['angles'], seq='xzx',
+           degrees=True),
+    *cases(euler, 'euler_from_matrix', ['R'], seq='xyz'),
+    *cases(euler, 'euler_from_matrix', ['R'], seq='rzxz', degrees=True),
+    *cases(euler, 'euler_from_quaternion', ['q'], seq='XZY'),
+    *cases(euler, 'euler_from_quaternion', ['q'], seq='rzyz', degrees=True),
     case(euler, 'quaternion_from_rpy', ['angle', 'pitch', 'yaw']),
     case(euler, 'quaternion_from_rpy', ['angle', 'pitch', 'yaw'], batched=(1,)),
     case(euler, 'rpy_from_quaternion', ['q']),
-    *pairs(axis_angle, 'quaternion_from_axis_angle', ['axis', 'angle']),
+    *pairs(axis_angle, 'quaternion_from_axis_angle matrix_from_axis_angle', ['axis', 'angle']),
     *pairs(axis_angle, 'matrix_from_axis_angle', ['axis', 'angle'], degrees=True),
-    case(axis_angle, 'axis_angle_from_quaternion', ['q']),
+    *cases(axis_angle, 'axis_angle_from_quaternion rotation_vector_from_quaternion', ['q']),
     case(axis_angle, 'axis_angle_from_quaternion', ['q'], degrees=True),
-    case(axis_angle, 'axis_angle_from_matrix', ['R']),
+    *cases(axis_angle, 'axis_angle_from_matrix rotation_vector_from_matrix', ['R']),
     case(axis_angle, 'axis_angle_from_matrix', ['R'], degrees=True),
-    case(axis_angle, 'quaternion_from_rotation_vector', ['rotvec']),
-    case(axis_angle, 'matrix_from_rotation_vector', ['rotvec']),
-    case(axis_angle, 'rotation_vector_from_quaternion', ['q']),
-    case(axis_angle, 'rotation_vector_from_matrix', ['R']),
+    *cases(axis_angle, 'quaternion_from_rotation_vector matrix_from_rotation_vector',
+           ['rotvec']),
     *pairs(transforms, 'transform_from', ['R', 't']),
     *pairs(transforms, 'transform_from_quaternion', ['q', 't']),
-    case(transforms, 'rotation_translation_from_transform', ['T']),
-    case(transforms, 'quaternion_translation_from_transform', ['T']),
-    case(transforms, 'check_transform', ['T']),
+    *cases(transforms, 'rotation_translation_from_transform '
+           'quaternion_translation_from_transform check_transform invert_transform', ['T']),
     case(transforms, 'orthonormalize_transform', ['noisy T']),
-    case(transforms, 'invert_transform', ['T']),
     *pairs(transforms, 'apply_transform', ['T', 'points']),
 ]
 
