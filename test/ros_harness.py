@@ -18,9 +18,13 @@ Start pose_tools executables as real processes and talk to them from a real rclp
 Nodes are started the way ``ros2 run`` starts them: the package prefix comes from the ament
 index and the executable is ``<prefix>/lib/pose_tools/<name>``. Every process runs with DDS
 discovery confined to localhost, in a ROS domain of its test module and in a namespace of its
-own, so a leftover node can never answer for the node under test.
+own, so a leftover node can never answer for the node under test. ``running`` starts the
+client of a test module beside its nodes and checks, at the end, that every node exited
+cleanly.
 """
 
+import collections
+import contextlib
 import itertools
 import os
 import pathlib
@@ -30,12 +34,46 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
+import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from scipy.spatial.transform import Rotation
 
 _counter = itertools.count()
 DOMAIN_BASE = int(os.environ.get('POSE_TOOLS_TEST_DOMAIN_BASE', '70'))
-LOG_DIR = pathlib.Path(__file__).resolve().parent.parent / 'build' / 'test_logs'
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+LOG_DIR = ROOT / 'build' / 'test_logs'
+UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
+        'wrist_2_joint', 'wrist_3_joint']
+
+
+def params_file(name):
+    """Return the ros arguments that load config/<name> (a parameter file of the package)."""
+    return ['--params-file', str(ROOT / 'config' / name)]
+
+
+def homogeneous(q, p):
+    """Return the 4x4 matrix of geometry_msgs (quaternion, point or vector), through scipy."""
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+    T[:3, 3] = [p.x, p.y, p.z]
+    return T
+
+
+def pose_matrix(pose):
+    """Return the 4x4 matrix of a geometry_msgs Pose."""
+    return homogeneous(pose.orientation, pose.position)
+
+
+def transform_matrix(transform):
+    """Return the 4x4 matrix of a geometry_msgs Transform."""
+    return homogeneous(transform.rotation, transform.translation)
+
+
+def report(capsys, text):
+    """Print a ``reliability: ...`` line, also under ``pytest -q``."""
+    with capsys.disabled():
+        print(f'\nreliability: {text}')
 
 
 def executable_path(name):
@@ -61,27 +99,48 @@ def unique_namespace(prefix='t'):
     return f'/{prefix}_{os.getpid()}_{next(_counter)}'
 
 
-class NodeProcess:
-    """A pose_tools executable running as its own process."""
+class _LoggedProcess:
+    """A process in its own session whose output goes to a file in LOG_DIR."""
 
-    def __init__(self, executable, domain_id, namespace=None, ros_args=(), args=()):
-        self.namespace = namespace or unique_namespace()
+    def __init__(self, command, domain_id, log_name):
         LOG_DIR.mkdir(parents=True, exist_ok=True)
-        self.log_path = LOG_DIR / f'{executable}{self.namespace.replace("/", "_")}.log'
-        command = [str(executable_path(executable)), *args, '--ros-args',
-                   '-r', f'__ns:={self.namespace}', *ros_args]
+        self.log_path = LOG_DIR / log_name
         self._log = open(self.log_path, 'w')
         self.process = subprocess.Popen(command, env=ros_env(domain_id), stdout=self._log,
                                         stderr=subprocess.STDOUT, start_new_session=True)
+
+    def log(self):
+        """Return everything the process printed so far (also once it has ended)."""
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text()
+
+
+class NodeProcess(_LoggedProcess):
+    """A pose_tools executable running as its own process."""
+
+    def __init__(self, executable, domain_id, namespace=None, ros_args=(), args=()):
+        self.executable = executable
+        self.namespace = namespace or unique_namespace()
+        command = [str(executable_path(executable)), *args, '--ros-args',
+                   '-r', f'__ns:={self.namespace}', *ros_args]
+        super().__init__(command, domain_id,
+                         f'{executable}{self.namespace.replace("/", "_")}.log')
 
     def name(self, relative):
         """Return the absolute name of a topic or service of this node."""
         return f'{self.namespace}/{relative}'
 
-    def log(self):
-        """Return everything the process printed so far."""
-        self._log.flush()
-        return self.log_path.read_text()
+    def assert_alive(self, doing=''):
+        """Fail, with the end of the log, if the process has exited."""
+        code = self.process.poll()
+        assert code is None, (f'{self.executable} in {self.namespace} died (exit {code})'
+                              f'{doing}:\n{self.log()[-4000:]}')
+
+    def assert_clean_log(self):
+        """Fail if the process printed a Traceback."""
+        log = self.log()
+        assert 'Traceback' not in log, log[-4000:]
 
     def wait(self, timeout):
         """Wait for the process to exit; return its exit code (None when still running)."""
@@ -160,16 +219,12 @@ class Client:
 TOOLS_DIR = pathlib.Path(__file__).resolve().parent / 'tools'
 
 
-class ScriptProcess:
+class ScriptProcess(_LoggedProcess):
     """A test tool from test/tools run as its own rclpy process."""
 
     def __init__(self, script, domain_id, args=()):
-        LOG_DIR.mkdir(parents=True, exist_ok=True)
-        self.log_path = LOG_DIR / f'{script}_{os.getpid()}_{next(_counter)}.log'
-        self._log = open(self.log_path, 'w')
-        self.process = subprocess.Popen(
-            [sys.executable, str(TOOLS_DIR / script), *map(str, args)], env=ros_env(domain_id),
-            stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True)
+        super().__init__([sys.executable, str(TOOLS_DIR / script), *map(str, args)], domain_id,
+                         f'{script}_{os.getpid()}_{next(_counter)}.log')
 
     def finish(self, timeout=60.0):
         """Wait for the script to end; return its exit code (killed after ``timeout``)."""
@@ -181,10 +236,35 @@ class ScriptProcess:
         self._log.close()
         return code
 
-    def log(self):
-        """Return everything the script printed."""
-        self._log.flush()
-        return self.log_path.read_text()
+
+Running = collections.namedtuple('Running', 'nodes client')
+
+
+@contextlib.contextmanager
+def running(domain_id, nodes, services=(), client_name='pose_tools_test_client'):
+    """
+    Yield Running(nodes, client) once the services are up; then stop and check the nodes.
+
+    ``nodes`` maps keys to started NodeProcess objects and ``services`` lists the
+    (service type, absolute name) pairs to wait for. On exit the client closes and every
+    node gets SIGINT: each must exit with code 0 and without a Traceback in its log.
+    """
+    client = None
+    try:
+        client = Client(domain_id, name=client_name)
+        for srv_type, name in services:
+            client.wait_for_service(srv_type, name)
+        yield Running(nodes, client)
+    finally:
+        if client is not None:
+            client.close()
+        problems = []
+        for key, node in nodes.items():
+            code = node.stop()
+            log = node.log()
+            if code != 0 or 'Traceback' in log:
+                problems.append(f'{key} exited with {code}:\n{log[-3000:]}')
+        assert not problems, '\n'.join(problems)
 
 
 class Subscription:

@@ -23,7 +23,7 @@ from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import Client, NodeProcess
+from ros_harness import NodeProcess, running
 from scipy.spatial.transform import Rotation
 
 REQ = ConvertRotation.Request
@@ -32,15 +32,10 @@ REQ = ConvertRotation.Request
 @pytest.fixture(scope='module')
 def ros(domain_id):
     node = NodeProcess('rotation_converter', domain_id)
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ConvertRotation, node.name('convert_rotation'))
-        client.wait_for_service(ComposeTransforms, node.name('compose_transforms'))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
+    services = [(ConvertRotation, node.name('convert_rotation')),
+                (ComposeTransforms, node.name('compose_transforms'))]
+    with running(domain_id, {'rotation_converter': node}, services) as ros:
+        yield node, ros.client
 
 
 def convert(ros, **fields):

@@ -26,7 +26,6 @@ Reliability: faults injected into real node processes.
 
 import collections
 import math
-import pathlib
 import re
 import signal
 import time
@@ -39,25 +38,14 @@ from pose_tools_interfaces.srv import (ComputeForwardKinematics, ConvertRotation
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import Client, NodeProcess, ScriptProcess, unique_namespace
+from ros_harness import (Client, NodeProcess, params_file, report, ROOT, ScriptProcess,
+                         unique_namespace, UR5E)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 PARAMS = ROOT / 'test' / 'params'
-UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
-        'wrist_2_joint', 'wrist_3_joint']
 SIGINT_BOUND = 5.0  # seconds; the issue asks for one, VMs stall: the time is printed
 Q_TEST = [0.3, -1.1, 1.7, -0.4, 0.9, 2.5]
-
-
-def report(capsys, text):
-    with capsys.disabled():
-        print(f'\nreliability: {text}')
-
-
-def assert_clean_log(log):
-    assert 'Traceback' not in log, log[-4000:]
 
 
 # -- one valid request (and its check) per node ------------------------------------------------
@@ -93,10 +81,10 @@ def projection_ok(res):
 NODES = {  # executable: (ros args, service type, service, request, check)
     'rotation_converter': ([], ConvertRotation, 'convert_rotation', rotation_request,
                            rotation_ok),
-    'dh_pose_publisher': (['--params-file', str(ROOT / 'config' / 'ur5e.yaml')],
-                          ComputeForwardKinematics, 'compute_fk', fk_request, fk_ok),
-    'camera_projector': (['--params-file', str(ROOT / 'config' / 'camera.yaml')],
-                         ProjectPoints, 'project_points', projection_request, projection_ok),
+    'dh_pose_publisher': (params_file('ur5e.yaml'), ComputeForwardKinematics, 'compute_fk',
+                          fk_request, fk_ok),
+    'camera_projector': (params_file('camera.yaml'), ProjectPoints, 'project_points',
+                         projection_request, projection_ok),
 }
 
 
@@ -163,7 +151,7 @@ def test_sigkill_and_restart_while_calling(domain_id, client, capsys, executable
                        f'{dict(counts)}; answering again {restart_time:.1f} s after the '
                        f'restart; {failures} failures')
     assert codes[-1] == 0
-    assert_clean_log(nodes[-1].log_path.read_text())
+    nodes[-1].assert_clean_log()
 
 
 # -- SIGINT --------------------------------------------------------------------------------------
@@ -237,10 +225,9 @@ def test_sigint_exits_cleanly(domain_id, client, capsys, executable, busy):
             script.finish(timeout=60.0)
         report(capsys, f'SIGINT to {executable} ({"busy" if busy else "idle"}): exit code '
                        f'{code} after {elapsed:.3f} s (1 fault injected)')
-    log = node.log_path.read_text()
-    assert code == 0, log[-3000:]
+    assert code == 0, node.log()[-3000:]
     assert elapsed < SIGINT_BOUND, f'{elapsed:.2f} s from SIGINT to exit'
-    assert_clean_log(log)
+    node.assert_clean_log()
 
 
 # -- bad configuration ---------------------------------------------------------------------------
@@ -271,11 +258,11 @@ def test_bad_parameter_file_fails_start_up(domain_id, capsys, executable, params
                        ros_args=['--params-file', str(PARAMS / params_file)])
     code = node.wait(timeout=30)
     node.stop(signal.SIGKILL)
-    log = node.log_path.read_text()
+    log = node.log()
     report(capsys, f'{executable} with {params_file}: exit code {code} (1 fault injected)')
     assert code not in (None, 0), log
     assert re.search(needle, log), log
-    assert_clean_log(log)
+    node.assert_clean_log()
 
 
 # -- run-time updates ----------------------------------------------------------------------------
@@ -356,7 +343,7 @@ def test_bad_runtime_updates_rejected_old_value_kept(domain_id, client, capsys, 
         report(capsys, f'{rejected} of {len(BAD_UPDATES[executable])} invalid run-time '
                        f'updates of {executable} rejected, old values kept')
     assert code == 0
-    assert_clean_log(node.log_path.read_text())
+    node.assert_clean_log()
 
 
 @pytest.mark.parametrize('scale', [1e300, 1e-200])
@@ -379,4 +366,4 @@ def test_camera_pose_update_with_unnormalized_quaternion(domain_id, client, scal
     finally:
         code = node.stop()
     assert code == 0
-    assert_clean_log(node.log_path.read_text())
+    node.assert_clean_log()

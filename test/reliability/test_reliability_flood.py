@@ -32,12 +32,9 @@ from pose_tools import core
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 import pytest
 from rclpy.qos import QoSProfile
-from ros_harness import Client, NodeProcess, ScriptProcess
-from scipy.spatial.transform import Rotation
+from ros_harness import (NodeProcess, params_file, pose_matrix, report, running, ScriptProcess,
+                         UR5E)
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
-        'wrist_2_joint', 'wrist_3_joint']
 FLOOD = 20_000
 MB = 1024 * 1024
 
@@ -48,14 +45,6 @@ def rss(pid):
         if line.startswith('VmRSS:'):
             return int(line.split()[1]) * 1024
     raise AssertionError(f'no VmRSS for {pid}')
-
-
-def matrix_of(pose):
-    T = np.eye(4)
-    o = pose.orientation
-    T[:3, :3] = Rotation.from_quat([o.x, o.y, o.z, o.w]).as_matrix()
-    T[:3, 3] = [pose.position.x, pose.position.y, pose.position.z]
-    return T
 
 
 class Latest:
@@ -74,17 +63,11 @@ class Latest:
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('dh_pose_publisher', domain_id,
-                       ros_args=['--params-file', str(ROOT / 'config' / 'ur5e.yaml')])
-    client = Client(domain_id, name='reliability_flood_client')
-    try:
-        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        log = node.log_path.read_text()
-        assert code == 0 and 'Traceback' not in log, log[-4000:]
+    node = NodeProcess('dh_pose_publisher', domain_id, ros_args=params_file('ur5e.yaml'))
+    with running(domain_id, {'dh_pose_publisher': node},
+                 [(ComputeForwardKinematics, node.name('compute_fk'))],
+                 'reliability_flood_client') as ros:
+        yield node, ros.client
 
 
 def flood(ros, poses, count, first, final, unknown=False):
@@ -113,8 +96,8 @@ def flood(ros, poses, count, first, final, unknown=False):
     last = poses.last[-1]
     assert last.header.stamp.sec == last_stamp, 'the last pose is not the last joint state'
     expected = core.forward_kinematics(core.chain_from_preset('ur5e'), np.asarray(final))
-    np.testing.assert_allclose(matrix_of(last.pose), expected, atol=1e-9)
-    assert node.process.poll() is None, node.log()[-3000:]
+    np.testing.assert_allclose(pose_matrix(last.pose), expected, atol=1e-9)
+    node.assert_alive(' after the flood')
     return output.strip()
 
 
@@ -162,16 +145,14 @@ def test_flood_memory_and_last_pose(ros, capsys):
         unknown = statuses[-1]['unknown_joints'].split(', ')
         assert len(unknown) <= 100, (
             f'the node keeps every unknown joint name: {len(unknown)} names of {taken}')
-        log = node.log()
-        assert 'Traceback' not in log, log[-3000:]
+        node.assert_clean_log()
     except BaseException:
         failures += 1
         raise
     finally:
         last = statuses[-1] if statuses else {}
-        with capsys.disabled():
-            print(f'\nreliability: flooded {sent} joint states into dh_pose_publisher '
-                  f'({"; ".join(outputs)}); VmRSS '
-                  f'{" -> ".join(f"{m / MB:.1f}" for m in memory)} MB; node received '
-                  f'{last.get("received")}, published {last.get("published")}, dropped '
-                  f'{last.get("dropped")}; {failures} failures')
+        report(capsys, f'flooded {sent} joint states into dh_pose_publisher '
+                       f'({"; ".join(outputs)}); VmRSS '
+                       f'{" -> ".join(f"{m / MB:.1f}" for m in memory)} MB; node received '
+                       f'{last.get("received")}, published {last.get("published")}, dropped '
+                       f'{last.get("dropped")}; {failures} failures')

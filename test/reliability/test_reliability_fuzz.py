@@ -30,7 +30,6 @@ test prints a ``reliability: ...`` count line, also under ``pytest -q``.
 import collections
 import math
 import os
-import pathlib
 import re
 
 from builtin_interfaces.msg import Time
@@ -46,15 +45,13 @@ from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import Client, NodeProcess, Subscription
+from ros_harness import (NodeProcess, params_file, pose_matrix, report, running, Subscription,
+                         transform_matrix, UR5E)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, JointState, RegionOfInterest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 CALL_TIMEOUT = 30.0
 HUGE = 100_000
-UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
-        'wrist_2_joint', 'wrist_3_joint']
 # A custom chain with two prismatic joints (which can overflow to inf), a base and a tool
 # transform; given by parameters instead of a preset.
 SLIDER = ['slide1', 'turn2', 'slide3']
@@ -83,14 +80,6 @@ def slider_yaml():
     return '\n'.join(lines) + '\n'
 
 
-class Ros:
-    """The node processes of this module and the client in this process."""
-
-    def __init__(self, nodes, client):
-        self.nodes = nodes
-        self.client = client
-
-
 SERVICES = {
     'convert_rotation': ('rotation_converter', ConvertRotation),
     'compose_transforms': ('rotation_converter', ComposeTransforms),
@@ -107,28 +96,17 @@ def ros(domain_id, tmp_path_factory):
     params.write_text(slider_yaml())
     nodes = {
         'rotation_converter': NodeProcess('rotation_converter', domain_id),
-        'ur5e': NodeProcess('dh_pose_publisher', domain_id, ros_args=[
-            '--params-file', str(ROOT / 'config' / 'ur5e.yaml')]),
+        'ur5e': NodeProcess('dh_pose_publisher', domain_id, ros_args=params_file('ur5e.yaml')),
         'slider': NodeProcess('dh_pose_publisher', domain_id, ros_args=[
             '--params-file', str(params)]),
-        'camera': NodeProcess('camera_projector', domain_id, ros_args=[
-            '--params-file', str(ROOT / 'config' / 'camera.yaml')]),
+        'camera': NodeProcess('camera_projector', domain_id,
+                              ros_args=params_file('camera.yaml')),
     }
-    client = Client(domain_id, name='reliability_fuzz_client')
-    try:
-        for service, (key, srv_type) in SERVICES.items():
-            client.wait_for_service(srv_type, nodes[key].name(service))
-        client.wait_for_service(ComputeForwardKinematics, nodes['slider'].name('compute_fk'))
-        yield Ros(nodes, client)
-    finally:
-        client.close()
-        problems = []
-        for key, node in nodes.items():
-            code = node.stop()
-            log = node.log_path.read_text()
-            if code != 0 or 'Traceback' in log:
-                problems.append(f'{key} exited with {code}:\n{log[-3000:]}')
-        assert not problems, '\n'.join(problems)
+    services = [(srv_type, nodes[key].name(service))
+                for service, (key, srv_type) in SERVICES.items()]
+    services.append((ComputeForwardKinematics, nodes['slider'].name('compute_fk')))
+    with running(domain_id, nodes, services, 'reliability_fuzz_client') as ros:
+        yield ros
 
 
 class Fuzz:
@@ -147,9 +125,7 @@ class Fuzz:
         self.reasons = collections.Counter()
 
     def alive(self):
-        code = self.node.process.poll()
-        assert code is None, (f'{self.key} died (exit {code}) during {self.service} fuzzing:\n'
-                              f'{self.node.log()[-4000:]}')
+        self.node.assert_alive(f' ({self.key}) during {self.service} fuzzing')
 
     def call(self, request, timeout=CALL_TIMEOUT):
         """Return the answer to request; fail on a dead node, a hang or an empty rejection."""
@@ -170,17 +146,15 @@ class Fuzz:
     def healthy(self):
         """Fail if the node died or logged a Traceback."""
         self.alive()
-        log = self.node.log()
-        assert 'Traceback' not in log, log[-4000:]
+        self.node.assert_clean_log()
 
     def report(self, capsys, what=None):
-        with capsys.disabled():
-            print(f'\nreliability: fuzzed {self.requests} {what or "requests"} to '
-                  f'{self.service} ({self.key}), {self.rejected} answered success=false, '
-                  f'{self.failures} failures')
-            if os.environ.get('RELIABILITY_DEBUG'):
-                for reason, count in self.reasons.most_common(12):
-                    print(f'    {count:5d}  {reason}')
+        lines = [f'fuzzed {self.requests} {what or "requests"} to {self.service} ({self.key}), '
+                 f'{self.rejected} answered success=false, {self.failures} failures']
+        if os.environ.get('RELIABILITY_DEBUG'):
+            lines += [f'    {count:5d}  {reason}'
+                      for reason, count in self.reasons.most_common(12)]
+        report(capsys, '\n'.join(lines))
 
 
 def run(fuzz, capsys, test, valid, what=None):
@@ -196,6 +170,20 @@ def run(fuzz, capsys, test, valid, what=None):
         fuzz.healthy()
     finally:
         fuzz.report(capsys, what)
+
+
+def fuzz_service(fuzz, capsys, requests, check, valid, max_examples, examples=()):
+    """Send the examples and max_examples generated requests; check every successful answer."""
+    def one(req):
+        res = fuzz.call(req)
+        if res.success:
+            check(req, res)
+
+    test = given(requests)(one)
+    for request in reversed(examples):  # the first example runs first
+        test = example(request)(test)
+    run(fuzz, capsys, settings(max_examples=max_examples, **FUZZ_SETTINGS)(test),
+        lambda: valid(fuzz))
 
 
 # -- strategies --------------------------------------------------------------------------------
@@ -441,25 +429,18 @@ def valid_conversion(fuzz):
 
 def test_fuzz_convert_rotation(ros, capsys):
     fuzz = Fuzz(ros, 'convert_rotation')
-
-    @settings(max_examples=500, **FUZZ_SETTINGS)
-    @given(rotation_requests())
-    @example(ConvertRotation.Request(input_type='matrix', matrices=[0.0] * 9,
-                                     orthonormalize=True))
-    @example(ConvertRotation.Request(input_type='matrix', matrices=[1e300] * 9,
-                                     orthonormalize=True))
-    @example(ConvertRotation.Request(input_type='euler', euler_angles=[1e308, -1e308, 5e-324],
-                                     degrees=True))
-    @example(ConvertRotation.Request(input_type='axis_angle', axes=[Vector3(x=1e-300)],
-                                     angles=[1.0]))
-    @example(ConvertRotation.Request(input_type='quaternion', quaternions=[
-        Quaternion(x=1e300, y=1e300, z=1e300, w=1e300)]))
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_conversion(req, res)
-
-    run(fuzz, capsys, one, lambda: valid_conversion(fuzz))
+    examples = [
+        ConvertRotation.Request(input_type='matrix', matrices=[0.0] * 9, orthonormalize=True),
+        ConvertRotation.Request(input_type='matrix', matrices=[1e300] * 9, orthonormalize=True),
+        ConvertRotation.Request(input_type='euler', euler_angles=[1e308, -1e308, 5e-324],
+                                degrees=True),
+        ConvertRotation.Request(input_type='axis_angle', axes=[Vector3(x=1e-300)],
+                                angles=[1.0]),
+        ConvertRotation.Request(input_type='quaternion', quaternions=[
+            Quaternion(x=1e300, y=1e300, z=1e300, w=1e300)]),
+    ]
+    fuzz_service(fuzz, capsys, rotation_requests(), check_conversion, valid_conversion, 500,
+                 examples)
 
 
 @st.composite
@@ -490,14 +471,6 @@ def compose_requests(draw):
     invert = draw(st.lists(st.booleans(), min_size=max(0, size), max_size=max(0, size)))
     return ComposeTransforms.Request(transforms=transforms, invert=invert,
                                      fixed_frame=draw(st.booleans()))
-
-
-def transform_matrix(msg):
-    T = np.eye(4)
-    r = msg.rotation
-    T[:3, :3] = Rotation.from_quat([r.x, r.y, r.z, r.w]).as_matrix()
-    T[:3, 3] = [msg.translation.x, msg.translation.y, msg.translation.z]
-    return T
 
 
 def assert_rigid(T, atol=1e-9):
@@ -537,20 +510,16 @@ def valid_composition(fuzz):
 
 def test_fuzz_compose_transforms(ros, capsys):
     fuzz = Fuzz(ros, 'compose_transforms')
-
-    @settings(max_examples=300, **FUZZ_SETTINGS)
-    @given(compose_requests())
-    @example(ComposeTransforms.Request(transforms=[
-        Transform(translation=Vector3(x=1.7976931348623157e308),
-                  rotation=Quaternion(w=1.0))] * 2))
-    @example(ComposeTransforms.Request(transforms=[
-        Transform(translation=Vector3(x=1e300), rotation=Quaternion(z=1.0, w=1e-300))] * 3))
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_composition(req, res)
-
-    run(fuzz, capsys, one, lambda: valid_composition(fuzz))
+    examples = [
+        ComposeTransforms.Request(transforms=[
+            Transform(translation=Vector3(x=1.7976931348623157e308),
+                      rotation=Quaternion(w=1.0))] * 2),
+        ComposeTransforms.Request(transforms=[
+            Transform(translation=Vector3(x=1e300),
+                      rotation=Quaternion(z=1.0, w=1e-300))] * 3),
+    ]
+    fuzz_service(fuzz, capsys, compose_requests(), check_composition, valid_composition, 300,
+                 examples)
 
 
 # -- compute_fk ------------------------------------------------------------------------------
@@ -589,14 +558,6 @@ def fk_requests(draw, joints):
     req.include_link_poses = draw(st.booleans())
     req.include_jacobian = draw(st.booleans())
     return req
-
-
-def pose_matrix(pose):
-    T = np.eye(4)
-    o = pose.orientation
-    T[:3, :3] = Rotation.from_quat([o.x, o.y, o.z, o.w]).as_matrix()
-    T[:3, 3] = [pose.position.x, pose.position.y, pose.position.z]
-    return T
 
 
 def check_fk(key, req, res):
@@ -652,16 +613,8 @@ def test_fuzz_compute_fk(ros, capsys, key, examples):
     joints, _ = CHAINS[key]
     overflow = ComputeForwardKinematics.Request(joint_state=JointState(
         name=joints, position=[1.7976931348623157e308] * len(joints)), include_jacobian=True)
-
-    @settings(max_examples=examples, **FUZZ_SETTINGS)
-    @given(fk_requests(joints))
-    @example(overflow)
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_fk(key, req, res)
-
-    run(fuzz, capsys, one, lambda: valid_fk(fuzz, key))
+    fuzz_service(fuzz, capsys, fk_requests(joints), lambda req, res: check_fk(key, req, res),
+                 lambda fuzz: valid_fk(fuzz, key), examples, [overflow])
 
 
 # -- camera_projector ------------------------------------------------------------------------
@@ -753,6 +706,16 @@ def pose_from_values(values):
 NODE_POSE = pose_from_values([2.0, 0.0, 0.5, -0.5, -0.5, 0.5, 0.5])  # config/camera.yaml
 
 
+def draw_camera_overrides(draw, req):
+    """Draw the rectified flag and the CameraInfo and camera pose overrides of a request."""
+    req.rectified = draw(st.booleans())
+    req.use_camera_info = draw(st.booleans())
+    req.camera_info = draw(camera_infos())
+    req.use_camera_pose = draw(st.booleans())
+    req.camera_pose = draw(poses())
+    return req
+
+
 @st.composite
 def project_requests(draw):
     req = ProjectPoints.Request()
@@ -762,12 +725,7 @@ def project_requests(draw):
         arr[:, 2] = np.abs(arr[:, 2]) + 0.5  # mostly in front in the camera frame
     req.points = vector_msgs(arr, Point)
     req.points_frame = draw(mostly(('', 'world', 'camera'), ('World', 'map', 'camera ')))
-    req.rectified = draw(st.booleans())
-    req.use_camera_info = draw(st.booleans())
-    req.camera_info = draw(camera_infos())
-    req.use_camera_pose = draw(st.booleans())
-    req.camera_pose = draw(poses())
-    return req
+    return draw_camera_overrides(draw, req)
 
 
 def check_projection(req, res):
@@ -813,21 +771,16 @@ def valid_projection(fuzz):
 
 def test_fuzz_project_points(ros, capsys):
     fuzz = Fuzz(ros, 'project_points')
-
-    @settings(max_examples=400, **FUZZ_SETTINGS)
-    @given(project_requests())
-    @example(ProjectPoints.Request(points=[Point(x=1e300, y=-1e300, z=1e-300)],
-                                   points_frame='camera'))
-    @example(ProjectPoints.Request(points=[Point(x=1.7976931348623157e308, z=1.0)],
-                                   use_camera_pose=True, camera_pose=Pose(
-                                       position=Point(x=-1.7976931348623157e308),
-                                       orientation=Quaternion(w=1.0))))
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_projection(req, res)
-
-    run(fuzz, capsys, one, lambda: valid_projection(fuzz))
+    examples = [
+        ProjectPoints.Request(points=[Point(x=1e300, y=-1e300, z=1e-300)],
+                              points_frame='camera'),
+        ProjectPoints.Request(points=[Point(x=1.7976931348623157e308, z=1.0)],
+                              use_camera_pose=True, camera_pose=Pose(
+                                  position=Point(x=-1.7976931348623157e308),
+                                  orientation=Quaternion(w=1.0))),
+    ]
+    fuzz_service(fuzz, capsys, project_requests(), check_projection, valid_projection, 400,
+                 examples)
 
 
 @st.composite
@@ -851,12 +804,7 @@ def backproject_requests(draw):
     req.depth = [float(x) for x in values]
     req.depth_type = draw(mostly(('', 'z', 'range'), ('Z', 'disparity')))
     req.output_frame = draw(mostly(('', 'camera', 'world'), ('map', 'World')))
-    req.rectified = draw(st.booleans())
-    req.use_camera_info = draw(st.booleans())
-    req.camera_info = draw(camera_infos())
-    req.use_camera_pose = draw(st.booleans())
-    req.camera_pose = draw(poses())
-    return req
+    return draw_camera_overrides(draw, req)
 
 
 def check_backprojection(req, res):
@@ -902,18 +850,13 @@ def valid_backprojection(fuzz):
 
 def test_fuzz_backproject_pixels(ros, capsys):
     fuzz = Fuzz(ros, 'backproject_pixels')
-
-    @settings(max_examples=400, **FUZZ_SETTINGS)
-    @given(backproject_requests())
-    @example(BackprojectPixels.Request(u=[1e300], v=[-1e300], depth=[1e300],
-                                       depth_type='range', output_frame='world'))
-    @example(BackprojectPixels.Request(u=[5e-324], v=[0.0], depth=[5e-324]))
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_backprojection(req, res)
-
-    run(fuzz, capsys, one, lambda: valid_backprojection(fuzz))
+    examples = [
+        BackprojectPixels.Request(u=[1e300], v=[-1e300], depth=[1e300], depth_type='range',
+                                  output_frame='world'),
+        BackprojectPixels.Request(u=[5e-324], v=[0.0], depth=[5e-324]),
+    ]
+    fuzz_service(fuzz, capsys, backproject_requests(), check_backprojection,
+                 valid_backprojection, 400, examples)
 
 
 @st.composite
@@ -955,18 +898,14 @@ def valid_camera_model(fuzz):
 
 def test_fuzz_get_camera_model(ros, capsys):
     fuzz = Fuzz(ros, 'get_camera_model')
-
-    @settings(max_examples=300, **FUZZ_SETTINGS)
-    @given(camera_model_requests())
-    @example(GetCameraModel.Request(use_camera_info=True, camera_info=CameraInfo(
-        k=[1e300, 0.0, 0.0, 0.0, 5e-324, 0.0, 0.0, 0.0, 1.0], width=2 ** 32 - 1, height=1)))
-    @example(GetCameraModel.Request(pixel_pitch_x=1e300, pixel_pitch_y=5e-324))
-    def one(req):
-        res = fuzz.call(req)
-        if res.success:
-            check_camera_model(req, res)
-
-    run(fuzz, capsys, one, lambda: valid_camera_model(fuzz))
+    examples = [
+        GetCameraModel.Request(use_camera_info=True, camera_info=CameraInfo(
+            k=[1e300, 0.0, 0.0, 0.0, 5e-324, 0.0, 0.0, 0.0, 1.0], width=2 ** 32 - 1,
+            height=1)),
+        GetCameraModel.Request(pixel_pitch_x=1e300, pixel_pitch_y=5e-324),
+    ]
+    fuzz_service(fuzz, capsys, camera_model_requests(), check_camera_model, valid_camera_model,
+                 300, examples)
 
 
 # -- 10^5-element requests -----------------------------------------------------------------------
@@ -1052,10 +991,9 @@ def test_huge_requests(ros, capsys):
         valid_fk(Fuzz(ros, 'compute_fk'), 'ur5e')
         valid_projection(Fuzz(ros, 'project_points'))
     finally:
-        with capsys.disabled():
-            print(f'\nreliability: sent {sum(counts.values())} requests with {HUGE} elements '
-                  f'({", ".join(f"{n} to {s}" for s, n in counts.items())}), '
-                  f'{failures} failures')
+        report(capsys, f'sent {sum(counts.values())} requests with {HUGE} elements '
+                       f'({", ".join(f"{n} to {s}" for s, n in counts.items())}), '
+                       f'{failures} failures')
 
 
 # -- the joint_states topic ----------------------------------------------------------------------
@@ -1249,6 +1187,5 @@ def test_fuzz_parameter_updates(ros, capsys, key):
     try:
         run(fuzz, capsys, one, valid, what='parameter updates')
     finally:
-        with capsys.disabled():
-            print(f'reliability: {len(changed)} updates to {key} accepted '
-                  f'({", ".join(sorted(set(changed))) or "none"})')
+        report(capsys, f'{len(changed)} updates to {key} accepted '
+                       f'({", ".join(sorted(set(changed))) or "none"})')

@@ -32,27 +32,22 @@ import math
 import sys
 import time
 
-import rclpy
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
+import tool_node
 
 
-def main():
+def main(node):
     topic, count, first = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
     names = sys.argv[4].split(',')
     final = [float(v) for v in sys.argv[5].split(',')]
     options = sys.argv[6:]
     unknown = '--unknown-names' in options
     rate = float(options[options.index('--rate') + 1]) if '--rate' in options else None
-    rclpy.init()
-    node = rclpy.create_node('joint_state_flood')
     publisher = node.create_publisher(JointState, topic, QoSProfile(depth=100))
-    deadline = time.monotonic() + 20.0
-    while publisher.get_subscription_count() < 1:
-        if time.monotonic() > deadline:
-            return 3
-        rclpy.spin_once(node, timeout_sec=0.05)
+    if not tool_node.wait_for_subscribers(node, publisher):
+        return tool_node.NO_SUBSCRIBER
     time.sleep(0.3)
     msg = JointState()
     start = time.monotonic()
@@ -79,10 +74,8 @@ def main():
     print(f'flooded {count} messages in {elapsed:.2f} s ({count / elapsed:.0f} per s)'
           f'{"" if acked else ", NOT all acknowledged within 30 s"}', flush=True)
     time.sleep(2.0)
-    node.destroy_node()
-    rclpy.try_shutdown()
     return 0
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    tool_node.run('joint_state_flood', main)

@@ -26,34 +26,27 @@ import json
 import sys
 import time
 
-import rclpy
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo
+import tool_node
 
 
-def main():
+def main(node):
     with open(sys.argv[1]) as stream:
         fields = json.load(stream)
     topic, seconds = sys.argv[2], float(sys.argv[3])
-    rclpy.init()
-    node = rclpy.create_node('camera_info_script')
     publisher = node.create_publisher(CameraInfo, topic, qos_profile_sensor_data)
     msg = CameraInfo()
     for key, value in fields.items():
         setattr(msg, key, value)
-    deadline = time.monotonic() + 20.0
-    while publisher.get_subscription_count() == 0:
-        if time.monotonic() > deadline:
-            return 3
-        rclpy.spin_once(node, timeout_sec=0.05)
+    if not tool_node.wait_for_subscribers(node, publisher):
+        return tool_node.NO_SUBSCRIBER
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         publisher.publish(msg)
         time.sleep(0.05)
-    node.destroy_node()
-    rclpy.try_shutdown()
     return 0
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    tool_node.run('camera_info_script', main)

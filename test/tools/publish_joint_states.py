@@ -28,23 +28,18 @@ import json
 import sys
 import time
 
-import rclpy
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
+import tool_node
 
 
-def main():
+def main(node):
     with open(sys.argv[1]) as stream:
         plan = json.load(stream)
     topic = sys.argv[2]
-    rclpy.init()
-    node = rclpy.create_node('joint_state_script')
     publisher = node.create_publisher(JointState, topic, QoSProfile(depth=1000))
-    deadline = time.monotonic() + 20.0
-    while publisher.get_subscription_count() < plan.get('wait_for_subscribers', 1):
-        if time.monotonic() > deadline:
-            return 3
-        rclpy.spin_once(node, timeout_sec=0.05)
+    if not tool_node.wait_for_subscribers(node, publisher, plan.get('wait_for_subscribers', 1)):
+        return tool_node.NO_SUBSCRIBER
     time.sleep(plan.get('settle', 0.3))
     for item in plan['messages']:
         msg = JointState()
@@ -55,10 +50,8 @@ def main():
         if item.get('sleep'):
             time.sleep(item['sleep'])
     time.sleep(plan.get('linger', 1.0))
-    node.destroy_node()
-    rclpy.try_shutdown()
     return 0
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    tool_node.run('joint_state_script', main)
