@@ -18,10 +18,10 @@ test: setup
 	POSE_TOOLS_FORBID_SKIPS=1 $(PY) -m pytest -q -ra $(PYTEST_ARGS)
 
 test-core: setup
-	$(PY) -m pytest -q -ra test/test_core_*.py
+	$(PY) -m pytest -q -ra test/core
 
 lint: setup
-	$(PY) -m pytest -q test/test_flake8.py test/test_pep257.py test/test_copyright.py
+	$(PY) -m pytest -q test/lint
 
 demo: setup
 	$(PY) scripts/demo.py
