@@ -72,7 +72,7 @@ EXPLANATIONS = {
         '(~0.7 us); ~4.3 us in a quiet run, up to ~5.3 us when the other core is busy.'),
     'single q -> m': (
         'Per call: reading the input (~0.1 us), 24 float operations of the shared formula '
-        '(~0.35 us, _rotation_base.matrix_entries) and the (3, 3) result, now written by '
+        '(~0.35 us, rotations._kernels.matrix_entries) and the (3, 3) result, now written by '
         'struct.pack_into into np.empty (~0.3 us, against ~0.5 us for np.array + reshape): '
         '~0.95-1.0 us in a quiet run, so a noisy run can land just above the target.'),
     'single m -> q': (

@@ -146,27 +146,12 @@ def _assemble(m, t):
 
 def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
     """
-    Return homogeneous transforms from rotation matrices and translations.
+    Return homogeneous transforms ``[[R, t], [0, 0, 0, 1]]``, (4, 4) or (N, 4, 4).
 
-    Parameters
-    ----------
-    R : array-like, shape (3, 3) or (N, 3, 3)
-        Rotation matrices (validated).
-    t : array-like, shape (3,) or (N, 3)
-        Translations. One R pairs with each of N translations and vice versa.
-    tolerance : float
-        Orthonormality tolerance of the validation.
-
-    Returns
-    -------
-    T : ndarray, shape (4, 4) or (N, 4, 4)
-        ``[[R, t], [0, 0, 0, 1]]``.
-
-    Raises
-    ------
-    ValueError
-        If R is not a rotation, t is not finite, a shape is wrong or the batch lengths
-        differ.
+    R, (3, 3) or (N, 3, 3), is validated as ``check_rotation_matrix`` does with tolerance;
+    t is (3,) or (N, 3); one R pairs with each of N translations and vice versa.
+    ``InputError`` for a non-rotation, a non-finite translation, a wrong shape or batch
+    lengths that differ.
 
     """
     m, vector = rb.rotation_floats(R, tolerance), ar.finite_floats(t, ar.floats3)
@@ -180,25 +165,11 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
 
 def transform_from_quaternion(q_xyzw, t):
     """
-    Return homogeneous transforms from quaternions and translations.
+    Return homogeneous transforms ``[[R(q), t], [0, 0, 0, 1]]`` of quaternions and translations.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized before use (zero rejected).
-    t : array-like, shape (3,) or (N, 3)
-        Translations. One quaternion pairs with each of N translations and vice versa.
-
-    Returns
-    -------
-    T : ndarray, shape (4, 4) or (N, 4, 4)
-        ``[[R(q), t], [0, 0, 0, 1]]``.
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero, a value is not finite, a shape is wrong or the batch
-        lengths differ.
+    R(q) is ``matrix_from_quaternion`` of q_xyzw, (4,) or (N, 4), bit for bit (tiny and
+    huge quaternions rescaled, a zero one rejected); t and the pairing are as in
+    ``transform_from``.
 
     """
     m, vector = rb.matrix_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
@@ -214,26 +185,14 @@ def transform_from_quaternion(q_xyzw, t):
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
-    Validate homogeneous transforms and return them as a float64 copy.
+    Validate homogeneous transforms and return them as a float64 copy of the same layout.
 
-    Parameters
-    ----------
-    T : array-like, shape (4, 4) or (N, 4, 4)
-        Candidate transforms.
-    tolerance : float
-        Largest accepted deviation of the bottom row from ``[0, 0, 0, 1]`` and of
-        ``R^T R`` from the identity.
-
-    Returns
-    -------
-    T : ndarray, shape (4, 4) or (N, 4, 4)
-        A new float64 array (same layout as the input, values unchanged).
-
-    Raises
-    ------
-    ValueError
-        If T has the wrong shape, is not finite, has another bottom row, or its rotation
-        block is not orthonormal or is a reflection. Batch messages start with ``item K: ``.
+    T is (4, 4) or (N, 4, 4). It is valid when finite, its bottom row is within tolerance
+    of ``[0, 0, 0, 1]`` and its rotation block passes ``check_rotation_matrix`` with the
+    same tolerance. This is the one rigid-transform check of the core: the camera pose and
+    the DH base and tool transforms use it. ``InputError`` names the first bad item
+    (``item K: T ...``) and what is wrong (shape, finiteness, bottom row, orthonormality,
+    reflection).
 
     """
     if _valid_floats(T, tolerance) is not None:
@@ -246,25 +205,11 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
     Replace the rotation block of transforms by the nearest rotation matrix.
 
-    Parameters
-    ----------
-    T : array-like, shape (4, 4) or (N, 4, 4)
-        Transforms whose rotation block is only approximately orthonormal (noise,
-        accumulated round-off).
-    tolerance : float
-        Largest accepted deviation of the bottom row from ``[0, 0, 0, 1]``.
-
-    Returns
-    -------
-    T : ndarray, shape (4, 4) or (N, 4, 4)
-        Valid transforms: rotation block from ``nearest_rotation_matrix`` (SVD, determinant
-        corrected), translation kept, bottom row exactly ``[0, 0, 0, 1]``.
-
-    Raises
-    ------
-    ValueError
-        If T is not finite, has another bottom row, or its rotation block has
-        ``det <= 0``.
+    T, (4, 4) or (N, 4, 4), has a rotation block that is only approximately orthonormal
+    (noise, accumulated round-off); its bottom row must be within tolerance of
+    ``[0, 0, 0, 1]``. The block becomes ``nearest_rotation_matrix`` of it, the translation
+    is kept and the bottom row is exact. ``InputError`` for non-finite values, another
+    bottom row or a block with ``det <= 0``.
 
     """
     batch, single = as_batch(T, 'T', (4, 4))
@@ -275,26 +220,9 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
 def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
-    Split transforms into rotation matrices and translations.
+    Split valid transforms (see ``check_transform``) into rotation blocks and translations.
 
-    Parameters
-    ----------
-    T : array-like, shape (4, 4) or (N, 4, 4)
-        Transforms (validated).
-    tolerance : float
-        Validation tolerance (see ``check_transform``).
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation blocks.
-    t : ndarray, shape (3,) or (N, 3)
-        Translations.
-
-    Raises
-    ------
-    ValueError
-        If T is not a valid transform.
+    Returns R, (3, 3) or (N, 3, 3), and t, (3,) or (N, 3).
 
     """
     if _valid_floats(T, tolerance) is not None:
@@ -306,26 +234,10 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
 def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
-    Split transforms into quaternions and translations.
+    Split valid transforms into canonical unit quaternions (``w >= 0``) and translations.
 
-    Parameters
-    ----------
-    T : array-like, shape (4, 4) or (N, 4, 4)
-        Transforms (validated).
-    tolerance : float
-        Validation tolerance (see ``check_transform``).
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Canonical unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
-    t : ndarray, shape (3,) or (N, 3)
-        Translations.
-
-    Raises
-    ------
-    ValueError
-        If T is not a valid transform.
+    Returns q_xyzw, (4,) or (N, 4), by Shepperd's method, and t, (3,) or (N, 3); T is
+    validated as ``check_transform`` does with tolerance.
 
     """
     c = _valid_floats(T, tolerance)
@@ -338,27 +250,11 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
 def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
     """
-    Return the inverse transforms ``[[R^T, -R^T t], [0, 0, 0, 1]]``.
+    Return the inverse transforms ``[[R^T, -R^T t], [0, 0, 0, 1]]``: ``T_b_a = invert(T_a_b)``.
 
-    This is the exact inverse of a rigid transform (not the transpose of T, and cheaper
-    and better conditioned than a general matrix inverse): ``T_b_a = invert(T_a_b)``.
-
-    Parameters
-    ----------
-    T : array-like, shape (4, 4) or (N, 4, 4)
-        Transforms (validated).
-    tolerance : float
-        Validation tolerance (see ``check_transform``).
-
-    Returns
-    -------
-    T_inv : ndarray, shape (4, 4) or (N, 4, 4)
-        Inverses, ``T_inv @ T = I``.
-
-    Raises
-    ------
-    ValueError
-        If T is not a valid transform.
+    This is the exact inverse of a rigid transform (not the transpose of T, and cheaper and
+    better conditioned than a general matrix inverse), so ``T_inv @ T = I``. T is (4, 4)
+    or (N, 4, 4), validated as ``check_transform`` does with tolerance.
 
     """
     c = _valid_floats(T, tolerance)
@@ -376,29 +272,20 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
 
 def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
     """
-    Compose a chain of transforms into one.
+    Compose a chain of transforms into one (4, 4) transform.
 
     Parameters
     ----------
     transforms : sequence of array-like (4, 4), or array-like, shape (N, 4, 4)
-        The chain A1, ..., An in application order (validated). A single (4, 4) array is a
-        chain of one. An empty sequence composes to the identity.
+        The chain A1, ..., An in application order, each validated as ``check_transform``
+        does with tolerance (the message names the item, ``item K: ``). A single (4, 4)
+        array is a chain of one; an empty sequence composes to the identity.
     fixed_frame : bool
         False (default): current-frame, post-multiplied, ``A1 A2 ... An`` (each transform
         relative to the frame the previous ones produced, as in a DH chain). True:
         fixed-frame, pre-multiplied, ``An ... A2 A1`` (each relative to the fixed frame).
     tolerance : float
-        Validation tolerance (see ``check_transform``).
-
-    Returns
-    -------
-    T : ndarray, shape (4, 4)
-        The product.
-
-    Raises
-    ------
-    ValueError
-        If an item is not a valid transform (the message names it, ``item K: ``).
+        The tolerance of the check.
 
     """
     try:
@@ -421,28 +308,24 @@ def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERAN
 
 def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
     """
-    Map points through transforms: ``p' = R p + t``.
+    Map points through transforms ``T_target_source``: ``p' = R p + t``.
 
     Parameters
     ----------
     T : array-like, shape (4, 4) or (N, 4, 4)
-        Transforms ``T_target_source`` (validated).
+        Transforms, validated as ``check_transform`` does with tolerance.
     points : array-like, shape (3,) or (N, 3)
-        Points in the source frame. One transform maps each of N points, N transforms map
-        one point each (or all the same single point).
+        Points in the source frame. One transform maps each of N points (a matrix product:
+        rows may differ from one-by-one calls in the last bit), N transforms map one point
+        each (or all the same single point).
     tolerance : float
-        Validation tolerance (see ``check_transform``).
+        The tolerance of the check.
 
     Returns
     -------
     points : ndarray, shape (3,) or (N, 3)
-        Points in the target frame.
-
-    Raises
-    ------
-    ValueError
-        If T is not a valid transform, a point is not finite, a shape is wrong or the batch
-        lengths differ.
+        Points in the target frame. ``InputError`` for an invalid transform, a non-finite
+        point, a wrong shape or batch lengths that differ.
 
     """
     c, point = _valid_floats(T, tolerance), ar.finite_floats(points, ar.floats3)

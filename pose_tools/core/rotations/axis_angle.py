@@ -134,8 +134,8 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
 
     Raises
     ------
-    ValueError
-        If an axis is zero or a value is not finite, or the batch lengths differ.
+    InputError
+        For a zero axis, a non-finite value or batch lengths that differ.
 
     """
     q = _axis_angle_floats(axis, angle, degrees)
@@ -147,26 +147,10 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
 
 def matrix_from_axis_angle(axis, angle, degrees=False):
     """
-    Return the rotation matrices of axis-angle rotations.
+    Return the rotation matrices, (3, 3) or (N, 3, 3), of axis-angle rotations.
 
-    Parameters
-    ----------
-    axis : array-like, shape (3,) or (N, 3)
-        Rotation axes; normalized before use.
-    angle : float or array-like, shape (N,)
-        Angles (radians unless degrees), right-hand rule about axis.
-    degrees : bool
-        Whether angle is in degrees.
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-
-    Raises
-    ------
-    ValueError
-        If an axis is zero or a value is not finite, or the batch lengths differ.
+    The arguments and errors are those of ``quaternion_from_axis_angle``; the matrix is the
+    one of that quaternion.
 
     """
     q = _axis_angle_floats(axis, angle, degrees)
@@ -178,27 +162,12 @@ def matrix_from_axis_angle(axis, angle, degrees=False):
 
 def axis_angle_from_quaternion(q_xyzw, degrees=False):
     """
-    Return the axis and angle of quaternions.
+    Return the unit axes, (3,) or (N, 3), and the angles in [0, pi] of quaternions.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized before use.
-    degrees : bool
-        Whether to return the angle in degrees.
-
-    Returns
-    -------
-    axis : ndarray, shape (3,) or (N, 3)
-        Unit axes. At angle 0 the axis is arbitrary and returned as (0, 0, 1); at angle pi
-        the sign follows the canonical quaternion (first nonzero component positive).
-    angle : float or ndarray, shape (N,)
-        Angles in [0, pi] (radians unless degrees).
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite.
+    q_xyzw, (4,) or (N, 4), is normalized first; angles are radians unless degrees. At
+    angle 0 the axis is arbitrary and returned as (0, 0, 1); at angle pi its sign follows
+    the canonical quaternion (first nonzero component positive). ``InputError`` names a zero
+    or non-finite quaternion.
 
     """
     unit = rb.unit_floats(q_xyzw)
@@ -210,31 +179,12 @@ def axis_angle_from_quaternion(q_xyzw, degrees=False):
 
 def axis_angle_from_matrix(R, degrees=False, tolerance=ar.DEFAULT_TOLERANCE):
     """
-    Return the axis and angle of rotation matrices.
+    Return the unit axes and the angles in [0, pi] of rotation matrices.
 
-    Goes through the Shepperd quaternion, so at angle pi the axis comes from the
-    symmetric part (R + I) and is exact, and tiny angles keep full relative accuracy.
-
-    Parameters
-    ----------
-    R : array-like, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-    degrees : bool
-        Whether to return the angle in degrees.
-    tolerance : float
-        Orthonormality tolerance of the validation.
-
-    Returns
-    -------
-    axis : ndarray, shape (3,) or (N, 3)
-        Unit axes; (0, 0, 1) at angle 0; at angle pi the first nonzero component is positive.
-    angle : float or ndarray, shape (N,)
-        Angles in [0, pi] (radians unless degrees).
-
-    Raises
-    ------
-    ValueError
-        If R is not a rotation matrix.
+    Goes through the Shepperd quaternion, so at angle pi the axis comes from the symmetric
+    part (R + I) and is exact, and tiny angles keep full relative accuracy. R is (3, 3) or
+    (N, 3, 3), validated with tolerance as ``check_rotation_matrix`` does; the results are
+    as ``axis_angle_from_quaternion`` gives them.
 
     """
     m = rb.rotation_floats(R, tolerance)
@@ -353,23 +303,11 @@ def _rotvec_rows(q):
 
 def quaternion_from_rotation_vector(rotvec):
     """
-    Return the canonical unit quaternions of rotation vectors.
+    Return the canonical unit quaternions (``w >= 0``) of rotation vectors.
 
-    Parameters
-    ----------
-    rotvec : array-like, shape (3,) or (N, 3)
-        ``axis * angle`` in radians (never degrees).
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``; accurate for tiny angles
-        (series for ``sin(angle/2)/angle``).
-
-    Raises
-    ------
-    ValueError
-        If a value is not finite or the shape is wrong.
+    rotvec, (3,) or (N, 3), is ``axis * angle`` in radians (never degrees); the result is
+    (4,) or (N, 4), accurate for tiny angles (a series for ``sin(angle/2) / angle``) and for
+    huge vectors (rescaled norms). ``InputError`` for a non-finite value or a wrong shape.
 
     """
     q = _rotvec_floats(rotvec)
@@ -381,22 +319,9 @@ def quaternion_from_rotation_vector(rotvec):
 
 def matrix_from_rotation_vector(rotvec):
     """
-    Return the rotation matrices of rotation vectors.
+    Return the rotation matrices, (3, 3) or (N, 3, 3), of rotation vectors (radians).
 
-    Parameters
-    ----------
-    rotvec : array-like, shape (3,) or (N, 3)
-        ``axis * angle`` in radians.
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-
-    Raises
-    ------
-    ValueError
-        If a value is not finite or the shape is wrong.
+    The matrix of ``quaternion_from_rotation_vector``, with its errors.
 
     """
     q = _rotvec_floats(rotvec)
@@ -408,23 +333,11 @@ def matrix_from_rotation_vector(rotvec):
 
 def rotation_vector_from_quaternion(q_xyzw):
     """
-    Return the rotation vectors of quaternions.
+    Return the rotation vectors ``axis * angle``, (3,) or (N, 3), of quaternions.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized before use.
-
-    Returns
-    -------
-    rotvec : ndarray, shape (3,) or (N, 3)
-        ``axis * angle`` with the angle in [0, pi] radians (``2 atan2(|vec|, w)``, accurate
-        for tiny angles); at pi the sign follows the canonical quaternion.
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite.
+    The angle is in [0, pi] radians, ``2 atan2(|vec|, w)`` (accurate for tiny angles); at pi
+    the sign follows the canonical quaternion. ``InputError`` names a zero or non-finite
+    quaternion.
 
     """
     values = rb.norm_floats(q_xyzw)
@@ -442,24 +355,9 @@ def rotation_vector_from_quaternion(q_xyzw):
 
 def rotation_vector_from_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     """
-    Return the rotation vectors of rotation matrices.
+    Return the rotation vectors ``axis * angle`` (angle in [0, pi]) of rotation matrices.
 
-    Parameters
-    ----------
-    R : array-like, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-    tolerance : float
-        Orthonormality tolerance of the validation.
-
-    Returns
-    -------
-    rotvec : ndarray, shape (3,) or (N, 3)
-        ``axis * angle`` with the angle in [0, pi] radians.
-
-    Raises
-    ------
-    ValueError
-        If R is not a rotation matrix.
+    R is (3, 3) or (N, 3, 3), validated with tolerance as ``check_rotation_matrix`` does.
 
     """
     m = rb.rotation_floats(R, tolerance)

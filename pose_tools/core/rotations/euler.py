@@ -376,6 +376,16 @@ def _quaternions_from_angles(angles, seq, degrees):
     return out, single
 
 
+def _quaternion_of_euler(angles, seq, degrees):
+    """Return the 4 floats of one item's quaternion and None, or the (N, 4) batch, single."""
+    values = ar.floats3(angles)
+    if values is not None:
+        q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
+        if q is not None:
+            return q, None
+    return _quaternions_from_angles(angles, seq, degrees)
+
+
 # --------------------------------------------------------------------------- public
 
 def matrix_from_euler(angles, seq, degrees=False):
@@ -395,54 +405,30 @@ def matrix_from_euler(angles, seq, degrees=False):
     Returns
     -------
     R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
+        The matrix of ``quaternion_from_euler``'s quaternion.
 
     Raises
     ------
-    ValueError
-        If seq is unknown or angles are not finite or have the wrong shape.
+    InputError
+        For an unknown seq (field ``seq``), a non-finite angle or a wrong shape.
 
     """
-    values = ar.floats3(angles)
-    if values is not None:
-        q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
-        if q is not None:
-            return rb.matrix_from_floats(q)
-    q, single = _quaternions_from_angles(angles, seq, degrees)
+    q, single = _quaternion_of_euler(angles, seq, degrees)
+    if single is None:
+        return rb.matrix_from_floats(q)
     return unbatch(ar.rm(rb.matrix_from_unit(q.T), (3, 3)), single)
 
 
 def quaternion_from_euler(angles, seq, degrees=False):
     """
-    Return the canonical unit quaternions of Euler angles.
+    Return the canonical unit quaternions (``w >= 0``), (4,) or (N, 4), of Euler angles.
 
-    Parameters
-    ----------
-    angles : array-like, shape (3,) or (N, 3)
-        Angles in the order of the letters of seq (radians unless degrees).
-    seq : str
-        Euler sequence (see ``matrix_from_euler``).
-    degrees : bool
-        Whether angles are in degrees.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
-
-    Raises
-    ------
-    ValueError
-        If seq is unknown or angles are not finite or have the wrong shape.
+    ``q = q_i(a) q_j(b) q_k(c)`` of the sequence's elementary quaternions. The arguments and
+    errors are those of ``matrix_from_euler``.
 
     """
-    values = ar.floats3(angles)
-    if values is not None:
-        q = _quaternion_floats(values, _quaternion_plan(seq), degrees)
-        if q is not None:
-            return np.array(q)
-    q, single = _quaternions_from_angles(angles, seq, degrees)
-    return unbatch(q, single)
+    q, single = _quaternion_of_euler(angles, seq, degrees)
+    return np.array(q) if single is None else unbatch(q, single)
 
 
 def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
@@ -509,24 +495,8 @@ def euler_from_quaternion(q_xyzw, seq, degrees=False):
     """
     Return both Euler angle solutions of quaternions and the gimbal-lock flags.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized before use.
-    seq : str
-        Euler sequence (see ``matrix_from_euler``).
-    degrees : bool
-        Whether to return degrees.
-
-    Returns
-    -------
-    angles, alternative, gimbal_lock
-        As ``euler_from_matrix``.
-
-    Raises
-    ------
-    ValueError
-        If seq is unknown or a quaternion is zero or not finite.
+    q_xyzw, (4,) or (N, 4), is normalized first (``InputError`` names a zero or non-finite
+    one); seq and degrees, and the three results, are those of ``euler_from_matrix``.
 
     """
     plan = _euler_plan(seq)
@@ -552,21 +522,11 @@ def quaternion_from_rpy(roll, pitch, yaw):
     """
     Return the quaternions of ROS roll, pitch, yaw angles (REP 103, URDF ``rpy``).
 
-    Parameters
-    ----------
-    roll, pitch, yaw : float or array-like, shape (N,)
-        Radians about the fixed x, y and z axes: ``R = Rz(yaw) Ry(pitch) Rx(roll)``,
-        i.e. Euler sequence ``'xyz'``. One value pairs with each of N.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Unit quaternions (x, y, z, w), scalar last, ``w >= 0``.
-
-    Raises
-    ------
-    ValueError
-        If a value is not finite or the batch lengths differ.
+    roll, pitch and yaw are radians about the fixed x, y and z axes,
+    ``R = Rz(yaw) Ry(pitch) Rx(roll)``, i.e. Euler sequence ``'xyz'``: floats, or (N,)
+    arrays of which any may be a single value paired with each of N. The result is the
+    canonical unit quaternion, (4,) or (N, 4). ``InputError`` for a non-finite value or
+    batch lengths that differ.
 
     """
     if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):

@@ -46,17 +46,10 @@ def _elementary(angle, axis):
 
 def matrix_about_x(angle):
     """
-    Return the elementary rotation about the x axis.
+    Return the rotation by angle about the x axis: ``[[1, 0, 0], [0, c, -s], [0, s, c]]``.
 
-    Parameters
-    ----------
-    angle : float or array-like, shape (N,)
-        Rotation angle in radians (right-hand rule).
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        ``[[1, 0, 0], [0, c, -s], [0, s, c]]``.
+    angle is in radians (right-hand rule): a float gives R of shape (3, 3), an (N,) array
+    gives (N, 3, 3).
 
     """
     return _elementary(angle, 0)
@@ -64,17 +57,9 @@ def matrix_about_x(angle):
 
 def matrix_about_y(angle):
     """
-    Return the elementary rotation about the y axis.
+    Return the rotation by angle about the y axis: ``[[c, 0, s], [0, 1, 0], [-s, 0, c]]``.
 
-    Parameters
-    ----------
-    angle : float or array-like, shape (N,)
-        Rotation angle in radians (right-hand rule).
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        ``[[c, 0, s], [0, 1, 0], [-s, 0, c]]``.
+    Radians, one angle or N; see ``matrix_about_x``.
 
     """
     return _elementary(angle, 1)
@@ -82,17 +67,9 @@ def matrix_about_y(angle):
 
 def matrix_about_z(angle):
     """
-    Return the elementary rotation about the z axis.
+    Return the rotation by angle about the z axis: ``[[c, -s, 0], [s, c, 0], [0, 0, 1]]``.
 
-    Parameters
-    ----------
-    angle : float or array-like, shape (N,)
-        Rotation angle in radians (right-hand rule).
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        ``[[c, -s, 0], [s, c, 0], [0, 0, 1]]``.
+    Radians, one angle or N; see ``matrix_about_x``.
 
     """
     return _elementary(angle, 2)
@@ -100,12 +77,12 @@ def matrix_about_z(angle):
 
 def is_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     """
-    Test whether R is a rotation matrix.
+    Tell whether R is a rotation matrix, deciding as ``check_rotation_matrix`` does.
 
     Parameters
     ----------
     R : array-like, shape (3, 3) or (N, 3, 3)
-        Candidate matrices.
+        Candidate matrices; NaN and inf are allowed (they give False).
     tolerance : float
         Largest accepted ``max|R^T R - I|``.
 
@@ -116,8 +93,8 @@ def is_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
 
     Raises
     ------
-    ValueError
-        If R does not have shape (3, 3) or (N, 3, 3), or tolerance is invalid.
+    InputError
+        For a shape other than (3, 3) or (N, 3, 3), or an invalid tolerance.
 
     """
     m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
@@ -140,21 +117,20 @@ def check_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE, name='matrix'):
     R : array-like, shape (3, 3) or (N, 3, 3)
         Candidate matrices.
     tolerance : float
-        Largest accepted ``max|R^T R - I|``.
+        Largest accepted ``max|R^T R - I|`` (the message quotes it).
     name : str
-        Name used in error messages.
+        The field named in error messages.
 
     Returns
     -------
     R : ndarray, shape (3, 3) or (N, 3, 3)
-        A new float64 array (same layout as the input).
+        A new float64 array, the layout of the input.
 
     Raises
     ------
-    ValueError
-        If R has the wrong shape, is not finite, is not orthonormal within tolerance (the
-        message quotes ``max|R^T R - I|`` and the tolerance) or has ``det <= 0`` (a
-        reflection). Batch messages start with ``item K: ``.
+    InputError
+        For a wrong shape, a non-finite value, ``max|R^T R - I|`` above the tolerance or
+        ``det <= 0`` (a reflection); batch messages start with ``item K: ``.
 
     """
     m = rb.rotation_floats(R, tolerance)
@@ -172,23 +148,11 @@ def nearest_rotation_matrix(M):
     Return the rotation matrix nearest to M in the Frobenius norm.
 
     Uses the SVD ``M = U S V^T`` and returns ``U diag(1, 1, det(U V^T)) V^T`` (the
-    orthogonal Procrustes solution with the determinant corrected).
-
-    Parameters
-    ----------
-    M : array-like, shape (3, 3) or (N, 3, 3)
-        Approximately orthonormal matrices, e.g. accumulated products or noisy estimates.
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-
-    Raises
-    ------
-    ValueError
-        If M is not finite or has ``det M <= 0`` (a reflection or singular matrix has no
-        meaningful nearest rotation).
+    orthogonal Procrustes solution with the determinant corrected). M, of shape (3, 3) or
+    (N, 3, 3), is an approximately orthonormal matrix (an accumulated product, a noisy
+    estimate); the result has its layout. Each matrix is first scaled by a power of two, so
+    huge and tiny ones work. ``InputError`` for non-finite values or ``det M <= 0`` (a
+    reflection or singular matrix has no meaningful nearest rotation).
 
     """
     batch, single = as_batch(M, 'M', (3, 3))
@@ -219,24 +183,11 @@ def _nearest_rotation_batch(M, name, part=''):
 
 def matrix_angular_distance(R1, R2, tolerance=ar.DEFAULT_TOLERANCE):
     """
-    Return the angle of the rotation ``R1^T R2`` between two orientations.
+    Return the angle of the rotation ``R1^T R2`` between two orientations, in [0, pi].
 
-    Parameters
-    ----------
-    R1, R2 : array-like, shape (3, 3) or (N, 3, 3)
-        Rotation matrices; one matrix is compared with each of N.
-    tolerance : float
-        Orthonormality tolerance of the validation.
-
-    Returns
-    -------
-    angle : float or ndarray, shape (N,)
-        Radians in [0, pi].
-
-    Raises
-    ------
-    ValueError
-        If a matrix is not a rotation or the batch lengths differ.
+    R1 and R2 are rotation matrices, (3, 3) or (N, 3, 3) (one pairs with each of N),
+    validated with tolerance; the result is a float or an (N,) array of radians.
+    ``InputError`` if a matrix is no rotation or the batch lengths differ.
 
     """
     m1, s1 = rb.rotation_cm(R1, tolerance, 'R1')

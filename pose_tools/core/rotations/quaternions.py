@@ -51,18 +51,14 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
     Parameters
     ----------
     q1_xyzw, q2_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions (x, y, z, w), scalar last; one quaternion pairs with each of N.
+        Quaternions (x, y, z, w); one quaternion pairs with each of N.
 
     Returns
     -------
     q_xyzw : ndarray, shape (4,) or (N, 4)
-        Product (x, y, z, w); not normalized, sign as computed. ``i^2 = j^2 = k^2 = ijk
-        = -1`` and ``w = w1 w2 - x1 x2 - y1 y2 - z1 z2``.
-
-    Raises
-    ------
-    ValueError
-        If a shape is wrong, a value is not finite or the batch lengths differ.
+        The product, not normalized, sign as computed: ``i^2 = j^2 = k^2 = ijk = -1`` and
+        ``w = w1 w2 - x1 x2 - y1 y2 - z1 z2``. ``InputError`` for a wrong shape, a
+        non-finite value or batch lengths that differ.
 
     """
     a, b = _floats4(q1_xyzw), _floats4(q2_xyzw)
@@ -78,17 +74,9 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
 
 def quaternion_conjugate(q_xyzw):
     """
-    Return the conjugate quaternion (-x, -y, -z, w).
+    Return the conjugates (-x, -y, -z, w) of (4,) or (N, 4) quaternions, same layout.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions (x, y, z, w), scalar last.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Conjugates; for a unit quaternion this is the inverse rotation.
+    For a unit quaternion the conjugate is the inverse rotation.
 
     """
     batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
@@ -98,17 +86,10 @@ def quaternion_conjugate(q_xyzw):
 
 def quaternion_norm(q_xyzw):
     """
-    Return the Euclidean norm of quaternions.
+    Return the Euclidean norms ``sqrt(x^2 + y^2 + z^2 + w^2)`` of (4,) or (N, 4) quaternions.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions (x, y, z, w), scalar last.
-
-    Returns
-    -------
-    norm : float or ndarray, shape (N,)
-        ``sqrt(x^2 + y^2 + z^2 + w^2)``, computed without overflow or underflow.
+    A float for one quaternion, an (N,) array for a batch; huge and tiny quaternions are
+    rescaled first, so the norm neither overflows nor underflows.
 
     """
     values = rb.norm_floats(q_xyzw)
@@ -120,22 +101,10 @@ def quaternion_norm(q_xyzw):
 
 def quaternion_inverse(q_xyzw):
     """
-    Return the multiplicative inverse ``conj(q) / |q|^2``.
+    Return the multiplicative inverses ``conj(q) / |q|^2``, so that ``q * inverse(q) = 1``.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Nonzero quaternions (x, y, z, w), scalar last.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Inverses, so that ``q * inverse(q) = (0, 0, 0, 1)``.
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite.
+    q_xyzw is one (4,) or an (N, 4) batch of nonzero quaternions; the result has its layout.
+    ``InputError`` names a zero or non-finite quaternion.
 
     """
     values = rb.norm_floats(q_xyzw)
@@ -151,22 +120,10 @@ def quaternion_inverse(q_xyzw):
 
 def quaternion_normalize(q_xyzw):
     """
-    Return quaternions scaled to unit norm (the sign is kept).
+    Return quaternions scaled to unit norm, keeping their sign.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Nonzero quaternions (x, y, z, w), scalar last.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Unit quaternions.
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite.
+    One (4,) or an (N, 4) batch, same layout out; ``InputError`` names a zero or non-finite
+    quaternion.
 
     """
     unit = rb.unit_floats(q_xyzw)
@@ -178,20 +135,10 @@ def quaternion_normalize(q_xyzw):
 
 def quaternion_canonical(q_xyzw):
     """
-    Return the sign-canonical form of quaternions (the norm is kept).
+    Return q or -q, whichever has ``w > 0`` (if ``w == 0``, a positive first nonzero of x, y, z).
 
-    The rule: ``w > 0``; if ``w == 0``, the first nonzero of x, y, z is positive. q and -q
-    are the same rotation, so this picks one representative deterministically.
-
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions (x, y, z, w), scalar last.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        q or -q, whichever satisfies the rule (the zero quaternion stays zero).
+    q and -q are the same rotation, so this picks one representative deterministically; the
+    norm is kept and the zero quaternion stays zero. One (4,) or an (N, 4) batch.
 
     """
     values = ar.finite_floats(q_xyzw, _floats4)
@@ -208,21 +155,17 @@ def rotate_vectors(q_xyzw, v):
     Parameters
     ----------
     q_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized before use.
+        Rotations, normalized before use.
     v : array-like, shape (3,) or (N, 3)
-        Vectors. One quaternion rotates each of N vectors, N quaternions rotate one vector
-        each (or all the same single vector).
+        Vectors. One quaternion rotates each of N vectors (a matrix product: its rows may
+        differ from one-by-one calls in the last bit), N quaternions rotate one vector each
+        or all the same single vector.
 
     Returns
     -------
     v_rotated : ndarray, shape (3,) or (N, 3)
-        Rotated vectors.
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero, a value is not finite, a shape is wrong or the batch
-        lengths differ.
+        ``InputError`` for a zero quaternion, a non-finite value, a wrong shape or batch
+        lengths that differ.
 
     """
     unit, vector = rb.unit_floats(q_xyzw), ar.floats3(v)
@@ -248,25 +191,11 @@ def rotate_vectors(q_xyzw, v):
 
 def quaternion_angular_distance(q1_xyzw, q2_xyzw):
     """
-    Return the angle of the rotation between two orientations given as quaternions.
+    Return the angle in [0, pi] of the rotation between two orientations given as quaternions.
 
     Computed as ``2 atan2(|vec(r)|, |w(r)|)`` with ``r = conj(q1) q2``, which is accurate
-    near 0 and near pi (unlike ``2 acos(|q1 . q2|)``).
-
-    Parameters
-    ----------
-    q1_xyzw, q2_xyzw : array-like, shape (4,) or (N, 4)
-        Rotations (x, y, z, w), scalar last; normalized; q and -q give the same result.
-
-    Returns
-    -------
-    angle : float or ndarray, shape (N,)
-        Radians in [0, pi].
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite, or the batch lengths differ.
+    near 0 and near pi (unlike ``2 acos(|q1 . q2|)``). q1_xyzw and q2_xyzw are (4,) or
+    (N, 4) (one pairs with each of N), normalized first; q and -q give the same result.
 
     """
     u1, u2 = rb.unit_floats(q1_xyzw), rb.unit_floats(q2_xyzw)
@@ -281,22 +210,11 @@ def quaternion_angular_distance(q1_xyzw, q2_xyzw):
 
 def matrix_from_quaternion(q_xyzw):
     """
-    Return the rotation matrices of quaternions.
+    Return the rotation matrices, (3, 3) or (N, 3, 3), of (4,) or (N, 4) quaternions.
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions (x, y, z, w), scalar last; normalized before use.
-
-    Returns
-    -------
-    R : ndarray, shape (3, 3) or (N, 3, 3)
-        Rotation matrices (q and -q give the same matrix).
-
-    Raises
-    ------
-    ValueError
-        If a quaternion is zero or not finite, or the shape is wrong.
+    The quaternion need not be unit (the formula divides by its squared norm, after exact
+    rescaling of tiny and huge ones); q and -q give the same matrix. ``InputError`` names a
+    zero or non-finite quaternion or a wrong shape.
 
     """
     m = rb.matrix_floats(q_xyzw)
@@ -327,27 +245,12 @@ def matrix_from_quaternion(q_xyzw):
 
 def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     """
-    Return the canonical unit quaternions of rotation matrices.
+    Return the canonical unit quaternions (``w >= 0``) of rotation matrices.
 
-    Uses Shepperd's largest-diagonal method, which is exact at 180 degrees (where the
-    sign-of-difference formulas of the lecture notes lose a component).
-
-    Parameters
-    ----------
-    R : array-like, shape (3, 3) or (N, 3, 3)
-        Rotation matrices.
-    tolerance : float
-        Orthonormality tolerance of the validation.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        Unit quaternions (x, y, z, w), scalar last, canonical (``w >= 0``).
-
-    Raises
-    ------
-    ValueError
-        If R is not a rotation matrix (see ``check_rotation_matrix``).
+    Uses Shepperd's largest-diagonal method, exact at 180 degrees (where the
+    sign-of-difference formulas of the lecture notes lose a component). R is (3, 3) or
+    (N, 3, 3) and is validated as ``check_rotation_matrix`` does with tolerance; the result
+    is (4,) or (N, 4).
 
     """
     tol = _fast_tolerance(tolerance)
@@ -380,15 +283,7 @@ def quaternion_wxyz_from_xyzw(q_xyzw):
     """
     Reorder quaternions from scalar-last (x, y, z, w) to scalar-first (w, x, y, z).
 
-    Parameters
-    ----------
-    q_xyzw : array-like, shape (4,) or (N, 4)
-        Quaternions, scalar last (ROS, scipy default).
-
-    Returns
-    -------
-    q_wxyz : ndarray, shape (4,) or (N, 4)
-        The same quaternions, scalar first (transforms3d, pytransform3d, the lecture notes).
+    For transforms3d, pytransform3d and the lecture notes; (4,) or (N, 4), same layout.
 
     """
     batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
@@ -397,17 +292,9 @@ def quaternion_wxyz_from_xyzw(q_xyzw):
 
 def quaternion_xyzw_from_wxyz(q_wxyz):
     """
-    Reorder quaternions from scalar-first (w, x, y, z) to scalar-last (x, y, z, w).
+    Reorder quaternions from scalar-first (w, x, y, z) to scalar-last (x, y, z, w), ROS order.
 
-    Parameters
-    ----------
-    q_wxyz : array-like, shape (4,) or (N, 4)
-        Quaternions, scalar first.
-
-    Returns
-    -------
-    q_xyzw : ndarray, shape (4,) or (N, 4)
-        The same quaternions, scalar last (ROS order).
+    The inverse of ``quaternion_wxyz_from_xyzw``.
 
     """
     batch, single = as_batch(q_wxyz, 'q_wxyz', (4,))
