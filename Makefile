@@ -27,8 +27,14 @@ demo: setup
 	$(PY) scripts/demo.py
 
 # A report, never a pass/fail test: writes bench/RESULTS.md (and PNG plots in bench/).
+# BENCH_BASELINE is the "before" of bench/results/before_after.md: the core as it was before
+# issue #10 reshaped it, benchmarked in the same run.
+BENCH_BASELINE ?= 7043305
 bench: setup
+	ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py
+	$(PY) bench/compare.py build/bench-baseline/core.md bench/results/core.md \
+		$(BENCH_BASELINE) > bench/results/before_after.md
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
 	$(PY) bench/report.py
 

@@ -27,6 +27,7 @@ Usage: python bench/bench_core.py [--quick] [--out DIR]
 import argparse
 import datetime
 import importlib
+import itertools
 import math
 import os
 import pathlib
@@ -88,6 +89,19 @@ EXPLANATIONS = {
         'require a single item to equal its batch row bitwise. A math.atan2 variant measured '
         '~2.4 us (1.8x transforms3d), so neither reaches the target, and its results would '
         'differ from the batch rows by 1 ulp; arrays of 6 and the (3,) outputs cost ~1 us.'),
+    'single euler_from_matrix': (
+        'The matrix check is free for a repeated matrix (CheckMemo), but the six arctan2 '
+        'still go through one numpy call, ~1 us of the ~2.5 us, and transforms3d mat2euler '
+        'takes about as long in total: numpy is needed because its AVX-512 arctan2 differs '
+        'from math.atan2 in the last bit for ~7% of inputs and a single item must equal its '
+        'batch row bit for bit. With math.atan2 (tried) the call still measured 1.2x '
+        'transforms3d, whose mat2euler returns one solution without a lock flag.'),
+    'single quaternion_from_rpy': (
+        'The one product formula of all 24 sequences (_quaternion_rows, by axis roles) costs '
+        'its indexing, plus the canonical sign (-0.0 becomes 0.0, w >= 0) and the (4,) '
+        "array; transforms3d's euler2quat is a branch per sequence with neither. A formula "
+        'written for rpy alone would be a second copy of the product, which issue #10 rules '
+        'out.'),
 }
 
 
@@ -285,18 +299,43 @@ def more_singles(core, scipy_rotation, t3d, sizes, report):
         ('apply_transform', lambda: core.apply_transform(T, v), 'numpy T @ [p, 1]',
          lambda: (T @ point)[:3]),
     ]
+    # A new matrix every call: the check memo (one entry) never recognises it.
+    fresh_T = [core.transform_from(scipy_rotation.random(random_state=k).as_matrix(), v)
+               for k in range(64)]
+    fresh_R = [T_k[:3, :3].copy() for T_k in fresh_T]
+    fresh = {'T': itertools.cycle(fresh_T), 'R': itertools.cycle(fresh_R)}
+    cases += [
+        ('quaternion_from_matrix, a new R each call',
+         lambda: core.quaternion_from_matrix(next(fresh['R'])), 'transforms3d mat2quat',
+         (lambda: t3d.quaternions.mat2quat(next(fresh['R']))) if t3d else None),
+        ('invert_transform, a new T each call', lambda: core.invert_transform(next(fresh['T'])),
+         'numpy linalg.inv', lambda: np.linalg.inv(next(fresh['T']))),
+        ('apply_transform, a new T each call',
+         lambda: core.apply_transform(next(fresh['T']), v), 'numpy T @ [p, 1]',
+         lambda: (next(fresh['T']) @ point)[:3]),
+    ]
+    goals = {'quaternion_from_rpy': 1.0, 'euler_from_matrix xyz': 1.0, 'invert_transform': 1.0,
+             'apply_transform': 0.5}  # peer / ours at least this (issue #10)
     rows = []
     for name, ours, peer_name, peer in cases:
         if peer is None:
             continue
         medians = interleaved({'ours': ours, 'peer': peer}, sizes['repeats'], sizes['loop'])
+        speed_up = medians['peer'] / medians['ours']
+        goal = goals.get(name)
         rows.append((name, fmt_us(medians['ours']), peer_name, fmt_us(medians['peer']),
-                     f'{medians["peer"] / medians["ours"]:.1f}x'))
-    report.add(f'More functions, one per call (loop of {sizes["loop"]:,} calls, no targets)',
+                     f'{speed_up:.2f}x', f'>= {goal}x' if goal else ''))
+        if goal:
+            report.target(f'single {name} vs {peer_name}', f'{speed_up:.2f}x faster',
+                          f'>= {goal}x', speed_up >= goal)
+    report.add(f'More functions, one per call (loop of {sizes["loop"]:,} calls)',
                'Everyday single calls against the closest call of a peer; ours validate their '
                'input (the peers mostly do not) and return the same bits as a batch row. '
-               'Speed-ups are peer / ours.\n\n'
-               + table(('function', 'ours (us)', 'peer', 'peer (us)', 'speed-up'), rows))
+               'Speed-ups are peer / ours. A single matrix or transform that passed the check '
+               'is recognised by its bytes on the next call (`CheckMemo`); the rows "a new R / '
+               'T each call" cycle through 64 matrices, so they pay for the check every time.'
+               '\n\n'
+               + table(('function', 'ours (us)', 'peer', 'peer (us)', 'speed-up', 'goal'), rows))
 
 
 # --------------------------------------------------------------------------- kinematics

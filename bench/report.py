@@ -24,7 +24,7 @@ import pathlib
 import platform
 
 HERE = pathlib.Path(__file__).resolve().parent
-SECTIONS = ('core.md', 'nodes.md')
+SECTIONS = ('core.md', 'before_after.md', 'nodes.md')
 
 
 def machine():
