@@ -37,6 +37,7 @@ import time
 import warnings
 
 import numpy as np
+from report import cpu_model
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -141,14 +142,7 @@ class Report:
 # --------------------------------------------------------------------------- machine
 
 def machine_section(libraries):
-    cpu = platform.processor() or 'unknown'
-    try:
-        for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
-            if line.startswith('model name'):
-                cpu = line.split(':', 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_model(platform.processor() or 'unknown')
     rows = [('CPU', cpu), ('cores', os.cpu_count()), ('Python', platform.python_version()),
             ('date', datetime.datetime.now().strftime('%Y-%m-%d %H:%M'))]
     for name, module in libraries.items():

@@ -79,11 +79,9 @@ class Bench:
 
     def spin_until(self, predicate, timeout):
         end = time.monotonic() + timeout
-        while not predicate():
-            if time.monotonic() > end:
-                return False
+        while not predicate() and time.monotonic() <= end:
             self.executor.spin_once(timeout_sec=0.01)
-        return True
+        return predicate()
 
     def round_trips(self, srv_type, name, request, calls, warmup=100):
         client = self.node.create_client(srv_type, name)

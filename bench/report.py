@@ -27,16 +27,20 @@ HERE = pathlib.Path(__file__).resolve().parent
 SECTIONS = ('core.md', 'nodes.md')
 
 
-def machine():
-    """Describe the machine the figures were measured on."""
-    model = 'unknown CPU'
+def cpu_model(default):
+    """Return the CPU model named in /proc/cpuinfo, or ``default`` when it names none."""
     try:
         for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
             if line.startswith('model name'):
-                model = line.split(':', 1)[1].strip()
-                break
+                return line.split(':', 1)[1].strip()
     except OSError:
         pass
+    return default
+
+
+def machine():
+    """Describe the machine the figures were measured on."""
+    model = cpu_model('unknown CPU')
     memory = ''
     try:
         kib = int(pathlib.Path('/proc/meminfo').read_text().split()[1])

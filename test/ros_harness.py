@@ -20,7 +20,7 @@ index and the executable is ``<prefix>/lib/pose_tools/<name>``. Every process ru
 discovery confined to localhost, in a ROS domain of its test module and in a namespace of its
 own, so a leftover node can never answer for the node under test. ``running`` starts the
 client of a test module beside its nodes and checks, at the end, that every node exited
-cleanly.
+cleanly; ``serving`` does so for a single node.
 """
 
 import collections
@@ -265,6 +265,20 @@ def running(domain_id, nodes, services=(), client_name='pose_tools_test_client')
             if code != 0 or 'Traceback' in log:
                 problems.append(f'{key} exited with {code}:\n{log[-3000:]}')
         assert not problems, '\n'.join(problems)
+
+
+@contextlib.contextmanager
+def serving(domain_id, executable, services=(), ros_args=(), namespace=None):
+    """
+    Start one executable and yield (node, client) through ``running``.
+
+    ``services`` lists (service type, name relative to the node) pairs to wait for; at the
+    end the node is stopped and checked as ``running`` checks it.
+    """
+    node = NodeProcess(executable, domain_id, namespace=namespace, ros_args=ros_args)
+    names = [(srv_type, node.name(name)) for srv_type, name in services]
+    with running(domain_id, {executable: node}, names) as ros:
+        yield node, ros.client
 
 
 class Subscription:

@@ -19,7 +19,7 @@ import pathlib
 
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 from rcl_interfaces.srv import SetParameters
-from ros_harness import Client, NodeProcess
+from ros_harness import serving
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CAMERA_YAML = ROOT / 'config' / 'camera.yaml'
@@ -30,17 +30,10 @@ SERVICES = ((ProjectPoints, 'project_points'), (BackprojectPixels, 'backproject_
 
 @contextlib.contextmanager
 def camera_projector(domain_id, params_file=CAMERA_YAML):
-    """Yield (node, client) once every service is up; the node must exit with 0 after."""
-    node = NodeProcess('camera_projector', domain_id, ros_args=['--params-file', str(params_file)])
-    client = Client(domain_id)
-    try:
-        for srv_type, name in SERVICES:
-            client.wait_for_service(srv_type, node.name(name))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
+    """Yield (node, client) once every service is up; the node must exit cleanly after."""
+    with serving(domain_id, 'camera_projector', SERVICES,
+                 ros_args=['--params-file', str(params_file)]) as node_and_client:
+        yield node_and_client
 
 
 def call(ros, srv_type, name, **fields):

@@ -21,9 +21,9 @@ base_link looking along -x (image up = +z).
 
 import json
 import math
-import pathlib
 import re
 
+from camera_node import call, camera_projector
 import cv2
 from geometry_msgs.msg import Point, Pose, Quaternion
 import numpy as np
@@ -31,11 +31,10 @@ from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, Project
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from ros_harness import Client, NodeProcess, ScriptProcess
+from ros_harness import NodeProcess, ScriptProcess
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 K_DEFAULT = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])
 # Optical frame in the world: columns x = +y_world, y = -z_world, z = -x_world.
 R_WORLD_CAMERA = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
@@ -46,24 +45,8 @@ T_WORLD_CAMERA[:3, 3] = [2.0, 0.0, 0.5]
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('camera_projector', domain_id,
-                       ros_args=['--params-file', str(ROOT / 'config' / 'camera.yaml')])
-    client = Client(domain_id)
-    try:
-        for srv_type, name in ((ProjectPoints, 'project_points'),
-                               (BackprojectPixels, 'backproject_pixels'),
-                               (GetCameraModel, 'get_camera_model')):
-            client.wait_for_service(srv_type, node.name(name))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
-
-
-def call(ros, srv_type, name, **fields):
-    node, client = ros
-    return client.call(srv_type, node.name(name), srv_type.Request(**fields))
+    with camera_projector(domain_id) as node_and_client:
+        yield node_and_client
 
 
 def points_msg(points):

@@ -33,13 +33,14 @@ from pose_tools_interfaces.srv import ComputeForwardKinematics
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import Client, NodeProcess, ScriptProcess, Subscription, unique_namespace
+from ros_harness import NodeProcess, ScriptProcess, serving, Subscription, unique_namespace
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+UR5E_PARAMS = ['--params-file', str(ROOT / 'config' / 'ur5e.yaml')]
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
         'wrist_2_joint', 'wrist_3_joint']
 # UR5e tool0 at q = 0 from the published DH table (standard DH):
@@ -57,16 +58,9 @@ def matrix_of(pose):
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('dh_pose_publisher', domain_id,
-                       ros_args=['--params-file', str(ROOT / 'config' / 'ur5e.yaml')])
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
+    with serving(domain_id, 'dh_pose_publisher', [(ComputeForwardKinematics, 'compute_fk')],
+                 ros_args=UR5E_PARAMS) as node_and_client:
+        yield node_and_client
 
 
 def compute_fk(ros, names, positions, **flags):
@@ -281,10 +275,8 @@ def test_qos_override_accepts_best_effort_publisher(domain_id, tmp_path):
     params.write_text('/**:\n  ros__parameters:\n    qos_overrides:\n'
                       f'      {namespace}/joint_states:\n        subscription:\n'
                       '          reliability: best_effort\n')
-    node = NodeProcess('dh_pose_publisher', domain_id, namespace=namespace,
-                       ros_args=['--params-file', str(params)])
-    client = Client(domain_id)
-    try:
+    with serving(domain_id, 'dh_pose_publisher', namespace=namespace,
+                 ros_args=['--params-file', str(params)]) as (node, client):
         poses = Subscription(client, PoseStamped, node.name('end_effector_pose'))
         publisher = client.node.create_publisher(
             JointState, node.name('joint_states'),
@@ -295,20 +287,13 @@ def test_qos_override_accepts_best_effort_publisher(domain_id, tmp_path):
         p = poses.messages[-1].pose.position
         # three_link preset at q = 0: x = l2 + l3, z = l1.
         np.testing.assert_allclose([p.x, p.y, p.z], [0.7, 0.0, 0.5], atol=1e-12)
-    finally:
-        client.close()
-        assert node.stop() == 0, node.log()
 
 
 def test_diagnostics_report_limits_stale_and_missing(domain_id, tmp_path):
     """Check /diagnostics: missing joints first, then out-of-limit, then stale joints."""
     from diagnostic_msgs.msg import DiagnosticStatus
-    node = NodeProcess('dh_pose_publisher', domain_id,
-                       ros_args=['--params-file', str(ROOT / 'config' / 'ur5e.yaml'),
-                                 '-p', 'stale_timeout:=0.5'])
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
+    with serving(domain_id, 'dh_pose_publisher', [(ComputeForwardKinematics, 'compute_fk')],
+                 ros_args=UR5E_PARAMS + ['-p', 'stale_timeout:=0.5']) as (node, client):
         diagnostics = Subscription(client, DiagnosticArray, '/diagnostics')
 
         def latest():
@@ -344,19 +329,14 @@ def test_diagnostics_report_limits_stale_and_missing(domain_id, tmp_path):
             lambda: {kv.key: kv.value for kv in latest().values}['stale_joints'] ==
             ', '.join(UR5E), 5.0)
         assert 'stale joints' in latest().message
-    finally:
-        client.close()
-        assert node.stop() == 0, node.log()
 
 
 def test_frame_parameters_apply_to_topics_at_run_time(domain_id):
     """Check that a new base_frame reaches end_effector_pose and /tf at run time."""
-    node = NodeProcess('dh_pose_publisher', domain_id)
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
+    with serving(domain_id, 'dh_pose_publisher', [
+            (ComputeForwardKinematics, 'compute_fk'),
+            (SetParameters, 'dh_pose_publisher/set_parameters')]) as (node, client):
         set_name = node.name('dh_pose_publisher/set_parameters')
-        client.wait_for_service(SetParameters, set_name)
         result = client.call(SetParameters, set_name, SetParameters.Request(parameters=[
             Parameter(name='base_frame', value=ParameterValue(
                 type=ParameterType.PARAMETER_STRING, string_value='world'))]))
@@ -373,6 +353,3 @@ def test_frame_parameters_apply_to_topics_at_run_time(domain_id):
         children = [t.child_frame_id for t in tf.messages[-1].transforms]
         assert parents == ['world', 'dh_link1', 'dh_link2', 'dh_link3']
         assert children == ['dh_link1', 'dh_link2', 'dh_link3', 'tool0']
-    finally:
-        client.close()
-        assert node.stop() == 0, node.log()

@@ -29,24 +29,18 @@ from pose_tools_interfaces.srv import ComputeForwardKinematics
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from ros_harness import Client, NodeProcess
+from ros_harness import serving
 
 IDENTITY = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
 Q = [0.3, -0.5, 0.7]    # three_link preset: joint1 ... joint3
+SERVICES = ((ComputeForwardKinematics, 'compute_fk'),
+            (SetParameters, 'dh_pose_publisher/set_parameters'))
 
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('dh_pose_publisher', domain_id)
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ComputeForwardKinematics, node.name('compute_fk'))
-        client.wait_for_service(SetParameters, node.name('dh_pose_publisher/set_parameters'))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
+    with serving(domain_id, 'dh_pose_publisher', SERVICES) as node_and_client:
+        yield node_and_client
 
 
 def set_parameter(ros, name, value):

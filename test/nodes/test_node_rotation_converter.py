@@ -23,19 +23,17 @@ from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from ros_harness import NodeProcess, running
+from ros_harness import serving
 from scipy.spatial.transform import Rotation
 
 REQ = ConvertRotation.Request
+SERVICES = ((ConvertRotation, 'convert_rotation'), (ComposeTransforms, 'compose_transforms'))
 
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('rotation_converter', domain_id)
-    services = [(ConvertRotation, node.name('convert_rotation')),
-                (ComposeTransforms, node.name('compose_transforms'))]
-    with running(domain_id, {'rotation_converter': node}, services) as ros:
-        yield node, ros.client
+    with serving(domain_id, 'rotation_converter', SERVICES) as node_and_client:
+        yield node_and_client
 
 
 def convert(ros, **fields):

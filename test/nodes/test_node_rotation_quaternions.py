@@ -26,25 +26,18 @@ import numpy as np
 from pose_tools import core
 from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 import pytest
-from ros_harness import Client, NodeProcess
+from ros_harness import serving
 
 REQ = ConvertRotation.Request
 SCALES = (1e-170, 1e-13, 1.0, 1e200)
 Q_90_Z = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))
+SERVICES = ((ConvertRotation, 'convert_rotation'), (ComposeTransforms, 'compose_transforms'))
 
 
 @pytest.fixture(scope='module')
 def ros(domain_id):
-    node = NodeProcess('rotation_converter', domain_id)
-    client = Client(domain_id)
-    try:
-        client.wait_for_service(ConvertRotation, node.name('convert_rotation'))
-        client.wait_for_service(ComposeTransforms, node.name('compose_transforms'))
-        yield node, client
-    finally:
-        client.close()
-        code = node.stop()
-        assert code == 0, node.log()
+    with serving(domain_id, 'rotation_converter', SERVICES) as node_and_client:
+        yield node_and_client
 
 
 def quaternion(values):

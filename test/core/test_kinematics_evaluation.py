@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Tests of pose_tools.core.kinematics: DH forward kinematics, Jacobian, limits and presets.
+Tests of pose_tools.core.kinematics.evaluation: forward kinematics, link frames, Jacobian, limits.
 
 Independent references: hand-derived poses, closed forms, a textbook product of elementary
 matrices, the product of exponentials with hand-derived screw axes (scipy rotations), and,
@@ -22,71 +22,21 @@ when installed (requirements-test-extra.txt), roboticstoolbox-python's DHRobot.
 
 import dataclasses
 import math
-import re
 
 from hypothesis import given, settings, strategies as st
+from kinematics_samples import (HALF_PI, L1, L2, L3, PANDA, PI, random_rigid, rot_x, rot_z,
+                                textbook_frames, trans, UR5E)
 import numpy as np
-from pose_tools.core import (InputError, kinematics as kin, matrix_from_quaternion,
-                             transform_from_quaternion)
+from pose_tools.core import kinematics as kin
 from pose_tools.core.kinematics import DHChain
 import pytest
 from scipy.spatial.transform import Rotation
 
-PI = math.pi
-HALF_PI = math.pi / 2
-PROPERTY = settings(max_examples=60, deadline=None)
 
-# The published tables, written here independently of the preset files.
-UR5E = {  # Universal Robots, "DH parameters for calculations of kinematics and dynamics"
-    'a': [0.0, -0.425, -0.3922, 0.0, 0.0, 0.0],
-    'd': [0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996],
-    'alpha': [HALF_PI, 0.0, 0.0, HALF_PI, -HALF_PI, 0.0]}
-PANDA = {  # Franka documentation, "Denavit-Hartenberg parameters" (Craig's convention)
-    'a': [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088, 0.0],
-    'd': [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0, 0.107],
-    'alpha': [0.0, -HALF_PI, HALF_PI, HALF_PI, -HALF_PI, HALF_PI, HALF_PI, 0.0]}
-L1, L2, L3 = 0.5, 0.4, 0.3      # three_link preset lengths
+PROPERTY = settings(max_examples=60, deadline=None)
 
 
 # -- independent references ------------------------------------------------------------------
-
-def rot_x(t):
-    c, s = math.cos(t), math.sin(t)
-    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
-
-
-def rot_z(t):
-    c, s = math.cos(t), math.sin(t)
-    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-
-def trans(x=0.0, y=0.0, z=0.0):
-    T = np.eye(4)
-    T[:3, 3] = (x, y, z)
-    return T
-
-
-def textbook_frames(params, q):
-    """Return [frame after link 1, ..., after link n, end effector] by elementary products."""
-    T = np.array(params.get('base_transform', np.eye(4)), dtype=float)
-    frames, j = [], 0
-    for i, kind in enumerate(params['joint_types']):
-        theta, d = params['theta'][i], params['d'][i]
-        if kind == 'revolute':
-            theta += q[j]
-        if kind == 'prismatic':
-            d += q[j]
-        j += kind != 'fixed'
-        a, alpha = params['a'][i], params['alpha'][i]
-        if params.get('convention', 'standard') == 'standard':
-            A = rot_z(theta) @ trans(z=d) @ trans(x=a) @ rot_x(alpha)
-        else:
-            A = rot_x(alpha) @ trans(x=a) @ rot_z(theta) @ trans(z=d)
-        T = T @ A
-        frames.append(T)
-    frames.append(T @ np.array(params.get('tool_transform', np.eye(4)), dtype=float))
-    return np.array(frames)
-
 
 def screw_exp(axis, point, angle):
     """Return exp([S] angle) for a revolute screw: rotation about axis through point."""
@@ -128,13 +78,6 @@ THREE_LINK_SCREWS = [((0, 0, 1), (0, 0, 0)), ((0, -1, 0), (0, 0, L1)),
 THREE_LINK_HOME = home_pose([(1, 0, 0), (0, 0, 1), (0, -1, 0)], (L2 + L3, 0, L1))
 POE = {'ur5e': (UR5E_SCREWS, UR5E_HOME), 'panda': (PANDA_SCREWS, PANDA_HOME),
        'three_link': (THREE_LINK_SCREWS, THREE_LINK_HOME)}
-
-
-def random_rigid(rng, scale=1.0):
-    T = np.eye(4)
-    T[:3, :3] = Rotation.random(random_state=rng).as_matrix()
-    T[:3, 3] = rng.uniform(-scale, scale, 3)
-    return T
 
 
 def assert_rotation(R, atol=1e-12):
@@ -184,63 +127,7 @@ def joint_values(data, chain, batch=None):
     return np.array(values, dtype=float).reshape(shape)
 
 
-# -- presets against independent values ------------------------------------------------------
-
-def test_preset_names_and_default():
-    assert kin.preset_names() == ['panda', 'three_link', 'ur5e']
-    assert kin.DEFAULT_DH_PRESET == 'three_link'
-    assert kin.chain_from_preset().joint_names == ('joint1', 'joint2', 'joint3')
-
-
-def test_preset_files_cite_their_source():
-    for name in kin.preset_names():
-        text = (kin.presets.PRESET_DIR / f'{name}.yaml').read_text(encoding='utf-8')
-        comments = '\n'.join(line for line in text.splitlines() if line.startswith('#'))
-        assert 'Source' in comments, name
-
-
-def test_ur5e_preset_matches_the_published_table():
-    params = kin.load_preset('ur5e')
-    assert params['dh_convention'] == 'standard'
-    for key in ('a', 'd', 'alpha'):
-        np.testing.assert_allclose(params[key], UR5E[key], rtol=0, atol=1e-15)
-    assert params['theta'] == [0.0] * 6
-    assert params['joint_names'] == ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint',
-                                     'wrist_1_joint', 'wrist_2_joint', 'wrist_3_joint']
-    chain = kin.chain_from_preset('ur5e')
-    # ur_description joint_limits.yaml: +-2 pi, the elbow +-pi.
-    limits = np.array([2 * PI, 2 * PI, PI, 2 * PI, 2 * PI, 2 * PI])
-    np.testing.assert_array_equal(chain.upper_limits, limits)
-    np.testing.assert_array_equal(chain.lower_limits, -limits)
-    np.testing.assert_array_equal(chain.base_transform, np.eye(4))
-    np.testing.assert_array_equal(chain.tool_transform, np.eye(4))
-
-
-def test_panda_preset_matches_the_published_table():
-    params = kin.load_preset('panda')
-    assert params['dh_convention'] == 'modified'
-    for key in ('a', 'd', 'alpha'):
-        np.testing.assert_allclose(params[key], PANDA[key], rtol=0, atol=1e-15)
-    assert params['joint_types'] == ['revolute'] * 7 + ['fixed']
-    assert params['joint_names'] == [f'panda_joint{i}' for i in range(1, 8)]
-    chain = kin.chain_from_preset('panda')
-    assert (chain.n_links, chain.n_joints) == (8, 7)
-    # Franka documentation, "Limits for Panda".
-    np.testing.assert_array_equal(
-        chain.lower_limits, [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
-    np.testing.assert_array_equal(
-        chain.upper_limits, [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
-
-
-def test_three_link_preset_is_the_errata_table():
-    params = kin.load_preset('three_link')
-    assert params['a'] == [0.0, L2, L3]       # ERRATA 5: a2 = l2, a3 = l3
-    assert params['d'] == [L1, 0.0, 0.0]
-    assert params['alpha'] == [HALF_PI, 0.0, 0.0]
-    assert params['joint_types'] == ['revolute'] * 3
-    chain = kin.chain_from_preset('three_link')
-    assert np.isinf(chain.upper_limits).all() and np.isinf(chain.lower_limits).all()
-
+# -- preset poses against independent values ------------------------------------------------
 
 def test_ur5e_home_pose():
     # Standard DH at q = 0, frame by frame (A_i = Tz(d_i) Tx(a_i) Rx(alpha_i)):
@@ -556,235 +443,6 @@ def test_unlimited_and_half_open_limits():
     assert not free.out_of_limits([1e6]).any()
 
 
-# -- parameters --------------------------------------------------------------------------------
-
-def test_chain_from_parameters_pose7_transforms():
-    params = kin.load_preset('three_link')
-    quat = [0.1, -0.4, 0.3, 0.8]
-    params['base_transform'] = [0.5, -0.2, 0.1] + [2 * v for v in quat]   # normalized
-    params['tool_transform'] = [0.0, 0.0, 0.15, 0.0, 0.0, 0.0, 1.0]
-    chain = kin.chain_from_parameters(params)
-    base = np.eye(4)
-    base[:3, :3] = Rotation.from_quat(quat).as_matrix()     # scipy: scalar last (x, y, z, w)
-    base[:3, 3] = (0.5, -0.2, 0.1)
-    np.testing.assert_allclose(chain.base_transform, base, atol=1e-15)
-    np.testing.assert_allclose(chain.tool_transform, trans(z=0.15), atol=1e-15)
-    q = [0.3, -0.2, 0.9]
-    plain = kin.chain_from_preset('three_link')
-    np.testing.assert_allclose(chain.forward_kinematics(q),
-                               base @ plain.forward_kinematics(q) @ trans(z=0.15), atol=1e-12)
-
-
-def test_chain_from_preset_overrides():
-    chain = kin.chain_from_preset('ur5e', tool_transform=[0, 0, 0.1, 0, 0, 0, 1],
-                                  lower_limits=[], upper_limits=[])
-    T0 = kin.chain_from_preset('ur5e').forward_kinematics(np.zeros(6))
-    T = chain.forward_kinematics(np.zeros(6))
-    np.testing.assert_allclose(T[:3, 3], T0[:3, 3] + 0.1 * T0[:3, 2], atol=1e-12)
-    assert not chain.out_of_limits([100.0] * 6).any()
-    assert chain.joint_names[0] == 'shoulder_pan_joint'
-
-
-def test_parameter_defaults():
-    chain = kin.chain_from_parameters({'a': [1.0], 'alpha': [0.0], 'd': [0.0], 'theta': [0.0],
-                                       'joint_types': ['revolute'], 'joint_names': [],
-                                       'base_transform': [], 'lower_limits': []})
-    assert chain.convention == 'standard' and chain.joint_names == ('joint1',)
-    np.testing.assert_array_equal(chain.base_transform, np.eye(4))
-    np.testing.assert_allclose(chain.forward_kinematics([HALF_PI])[:3, 3], [0, 1, 0],
-                               atol=1e-15)
-
-
-def test_load_preset_returns_a_fresh_dict():
-    first = kin.load_preset('panda')
-    first['a'][0] = 99.0
-    first['joint_names'].append('extra')
-    again = kin.load_preset('panda')
-    assert again['a'][0] == 0.0 and len(again['joint_names']) == 7
-    assert all(isinstance(v, float) for key in ('a', 'alpha', 'd', 'theta', 'lower_limits')
-               for v in again[key])
-
-
-# -- errors --------------------------------------------------------------------------------------
-
-def test_wrong_joint_count():
-    chain = kin.chain_from_preset('ur5e')
-    for function in (kin.forward_kinematics, kin.link_transforms, kin.jacobian,
-                     kin.out_of_limits):
-        with pytest.raises(ValueError, match=r'q: expected 6 joint values .* got 5 values'):
-            function(chain, np.zeros(5))
-        with pytest.raises(ValueError, match=r'expected 6 joint values .* got 7 values'):
-            function(chain, np.zeros((3, 7)))
-        with pytest.raises(ValueError, match=r'expected 6 joint values .* got shape \(2, 2, 6\)'):
-            function(chain, np.zeros((2, 2, 6)))
-        with pytest.raises(ValueError, match=r'got shape \(\)'):
-            function(chain, 0.0)
-
-
-@pytest.mark.parametrize('bad', [math.nan, math.inf, -math.inf])
-def test_non_finite_joint_values_name_the_joint(bad):
-    chain = kin.chain_from_preset('ur5e')
-    q = np.zeros(6)
-    q[2] = bad
-    for function in (kin.forward_kinematics, kin.link_transforms, kin.jacobian,
-                     kin.out_of_limits):
-        with pytest.raises(ValueError, match=r'^q\[2\] \(joint elbow_joint\) is not finite'):
-            function(chain, q)
-        batch = np.zeros((5, 6))
-        batch[3, 4] = bad
-        with pytest.raises(InputError,
-                           match=r'^item 3: q\[4\] \(joint wrist_2_joint\) is not finite') as info:
-            function(chain, batch)
-        assert (info.value.field, info.value.index) == ('q', 3)
-
-
-def test_large_finite_joint_values_are_accepted():
-    # Their sum overflows to inf; the cheap finiteness check must not reject them.
-    chain = DHChain([0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3, ['prismatic'] * 3)
-    q = [1e308, 1e308, -1e308]
-    np.testing.assert_array_equal(chain.forward_kinematics(q)[:3, :3], np.eye(3))
-
-
-def test_bad_joint_value_types():
-    chain = kin.chain_from_preset('three_link')
-    with pytest.raises(ValueError, match='q: cannot be read as numbers'):
-        chain.forward_kinematics(['a', 'b', 'c'])
-    with pytest.raises(ValueError, match='q: cannot be read as numbers'):
-        chain.forward_kinematics([{}, 1.0, 2.0])
-    with pytest.raises(ValueError, match='q: '):
-        chain.forward_kinematics(None)
-
-
-TABLE = {'a': [0.0, 0.4, 0.3], 'alpha': [HALF_PI, 0.0, 0.0], 'd': [0.5, 0.0, 0.0],
-         'theta': [0.0, 0.0, 0.0], 'joint_types': ['revolute'] * 3}
-
-
-@pytest.mark.parametrize('change, match', [
-    ({'alpha': [0.0, 0.0]}, r'^alpha: has 2 values but a has 3'),
-    ({'d': [0.0] * 4}, r'^d: has 4 values but a has 3'),
-    ({'theta': [0.0]}, r'^theta: has 1 values but a has 3'),
-    ({'joint_types': ['revolute'] * 2}, r'^joint_types: has 2 values but a has 3'),
-    ({'joint_types': ['revolute', 'rotary', 'fixed']},
-     r"^joint_types\[1\]: unknown joint type 'rotary' \(expected one of revolute, prismatic"),
-    ({'joint_types': 'revolute'}, r'^joint_types: expected a list of strings'),
-    ({'joint_types': ['revolute', 1, 'fixed']}, r'^joint_types\[1\]: expected a string'),
-    ({'convention': 'craig'},
-     r"^convention: unknown DH convention 'craig' \(expected one of standard, modified\)"),
-    ({'convention': None}, r'^convention: unknown DH convention None'),
-    ({'d': [0.5, math.nan, 0.0]}, r'^d\[1\] is not finite'),
-    ({'a': [0.0, 0.4, math.inf]}, r'^a\[2\] is not finite'),
-    ({'theta': [[0.0, 0.0, 0.0]]}, r'^theta: expected a 1-D list'),
-    ({'alpha': 'abc'}, r'^alpha: expected a list of numbers'),
-    ({'a': ['x', 1.0, 2.0]}, r'^a: cannot be read as numbers'),
-    ({'a': [], 'alpha': [], 'd': [], 'theta': [], 'joint_types': []},
-     r'^a: a chain needs at least one'),
-    ({'lower_limits': [0.0, 0.0]}, r'^lower_limits: expected 3 values .* got 2'),
-    ({'lower_limits': [0.0, 1.0, 0.0], 'upper_limits': [1.0, 0.5, 1.0]},
-     r'^lower_limits\[1\] = 1 is greater than upper_limits\[1\] = 0.5 \(joint joint2\)'),
-    ({'upper_limits': [1.0, math.nan, 1.0]}, r'^upper_limits\[1\] is NaN'),
-    ({'upper_limits': [1.0, -math.inf, 1.0]}, r'^upper_limits\[1\] is -inf'),
-    ({'joint_names': ['a', 'b']}, r'^joint_names: expected 3 names .* got 2'),
-    ({'joint_names': ['a', 'b', 'a']}, r"^joint_names\[2\]: duplicate name 'a'"),
-    ({'joint_names': ['a', '', 'c']}, r'^joint_names\[1\] is empty'),
-    ({'base_transform': np.eye(3)}, r'^base_transform: expected a \(4, 4\)'),
-    ({'base_transform': np.diag([1.0, 1.0, -1.0, 1.0])},
-     r'^base_transform rotation block is a reflection'),
-    ({'tool_transform': np.diag([1.0, 2.0, 1.0, 1.0])},
-     r'^tool_transform rotation block is not orthonormal'),
-    ({'tool_transform': np.vstack([np.eye(4)[:3], [0, 0, 1, 1]])},
-     r'^tool_transform bottom row must be \[0, 0, 0, 1\]'),
-    ({'base_transform': np.full((4, 4), math.nan)}, r'^base_transform is not finite'),
-])
-def test_invalid_chains_name_the_field(change, match):
-    with pytest.raises(InputError, match=match) as info:
-        DHChain(**dict(TABLE, **change))
-    assert info.value.field == re.match(r'\^(\w+)', match).group(1)
-    assert info.value.index is None
-
-
-@pytest.mark.parametrize('change, match', [
-    ({'base_transform': [0.0] * 7}, r'^base_transform: the quaternion .* is zero'),
-    ({'tool_transform': [0.0, 0.0, 1.0]}, r'^tool_transform: expected 7 values'),
-    ({'tool_transform': [0, 0, 0, 0, 0, 0, math.nan]},
-     r'^tool_transform: the quaternion \[qx, qy, qz, qw\] is not finite'),
-    ({'lower_limit': [0.0]}, r'^parameters: unknown DH parameter\(s\) lower_limit \(expected '),
-    ({'dh_convention': 'craig'}, r"^convention: unknown DH convention 'craig'"),
-])
-def test_invalid_parameters(change, match):
-    params = dict(kin.load_preset('three_link'), **change)
-    with pytest.raises(InputError, match=match) as info:
-        kin.chain_from_parameters(params)
-    assert info.value.field == re.match(r'\^(\w+)', match).group(1)
-
-
-def test_missing_parameters_and_non_mappings():
-    params = kin.load_preset('three_link')
-    del params['theta'], params['d']
-    with pytest.raises(ValueError, match=r'^parameters: missing DH parameter\(s\) d, theta'):
-        kin.chain_from_parameters(params)
-    with pytest.raises(ValueError, match=r'^parameters: expected a mapping'):
-        kin.chain_from_parameters([('a', [1.0])])
-
-
-def test_unknown_preset_lists_the_available_ones():
-    match = r"^name: unknown preset 'ur10' \(available: panda, three_link, ur5e\)"
-    with pytest.raises(ValueError, match=match):
-        kin.load_preset('ur10')
-    with pytest.raises(ValueError, match=match):
-        kin.chain_from_preset('ur10')
-    with pytest.raises(ValueError, match=r'unknown preset \'../ur5e\''):
-        kin.chain_from_preset('../ur5e')
-
-
-# -- immutability --------------------------------------------------------------------------------
-
-def test_inputs_are_not_modified():
-    rng = np.random.default_rng(4)
-    table = {key: rng.uniform(-1, 1, 4) for key in ('a', 'alpha', 'd', 'theta')}
-    base, tool = random_rigid(rng), random_rigid(rng)
-    limits = (np.full(3, -1.0), np.full(3, 1.0))
-    originals = [v.copy() for v in (*table.values(), base, tool, *limits)]
-    chain = DHChain(**table, joint_types=['revolute', 'fixed', 'prismatic', 'revolute'],
-                    base_transform=base, tool_transform=tool, lower_limits=limits[0],
-                    upper_limits=limits[1])
-    q, Q = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, (5, 3))
-    q0, Q0 = q.copy(), Q.copy()
-    for function in (kin.forward_kinematics, kin.link_transforms, kin.jacobian,
-                     kin.out_of_limits):
-        function(chain, q)
-        function(chain, Q)
-    np.testing.assert_array_equal(q, q0)
-    np.testing.assert_array_equal(Q, Q0)
-    for value, original in zip((*table.values(), base, tool, *limits), originals):
-        np.testing.assert_array_equal(value, original)
-    # The chain holds copies: changing the caller's arrays does not change it.
-    T = chain.forward_kinematics(q)
-    table['a'][:] = 5.0
-    base[:3, 3] = 9.0
-    np.testing.assert_array_equal(chain.forward_kinematics(q), T)
-
-
-def test_parameter_dicts_are_not_modified():
-    params = kin.load_preset('ur5e')
-    params['base_transform'] = [0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0]
-    snapshot = {key: list(value) if isinstance(value, list) else value
-                for key, value in params.items()}
-    kin.chain_from_parameters(params)
-    kin.chain_from_preset('ur5e', **{'tool_transform': params['base_transform']})
-    assert params == snapshot
-
-
-def test_chain_is_frozen_and_read_only():
-    chain = kin.chain_from_preset('ur5e')
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        chain.a = np.zeros(6)
-    for name in ('a', 'alpha', 'd', 'theta', 'base_transform', 'tool_transform',
-                 'lower_limits', 'upper_limits'):
-        with pytest.raises(ValueError, match='read-only'):
-            getattr(chain, name)[0] = 1.0
-    assert chain.joint_types == ('revolute',) * 6
-
-
 def test_results_are_independent_arrays():
     chain = DHChain([0.3], [0.0], [0.0], [0.0], ['revolute'])    # one link, no base or tool
     T = chain.forward_kinematics([0.5])
@@ -794,75 +452,3 @@ def test_results_are_independent_arrays():
     L = chain.link_transforms([0.5])
     L[0, 0, 0] = 7.0
     assert L[1, 0, 0] != 7.0
-
-
-def test_case_and_whitespace_of_names_are_normalized():
-    chain = DHChain([0.1], [0.0], [0.0], [0.0], [' Revolute'], convention='Modified')
-    assert chain.joint_types == ('revolute',) and chain.convention == 'modified'
-
-
-def test_all_fixed_chain_has_no_joints():
-    chain = DHChain([0.1, 0.2], [0.3, 0.0], [0.0, 0.4], [HALF_PI, 0.0], ['fixed', 'fixed'])
-    assert chain.n_joints == 0
-    T = chain.forward_kinematics([])
-    np.testing.assert_allclose(T, textbook_frames(dict(TABLE, a=[0.1, 0.2], alpha=[0.3, 0.0],
-                                                       d=[0.0, 0.4], theta=[HALF_PI, 0.0],
-                                                       joint_types=['fixed', 'fixed']),
-                                                  [])[-1], atol=1e-15)
-    assert chain.jacobian([]).shape == (6, 0)
-
-
-# -- quaternions of base_transform and tool_transform (the core's one conversion) ---------------
-
-@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
-@pytest.mark.parametrize('quaternion', [[0.0, 0.0, 0.0, 1e-13], [0.0, 0.0, 0.0, 1e-170],
-                                        [0.0, 0.0, 0.0, 1e200], [0.0, 0.0, -1e-300, 0.0]])
-def test_tiny_and_huge_quaternions_are_rescaled(field, quaternion):
-    chain = kin.chain_from_preset('three_link', **{field: [0.1, -0.2, 0.3] + quaternion})
-    T = getattr(chain, field)
-    np.testing.assert_array_equal(T, transform_from_quaternion(quaternion, [0.1, -0.2, 0.3]))
-    expected = np.eye(3) if quaternion[2] == 0.0 else np.diag([-1.0, -1.0, 1.0])
-    np.testing.assert_allclose(T[:3, :3], expected, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(T[:3, :3], matrix_from_quaternion(quaternion), rtol=0, atol=1e-15)
-    if quaternion[2] == 0.0:
-        np.testing.assert_array_equal(T[:3, :3], matrix_from_quaternion(quaternion))
-    np.testing.assert_array_equal(T[3], [0.0, 0.0, 0.0, 1.0])
-    assert np.isfinite(chain.forward_kinematics([0.2, 0.4, -0.6])).all()
-
-
-@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
-def test_tiny_quaternions_keep_their_rotation(field):
-    tiny = [1e-170, 0.0, 0.0, 1e-170]   # 90 degrees about x
-    chain = kin.chain_from_preset('three_link', **{field: [0.0] * 3 + tiny})
-    np.testing.assert_array_equal(getattr(chain, field)[:3, :3], matrix_from_quaternion(tiny))
-    np.testing.assert_allclose(getattr(chain, field)[:3, :3],
-                               Rotation.from_quat([1.0, 0.0, 0.0, 1.0]).as_matrix(), atol=1e-15)
-
-
-@pytest.mark.parametrize('field', ['base_transform', 'tool_transform'])
-@pytest.mark.parametrize('pose7, problem', [
-    ([0.0] * 7, r'the quaternion \[qx, qy, qz, qw\] is zero'),
-    ([1.0, 2.0, 3.0, 0.0, 0.0, 0.0, -0.0], r'the quaternion \[qx, qy, qz, qw\] is zero'),
-    ([0.0] * 6 + [math.nan], r'the quaternion \[qx, qy, qz, qw\] is not finite'),
-    ([0.0] * 3 + [math.inf, 0.0, 0.0, 1.0], r'the quaternion \[qx, qy, qz, qw\] is not finite'),
-    ([0.0] * 3 + [1e200, 1e200, 1e200, 1e308], r'the quaternion \[qx, qy, qz, qw\]'),
-    ([math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], r'the translation \[x, y, z\] is not finite'),
-])
-def test_zero_and_non_finite_pose7_are_rejected_with_the_field(field, pose7, problem):
-    finite = all(math.isfinite(v) for v in pose7)
-    if finite and max(pose7) == 1e308:   # finite but huge: rescaled, accepted
-        chain = kin.chain_from_preset('three_link', **{field: pose7})
-        np.testing.assert_array_equal(getattr(chain, field)[:3, :3],
-                                      matrix_from_quaternion(pose7[3:]))
-        return
-    with pytest.raises(InputError, match=f'^{field}: {problem}') as info:
-        kin.chain_from_preset('three_link', **{field: pose7})
-    assert info.value.field == field and info.value.index is None
-
-
-def test_compiled_links_name_their_fields():
-    chain = kin.chain_from_preset('ur5e')
-    first = chain._const.links[0]
-    assert first._fields[:4] == ('kind', 'joint', 'theta', 'd')
-    assert (first.joint, first.d, first.a) == (0, 0.1625, 0.0)
-    assert [link.joint for link in chain._const.links] == list(range(6))
