@@ -170,6 +170,7 @@ class Client:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._clients = {}
+        self._answered = set()  # (type, name) of clients that have had an answer
 
     def close(self):
         """Destroy the node and shut the context down."""
@@ -206,14 +207,32 @@ class Client:
             raise TimeoutError(f'service {name} did not appear within {timeout} s')
         return client
 
-    def call(self, srv_type, name, request, timeout=10.0):
-        """Call a service with a spin_once loop; return the response or raise TimeoutError."""
+    def call(self, srv_type, name, request, timeout=10.0, resend_after=2.0):
+        """
+        Call a service with a spin_once loop; return the response or raise TimeoutError.
+
+        A new client can see a service before the server has matched the client's response
+        reader; the first answer is then lost (a DDS discovery race, seen here). So until a
+        client has had its first answer, the request (every service under test is
+        idempotent) is sent once more after ``resend_after`` seconds without an answer, and
+        the first answer of either is taken.
+        """
         client = self.client(srv_type, name)
-        future = client.call_async(request)
-        if not self.spin_until(future.done, timeout):
-            client.remove_pending_request(future)
+        futures = [client.call_async(request)]
+        answered = lambda: any(f.done() for f in futures)  # noqa: E731
+        if (srv_type, name) in self._answered or timeout <= resend_after:
+            resend_after = timeout
+        if not self.spin_until(answered, resend_after) and resend_after < timeout:
+            futures.append(client.call_async(request))
+            self.spin_until(answered, max(timeout - resend_after, 0.0))
+        done = [f for f in futures if f.done()]
+        for future in futures:
+            if not future.done():
+                client.remove_pending_request(future)
+        if not done:
             raise TimeoutError(f'no answer from {name} within {timeout} s')
-        return future.result()
+        self._answered.add((srv_type, name))
+        return done[0].result()
 
 
 TOOLS_DIR = pathlib.Path(__file__).resolve().parent / 'tools'
