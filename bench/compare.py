@@ -52,7 +52,7 @@ def value(cell):
 
 
 def worse(column, before, after):
-    """Tell whether a ratio figure got more than 10% worse (None when not a ratio)."""
+    """Tell whether a ratio figure got more than 10% worse; None when it is no ratio."""
     b, a = value(before), value(after)
     if b is None or a is None or b <= 0 or a <= 0:
         return None

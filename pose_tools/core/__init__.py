@@ -19,11 +19,67 @@ No module below this package imports rclpy or any message package (a test enforc
 Conventions, shared by every module: quaternions are (x, y, z, w) (scalar last), angles
 are radians unless a degrees flag says otherwise, rotations are active and act on column
 vectors, frames are right-handed (REP 103). T_target_source maps points from frame
-source into frame target.
+source into frame target. The full page: docs/CONVENTIONS.md.
+
+Subpackages (each lists its names in ``__all__``; every name is defined in one module):
+``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
+(chain, evaluation, presets, joint_states) and ``camera`` (model, pose, projection).
 """
 
-from ._arrays import InputError  # noqa: F401
-from .camera import *  # noqa: F401,F403
-from .kinematics import *  # noqa: F401,F403
-from .rotations import *  # noqa: F401,F403
-from .transforms import *  # noqa: F401,F403
+from ._arrays import InputError
+from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_from_intrinsics,
+                     camera_pose_from_extrinsics, camera_pose_from_translation_quat, CameraModel,
+                     DISTORTION_COEFFICIENTS, extrinsics_from_camera_pose,
+                     extrinsics_from_rotation_translation, field_of_view, field_of_view_from_mm,
+                     focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
+                     ifov_approximate, project_points, R_BODY_OPTICAL,
+                     rotation_translation_from_extrinsics, unconverged_message,
+                     UNDISTORT_TOLERANCE)
+from .kinematics import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET,
+                         DH_CONVENTIONS, DH_JOINT_TYPES, DHChain, forward_kinematics, jacobian,
+                         JointStateMerger, link_transforms, load_preset, out_of_limits,
+                         PARAMETER_KEYS, preset_names)
+from .rotations import (axis_angle_from_matrix, axis_angle_from_quaternion, check_rotation_matrix,
+                        describe_euler_sequence, euler_from_matrix, euler_from_quaternion,
+                        EULER_SEQUENCES, GIMBAL_LOCK_TOLERANCE, is_rotation_matrix, matrix_about_x,
+                        matrix_about_y, matrix_about_z, matrix_angular_distance,
+                        matrix_from_axis_angle, matrix_from_euler, matrix_from_quaternion,
+                        matrix_from_rotation_vector, nearest_rotation_matrix, parse_euler_sequence,
+                        quaternion_angular_distance, quaternion_canonical, quaternion_conjugate,
+                        quaternion_from_axis_angle, quaternion_from_euler, quaternion_from_matrix,
+                        quaternion_from_rotation_vector, quaternion_from_rpy, quaternion_inverse,
+                        quaternion_multiply, quaternion_norm, quaternion_normalize,
+                        quaternion_wxyz_from_xyzw, quaternion_xyzw_from_wxyz, rotate_vectors,
+                        rotation_vector_from_matrix, rotation_vector_from_quaternion,
+                        rpy_from_quaternion)
+from .transforms import (apply_transform, check_transform, compose_transforms, invert_transform,
+                         orthonormalize_transform, quaternion_translation_from_transform,
+                         rotation_translation_from_transform, transform_from,
+                         transform_from_quaternion)
+
+__all__ = [
+    'InputError', 'backproject_pixels', 'camera_from_camera_info_fields', 'camera_from_intrinsics',
+    'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat', 'CameraModel',
+    'DISTORTION_COEFFICIENTS', 'extrinsics_from_camera_pose',
+    'extrinsics_from_rotation_translation', 'field_of_view', 'field_of_view_from_mm',
+    'focal_length_mm_from_pixels', 'focal_length_pixels_from_mm', 'ifov', 'ifov_approximate',
+    'project_points', 'R_BODY_OPTICAL', 'rotation_translation_from_extrinsics',
+    'unconverged_message', 'UNDISTORT_TOLERANCE', 'chain_from_parameters', 'chain_from_preset',
+    'DEFAULT_DH_PRESET', 'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics',
+    'jacobian', 'JointStateMerger', 'link_transforms', 'load_preset', 'out_of_limits',
+    'PARAMETER_KEYS', 'preset_names', 'axis_angle_from_matrix', 'axis_angle_from_quaternion',
+    'check_rotation_matrix', 'describe_euler_sequence', 'euler_from_matrix',
+    'euler_from_quaternion', 'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE', 'is_rotation_matrix',
+    'matrix_about_x', 'matrix_about_y', 'matrix_about_z', 'matrix_angular_distance',
+    'matrix_from_axis_angle', 'matrix_from_euler', 'matrix_from_quaternion',
+    'matrix_from_rotation_vector', 'nearest_rotation_matrix', 'parse_euler_sequence',
+    'quaternion_angular_distance', 'quaternion_canonical', 'quaternion_conjugate',
+    'quaternion_from_axis_angle', 'quaternion_from_euler', 'quaternion_from_matrix',
+    'quaternion_from_rotation_vector', 'quaternion_from_rpy', 'quaternion_inverse',
+    'quaternion_multiply', 'quaternion_norm', 'quaternion_normalize', 'quaternion_wxyz_from_xyzw',
+    'quaternion_xyzw_from_wxyz', 'rotate_vectors', 'rotation_vector_from_matrix',
+    'rotation_vector_from_quaternion', 'rpy_from_quaternion', 'apply_transform', 'check_transform',
+    'compose_transforms', 'invert_transform', 'orthonormalize_transform',
+    'quaternion_translation_from_transform', 'rotation_translation_from_transform',
+    'transform_from', 'transform_from_quaternion',
+]

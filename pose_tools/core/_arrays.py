@@ -199,9 +199,15 @@ class CheckMemo:
         return None, key
 
     def store(self, key, tolerance, floats):
-        """Remember that the array of key passed the check with tolerance (as floats)."""
+        """
+        Remember that the array of key passed the check with tolerance; return the floats.
+
+        They are kept, and returned, as a tuple: no caller can change what is remembered.
+        """
+        floats = tuple(floats)
         if key is not None and type(tolerance) is _FLOAT:
             self._entry = (key[0], key[1], tolerance, floats)
+        return floats
 
 
 def read_items(value, name, item_shape):

@@ -101,8 +101,7 @@ def _valid_floats(T, tolerance):
         return None
     if not rb.is_rotation_floats(_rotation_block(c), tol):
         return None
-    _TRANSFORMS.store(key, tolerance, c)
-    return c
+    return _TRANSFORMS.store(key, tolerance, c)
 
 
 _TRANSFORMS = ar.CheckMemo()  # the last single transform that passed _valid_floats

@@ -23,7 +23,8 @@ That a single item equals its batch row is test_single_equals_batch.py.
 import math
 
 import numpy as np
-from pose_tools.core import rotations as rot
+from pose_tools.core import InputError, rotations as rot, transforms
+from pose_tools.core._arrays import CheckMemo
 import pytest
 from rotation_samples import assert_input_unchanged_and_not_aliased, rng
 from scipy.spatial.transform import Rotation
@@ -177,3 +178,49 @@ def _array_calls():
 def test_input_unchanged_and_not_aliased(func, args):
     """Regression guard: transforms3d PR #48 and ros/geometry#238 modified inputs in place."""
     assert_input_unchanged_and_not_aliased(func, args)
+
+
+# ------------------------------------------------------------------ the check memo
+
+def test_check_memo_recognises_only_the_same_bytes_shape_and_tolerance():
+    memo = CheckMemo()
+    R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix()
+    floats, key = memo.recall(R, 1e-6)
+    assert floats is None and key == ((3, 3), R.tobytes())
+    stored = memo.store(key, 1e-6, R.ravel().tolist())
+    assert stored == tuple(R.ravel().tolist())
+    tolerance = 1e-6
+    memo.store(key, tolerance, R.ravel().tolist())
+    assert memo.recall(R.copy(), tolerance)[0] == stored  # same bytes, another array
+    assert memo.recall(R, 1e-7)[0] is None  # another tolerance
+    assert memo.recall(R.reshape(9), tolerance)[0] is None  # another shape
+    changed = R.copy()
+    changed[0, 0] = np.nextafter(changed[0, 0], 2.0)
+    assert memo.recall(changed, tolerance)[0] is None  # one bit differs
+    assert memo.recall(R.tolist(), tolerance) == (None, None)  # not an array: no key
+    memo.store(memo.recall(R, np.float64(1e-6))[1], np.float64(1e-6), [0.0] * 9)
+    assert memo.recall(R, tolerance)[0] == stored  # a non-float tolerance is not stored
+
+
+def test_a_matrix_changed_in_place_after_a_valid_call_is_checked_again():
+    R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix()
+    np.testing.assert_array_equal(rot.check_rotation_matrix(R), R)
+    R[0, 0] += 0.1  # the caller's array now holds no rotation
+    with pytest.raises(InputError, match='not orthonormal'):
+        rot.check_rotation_matrix(R)
+    T = transforms.transform_from(Rotation.from_rotvec([0.3, 0.0, 0.1]).as_matrix(), [1, 2, 3])
+    np.testing.assert_array_equal(transforms.apply_transform(T, [0.0, 0.0, 0.0]), [1, 2, 3])
+    T[3, 0] = 1.0
+    with pytest.raises(InputError, match='bottom row'):
+        transforms.apply_transform(T, [0.0, 0.0, 0.0])
+    T[3, 0] = 0.0
+    T[:3, :3] *= 1.001
+    with pytest.raises(InputError, match='not orthonormal'):
+        transforms.invert_transform(T)
+
+
+def test_a_stricter_tolerance_is_checked_again():
+    R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix() * (1.0 + 1e-9)
+    rot.quaternion_from_matrix(R)  # valid at the default 1e-6: remembered
+    with pytest.raises(InputError, match='not orthonormal'):
+        rot.quaternion_from_matrix(R, tolerance=1e-12)

@@ -289,8 +289,7 @@ def rotation_floats(R, tolerance):
         return m
     m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
     if m is not None and tol is not None and is_rotation_floats(m, tol):
-        _ROTATIONS.store(key, tolerance, m)
-        return m
+        return _ROTATIONS.store(key, tolerance, m)
     return None
 
 
