@@ -320,7 +320,7 @@ def more_singles(core, scipy_rotation, t3d, sizes, report):
         rows.append((name, fmt_us(medians['ours']), peer_name, fmt_us(medians['peer']),
                      f'{speed_up:.2f}x', f'>= {goal}x' if goal else ''))
         if goal:
-            report.target(f'single {name} vs {peer_name}', f'{speed_up:.2f}x faster',
+            report.target(f'single {name} vs {peer_name}', f'{speed_up:.2f}x as fast',
                           f'>= {goal}x', speed_up >= goal)
     report.add(f'More functions, one per call (loop of {sizes["loop"]:,} calls)',
                'Everyday single calls against the closest call of a peer; ours validate their '

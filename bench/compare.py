@@ -13,35 +13,39 @@
 # limitations under the License.
 
 """
-Put two core benchmark reports side by side: before (another revision) and after (this tree).
+Put core benchmark reports side by side: before (another revision) and after (this tree).
 
-Usage: python bench/compare.py BEFORE.md AFTER.md > bench/results/before_after.md
+Usage: python bench/compare.py --before A1.md [A2.md ...] --after B1.md [B2.md ...]
+[--label REV] > bench/results/before_after.md
 
-Every table row that both reports have is shown with each figure before and after. A ratio
-(ours / peer, or "x faster" / speed-up, peer / ours) more than 10% worse after is marked.
-Both reports come from one ``make bench``, so the two runs share the machine's state.
+``make bench`` runs the two revisions alternately (before, after, before, after), so both
+meet the same machine states; each side's cell is the best of its runs (the lowest time or
+ours/peer ratio, the highest speed-up). A ratio more than 10% worse after is marked WORSE.
 """
 
+import argparse
 import re
-import sys
 
 NUMBER = re.compile(r'-?[\d,]*\.?\d+')
 WORSE = 1.10
 
 
 def tables(text):
-    """Return {section title: (header cells, {row label: cells})} of a markdown report."""
-    found, title, header = {}, None, None
+    """Return {(section title, table number): (header, {row label: cells})} of a report."""
+    found, title, header, number = {}, None, None, 0
     for line in text.splitlines():
         if line.startswith('## '):
-            title, header = line[3:].strip(), None
+            # "(..., no targets)" was dropped from a title when its rows got goals.
+            title, header, number = line[3:].strip().replace(', no targets)', ')'), None, 0
         elif line.startswith('|') and title:
             cells = [cell.strip() for cell in line.strip().strip('|').split('|')]
             if header is None:
-                header = cells
-                found[title] = (header, {})
+                header, number = cells, number + 1
+                found[(title, number)] = (header, {})
             elif not set(''.join(cells)) <= set('-: '):
-                found[title][1][cells[0]] = cells[1:]
+                found[(title, number)][1][cells[0]] = cells[1:]
+        else:
+            header = None
     return found
 
 
@@ -51,38 +55,91 @@ def value(cell):
     return float(match.group().replace(',', '')) if match else None
 
 
-def worse(column, before, after):
-    """Tell whether a ratio figure got more than 10% worse; None when it is no ratio."""
-    b, a = value(before), value(after)
-    if b is None or a is None or b <= 0 or a <= 0:
+def higher_is_better(column, cell):
+    """Tell the direction of a figure: True (speed-up), False (time, ours/peer), None."""
+    if value(cell) is None or column in ('goal', 'target', 'met', 'max |diff|'):
         return None
-    if 'faster' in after or 'speed-up' in column or column.startswith('vs '):
-        return b / a > WORSE  # peer / ours: higher is better
-    if 'ratio' in column or after.rstrip().endswith(('x scipy', 'x ets().eval(Q)')):
-        return a / b > WORSE  # ours / peer: lower is better
-    return None
+    if 'faster' in cell or 'as fast' in cell or 'speed-up' in column or column.startswith('vs '):
+        return True
+    return False
 
 
-def main(argv):
-    before, after = (tables(open(path, encoding='utf-8').read()) for path in argv[1:3])
-    out = ['## Core before and after (issue #10), same `make bench`', '',
-           f'Before: `{argv[3] if len(argv) > 3 else argv[1]}`; after: this tree. Each cell '
-           'is before -> after; WORSE marks a ratio more than 10% worse.', '']
+def is_ratio(column, cell):
+    """Tell whether a cell is a ratio of ours and a peer (the figures that must hold)."""
+    return ('faster' in cell or 'as fast' in cell or 'speed-up' in column
+            or column.startswith('vs ')
+            or 'ratio' in column or cell.rstrip().endswith(('x scipy', 'x ets().eval(Q)')))
+
+
+def best(column, cells):
+    """Return the best of one cell's values over several runs."""
+    direction = higher_is_better(column, cells[0])
+    if direction is None:
+        return cells[0]
+    return (max if direction else min)(cells, key=value)
+
+
+def half_unit(cell):
+    """Return half a unit of the last printed digit of a cell's number (its rounding)."""
+    match = NUMBER.search(cell.replace('**', ''))
+    digits = match.group().split('.')[1] if match and '.' in match.group() else ''
+    return 0.5 * 10.0 ** -len(digits)
+
+
+def worse(column, before, after):
+    """Tell whether a ratio got more than 10% worse, beyond its rounding (False otherwise)."""
+    b, a = value(before), value(after)
+    if not is_ratio(column, after) or not b or not a or b <= 0 or a <= 0:
+        return False
+    if higher_is_better(column, after):  # b / a, with the rounding in a's favour
+        return (b - half_unit(before)) / (a + half_unit(after)) > WORSE
+    return (a - half_unit(after)) / (b + half_unit(before)) > WORSE
+
+
+def merged(paths):
+    """Return the tables of several runs of one revision, each cell the best of the runs."""
+    runs = [tables(open(path, encoding='utf-8').read()) for path in paths]
+    out = {}
+    for key, (header, rows) in runs[0].items():
+        merged_rows = {}
+        for label, cells in rows.items():
+            others = [run[key][1][label] for run in runs[1:]
+                      if key in run and label in run[key][1]]
+            merged_rows[label] = [best(column, [cell] + [o[i] for o in others if i < len(o)])
+                                  for i, (column, cell) in enumerate(zip(header[1:], cells))]
+        out[key] = (header, merged_rows)
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--before', nargs='+', required=True)
+    parser.add_argument('--after', nargs='+', required=True)
+    parser.add_argument('--label', default='the baseline revision')
+    args = parser.parse_args(argv)
+    before, after = merged(args.before), merged(args.after)
+    out = ['## Core before and after (issue #10), one `make bench`', '',
+           f'Before: `{args.label}`, the core before issue #10 reshaped it; after: this tree. '
+           f'The two ran alternately, {len(args.before)} and {len(args.after)} times; each '
+           'cell is the best run of its side, before -> after. WORSE marks a ratio (ours vs '
+           'a peer of the same run) more than 10% worse.', '']
     marked = 0
-    for title, (header, rows_after) in after.items():
-        if title not in before or title == 'Machine':
+    for key, (header, rows_after) in after.items():
+        title, number = key
+        if key not in before or title == 'Machine':
             continue
-        rows_before = before[title][1]
+        rows_before = before[key][1]
         common = [label for label in rows_after if label in rows_before]
         if not common:
             continue
-        out += [f'### {title}', '', '| ' + ' | '.join(header) + ' |',
-                '| --- |' + ' ---: |' * (len(header) - 1)]
+        if number == 1:
+            out += [f'### {title}', '']
+        out += ['| ' + ' | '.join(header) + ' |', '| --- |' + ' ---: |' * (len(header) - 1)]
         for label in common:
             cells = []
             for column, b, a in zip(header[1:], rows_before[label], rows_after[label]):
                 flag = worse(column, b, a)
-                marked += bool(flag)
+                marked += flag
                 cells.append(f'{b} -> {a}' + (' **WORSE**' if flag else '') if b != a else a)
             out.append('| ' + ' | '.join([label] + cells) + ' |')
         out.append('')
@@ -92,4 +149,4 @@ def main(argv):
 
 
 if __name__ == '__main__':
-    main(sys.argv)
+    main()
