@@ -132,11 +132,13 @@ def canonicalize(q):
 
 
 def canonical_floats(x, y, z, w):
-    """Return the canonical sign of one quaternion of floats, as canonicalize does."""
+    """Return the canonical sign of one quaternion of floats, as canonicalize does (a tuple)."""
+    if w > 0.0:  # the common case: no flip, and w + 0.0 is w
+        return x + 0.0, y + 0.0, z + 0.0, w
     if w < 0.0 or (w == 0.0 and (x < 0.0 or (x == 0.0 and (y < 0.0 or (
             y == 0.0 and z < 0.0))))):
-        return [-x + 0.0, -y + 0.0, -z + 0.0, -w + 0.0]
-    return [x + 0.0, y + 0.0, z + 0.0, w + 0.0]
+        return -x + 0.0, -y + 0.0, -z + 0.0, -w + 0.0
+    return x + 0.0, y + 0.0, z + 0.0, w + 0.0
 
 
 def hamilton(q1, q2):

@@ -104,16 +104,17 @@ def _product_plan(i, j, k, intrinsic):
     """
     Return the plan of ``q = q_i(x) q_j(y) q_k(z)`` for _quaternion_rows.
 
-    ``(sign, intrinsic, roles, order)``: sign is that of the permutation (i, j, n) with n the
-    third axis; roles gives where v_k, v_p, v_r sit in (v_i, v_j, v_n) for the cyclic
-    (k, p, r); order gives where the x, y, z components sit in (k, p, r).
+    ``(sign, intrinsic, rk, rp, rr, ox, oy, oz)``: sign is that of the permutation (i, j, n)
+    with n the third axis; the roles rk, rp, rr say where v_k, v_p, v_r sit in
+    (v_i, v_j, v_n) for the cyclic (k, p, r); the order ox, oy, oz where the x, y, z
+    components sit in (k, p, r).
     """
     n = 3 - i - j
     p, r = (k + 1) % 3, (k + 2) % 3
     by_axis = {i: 0, j: 1, n: 2}
     roles = (by_axis[k], by_axis[p], by_axis[r])
     order = tuple((k, p, r).index(axis) for axis in range(3))
-    return (1.0 if (j - i) % 3 == 1 else -1.0, intrinsic, roles, order)
+    return (1.0 if (j - i) % 3 == 1 else -1.0, intrinsic) + roles + order
 
 
 def _build_sequence_table():
@@ -321,16 +322,15 @@ def _euler_floats(m, plan, degrees):
     return res[:3], res[3:], False
 
 
-def _quaternion_rows(a1, a2, a3, plan):
+def _quaternion_rows(a1, a2, a3, plan, sin, cos):
     """
     Return the quaternion (x, y, z, w) of Euler angles in radians, not yet canonical.
 
     ``q = q_i(x) q_j(y) q_k(z)`` with ``q_a(t) = (sin(t/2) e_a, cos(t/2))``. Works on floats
-    (math) and rows (numpy); sin and cos of both agree bitwise (the C library's).
+    (sin and cos from math) and rows (from numpy); the two agree bitwise (the C library's).
     """
-    sign, intrinsic, (rk, rp, rr), (ox, oy, oz) = plan
+    sign, intrinsic, rk, rp, rr, ox, oy, oz = plan
     x, y, z = (a1, a2, a3) if intrinsic else (a3, a2, a1)
-    sin, cos = (_sin, _cos) if type(x) is float else (np.sin, np.cos)
     hx, hy, hz = 0.5 * x, 0.5 * y, 0.5 * z
     c1, s1, c2, s2, c3, s3 = cos(hx), sin(hx), cos(hy), sin(hy), cos(hz), sin(hz)
     # q_i(x) q_j(y) = (v, w0) with v = s1 c2 e_i + c1 s2 e_j + sign s1 s2 e_n.
@@ -352,7 +352,7 @@ def _quaternion_floats(angles, plan, degrees):
         a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
     if not math.isfinite(a1 + a2 + a3):
         return None
-    return rb.canonical_floats(*_quaternion_rows(a1, a2, a3, plan))
+    return rb.canonical_floats(*_quaternion_rows(a1, a2, a3, plan, _sin, _cos))
 
 
 def _angles_block(arr, block, full):
@@ -372,7 +372,8 @@ def _quaternions_from_angles(angles, seq, degrees):
         a1, a2, a3 = _angles_block(arr, block, angles)
         if degrees:
             a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
-        out[block] = rb.canonicalize(np.stack(_quaternion_rows(a1, a2, a3, plan))).T
+        out[block] = rb.canonicalize(np.stack(_quaternion_rows(a1, a2, a3, plan, np.sin,
+                                                                np.cos))).T
     return out, single
 
 
@@ -529,12 +530,10 @@ def quaternion_from_rpy(roll, pitch, yaw):
     batch lengths that differ.
 
     """
-    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):
-        if type(roll) is not float or type(pitch) is not float or type(yaw) is not float:
-            roll, pitch, yaw = float(roll), float(pitch), float(yaw)  # e.g. np.float64
-        if math.isfinite(roll + pitch + yaw):
-            return ar.vector4(rb.canonical_floats(*_quaternion_rows(roll, pitch, yaw,
-                                                                    _RPY_PLAN)))
+    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float) \
+            and math.isfinite(roll + pitch + yaw):  # floats and np.float64 alike
+        return ar.vector4(rb.canonical_floats(*_quaternion_rows(roll, pitch, yaw, _RPY_PLAN,
+                                                                _sin, _cos)))
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
     count = ar.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))
