@@ -372,8 +372,8 @@ def _quaternions_from_angles(angles, seq, degrees):
         a1, a2, a3 = _angles_block(arr, block, angles)
         if degrees:
             a1, a2, a3 = a1 * _RADIANS, a2 * _RADIANS, a3 * _RADIANS
-        out[block] = rb.canonicalize(np.stack(_quaternion_rows(a1, a2, a3, plan, np.sin,
-                                                                np.cos))).T
+        rows = _quaternion_rows(a1, a2, a3, plan, np.sin, np.cos)
+        out[block] = rb.canonicalize(np.stack(rows)).T
     return out, single
 
 
