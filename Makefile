@@ -28,17 +28,21 @@ demo: setup
 
 # A report, never a pass/fail test: writes bench/RESULTS.md (and PNG plots in bench/).
 # BENCH_BASELINE is the "before" of bench/results/before_after.md: the core as it was before
-# issue #10 reshaped it. Before and after run alternately (twice each), so both meet the
-# same machine states; the comparison takes each side's best run.
+# issue #10 reshaped it. Before and after run alternately, three times each, so both meet the
+# same machine states; the comparison takes each side's median run of every row.
 BENCH_BASELINE ?= 7043305
 bench: setup
-	ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline/1
-	ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py --out build/bench-after/1
-	ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline/2
-	ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py
+	for run in 1 2 3; do \
+	  ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline/$$run \
+	    > build/bench-baseline-$$run.log || exit 1; \
+	  if [ $$run = 3 ]; then out=; else out="--out build/bench-after/$$run"; fi; \
+	  ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py $$out || exit 1; \
+	done
 	$(PY) bench/compare.py --label $(BENCH_BASELINE) \
 		--before build/bench-baseline/1/core.md build/bench-baseline/2/core.md \
-		--after build/bench-after/1/core.md bench/results/core.md > bench/results/before_after.md
+		build/bench-baseline/3/core.md \
+		--after build/bench-after/1/core.md build/bench-after/2/core.md bench/results/core.md \
+		> bench/results/before_after.md
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
 	$(PY) bench/report.py
 

@@ -69,9 +69,10 @@ EXPLANATIONS = {
         'the full run after the other sections have churned memory (transparent huge '
         'pages with direct compaction). At 10,000-100,000 points it is ~5.5 ns/point.'),
     'FK single': (
-        'One configuration runs the float fast path (_walk: per link a cos, a sin and ~20 '
-        'float operations, ~0.45 us a link in CPython) and builds the (4, 4) result '
-        '(~0.7 us); ~4.3 us in a quiet run, up to ~5.3 us when the other core is busy.'),
+        'One configuration runs the float path of the one walker (evaluation.walk: per link a '
+        'cos, a sin and ~20 float operations, ~0.45 us a link in CPython) and builds the '
+        '(4, 4) result (~0.7 us); ~4.3 us in a quiet run, ~5.3-5.6 us on a slower day (as on '
+        '2026-12-16, before and after #10 alike).'),
     'single q -> m': (
         'Per call: reading the input (~0.1 us), 24 float operations of the shared formula '
         '(~0.35 us, rotations._kernels.matrix_entries) and the (3, 3) result, now written by '

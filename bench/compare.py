@@ -18,9 +18,9 @@ Put core benchmark reports side by side: before (another revision) and after (th
 Usage: python bench/compare.py --before A1.md [A2.md ...] --after B1.md [B2.md ...]
 [--label REV] > bench/results/before_after.md
 
-``make bench`` runs the two revisions alternately (before, after, before, after), so both
-meet the same machine states; each side's cell is the best of its runs (the lowest time or
-ours/peer ratio, the highest speed-up). A ratio more than 10% worse after is marked WORSE.
+``make bench`` runs the two revisions alternately (before, after, before, after, ...), so
+both meet the same machine states; each side's row is its median run (ordered by the row's
+ratio). A ratio more than 10% worse after, beyond its rounding, is marked WORSE.
 """
 
 import argparse
@@ -71,14 +71,6 @@ def is_ratio(column, cell):
             or 'ratio' in column or cell.rstrip().endswith(('x scipy', 'x ets().eval(Q)')))
 
 
-def best(column, cells):
-    """Return the best of one cell's values over several runs."""
-    direction = higher_is_better(column, cells[0])
-    if direction is None:
-        return cells[0]
-    return (max if direction else min)(cells, key=value)
-
-
 def half_unit(cell):
     """Return half a unit of the last printed digit of a cell's number (its rounding)."""
     match = NUMBER.search(cell.replace('**', ''))
@@ -96,18 +88,37 @@ def worse(column, before, after):
     return (a - half_unit(after)) / (b + half_unit(before)) > WORSE
 
 
+def median_row(header, rows):
+    """
+    Return the median of several runs' cells of one row, as one run's whole row.
+
+    The runs are ordered by the row's first ratio (else its first number), from best to
+    worst, and the middle one is taken (the better middle one of an even count), so a row's
+    figures always come from one run.
+    """
+    for i, column in enumerate(header[1:]):
+        if rows[0][i:] and is_ratio(column, rows[0][i]) and value(rows[0][i]) is not None:
+            break
+    else:
+        i = next((k for k, cell in enumerate(rows[0]) if value(cell) is not None), None)
+        if i is None:
+            return rows[0]
+        column = header[1 + i]
+    usable = [row for row in rows if len(row) > i and value(row[i]) is not None]
+    best_first = bool(higher_is_better(column, usable[0][i]))
+    usable.sort(key=lambda row: value(row[i]), reverse=best_first)
+    return usable[(len(usable) - 1) // 2]
+
+
 def merged(paths):
-    """Return the tables of several runs of one revision, each cell the best of the runs."""
+    """Return the tables of several runs of one revision, each row its median run."""
     runs = [tables(open(path, encoding='utf-8').read()) for path in paths]
     out = {}
     for key, (header, rows) in runs[0].items():
-        merged_rows = {}
-        for label, cells in rows.items():
-            others = [run[key][1][label] for run in runs[1:]
-                      if key in run and label in run[key][1]]
-            merged_rows[label] = [best(column, [cell] + [o[i] for o in others if i < len(o)])
-                                  for i, (column, cell) in enumerate(zip(header[1:], cells))]
-        out[key] = (header, merged_rows)
+        out[key] = (header, {
+            label: median_row(header, [cells] + [run[key][1][label] for run in runs[1:]
+                                                 if key in run and label in run[key][1]])
+            for label, cells in rows.items()})
     return out
 
 
@@ -121,8 +132,8 @@ def main(argv=None):
     out = ['## Core before and after (issue #10), one `make bench`', '',
            f'Before: `{args.label}`, the core before issue #10 reshaped it; after: this tree. '
            f'The two ran alternately, {len(args.before)} and {len(args.after)} times; each '
-           'cell is the best run of its side, before -> after. WORSE marks a ratio (ours vs '
-           'a peer of the same run) more than 10% worse.', '']
+           'row is the median run of its side (ordered by the row ratio), before -> after. '
+           'WORSE marks a ratio (ours vs a peer of the same run) more than 10% worse.', '']
     marked = 0
     for key, (header, rows_after) in after.items():
         title, number = key
