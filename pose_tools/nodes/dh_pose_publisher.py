@@ -364,28 +364,12 @@ class DHPosePublisher(rclpy.node.Node):
     # -- compute_fk ---------------------------------------------------------------------
 
     def _joint_vector(self, joint_state):
-        """Return (q, unknown names) for a compute_fk request; ValueError names the problem."""
-        config = self.config
-        names, positions = list(joint_state.name), np.asarray(joint_state.position, float)
-        if not names:
-            if positions.size != config.chain.n_joints:
-                raise ValueError(f'joint_state.position has {positions.size} values; expected '
-                                 f'{config.chain.n_joints} (configured order: '
-                                 f'{", ".join(config.joint_names)}) or give names')
-            names = config.joint_names
-        elif len(names) != positions.size:
-            raise ValueError(f'joint_state has {len(names)} names but {positions.size} '
-                             'positions')
-        finite = np.isfinite(positions)
-        if not finite.all():
-            raise ValueError(f'joint {names[int(np.argmax(~finite))]} has a non-finite position '
-                             f'({positions[int(np.argmax(~finite))]})')
-        given = dict(zip(names, positions.tolist()))
-        missing = [name for name in config.joint_names if name not in given]
-        if missing:
-            raise ValueError(f'joint_state is missing joint(s) {", ".join(missing)}')
-        unknown = [name for name in names if name not in config.index]
-        return np.array([given[name] for name in config.joint_names]), unknown
+        """Return (q, unknown names) for a compute_fk request; InputError names the field."""
+        try:
+            return core.configuration_from_joint_state(self.config.joint_names, joint_state.name,
+                                                       joint_state.position)
+        except core.InputError as err:
+            raise err.renamed(f'joint_state.{err.field}') from None
 
     def _compute_fk(self, request, response):
         config = self.config

@@ -137,3 +137,36 @@ def test_drives_a_chain():
     merger.update(chain.joint_names[:3][::-1], q[:3][::-1], 0.0)
     np.testing.assert_array_equal(chain.forward_kinematics(merger.positions),
                                   chain.forward_kinematics(q))
+
+
+# ------------------------------------------------------------------ one complete joint state
+
+def test_configuration_matches_names_in_any_order_and_lists_the_unknown():
+    q, unknown = core.configuration_from_joint_state(
+        NAMES, ['j3', 'gripper', 'j1', 'j4', 'j2', 'camera'], [3.0, 9.0, 1.0, 4.0, 2.0, 8.0])
+    np.testing.assert_array_equal(q, [1.0, 2.0, 3.0, 4.0])
+    assert unknown == ['gripper', 'camera']
+
+
+def test_configuration_without_names_is_in_the_configured_order():
+    q, unknown = core.configuration_from_joint_state(NAMES, [], [0.1, 0.2, 0.3, 0.4])
+    np.testing.assert_array_equal(q, [0.1, 0.2, 0.3, 0.4])
+    assert unknown == []
+    with pytest.raises(InputError, match=r'^position has 3 values; expected 4 \(configured '
+                                         r'order: j1, j2, j3, j4\) or give names$') as info:
+        core.configuration_from_joint_state(NAMES, [], [0.1, 0.2, 0.3])
+    assert info.value.field == 'position'
+
+
+@pytest.mark.parametrize('names, positions, field, message', [
+    (['j1', 'j2', 'j4'], [0.0, 0.0, 0.0], 'name', r'^name: missing joint\(s\) j3$'),
+    (['j1', 'j2'], [0.0], 'position', r'^position: 2 names but 1 positions$'),
+    (list(NAMES), [0.0, math.nan, 0.0, 0.0], 'position',
+     r'^position\[1\] \(joint j2\) is not finite \(nan\)$'),
+    (list(NAMES), [0.0, 0.0, 0.0, -math.inf], 'position',
+     r'^position\[3\] \(joint j4\) is not finite \(-inf\)$'),
+])
+def test_an_incomplete_or_bad_joint_state_names_the_field(names, positions, field, message):
+    with pytest.raises(InputError, match=message) as info:
+        core.configuration_from_joint_state(NAMES, names, positions)
+    assert info.value.field == field

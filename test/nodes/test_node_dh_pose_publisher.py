@@ -134,11 +134,14 @@ def test_compute_fk_limits_and_unknown_names(ros):
 
 
 @pytest.mark.parametrize('names, positions, needle', [
-    (UR5E[:5], [0.0] * 5, 'missing joint.*wrist_3_joint'),
-    (UR5E, [0, 0, math.nan, 0, 0, 0], 'elbow_joint has a non-finite'),
-    (UR5E, [0, 0, 0, math.inf, 0, 0], 'wrist_1_joint has a non-finite'),
-    (UR5E, [0.0] * 5, '6 names but 5 positions'),
-    ([], [0.0] * 4, 'has 4 values; expected 6'),
+    (UR5E[:5], [0.0] * 5, r'^joint_state\.name: missing joint\(s\) wrist_3_joint$'),
+    (UR5E, [0, 0, math.nan, 0, 0, 0],
+     r'^joint_state\.position\[2\] \(joint elbow_joint\) is not finite \(nan\)$'),
+    (UR5E, [0, 0, 0, math.inf, 0, 0],
+     r'^joint_state\.position\[3\] \(joint wrist_1_joint\) is not finite \(inf\)$'),
+    (UR5E, [0.0] * 5, r'^joint_state\.position: 6 names but 5 positions$'),
+    ([], [0.0] * 4, r'^joint_state\.position has 4 values; expected 6 \(configured order: '
+                    r'shoulder_pan_joint, .*, wrist_3_joint\) or give names$'),
 ])
 def test_compute_fk_bad_requests(ros, names, positions, needle):
     response = compute_fk(ros, names, positions)

@@ -29,14 +29,15 @@ Modules
     Merging partial joint states by name.
 """
 
-from .chain import DH_CONVENTIONS, DH_JOINT_TYPES, DHChain
-from .evaluation import forward_kinematics, jacobian, link_transforms, out_of_limits
-from .joint_states import JointStateMerger
+from .chain import (DH_CONVENTIONS, DH_JOINT_TYPES, DHChain)
+from .evaluation import (forward_kinematics, jacobian, link_transforms, out_of_limits)
+from .joint_states import (configuration_from_joint_state, JointStateMerger)
 from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
                       PARAMETER_KEYS, preset_names)
 
 __all__ = [
     'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian',
-    'link_transforms', 'out_of_limits', 'JointStateMerger', 'chain_from_parameters',
-    'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset', 'PARAMETER_KEYS', 'preset_names',
+    'link_transforms', 'out_of_limits', 'configuration_from_joint_state', 'JointStateMerger',
+    'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
+    'PARAMETER_KEYS', 'preset_names',
 ]

@@ -21,7 +21,64 @@ import numpy as np
 
 from .._arrays import InputError
 
-__all__ = ['JointStateMerger']
+__all__ = ['JointStateMerger', 'configuration_from_joint_state']
+
+
+def _positions(names, positions):
+    """Return positions as floats, one finite value per name; InputError names the problem."""
+    values = np.asarray(positions, dtype=np.float64)
+    if values.shape != (len(names),):
+        raise InputError('position', f': {len(names)} names but {values.size} positions')
+    finite = np.isfinite(values)
+    if not finite.all():
+        i = int(np.argmax(~finite))
+        raise InputError('position', f'[{i}] (joint {names[i]}) is not finite ({values[i]})')
+    return values
+
+
+def configuration_from_joint_state(joint_names, names, positions):
+    """
+    Return the configuration of one complete joint state, matched by name, and the unknowns.
+
+    Parameters
+    ----------
+    joint_names : sequence of str
+        The joints of the configuration, in its order.
+    names, positions : sequences
+        The joint state; any order, extra names allowed. With no names, positions are
+        taken in the order of joint_names and must be one per joint.
+
+    Returns
+    -------
+    q : ndarray, shape (n_joints,)
+        Positions in the order of joint_names.
+    unknown : list of str
+        The names that are not joints of the configuration (ignored), in message order.
+
+    Raises
+    ------
+    InputError
+        Field ``position`` for a length that does not match or a non-finite value (the joint
+        is named), ``name`` when a joint is missing (they are listed).
+
+    """
+    joint_names = list(joint_names)
+    names = list(names)
+    if not names:
+        values = np.asarray(positions, dtype=np.float64)
+        if values.shape != (len(joint_names),):
+            raise InputError('position', f' has {values.size} values; expected '
+                             f'{len(joint_names)} (configured order: {", ".join(joint_names)})'
+                             ' or give names')
+        names = joint_names
+    values = _positions(names, positions)
+    given = dict(zip(names, values.tolist()))
+    missing = [name for name in joint_names if name not in given]
+    if missing:
+        raise InputError('name', f': missing joint(s) {", ".join(missing)}')
+    known = set(joint_names)
+    return (np.array([given[name] for name in joint_names]),
+            [name for name in names if name not in known])
 
 
 class JointStateMerger:
@@ -83,14 +140,7 @@ class JointStateMerger:
         """
         if not len(names):
             raise InputError('name', ' is empty (no joint names)')
-        values = np.asarray(positions, dtype=np.float64)
-        if values.shape != (len(names),):
-            raise InputError('position', f': {len(names)} names but {values.size} positions')
-        finite = np.isfinite(values)
-        if not finite.all():
-            i = int(np.argmax(~finite))
-            raise InputError('position', f'[{i}] (joint {names[i]}) is not finite '
-                             f'({values[i]})')
+        values = _positions(names, positions)
         self._previous = self._positions.copy()
         index = self._index
         for name, value in zip(names, values.tolist()):
