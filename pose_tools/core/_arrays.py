@@ -120,11 +120,6 @@ def first_bad(mask):
     return None
 
 
-def item_prefix(index, count):
-    """Return 'item 5: ' for batches of more than one item, else an empty string."""
-    return f'item {index}: ' if count > 1 else ''
-
-
 def format_values(values):
     """Format an array compactly for an error message."""
     flat = np.asarray(values, dtype=np.float64).ravel()

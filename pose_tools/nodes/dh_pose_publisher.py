@@ -122,7 +122,6 @@ class Config:
         except core.InputError as err:
             raise parameter_error(err) from None
         self.joint_names = list(self.chain.joint_names)
-        self.index = {name: i for i, name in enumerate(self.joint_names)}
         self.values = dict(values)
 
 

@@ -475,7 +475,7 @@ def euler_from_matrix(R, seq, degrees=False, tolerance=_DEFAULT_TOLERANCE):
     [0.5 0.  0. ] True
 
     """
-    plan = _sequence(seq)[2]
+    plan = _euler_plan(seq)
     m = rb.rotation_floats(R, tolerance)
     if m is not None:
         result = _euler_floats(m, plan, degrees)
@@ -530,10 +530,10 @@ def quaternion_from_rpy(roll, pitch, yaw):
     batch lengths that differ.
 
     """
-    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float) \
-            and math.isfinite(roll + pitch + yaw):  # floats and np.float64 alike
-        return ar.vector4(rb.canonical_floats(*_quaternion_rows(roll, pitch, yaw, _RPY_PLAN,
-                                                                _sin, _cos)))
+    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):
+        q = _quaternion_floats((roll, pitch, yaw), _RPY_PLAN, False)  # np.float64 too
+        if q is not None:
+            return ar.vector4(q)
     names = ('roll', 'pitch', 'yaw')
     parts = [as_batch(value, name, ()) for value, name in zip((roll, pitch, yaw), names)]
     count = ar.common_count(*((batch.shape[0], name) for (batch, _), name in zip(parts, names)))

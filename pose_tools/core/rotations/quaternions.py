@@ -36,8 +36,7 @@ __all__ = [
 ]
 
 _DEFAULT_TOLERANCE = ar.DEFAULT_TOLERANCE
-_SAFE_LOW, _SAFE_HIGH = rb.SAFE_LOW, rb.SAFE_HIGH
-_floats4, _floats9 = ar.floats4, ar.floats9
+_floats4 = ar.floats4
 _matrix_entries, _shepperd_floats = rb.matrix_entries, rb.shepperd_floats
 _is_rotation_floats, _fast_tolerance = rb.is_rotation_floats, ar.fast_tolerance
 _vector4, _small_batch = ar.vector4, ar.small_batch
@@ -225,11 +224,11 @@ def matrix_from_quaternion(q_xyzw):
     small = _small_batch(q_xyzw, (4,))
     if small is not None:
         out = _empty((small.shape[0], 3, 3))
-        for index, (x, y, z, w) in enumerate(small.tolist()):
-            n = x * x + y * y + z * z + w * w
-            if not _SAFE_LOW < n < _SAFE_HIGH:
+        for index, item in enumerate(small.tolist()):
+            m = rb.matrix_floats(item)
+            if m is None:
                 break  # the block loop below raises or rescales
-            _pack9(out, 72 * index, *_matrix_entries(x, y, z, w, 2.0 / n))
+            _pack9(out, 72 * index, *m)
         else:
             return out
     arr, single = ar.read_items(q_xyzw, 'q_xyzw', (4,))
@@ -253,10 +252,10 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     is (4,) or (N, 4).
 
     """
-    tol = _fast_tolerance(tolerance)
-    m = _floats9(R)
-    if m is not None and tol is not None and _is_rotation_floats(m, tol):
+    m = rb.rotation_floats(R, tolerance)
+    if m is not None:
         return _vector4(_shepperd_floats(m))
+    tol = _fast_tolerance(tolerance)
     small = _small_batch(R, (3, 3)) if tol is not None else None
     if small is not None:
         out = _empty((small.shape[0], 4))
