@@ -23,7 +23,8 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, evaluation, presets, joint_states) and ``camera`` (model, pose, projection).
+(chain, evaluation, presets, joint_states) and ``camera`` (model, pose, projection); the
+module ``ranges`` holds the physical range of every input and the one range checker.
 """
 
 from ._arrays import InputError
@@ -39,6 +40,9 @@ from .kinematics import (chain_from_parameters, chain_from_preset, configuration
                          DEFAULT_DH_PRESET, DH_CONVENTIONS, DH_JOINT_TYPES, DHChain,
                          forward_kinematics, jacobian, JointStateMerger, link_transforms,
                          load_preset, out_of_limits, PARAMETER_KEYS, preset_names)
+from .ranges import (check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE, MAX_BASELINE_TERM,
+                     MAX_COORDINATE, MAX_DH_ANGLE, MAX_DISTORTION, MAX_JOINT_ANGLE, MAX_LENGTH,
+                     MAX_PIXEL_COORDINATE)
 from .rotations import (axis_angle_from_matrix, axis_angle_from_quaternion, check_rotation_matrix,
                         describe_euler_sequence, euler_from_matrix, euler_from_quaternion,
                         EULER_SEQUENCES, GIMBAL_LOCK_TOLERANCE, is_rotation_matrix, matrix_about_x,
@@ -67,7 +71,10 @@ __all__ = [
     'unconverged_message', 'UNDISTORT_TOLERANCE', 'chain_from_parameters', 'chain_from_preset',
     'configuration_from_joint_state', 'DEFAULT_DH_PRESET', 'DH_CONVENTIONS', 'DH_JOINT_TYPES',
     'DHChain', 'forward_kinematics', 'jacobian', 'JointStateMerger', 'link_transforms',
-    'load_preset', 'out_of_limits', 'PARAMETER_KEYS', 'preset_names', 'axis_angle_from_matrix',
+    'load_preset', 'out_of_limits', 'PARAMETER_KEYS', 'preset_names', 'check_range',
+    'FOCAL_LENGTH_RANGE', 'IMAGE_SIZE_RANGE', 'MAX_BASELINE_TERM', 'MAX_COORDINATE',
+    'MAX_DH_ANGLE', 'MAX_DISTORTION', 'MAX_JOINT_ANGLE', 'MAX_LENGTH', 'MAX_PIXEL_COORDINATE',
+    'axis_angle_from_matrix',
     'axis_angle_from_quaternion', 'check_rotation_matrix', 'describe_euler_sequence',
     'euler_from_matrix', 'euler_from_quaternion', 'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE',
     'is_rotation_matrix', 'matrix_about_x', 'matrix_about_y', 'matrix_about_z',

@@ -63,11 +63,12 @@ def test_non_finite_joint_values_name_the_joint(bad):
         assert (info.value.field, info.value.index) == ('q', 3)
 
 
-def test_large_finite_joint_values_are_accepted():
-    # Their sum overflows to inf; the cheap finiteness check must not reject them.
+def test_huge_finite_joint_values_are_refused_by_range():
+    # Finite, but far outside MAX_LENGTH (issue #11): refused naming the first joint, not
+    # reported as non-finite although their sum overflows.
     chain = DHChain([0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3, ['prismatic'] * 3)
-    q = [1e308, 1e308, -1e308]
-    np.testing.assert_array_equal(chain.forward_kinematics(q)[:3, :3], np.eye(3))
+    with pytest.raises(InputError, match=r'^q\[0\] \(joint joint1\) = 1e\+308 is outside'):
+        chain.forward_kinematics([1e308, 1e308, -1e308])
 
 
 def test_bad_joint_value_types():

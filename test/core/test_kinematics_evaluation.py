@@ -437,7 +437,7 @@ def test_panda_zero_configuration_is_outside_joint4_range():
 def test_unlimited_and_half_open_limits():
     chain = DHChain([0.1, 0.2], [0, 0], [0, 0], [0, 0], ['revolute', 'prismatic'],
                     lower_limits=[-np.inf, 0.0], upper_limits=[1.0, np.inf])
-    np.testing.assert_array_equal(chain.out_of_limits([[-1e9, 5.0], [1.5, -0.1]]),
+    np.testing.assert_array_equal(chain.out_of_limits([[-1e6, 5.0], [1.5, -0.1]]),
                                   [[False, False], [True, True]])
     free = DHChain([0.1], [0], [0], [0], ['revolute'])
     assert not free.out_of_limits([1e6]).any()

@@ -28,6 +28,8 @@ import math
 import numpy as np
 
 from .._arrays import format_values, InputError
+from ..ranges import (check_magnitude, check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE,
+                      MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE)
 from ..rotations.matrices import check_rotation_matrix
 
 __all__ = [
@@ -66,6 +68,34 @@ _RECTIFICATION_TOLERANCE = 1e-5  # calibration files often print R with 6 decima
 _EXACT_TOLERANCE = 1e-9  # structural zeros and ones of K, P and homogeneous rows
 
 
+def _entry_ranges(entries, size):
+    """Return (labels, lows, highs, units) of a flat K or P from {index: (label, kind)}."""
+    bounds = {'focal': FOCAL_LENGTH_RANGE, 'pixel': (-MAX_PIXEL_COORDINATE, MAX_PIXEL_COORDINATE),
+              'baseline': (-MAX_BASELINE_TERM, MAX_BASELINE_TERM)}
+    labels, lows, highs, units = [''] * size, [-np.inf] * size, [np.inf] * size, [''] * size
+    for index, (label, kind) in entries.items():
+        labels[index] = label
+        lows[index], highs[index] = bounds[kind]
+        units[index] = 'pixels m' if kind == 'baseline' else 'pixels'
+    return tuple(labels), np.array(lows), np.array(highs), tuple(units)
+
+
+#: Ranges of the entries of a flat K and P (structural zeros and ones are checked exactly).
+_RANGES = {
+    'K': _entry_ranges({0: ('fx', 'focal'), 1: ('skew', 'pixel'), 2: ('cx', 'pixel'),
+                        4: ('fy', 'focal'), 5: ('cy', 'pixel')}, 9),
+    'P': _entry_ranges({0: ("fx'", 'focal'), 1: ("s'", 'pixel'), 2: ("cx'", 'pixel'),
+                        3: ('Tx', 'baseline'), 5: ("fy'", 'focal'), 6: ("cy'", 'pixel'),
+                        7: ('Ty', 'baseline')}, 12),
+}
+
+
+def _check_matrix_ranges(matrix, name):
+    """Raise InputError naming ``K[4] (fy)`` ... when an entry of K or P is out of range."""
+    labels, lows, highs, units = _RANGES[name]
+    check_range(matrix.ravel(), lows, highs, name, units, labels=labels)
+
+
 def _matrix(value, name, shape):
     """Return value as a fresh finite float64 matrix of shape, also accepting it flattened."""
     try:
@@ -96,6 +126,13 @@ def _positive_int(value, name):
     if number is None or not math.isfinite(number) or number != int(number) or number <= 0:
         raise InputError(name, f' must be a positive integer, got {value!r}')
     return int(number)
+
+
+def _image_size(value, name):
+    """Return a width or height as an int in IMAGE_SIZE_RANGE or raise InputError naming it."""
+    size = _positive_int(value, name)
+    check_range(size, *IMAGE_SIZE_RANGE, name, 'pixels')
+    return size
 
 
 def _positive_float(value, name):
@@ -157,6 +194,7 @@ def _distortion_coefficients(model, coefficients):
     if coeffs.size != len(names):
         raise InputError('D', f': distortion_model {model!r} needs {len(names)} coefficients '
                          f'({", ".join(names)}), got {coeffs.size}')
+    check_magnitude(coeffs, MAX_DISTORTION, 'D', labels=names)
     return model, coeffs
 
 
@@ -177,15 +215,18 @@ class CameraModel:
     ----------
     K : ndarray, shape (3, 3)
         ``[[fx, skew, cx], [0, fy, cy], [0, 0, 1]]`` in pixels; fx, fy > 0. All zero (an
-        uncalibrated camera) is rejected. A flat (9,) CameraInfo ``k`` is accepted.
+        uncalibrated camera) is rejected. A flat (9,) CameraInfo ``k`` is accepted. fx, fy
+        within ``FOCAL_LENGTH_RANGE``, cx, cy, skew within ``MAX_PIXEL_COORDINATE``
+        (``pose_tools.core.ranges``; errors name ``K[4] (fy)`` ..., P's likewise).
     width, height : int
-        Image size in pixels (> 0).
+        Image size in pixels, within ``IMAGE_SIZE_RANGE`` (1 to 65536).
     distortion_model : str
         ``'plumb_bob'``, ``'rational_polynomial'``, ``'equidistant'`` or ``'none'`` (``''``
         and None become ``'none'``).
     D : ndarray, shape (0,), (4,), (5,) or (8,)
         Coefficients in CameraInfo order (see ``DISTORTION_COEFFICIENTS``). Empty with a named
-        model means all zeros; any other wrong length is rejected.
+        model means all zeros; any other wrong length is rejected. Each within
+        ``MAX_DISTORTION`` (1e4; errors name ``D[1] (k2)``).
     R : ndarray, shape (3, 3)
         Rectification rotation (camera frame to rectified frame). None or all zero means the
         identity. Must be a rotation within 1e-5.
@@ -216,8 +257,9 @@ class CameraModel:
         k_matrix = _read_k(self.K)
         _check_upper_triangular(k_matrix, 'K', ('fx', 'fy'),
                                 '[[fx, skew, cx], [0, fy, cy], [0, 0, 1]]')
-        width = _positive_int(self.width, 'width')
-        height = _positive_int(self.height, 'height')
+        _check_matrix_ranges(k_matrix, 'K')
+        width = _image_size(self.width, 'width')
+        height = _image_size(self.height, 'height')
         model, d_coeffs = _distortion_coefficients(self.distortion_model, self.D)
 
         if self.R is None:
@@ -231,6 +273,7 @@ class CameraModel:
         p_matrix = _read_p(self.P, k_matrix)
         _check_upper_triangular(p_matrix, 'P', ("fx'", "fy'"),
                                 "[[fx', s', cx', Tx], [0, fy', cy', Ty], [0, 0, 1, 0]]")
+        _check_matrix_ranges(p_matrix, 'P')
 
         for arr in (k_matrix, d_coeffs, r_matrix, p_matrix):
             arr.setflags(write=False)
@@ -273,9 +316,10 @@ def camera_from_intrinsics(fx, fy, cx, cy, width, height, skew=0.0, distortion_m
     Parameters
     ----------
     fx, fy : float
-        Focal lengths in pixels (> 0, finite).
+        Focal lengths in pixels, within ``FOCAL_LENGTH_RANGE`` (1e-3 to 1e7).
     cx, cy : float
-        Principal point in pixels (finite; may lie outside the image).
+        Principal point in pixels (may lie outside the image), within
+        ``MAX_PIXEL_COORDINATE`` (1e7) like skew.
     width, height : int
         Image size in pixels (> 0).
     skew : float, optional
@@ -298,11 +342,14 @@ def camera_from_intrinsics(fx, fy, cx, cy, width, height, skew=0.0, distortion_m
     """
     fx = _positive_float(fx, 'fx')
     fy = _positive_float(fy, 'fy')
+    for label, value in (('fx', fx), ('fy', fy)):
+        check_range(value, *FOCAL_LENGTH_RANGE, label, 'pixels')
     finite = {}
     for label, value in (('cx', cx), ('cy', cy), ('skew', skew)):
         finite[label] = _number(value)
         if finite[label] is None or not math.isfinite(finite[label]):
             raise InputError(label, f' must be a finite number, got {value!r}')
+        check_magnitude(finite[label], MAX_PIXEL_COORDINATE, label, 'pixels')
     k_matrix = np.array([[fx, finite['skew'], finite['cx']], [0.0, fy, finite['cy']],
                          [0.0, 0.0, 1.0]])
     return CameraModel(K=k_matrix, width=width, height=height,
@@ -355,8 +402,8 @@ def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, 
     """
     k_matrix = _read_k(k)
     p_matrix = _read_p(p, k_matrix)
-    width = _positive_int(width, 'width')
-    height = _positive_int(height, 'height')
+    width = _image_size(width, 'width')
+    height = _image_size(height, 'height')
     factors = []
     for label, value in (('binning_x', binning_x), ('binning_y', binning_y)):
         factors.append(1 if value == 0 else _positive_int(value, label))

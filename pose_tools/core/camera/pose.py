@@ -30,6 +30,7 @@ argument name (``T_camera_world``, ``q_xyzw``, ...); the parts of an ``(R, t)`` 
 import numpy as np
 
 from .._arrays import InputError
+from ..ranges import check_magnitude, MAX_LENGTH
 from ..rotations.quaternions import matrix_from_quaternion
 from ..transforms import check_transform, invert_transform, transform_from
 
@@ -56,14 +57,28 @@ def _rigid_transform(transform, name):
     """
     Return a validated fresh (4, 4) transform from a (4, 4), (3, 4) or ``(R, t)`` input.
 
-    InputError names ``name`` (``name rotation`` / ``name translation`` for a pair).
+    InputError names ``name`` (``name rotation`` / ``name translation`` for a pair, ``name
+    camera position`` for a camera farther than MAX_LENGTH along an axis of the world).
     """
     if isinstance(transform, (tuple, list)) and len(transform) == 2:
         try:
             matrix = transform_from(transform[0], transform[1])
         except InputError as err:
             raise err.renamed(f'{name} {_PARTS.get(err.field, err.field)}') from None
-        return _single(matrix, name, 'transform')
+        return _check_position(_single(matrix, name, 'transform'), name)
+    return _check_position(_matrix_transform(transform, name), name)
+
+
+def _check_position(matrix, name):
+    """Return matrix unless the camera position it holds is outside MAX_LENGTH (m)."""
+    translation = matrix[:3, 3]
+    position = translation if name == 'T_world_camera' else matrix[:3, :3].T @ -translation
+    check_magnitude(position, MAX_LENGTH, f'{name} camera position', 'm')
+    return matrix
+
+
+def _matrix_transform(transform, name):
+    """Return the checked (4, 4) transform of a (4, 4) or (3, 4) matrix input."""
     try:
         matrix = np.array(transform, dtype=np.float64)
     except (TypeError, ValueError) as err:
@@ -183,7 +198,8 @@ def camera_pose_from_translation_quat(translation, q_xyzw):
     ------
     InputError
         Field ``q_xyzw`` for a zero, non-finite or misshapen quaternion, ``translation`` for
-        a non-finite or misshapen translation (one pose only, no batches).
+        a non-finite or misshapen translation (one pose only, no batches) or one outside
+        ``MAX_LENGTH`` (m) along an axis (``pose_tools.core.ranges``).
 
     """
     rotation = _single(matrix_from_quaternion(q_xyzw), 'q_xyzw', 'quaternion')
@@ -191,4 +207,6 @@ def camera_pose_from_translation_quat(translation, q_xyzw):
         matrix = transform_from(rotation, translation)
     except InputError as err:
         raise err.renamed('translation') from None
-    return _single(matrix, 'translation', 'translation')
+    matrix = _single(matrix, 'translation', 'translation')
+    check_magnitude(matrix[:3, 3], MAX_LENGTH, 'translation', 'm')
+    return matrix

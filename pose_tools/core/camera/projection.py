@@ -27,6 +27,7 @@ from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLE
 from .pose import _rotation_translation
 from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, read_items
 from .._arrays import unbatch
+from ..ranges import check_magnitude, MAX_COORDINATE, MAX_PIXEL_COORDINATE
 
 __all__ = ['backproject_pixels', 'project_points', 'unconverged_message']
 
@@ -170,14 +171,18 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
     ------
     InputError
         A ValueError whose ``field`` is ``points`` (and ``index`` the item) for a malformed
-        or non-finite point, or ``T_camera_world`` for an invalid transform.
+        or non-finite point or a coordinate beyond ``MAX_COORDINATE`` (1e12 m), or
+        ``T_camera_world`` for an invalid transform (``T_camera_world camera position``
+        for a camera beyond ``MAX_LENGTH``; ``pose_tools.core.ranges``).
 
     Notes
     -----
     Distortion uses OpenCV's definitions (``cv2.projectPoints``, ``cv2.fisheye.projectPoints``)
     and then ``u = fx x' + skew y' + cx``. Points far outside the lens's valid range are
     distorted by the polynomial as OpenCV does (no clipping). No floating-point warnings are
-    emitted; extreme values may give inf, which is reported outside the image.
+    emitted. Inside the ranges of ``pose_tools.core.ranges`` pixels are finite for points
+    at Z >= 1e-6 m; a point far closer to the image plane than to the optical axis (|x| / Z
+    near 1e290) may give inf, reported outside the image.
 
     """
     _check_camera(camera)
@@ -198,8 +203,11 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
         for start in range(0, count, _BLOCK):
             block = slice(start, start + _BLOCK)
             rows = pts[block]
-            if not np.isfinite(np.add.reduce(rows, axis=None)):  # one pass; NaN/inf show
-                check_finite(pts, 'points')  # raises for the first bad item (not overflow)
+            # NaN propagates through max: one pass each for the finite and range checks.
+            if not (np.maximum.reduce(rows, axis=None) <= MAX_COORDINATE
+                    and np.minimum.reduce(rows, axis=None) >= -MAX_COORDINATE):
+                check_finite(pts, 'points')  # raises for the first bad item
+                check_magnitude(pts, MAX_COORDINATE, 'points', 'm', batch=True)
             projector.project(rows.T, out[:, block], in_front[block], in_image[block])
     uv = out[:2].T
     if single:
@@ -217,6 +225,7 @@ def _depth_values(depth, count, single):
     bad = first_bad(values <= 0.0)
     if bad is not None:
         raise batch_error('depth', f' must be positive, got {values[bad]:.6g}', bad, count)
+    check_magnitude(values, MAX_COORDINATE, 'depth', 'm', batch=True)
     return values
 
 
@@ -231,7 +240,7 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
     camera : CameraModel
         The camera.
     uv : array-like, shape (2,) or (N, 2)
-        Pixel coordinates (finite).
+        Pixel coordinates (finite, within MAX_PIXEL_COORDINATE = 1e7).
     depth : float or array-like, shape (N,), optional
         Positive finite depth per pixel (a scalar applies to all). NaN, inf or ``<= 0`` raise
         ValueError naming the item: mask invalid depth-image values before calling.
@@ -270,6 +279,7 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
     pixels, single = read_items(uv, 'uv', (2,))
     if not np.isfinite(pixels).all():
         check_finite(pixels, 'uv')
+    check_magnitude(pixels, MAX_PIXEL_COORDINATE, 'uv', 'pixels', batch=True)
     count = pixels.shape[0]
     tolerance = _positive_float(tolerance, 'tolerance')
     max_iterations = _positive_int(max_iterations, 'max_iterations')

@@ -65,6 +65,7 @@ from .evaluation import (FIXED, forward_kinematics, jacobian, link_transforms, o
                          PRISMATIC, REVOLUTE, RX_180, RX_GENERAL, RX_MINUS_90, RX_NONE,
                          RX_PLUS_90, walk)
 from .._arrays import batch_error, InputError
+from ..ranges import check_magnitude, degrees_hint, MAX_DH_ANGLE, MAX_JOINT_ANGLE, MAX_LENGTH
 from ..transforms import check_transform
 
 __all__ = ['DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain']
@@ -130,6 +131,7 @@ def _transform_field(value, name):
         check_transform(arr)
     except InputError as err:
         raise err.renamed(name) from None
+    check_magnitude(arr[:3, 3], MAX_LENGTH, f'{name} translation', 'm')
     arr[3] = (0.0, 0.0, 0.0, 1.0)
     return _readonly(arr)
 
@@ -276,6 +278,10 @@ class DHChain:
                                  f'{n_links} (one per link)')
         for name, arr in table.items():
             check_all_finite(arr, name)
+            if name in ('a', 'd'):
+                check_magnitude(arr, MAX_LENGTH, name, 'm')
+            else:
+                check_magnitude(arr, MAX_DH_ANGLE, name, 'rad', hint=degrees_hint)
             put(name, _readonly(arr))
 
         types = _string_tuple(self.joint_types, 'joint_types')
@@ -378,14 +384,16 @@ class DHChain:
         n = self._const.joint_links.shape[0]
         if arr.ndim == 1 and arr.shape[0] == n:
             vals = arr.tolist()
-            # Cheap check first; an overflowing sum of finite values falls through to the
-            # exact check, which then finds nothing.
-            if not math.isfinite(sum(vals)):
-                self._raise_not_finite(arr[None])
+            # Cheap check first: finite (NaN slips through min and max, not through the sum)
+            # and inside the smaller bound; anything else takes the exact per-joint check.
+            if n and not (math.isfinite(sum(vals)) and min(vals) >= -MAX_LENGTH
+                          and max(vals) <= MAX_LENGTH):
+                self._check_batch(arr[None])
             return arr, vals
         if arr.ndim == 2 and arr.shape[1] == n:
-            if not np.isfinite(arr).all():
-                self._raise_not_finite(arr)
+            if arr.size and not (np.isfinite(arr).all() and arr.min() >= -MAX_LENGTH
+                                 and arr.max() <= MAX_LENGTH):
+                self._check_batch(arr)
             return arr, None
         if arr.ndim in (1, 2):
             got = f'{arr.shape[-1]} values (shape {arr.shape})'
@@ -394,15 +402,23 @@ class DHChain:
         raise InputError('q', f': expected {n} joint values (shape ({n},) or (N, {n})), '
                          f'got {got}')
 
-    def _raise_not_finite(self, batch):
-        """Raise the InputError of the first non-finite joint value of a 2-D batch, if any."""
+    def _check_batch(self, batch):
+        """
+        Raise the InputError of the first bad joint value of a 2-D batch, if any.
+
+        Non-finite values first, then the ranges: MAX_LENGTH (m) for prismatic joints and
+        MAX_JOINT_ANGLE (rad) for revolute ones.
+        """
         bad = ~np.isfinite(batch)
-        if not bad.any():
-            return
-        item = int(np.argmax(bad.any(axis=1)))
-        j = int(np.argmax(bad[item]))
-        raise batch_error('q', f'[{j}] (joint {self.joint_names[j]}) is not finite '
-                          f'({batch[item, j]})', item, len(batch))
+        if bad.any():
+            item = int(np.argmax(bad.any(axis=1)))
+            j = int(np.argmax(bad[item]))
+            raise batch_error('q', f'[{j}] (joint {self.joint_names[j]}) is not finite '
+                              f'({batch[item, j]})', item, len(batch))
+        prismatic = self._const.prismatic_flags
+        check_magnitude(batch, np.array([MAX_LENGTH if p else MAX_JOINT_ANGLE for p in prismatic]),
+                        'q', ['m' if p else 'rad' for p in prismatic], batch=True,
+                        labels=[f'joint {name}' for name in self.joint_names])
 
     # -- evaluation (see the module ``evaluation``) --------------------------------------------
 
