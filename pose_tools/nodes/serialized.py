@@ -25,6 +25,7 @@ would have been published field by field (tested; only alignment padding, which 
 leaves uninitialized anyway, may differ).
 """
 
+import re
 import struct
 
 from rclpy.serialization import serialize_message
@@ -32,15 +33,23 @@ from rclpy.serialization import serialize_message
 _STAMP = struct.Struct('<iI')    # builtin_interfaces/Time: int32 sec, uint32 nanosec
 _SEVEN = struct.Struct('<7d')    # Pose / Transform: x, y, z then qx, qy, qz, qw
 _CDR_LITTLE_ENDIAN = b'\x00\x01'  # encapsulation kind of the 4-byte CDR header
+_DOUBLE_BASE = 0x0123456789000000
+_SEC_BASE, _NANOSEC_BASE = 0x2345_0000, 0x3456_0000
+_SEVEN_BITS = struct.Struct('<7Q')
+# Every marker at once, by the bytes all markers share (little-endian): a double's top five
+# bytes (the fourth only carries upwards) and each stamp field's top two. The lookahead tries
+# every offset, so overlapping occurrences count too, as repeated ``bytes.find`` would see them.
+_POSE_MARKERS = re.compile(rb'(?=((?:...[\x89-\xff]\x67\x45\x23\x01){7}))', re.DOTALL)
+_STAMP_MARKERS = re.compile(rb'(?=(..[\x45-\xff]\x23..[\x56-\xff]\x34))', re.DOTALL)
 
 
 def _marker_double(index):
     """Return a float unlikely to occur by chance in a message (a tiny, odd-mantissa value)."""
-    return struct.unpack('<d', struct.pack('<Q', 0x0123456789000000 + 2 * index + 1))[0]
+    return struct.unpack('<d', struct.pack('<Q', _DOUBLE_BASE + 2 * index + 1))[0]
 
 
 def _marker_stamp(index):
-    return 0x2345_0000 + index, 0x3456_0000 + index
+    return _SEC_BASE + index, _NANOSEC_BASE + index
 
 
 def _write_pose(pose, q, t):
@@ -82,10 +91,10 @@ class SerializedMessage:
         data = serialize_message(self._msg)
         if data[:2] != _CDR_LITTLE_ENDIAN:
             raise ValueError('not little-endian CDR')
-        self._stamp_offsets = [_locate(data, _STAMP.pack(*_marker_stamp(index)))
-                               for index in range(len(self._stamps))]
+        self._stamp_offsets = _locate_all(data, _STAMP_MARKERS, _stamp_index,
+                                          len(self._stamps))
         # The 7 doubles of a pose are contiguous (all 8-byte aligned, no padding).
-        self._pose_offsets = [_locate(data, _SEVEN.pack(*values)) for values in markers]
+        self._pose_offsets = _locate_all(data, _POSE_MARKERS, _pose_index, len(self._poses))
         self.buffer = bytearray(data)
 
     @property
@@ -115,9 +124,39 @@ class SerializedMessage:
         return self._msg if self.buffer is None else bytes(self.buffer)
 
 
-def _locate(data, pattern):
-    """Return the offset of the one occurrence of pattern in data; ValueError otherwise."""
-    offset = data.find(pattern)
-    if offset < 0 or data.find(pattern, offset + 1) >= 0:
-        raise ValueError('marker not found exactly once')
-    return offset
+def _stamp_index(marker):
+    """Return the index of the stamp marker of these 8 bytes, or -1 when they are none."""
+    sec, nanosec = _STAMP.unpack(marker)
+    index = sec - _SEC_BASE
+    return index if index >= 0 and nanosec - _NANOSEC_BASE == index else -1
+
+
+def _pose_index(marker):
+    """Return the index of the pose marker of these 56 bytes, or -1 when they are none."""
+    first = int.from_bytes(marker[:8], 'little') - _DOUBLE_BASE - 1
+    if first < 0 or first % 14:  # also every hit 8 bytes into a run of consecutive poses
+        return -1
+    bits = _SEVEN_BITS.unpack(marker)
+    if any(bits[k] != bits[0] + 2 * k for k in range(1, 7)):
+        return -1
+    return first // 14
+
+
+def _locate_all(data, markers, index_of, count):
+    """
+    Return the offsets of the markers of indices 0 .. count - 1 in data, in one pass.
+
+    Raise ValueError unless each of them occurs exactly once (other indices are ignored).
+    """
+    if not count:
+        return []
+    offsets = [-1] * count
+    for hit in markers.finditer(data):
+        index = index_of(hit.group(1))
+        if 0 <= index < count:
+            if offsets[index] >= 0:
+                raise ValueError('marker found more than once')
+            offsets[index] = hit.start()
+    if -1 in offsets:
+        raise ValueError('marker not found')
+    return offsets

@@ -21,7 +21,7 @@ The end-to-end tests of the node check what subscribers receive.
 """
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import Pose, PoseArray, TransformStamped
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
@@ -29,7 +29,9 @@ from pose_tools import core
 from pose_tools.nodes import serialized
 from pose_tools.nodes.dh_pose_publisher import Outputs, relative_frames
 from pose_tools.nodes.serialized import SerializedMessage
+import pytest
 from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import Header
 from tf2_msgs.msg import TFMessage
 
 VALUES = {'base_frame': 'base_link', 'link_frame_prefix': 'dh_link',
@@ -91,18 +93,6 @@ def test_subscribers_read_the_poses_and_stamps_written():
     assert [x.child_frame_id for x in tf.transforms] == names[1:]
 
 
-def test_a_marker_found_twice_falls_back_to_the_message(monkeypatch):
-    monkeypatch.setattr(serialized, '_marker_double', lambda index: 1e-300)
-    outputs = Outputs(VALUES, 3)
-    assert not outputs.links.serialized and not outputs.tf.serialized
-    assert outputs.pose.serialized  # one pose: its 7 equal markers still occur once
-    outputs.links.set_stamps(Time(sec=5, nanosec=6))
-    outputs.links.set_pose(2, [0.0, 0.0, 0.0, 1.0], [1.0, 2.0, 3.0])
-    message = outputs.links.data()
-    assert isinstance(message, PoseArray)
-    assert message.header.stamp.sec == 5 and message.poses[2].position.y == 2.0
-
-
 def test_relative_frames_are_the_parent_inverse_times_the_child():
     chain = core.chain_from_preset('panda')
     frames = chain.link_transforms(np.random.default_rng(3).uniform(-2, 2, 7))
@@ -114,3 +104,77 @@ def test_relative_frames_are_the_parent_inverse_times_the_child():
         composed = composed @ frame
         np.testing.assert_allclose(composed, frames[index], atol=1e-14)
     assert (relative[:, 3] == [0.0, 0.0, 0.0, 1.0]).all()
+
+
+def test_twenty_thousand_poses_and_transforms_round_trip_exactly():
+    count = 20_000
+    values = np.random.default_rng(11).uniform(-1e3, 1e3, (count, 7))
+    stamp = Time(sec=1797074701, nanosec=659148713)
+    built = []
+    for serialize in (True, False):
+        links = PoseArray(header=Header(frame_id='base_link'),
+                          poses=[Pose() for _ in range(count)])
+        tf = TFMessage(transforms=[
+            TransformStamped(header=Header(frame_id=f'f{i}'), child_frame_id=f'f{i + 1}')
+            for i in range(count)])
+        messages = [
+            SerializedMessage(links, [links.header.stamp], links.poses, serialize=serialize),
+            SerializedMessage(tf, [t.header.stamp for t in tf.transforms],
+                              [t.transform for t in tf.transforms], serialize=serialize)]
+        built.append(fill(messages, values.tolist(), stamp))
+    for rewritten, field_by_field in zip(*built):
+        assert rewritten.serialized and not field_by_field.serialized
+        assert (deserialize_message(rewritten.data(), type(field_by_field._msg))
+                == field_by_field._msg)
+    received = deserialize_message(built[0][1].data(), TFMessage)
+    t = received.transforms[-1]
+    assert (t.header.frame_id, t.child_frame_id) == (f'f{count - 1}', f'f{count}')
+    assert t.header.stamp == stamp
+    assert [t.transform.translation.x, t.transform.rotation.w] == values[-1, [0, 6]].tolist()
+
+
+def _marked_by_hand(pose, index):
+    """Write the marker doubles of pose slot ``index`` into ``pose`` (a second occurrence)."""
+    values = [serialized._marker_double(7 * index + k) for k in range(7)]
+    pose.position.x, pose.position.y, pose.position.z = values[:3]
+    (pose.orientation.x, pose.orientation.y, pose.orientation.z,
+     pose.orientation.w) = values[3:]
+
+
+@pytest.mark.parametrize('twice', [0, 2])
+def test_a_pose_marker_occurring_twice_falls_back_to_the_message(twice):
+    links = PoseArray(poses=[Pose() for _ in range(4)])
+    # Slots are the first three poses; the fourth holds what it is given when serialized.
+    assert SerializedMessage(links, [links.header.stamp], links.poses[:3]).serialized
+    _marked_by_hand(links.poses[3], twice)
+    message = SerializedMessage(links, [links.header.stamp], links.poses[:3])
+    assert not message.serialized
+    message.set_stamps(Time(sec=5, nanosec=6))
+    message.set_pose(2, [0.0, 0.0, 0.0, 1.0], [1.0, 2.0, 3.0])
+    assert message.data() is links
+    assert links.header.stamp.sec == 5 and links.poses[2].position.y == 2.0
+
+
+def test_a_stamp_marker_occurring_twice_falls_back_to_the_message():
+    tf = TFMessage(transforms=[TransformStamped() for _ in range(3)])
+    slots = [t.header.stamp for t in tf.transforms[:2]]
+    poses = [t.transform for t in tf.transforms]
+    assert SerializedMessage(tf, slots, poses).serialized
+    tf.transforms[2].header.stamp.sec, tf.transforms[2].header.stamp.nanosec = (
+        serialized._marker_stamp(1))
+    assert not SerializedMessage(tf, slots, poses).serialized
+    assert isinstance(SerializedMessage(tf, slots, poses).data(), TFMessage)
+
+
+def test_locate_all_returns_every_offset_and_rejects_a_copied_marker():
+    links = PoseArray(poses=[Pose() for _ in range(2)])
+    links.header.frame_id = 'x' * 3
+    message = SerializedMessage(links, [links.header.stamp], links.poses)
+    assert message.serialized
+    data = bytes(message.buffer)
+    offset = message._pose_offsets[1]
+    doubled = data[:offset] + data[offset:offset + 56] + data[offset:]
+    with pytest.raises(ValueError):
+        serialized._locate_all(doubled, serialized._POSE_MARKERS, serialized._pose_index, 2)
+    assert serialized._locate_all(data, serialized._POSE_MARKERS, serialized._pose_index,
+                                  2) == message._pose_offsets
