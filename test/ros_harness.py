@@ -37,9 +37,14 @@ from ament_index_python.packages import get_package_prefix
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from scipy.spatial.transform import Rotation
 
 _counter = itertools.count()
+#: The QoS of the nodes' services (pose_tools.nodes.common.SERVICE_QOS): a client whose
+#: answer queue keeps only the default 10 loses answers when more arrive before it spins.
+SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=ReliabilityPolicy.RELIABLE)
 DOMAIN_BASE = int(os.environ.get('POSE_TOOLS_TEST_DOMAIN_BASE', '70'))
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 LOG_DIR = ROOT / 'build' / 'test_logs'
@@ -197,7 +202,8 @@ class Client:
         """Return a (cached) service client."""
         key = (srv_type, name)
         if key not in self._clients:
-            self._clients[key] = self.node.create_client(srv_type, name)
+            self._clients[key] = self.node.create_client(srv_type, name,
+                                                         qos_profile=SERVICE_QOS)
         return self._clients[key]
 
     def wait_for_service(self, srv_type, name, timeout=20.0):

@@ -25,7 +25,10 @@ import math
 import numpy as np
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import run_node, serve
+from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
+                                     run_node)
+from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
+                                     limit_values, SizeCheck)
 from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
                                         point_msgs_from_array, row_major, vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
@@ -35,12 +38,16 @@ import rclpy.node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo
 
+#: Default of max_items: 100,000 points or pixels are read, projected and answered in about
+#: 0.4 s here.
+DEFAULT_MAX_ITEMS = 100_000
 # Defaults: the camera of config/camera.yaml (test_config_files checks that they agree), two
 # metres in front of the default three-link arm, looking back at it.
 PARAMETERS = {
     # name: (default, description)
-    'fx': (525.0, 'Focal length along x (pixels, > 0).'),
-    'fy': (525.0, 'Focal length along y (pixels, > 0).'),
+    'fx': (525.0, f'Focal length along x (pixels, {core.FOCAL_LENGTH_RANGE[0]:g} to '
+                  f'{core.FOCAL_LENGTH_RANGE[1]:g}).'),
+    'fy': (525.0, 'Focal length along y (pixels, as fx).'),
     'cx': (319.5, 'Principal point x (pixels; (0, 0) is the centre of the top-left pixel).'),
     'cy': (239.5, 'Principal point y (pixels).'),
     'skew': (0.0, 'K[0][1] (pixels): u = fx x + skew y + cx.'),
@@ -49,19 +56,29 @@ PARAMETERS = {
     'distortion_model': ('plumb_bob', 'plumb_bob (5), rational_polynomial (8), equidistant (4) '
                                       'or none.'),
     'distortion_coefficients': ([0.0, 0.0, 0.0, 0.0, 0.0],
-                                'Coefficients in CameraInfo d order; empty means all zero.'),
+                                'Coefficients in CameraInfo d order, each within '
+                                f'+-{core.MAX_DISTORTION:g}; empty means all zero.'),
     'camera_pose': ([2.0, 0.0, 0.5, -0.5, -0.5, 0.5, 0.5],
                     'Pose of the optical frame (z forward, x right, y down) in world_frame: '
-                    'x y z qx qy qz qw.'),
-    'camera_frame': ('camera_optical_frame', 'Name of the optical frame.'),
-    'world_frame': ('base_link', 'Name of the frame of camera_pose and of "world" points.'),
+                    f'x y z qx qy qz qw (|x|, |y|, |z| <= {core.MAX_LENGTH:g} m).'),
+    'camera_frame': ('camera_optical_frame', 'Name of the optical frame (a frame name: '
+                                             'non-empty, no whitespace, no leading "/", at '
+                                             'most 256 characters, not world_frame).'),
+    'world_frame': ('base_link', 'Name of the frame of camera_pose and of "world" points '
+                                 '(a frame name).'),
 }
 _INTRINSICS = ('fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height', 'distortion_model',
                'distortion_coefficients')
-_RANGES = {'width': IntegerRange(from_value=1, to_value=1 << 20, step=1),
-           'height': IntegerRange(from_value=1, to_value=1 << 20, step=1)}
-_FLOAT_RANGES = {'fx': FloatingPointRange(from_value=1e-9, to_value=1e9),
-                 'fy': FloatingPointRange(from_value=1e-9, to_value=1e9)}
+# The core's ranges (core.ranges), stated in the descriptors; Settings applies the same.
+_RANGES = {name: IntegerRange(from_value=core.IMAGE_SIZE_RANGE[0],
+                              to_value=core.IMAGE_SIZE_RANGE[1], step=1)
+           for name in ('width', 'height')}
+_FLOAT_RANGES = {
+    **{name: FloatingPointRange(from_value=core.FOCAL_LENGTH_RANGE[0],
+                                to_value=core.FOCAL_LENGTH_RANGE[1]) for name in ('fx', 'fy')},
+    **{name: FloatingPointRange(from_value=-core.MAX_PIXEL_COORDINATE,
+                                to_value=core.MAX_PIXEL_COORDINATE)
+       for name in ('cx', 'cy', 'skew')}}
 
 
 #: Core argument names that differ from the parameter carrying the value (the other
@@ -108,8 +125,8 @@ class Settings:
         self.camera = camera_from_parameters(values)
         self.T_world_camera = camera_pose_from_parameter(values['camera_pose'])
         for name in ('camera_frame', 'world_frame'):
-            if not values[name]:
-                raise InputError(name, ': must not be empty')
+            check_frame_name(values[name], name)
+        check_distinct_frames([(name, values[name]) for name in ('world_frame', 'camera_frame')])
 
 
 def _choice(value, default, choices, field):
@@ -125,26 +142,34 @@ class CameraProjector(rclpy.node.Node):
 
     def __init__(self):
         super().__init__('camera_projector')
-        self.add_on_set_parameters_callback(self._check_parameters)
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.health = Health(self)
+        self.add_on_set_parameters_callback(self.health.guard(
+            'parameter check', self._check_parameters, refused))
+        self.add_post_set_parameters_callback(self.health.guard(
+            'parameter update', self._apply_parameters))
         self._starting = True
         for name, (default, description) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(
                 description=description, integer_range=[_RANGES[name]] if name in _RANGES
                 else [], floating_point_range=[_FLOAT_RANGES[name]] if name in _FLOAT_RANGES
                 else []))
+        declare_limits(self, DEFAULT_MAX_ITEMS)
         self._starting = False
         self.settings = Settings(self._values())
         self.camera = self.settings.camera
         self.camera_source = 'parameters'
-        self.create_subscription(CameraInfo, 'camera_info', self._on_camera_info,
+        self._info_check = SizeCheck(CameraInfo)
+        self.create_subscription(CameraInfo, 'camera_info',
+                                 self.health.guard('camera_info', self._on_camera_info),
                                  qos_profile_sensor_data)
-        self.create_service(ProjectPoints, 'project_points',
-                            serve(self, ProjectPoints, self._project))
-        self.create_service(BackprojectPixels, 'backproject_pixels',
-                            serve(self, BackprojectPixels, self._backproject))
-        self.create_service(GetCameraModel, 'get_camera_model',
-                            serve(self, GetCameraModel, self._camera_model))
+        for srv_type, name, handler in (
+                (ProjectPoints, 'project_points', self._project),
+                (BackprojectPixels, 'backproject_pixels', self._backproject),
+                (GetCameraModel, 'get_camera_model', self._camera_model)):
+            create_service(self, srv_type, name, handler, self.health,
+                           SizeCheck(srv_type.Request))
+        self.diagnostics = DiagnosticsTimer(self, self.health, lambda: self.health.status(
+            'camera', 'ok', ('camera_source', self.camera_source)))
         self.get_logger().info(
             f'camera_projector ready: {self.camera.width}x{self.camera.height}, '
             f'{self.camera.distortion_model}; project_points, backproject_pixels, '
@@ -163,8 +188,8 @@ class CameraProjector(rclpy.node.Node):
         try:
             Settings(self._values(parameters))
         except ValueError as err:
-            self.get_logger().warning(f'rejected parameter update: {err}')
-            return SetParametersResult(successful=False, reason=str(err))
+            self.get_logger().warning(f'rejected parameter update: {brief(err)}')
+            return SetParametersResult(successful=False, reason=brief(err, 1000))
         return SetParametersResult(successful=True)
 
     def _apply_parameters(self, parameters):
@@ -176,10 +201,15 @@ class CameraProjector(rclpy.node.Node):
             self.camera_source = 'parameters'
 
     def _on_camera_info(self, msg):
+        """Use a valid camera_info (the checks of the parameters); drop others, counted."""
+        self.health.count('camera_info_received')
         try:
+            self._info_check.check(msg, *limit_values(self))
             camera = camera_from_camera_info(msg)
         except ValueError as err:
-            self.get_logger().warning(f'dropped camera_info: {err}', throttle_duration_sec=2.0)
+            self.health.count('camera_info_dropped', err)
+            self.get_logger().warning(f'dropped camera_info: {brief(err)}',
+                                      throttle_duration_sec=2.0)
             return
         self.camera = camera
         self.camera_source = 'camera_info'

@@ -24,16 +24,20 @@ parameters, or from the parameters themselves.
 import math
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TransformStamped
 import numpy as np
 from pose_tools import core
-from pose_tools.nodes.common import PUBLISHER_EVENTS, run_node, serve
+from pose_tools.nodes.common import (brief, brief_list, create_service, DiagnosticsTimer,
+                                     Health, PUBLISHER_EVENTS, refused, run_node, SequenceGaps)
+from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
+                                     LIMIT_RANGE, limit_values, SizeCheck)
 from pose_tools.nodes.serialized import SerializedMessage
 from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
                                         row_major)
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.event_handler import SubscriptionEventCallbacks
 import rclpy.node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -47,9 +51,17 @@ try:  # Every real Jazzy install has tf2_msgs; without it the node simply skips 
 except ImportError:  # pragma: no cover - depends on the installation
     TFMessage = None
 
-# joint_states queue: these machines stall for 5-90 ms a few times a second, and a 1 kHz
-# publisher must not lose messages meanwhile (override with qos_overrides.<topic>.depth).
-JOINT_STATES_DEPTH = 1000
+# joint_states queue: these machines stall for 5-90 ms a few times a second; 100 messages
+# hold a 1 kHz publisher through a 90 ms stall (override with qos_overrides.<topic>.depth).
+# With the default limits a message the node accepts has at most 1000 names of 256
+# characters (about 290 kB), so a flood of the largest accepted messages holds at most
+# about 30 MB in the queue.
+JOINT_STATES_DEPTH = 100
+# Defaults of the limits: a compute_fk request of 100,000 joint names is answered in about
+# 0.2 s here; a table of 1000 links is applied in about 0.2 s and evaluated in about 8 ms per
+# joint state.
+DEFAULT_MAX_ITEMS = 100_000
+DEFAULT_MAX_LINKS = 1000
 TABLE_PARAMETERS = core.PARAMETER_KEYS
 # The core's names of fields that are parameters under another name here.
 _PARAMETER_OF_FIELD = {'convention': 'dh_convention', 'name': 'robot_model'}
@@ -65,32 +77,41 @@ _DESCRIPTIONS = {
                      'A = Rx(alpha) Tx(a) Rz(theta) Tz(d).',
     'joint_names': 'One name per movable joint, matched against joint_states by name.',
     'joint_types': 'One per link: revolute, prismatic or fixed.',
-    'a': 'Link lengths a_i (m), one per link.',
-    'alpha': 'Link twists alpha_i (rad), one per link.',
-    'd': 'Link offsets d_i (m), one per link; a prismatic joint adds its position.',
-    'theta': 'Joint angle offsets theta_i (rad), one per link; a revolute joint adds its '
-             'position.',
-    'base_transform': 'Pose of the DH base frame in base_frame: x y z qx qy qz qw.',
-    'tool_transform': 'Pose of the end effector in the last DH frame: x y z qx qy qz qw.',
+    'a': f'Link lengths a_i (m, |a| <= {core.MAX_LENGTH:g}), one per link.',
+    'alpha': f'Link twists alpha_i (rad, |alpha| <= {core.MAX_DH_ANGLE:.4f}), one per link.',
+    'd': f'Link offsets d_i (m, |d| <= {core.MAX_LENGTH:g}), one per link; a prismatic joint '
+         'adds its position.',
+    'theta': f'Joint angle offsets theta_i (rad, |theta| <= {core.MAX_DH_ANGLE:.4f}), one per '
+             'link; a revolute joint adds its position (joint values: revolute |q| <= '
+             f'{core.MAX_JOINT_ANGLE:g} rad, prismatic |q| <= {core.MAX_LENGTH:g} m).',
+    'base_transform': 'Pose of the DH base frame in base_frame: x y z qx qy qz qw '
+                      f'(|x|, |y|, |z| <= {core.MAX_LENGTH:g} m).',
+    'tool_transform': 'Pose of the end effector in the last DH frame: x y z qx qy qz qw '
+                      f'(|x|, |y|, |z| <= {core.MAX_LENGTH:g} m).',
     'lower_limits': 'Lower joint limits, one per movable joint (rad or m); empty: none.',
     'upper_limits': 'Upper joint limits, one per movable joint (rad or m); empty: none.',
-    'base_frame': 'frame_id of every published pose.',
-    'end_effector_frame': 'TF child frame of the end effector.',
-    'link_frame_prefix': 'TF frames of the links are <prefix>1 ... <prefix>n.',
+    'base_frame': 'frame_id of every published pose (a frame name: non-empty, no whitespace, '
+                  'no leading "/", at most 256 characters, distinct from the other frames).',
+    'end_effector_frame': 'TF child frame of the end effector (a frame name, distinct).',
+    'link_frame_prefix': 'TF frames of the links are <prefix>1 ... <prefix>n (frame names, '
+                         'distinct from base_frame and end_effector_frame).',
     'publish_link_poses': 'Publish link_poses (geometry_msgs/PoseArray).',
     'publish_markers': 'Publish robot_markers (visualization_msgs/MarkerArray) for RViz.',
     'publish_tf': 'Broadcast base_frame -> links -> end effector on /tf (needs tf2_msgs).',
     'markers_max_rate': 'Highest rate of robot_markers (Hz); joint states come faster.',
     'stale_timeout': 'A joint not updated for this long (s) is reported stale.',
+    'max_links': 'Most links of the DH table, and most names in one joint_states message.',
 }
 # Unknown joint names kept for the diagnostics (the first ones seen).
 MAX_UNKNOWN_NAMES = 32
 _DYNAMIC = ('base_frame', 'end_effector_frame', 'link_frame_prefix', 'publish_link_poses',
-            'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout')
+            'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout', 'max_links')
 _DEFAULTS = {'base_frame': 'base_link', 'end_effector_frame': 'tool0',
              'link_frame_prefix': 'dh_link', 'publish_link_poses': True,
              'publish_markers': True, 'publish_tf': True, 'markers_max_rate': 20.0,
-             'stale_timeout': 1.0}
+             'stale_timeout': 1.0, 'max_links': DEFAULT_MAX_LINKS}
+#: Highest markers_max_rate and stale_timeout (Hz, s).
+MAX_RATE, MAX_TIMEOUT = 1000.0, 3600.0
 
 
 def parameter_error(err):
@@ -99,29 +120,68 @@ def parameter_error(err):
 
 
 def check_settings(values):
-    """Return a reason string when a non-table parameter value is invalid, else None."""
+    """Raise InputError naming the first non-table parameter of ``values`` that is invalid."""
+    for name, high in (('markers_max_rate', MAX_RATE), ('stale_timeout', MAX_TIMEOUT)):
+        if not (math.isfinite(values[name]) and 0 < values[name] <= high):
+            raise core.InputError(name, f': must be in (0, {high:g}], got {values[name]}')
     for name in ('base_frame', 'end_effector_frame'):
-        if name in values and not values[name]:
-            return f'{name}: must not be empty'
-    for name in ('markers_max_rate', 'stale_timeout'):
-        if name in values and not (math.isfinite(values[name]) and values[name] > 0):
-            return f'{name}: must be a positive number, got {values[name]}'
-    return None
+        check_frame_name(values[name], name)
+
+
+def check_table_size(values):
+    """Raise InputError when the table has more links than max_links (before building it)."""
+    links = max(len(values[name]) for name in ('a', 'alpha', 'd', 'theta', 'joint_types'))
+    if links > values['max_links']:
+        raise core.InputError('a', f': {links} links exceed the limit of {values["max_links"]} '
+                                   '(parameter max_links raises it)')
+
+
+def check_frames(values, n_links, joint_names):
+    """
+    Raise InputError unless every TF frame and joint name of the configuration is usable.
+
+    The frames are base_frame, <link_frame_prefix>1 ... <prefix>n and end_effector_frame; they
+    must be distinct so that /tf never loops. Linear in the number of links.
+    """
+    prefix = values['link_frame_prefix']
+    check_frame_name(f'{prefix}{n_links}', 'link_frame_prefix')
+    for name in ('base_frame', 'end_effector_frame'):
+        rest = values[name][len(prefix):] if values[name].startswith(prefix) else ''
+        if rest.isdigit() and rest[0] != '0' and int(rest) <= n_links:
+            raise core.InputError(name, f': {values[name]!r} is also the frame of link {rest} '
+                                  '(link_frame_prefix); the frames of a node must be distinct '
+                                  '(a TF tree cannot loop)')
+    check_distinct_frames([(name, values[name]) for name in ('base_frame', 'end_effector_frame')])
+    for index, name in enumerate(joint_names):
+        if len(name) > MAX_JOINT_NAME or any(c.isspace() for c in name):
+            raise core.InputError('joint_names', f'[{index}]: {brief(name, 40)!r} is not a '
+                                  f'joint name (at most {MAX_JOINT_NAME} characters, no '
+                                  'whitespace)')
+
+
+#: Longest joint name (characters).
+MAX_JOINT_NAME = 256
+#: The parameters ``Config`` validates (max_items and max_string_length have their ranges).
+_VALIDATED = frozenset(('robot_model',) + TABLE_PARAMETERS + _DYNAMIC)
 
 
 class Config:
-    """The validated configuration the node works with (replaced whole on every change)."""
+    """
+    The validated configuration the node works with (replaced whole on every change).
+
+    The one validation of the parameters: at start-up, at run time and for every change.
+    """
 
     def __init__(self, values):
-        reason = check_settings(values)
-        if reason:
-            raise ValueError(reason)
-        table = {key: values[key] for key in TABLE_PARAMETERS}
         try:
+            check_settings(values)
+            check_table_size(values)
+            table = {key: values[key] for key in TABLE_PARAMETERS}
             self.chain = core.chain_from_parameters(table)
+            self.joint_names = list(self.chain.joint_names)
+            check_frames(values, self.chain.n_links, self.joint_names)
         except core.InputError as err:
             raise parameter_error(err) from None
-        self.joint_names = list(self.chain.joint_names)
         self.values = dict(values)
 
 
@@ -177,17 +237,24 @@ class DHPosePublisher(rclpy.node.Node):
 
     def __init__(self):
         super().__init__('dh_pose_publisher')
+        self.health = Health(self)
         self._starting = True
-        self.add_on_set_parameters_callback(self._check_parameters)
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        self._candidate = None
+        self.add_on_set_parameters_callback(self.health.guard(
+            'parameter check', self._check_parameters, refused))
+        self.add_post_set_parameters_callback(self.health.guard(
+            'parameter update', self._apply_parameters))
         self._declare_parameters()
         self.config = Config(self._parameter_values())
         self._starting = False
         self._reset_joint_state()
-        self._stats = {'received': 0, 'published': 0, 'dropped': 0}
+        self._stats = {'received': 0, 'published': 0, 'dropped': 0,
+                       'without_configured_joints': 0, 'middleware_lost': 0}
+        self._gaps = SequenceGaps(lambda: self.count_publishers('joint_states'))
         self._rate_mark = (time.monotonic(), 0)
         self._last_drop_reason = ''
         self._last_marker_time = 0.0
+        self._state_check = SizeCheck(JointState)
 
         # No QoS-event handlers on the publishers (see PUBLISHER_EVENTS).
         self.pose_pub = self.create_publisher(PoseStamped, 'end_effector_pose', 10,
@@ -196,18 +263,20 @@ class DHPosePublisher(rclpy.node.Node):
                                                event_callbacks=PUBLISHER_EVENTS)
         self.markers_pub = self.create_publisher(MarkerArray, 'robot_markers', 10,
                                                  event_callbacks=PUBLISHER_EVENTS)
-        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10,
-                                              event_callbacks=PUBLISHER_EVENTS)
         self.tf_pub = None
         if TFMessage is not None:
             self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100),
                                                 event_callbacks=PUBLISHER_EVENTS)
         self.create_subscription(
-            JointState, 'joint_states', self._on_joint_state, QoSProfile(depth=JOINT_STATES_DEPTH),
-            qos_overriding_options=QoSOverridingOptions.with_default_policies())
-        self.create_service(ComputeForwardKinematics, 'compute_fk',
-                            serve(self, ComputeForwardKinematics, self._compute_fk))
-        self.create_timer(1.0, self._publish_diagnostics)
+            JointState, 'joint_states',
+            self.health.guard('joint_states', self._on_joint_state),
+            QoSProfile(depth=JOINT_STATES_DEPTH),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            event_callbacks=SubscriptionEventCallbacks(message_lost=self.health.guard(
+                'message lost event', self._on_message_lost)))
+        create_service(self, ComputeForwardKinematics, 'compute_fk', self._compute_fk,
+                       self.health, SizeCheck(ComputeForwardKinematics.Request))
+        self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'dh_pose_publisher ready: {self.config.values["robot_model"] or "custom"} '
             f'({self.config.chain.convention} DH, {self.config.chain.n_joints} joints: '
@@ -219,7 +288,10 @@ class DHPosePublisher(rclpy.node.Node):
         robot_model = self.declare_parameter(
             'robot_model', core.DEFAULT_DH_PRESET,
             ParameterDescriptor(description=_DESCRIPTIONS['robot_model'], read_only=True)).value
-        preset = core.load_preset(robot_model) if robot_model else {}
+        try:
+            preset = core.load_preset(robot_model) if robot_model else {}
+        except core.InputError as err:
+            raise parameter_error(err) from None
         for name in TABLE_PARAMETERS:
             default = preset.get(name)
             if default is None and name == 'dh_convention':
@@ -229,8 +301,10 @@ class DHPosePublisher(rclpy.node.Node):
             self.declare_parameter(name, default,
                                    ParameterDescriptor(description=_DESCRIPTIONS[name]))
         for name in _DYNAMIC:
-            self.declare_parameter(name, _DEFAULTS[name],
-                                   ParameterDescriptor(description=_DESCRIPTIONS[name]))
+            self.declare_parameter(name, _DEFAULTS[name], ParameterDescriptor(
+                description=_DESCRIPTIONS[name],
+                integer_range=[LIMIT_RANGE] if name == 'max_links' else []))
+        declare_limits(self, DEFAULT_MAX_ITEMS)
 
     def _parameter_values(self, changes=()):
         values = {}
@@ -248,44 +322,36 @@ class DHPosePublisher(rclpy.node.Node):
         return values
 
     def _check_parameters(self, parameters):
-        if self._starting:
-            reason = self._check_single(parameters)
-        else:
-            try:
-                Config(self._parameter_values(parameters))
-                reason = None
-            except ValueError as err:
-                reason = str(err)
-        if reason:
-            self.get_logger().warning(f'rejected parameter update: {reason}')
+        """
+        Accept a change when the whole configuration it makes is valid (``Config``).
+
+        While declaring, single parameters pass: the constructor then checks the complete
+        start-up configuration with the same ``Config``, so start-up and run time apply the
+        same rules. The checked configuration is kept for ``_apply_parameters``.
+        """
+        if self._starting or not any(p.name in _VALIDATED for p in parameters):
+            return SetParametersResult(successful=True)
+        try:
+            self._candidate = Config(self._parameter_values(parameters))
+        except ValueError as err:
+            reason = brief(err, 1000)
+            self.get_logger().warning(f'rejected parameter update: {brief(reason)}')
             return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
-    @staticmethod
-    def _check_single(parameters):
-        """Check what one parameter can be checked for alone (while declaring)."""
-        for parameter in parameters:
-            if parameter.name == 'robot_model' and parameter.value:
-                try:
-                    core.load_preset(parameter.value)
-                except core.InputError as err:
-                    return str(parameter_error(err))
-            if parameter.name == 'dh_convention' and parameter.value not in core.DH_CONVENTIONS:
-                return (f'dh_convention: unknown convention {parameter.value!r} (expected '
-                        f'{" or ".join(core.DH_CONVENTIONS)})')
-            reason = check_settings({parameter.name: parameter.value})
-            if reason:
-                return reason
-        return None
-
     def _apply_parameters(self, parameters):
-        if self._starting or not any(p.name in self.config.values for p in parameters):
+        if self._starting or not any(p.name in _VALIDATED for p in parameters):
             return
-        self.config = Config(self._parameter_values())
-        self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
+        candidate, self._candidate = self._candidate, None
+        values = self._parameter_values()
+        self.config = candidate if candidate is not None and candidate.values == values \
+            else Config(values)
         if any(p.name in TABLE_PARAMETERS for p in parameters):
             self._reset_joint_state()
-        self.get_logger().info('parameters updated: ' + ', '.join(p.name for p in parameters))
+        else:
+            self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
+        self.get_logger().info('parameters updated: ' + brief(
+            ', '.join(p.name for p in parameters)))
 
     def _reset_joint_state(self):
         self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
@@ -295,20 +361,32 @@ class DHPosePublisher(rclpy.node.Node):
 
     def _drop(self, reason):
         self._stats['dropped'] += 1
-        self._last_drop_reason = reason
-        self.get_logger().warning(f'dropped joint_states message: {reason}',
+        self._last_drop_reason = brief(reason)
+        self.get_logger().warning(f'dropped joint_states message: {brief(reason)}',
                                   throttle_duration_sec=2.0)
 
-    def _on_joint_state(self, msg):
+    def _on_message_lost(self, info):
+        self._stats['middleware_lost'] = info.total_count
+
+    def _on_joint_state(self, msg, info):
         self._stats['received'] += 1
+        self._gaps.update(info)
         now = time.monotonic()
         try:
+            self._state_check.check(msg, self.config.values['max_links'],
+                                    limit_values(self)[1])
             complete = self._joints.update(msg.name, msg.position, now)
         except core.InputError as err:
+            if err.field == 'name' and self._joints.matched == 0:
+                self._stats['without_configured_joints'] += 1
             return self._drop(str(err))
         if complete:
-            with np.errstate(over='ignore', invalid='ignore'):
-                frames = self._frames(self._joints.positions)
+            try:
+                with np.errstate(over='ignore', invalid='ignore'):
+                    frames = self._frames(self._joints.positions)
+            except core.InputError as err:
+                self._joints.revert()
+                return self._drop(str(err.renamed('position')))
             if not np.isfinite(frames).all():
                 self._joints.revert()
                 return self._drop('the poses are not finite (positions too large)')
@@ -377,9 +455,12 @@ class DHPosePublisher(rclpy.node.Node):
         if stamp_is_zero(stamp):
             stamp = self.get_clock().now().to_msg()
         header = Header(stamp=stamp, frame_id=config.values['base_frame'])
-        with np.errstate(over='ignore', invalid='ignore'):
-            frames = config.chain.link_transforms(q) if request.include_link_poses else \
-                config.chain.forward_kinematics(q)[np.newaxis]
+        try:
+            with np.errstate(over='ignore', invalid='ignore'):
+                frames = config.chain.link_transforms(q) if request.include_link_poses else \
+                    config.chain.forward_kinematics(q)[np.newaxis]
+        except core.InputError as err:  # the core's q is the request's positions
+            raise err.renamed('joint_state.position') if err.field == 'q' else err from None
         if not np.isfinite(frames).all():
             raise ValueError('joint_state: the poses are not finite (positions too large)')
         poses = pose_msgs_from_matrices(frames)
@@ -397,12 +478,12 @@ class DHPosePublisher(rclpy.node.Node):
             notes.append('out of limits: ' + ', '.join(
                 name for name, bad in zip(config.joint_names, limits) if bad))
         if unknown:
-            notes.append('ignored unknown joint(s): ' + ', '.join(unknown))
+            notes.append('ignored unknown joint(s): ' + brief_list(unknown))
         response.message = '; '.join(notes) if notes else 'ok'
 
     # -- diagnostics --------------------------------------------------------------------
 
-    def _publish_diagnostics(self):
+    def _diagnostic_status(self):
         now = time.monotonic()
         mark_time, mark_count = self._rate_mark
         rate = (self._stats['received'] - mark_count) / max(now - mark_time, 1e-9)
@@ -427,22 +508,25 @@ class DHPosePublisher(rclpy.node.Node):
             problems.append('joints out of limits')
         if joints.unknown:
             problems.append('unknown joints ignored')
-        status = DiagnosticStatus(
-            level=level, name=f'{self.get_fully_qualified_name()}: joint states',
-            hardware_id=config.values['robot_model'] or 'custom DH chain',
-            message=', '.join(problems) if problems else 'ok',
-            values=[KeyValue(key=k, value=str(v)) for k, v in (
-                ('input_rate_hz', f'{rate:.1f}'),
-                ('received', self._stats['received']),
-                ('published', self._stats['published']),
-                ('dropped', self._stats['dropped']),
-                ('last_drop_reason', self._last_drop_reason),
-                ('unknown_joints', ', '.join(joints.unknown)),
-                ('missing_joints', ', '.join(missing)),
-                ('stale_joints', ', '.join(stale)),
-                ('out_of_limits_joints', ', '.join(out)))])
-        self.diag_pub.publish(DiagnosticArray(header=Header(stamp=self.get_clock().now().to_msg()),
-                                              status=[status]))
+        if self._gaps.lost:
+            problems.append('joint states lost before the callback')
+        stats = self._stats
+        status = self.health.status(
+            'joint states', ', '.join(problems) if problems else 'ok',
+            ('input_rate_hz', f'{rate:.1f}'),
+            ('received', stats['received']),
+            ('published', stats['published']),
+            ('dropped', stats['dropped']),
+            ('without_configured_joints', stats['without_configured_joints']),
+            ('lost_before_callback', self._gaps.lost),
+            ('middleware_message_lost', stats['middleware_lost']),
+            ('last_drop_reason', self._last_drop_reason),
+            ('unknown_joints', brief_list(joints.unknown)),
+            ('missing_joints', brief_list(missing)),
+            ('stale_joints', brief_list(stale)),
+            ('out_of_limits_joints', brief_list(out)), level=level)
+        status.hardware_id = brief(config.values['robot_model'] or 'custom DH chain', 64)
+        return status
 
 
 def robot_markers(header, frames, namespace):

@@ -18,7 +18,9 @@ import numpy as np
 
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import run_node, serve
+from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
+                                     run_node)
+from pose_tools.nodes.limits import declare_limits, SizeCheck
 from pose_tools.ros_conversions import (matrix_from_transform_msg, msgs_from_quaternions,
                                         quaternions_from_msgs, row_major,
                                         transform_msg_from_matrix, vector3_msgs_from_array,
@@ -28,6 +30,9 @@ from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy.node
 
+#: Default of max_items: 20,000 quaternions (or transforms) are read, converted and answered
+#: in about 0.5 s here (rclpy alone needs about 6 us per Quaternion message to read them).
+DEFAULT_MAX_ITEMS = 20_000
 INPUT_TYPES = (ConvertRotation.Request.QUATERNION, ConvertRotation.Request.MATRIX,
                ConvertRotation.Request.EULER, ConvertRotation.Request.AXIS_ANGLE,
                ConvertRotation.Request.ROTATION_VECTOR)
@@ -148,6 +153,13 @@ def compose_request(request):
             field = _TRANSFORM_FIELDS.get(err.field, err.field)
             raise InputError(f'transforms[{index}].{field}', err.problem, index) from None
         matrices[index] = core.invert_transform(matrix) if invert and invert[index] else matrix
+    # Up front: a translation beyond MAX_COORDINATE could overflow the composition.
+    bound = core.MAX_COORDINATE
+    try:
+        core.check_range(matrices[:, :3, 3], -bound, bound, 'translation', 'm', batch=True)
+    except InputError as err:
+        field = f'transforms[{err.index or 0}].{err.field}'
+        raise InputError(field, err.problem) from None
     return core.compose_transforms(matrices, fixed_frame=request.fixed_frame)
 
 
@@ -156,15 +168,20 @@ class RotationConverter(rclpy.node.Node):
 
     def __init__(self):
         super().__init__('rotation_converter')
-        self.add_on_set_parameters_callback(self._check_parameters)
+        self.health = Health(self)
+        self.add_on_set_parameters_callback(self.health.guard(
+            'parameter check', self._check_parameters, refused))
         self.declare_parameter(
             'default_euler_sequence', 'xyz', ParameterDescriptor(
                 description='Euler sequence used when a request leaves euler_sequence empty '
                             '(scipy spelling "xyz"/"ZYZ" or tf spelling "sxyz"/"rzyz").'))
-        self.create_service(ConvertRotation, 'convert_rotation',
-                            serve(self, ConvertRotation, self._convert))
-        self.create_service(ComposeTransforms, 'compose_transforms',
-                            serve(self, ComposeTransforms, self._compose))
+        declare_limits(self, DEFAULT_MAX_ITEMS)
+        create_service(self, ConvertRotation, 'convert_rotation', self._convert, self.health,
+                       SizeCheck(ConvertRotation.Request, {'matrices': 9, 'euler_angles': 3}))
+        create_service(self, ComposeTransforms, 'compose_transforms', self._compose,
+                       self.health, SizeCheck(ComposeTransforms.Request))
+        self.diagnostics = DiagnosticsTimer(self, self.health, lambda: self.health.status(
+            'services', 'ok'))
         self.get_logger().info('rotation_converter ready: convert_rotation, compose_transforms')
 
     def _check_parameters(self, parameters):
@@ -173,8 +190,8 @@ class RotationConverter(rclpy.node.Node):
                 try:
                     core.parse_euler_sequence(parameter.value)
                 except InputError as err:
-                    return SetParametersResult(
-                        successful=False, reason=str(err.renamed('default_euler_sequence')))
+                    return SetParametersResult(successful=False, reason=brief(
+                        err.renamed('default_euler_sequence'), 1000))
         return SetParametersResult(successful=True)
 
     def _convert(self, request, response):
@@ -193,7 +210,8 @@ class RotationConverter(rclpy.node.Node):
         with np.errstate(over='ignore', invalid='ignore'):
             matrix = compose_request(request)
         if not np.isfinite(matrix).all():
-            raise ValueError('the composed transform is not finite (translations too large)')
+            raise InputError('transforms', ': the composed transform is not finite (the '
+                             'translations are too large)')
         response.transform = transform_msg_from_matrix(matrix)
         response.matrix = row_major(matrix)
         response.message = f'composed {len(request.transforms)} transform(s)'

@@ -65,14 +65,18 @@ def test_unknown_names_are_ignored_and_listed():
                          [9.0, 1.0, 2.0, 3.0, 4.0, 8.0], 0.0)
     np.testing.assert_array_equal(merger.positions, [1.0, 2.0, 3.0, 4.0])
     assert merger.unknown == ['camera_tilt', 'gripper']
-    merger.update(['gripper'], [7.0], 1.0)   # only unknown names: nothing else changes
-    assert merger.unknown == ['camera_tilt', 'gripper']
+    assert merger.matched == 4
+    with pytest.raises(InputError, match=r'^name: none of the 4 joints') as info:
+        merger.update(['gripper', 'lift'], [7.0, 6.0], 1.0)   # only unknown names: refused
+    assert info.value.field == 'name' and merger.matched == 0
+    assert merger.unknown == ['camera_tilt', 'gripper', 'lift']   # still noted
     np.testing.assert_array_equal(merger.positions, [1.0, 2.0, 3.0, 4.0])
+    assert merger.stale(1.5, 1.0) == ['j1', 'j2', 'j3', 'j4']     # not an update of any joint
 
 
 def test_unknown_names_are_bounded():
     merger = JointStateMerger(NAMES, max_unknown=3)
-    merger.update([f'extra{i}' for i in range(10)], [0.0] * 10, 0.0)
+    merger.update([f'extra{i}' for i in range(10)] + ['j1'], [0.0] * 11, 0.0)
     assert merger.unknown == ['extra0', 'extra1', 'extra2']
 
 

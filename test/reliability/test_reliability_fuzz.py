@@ -52,6 +52,9 @@ from sensor_msgs.msg import CameraInfo, JointState, RegionOfInterest
 
 CALL_TIMEOUT = 30.0
 HUGE = 100_000
+#: Requests of rotations and transforms at rotation_converter's default max_items (20,000):
+#: rclpy needs microseconds per nested message to read them.
+ROTATION_HUGE = 20_000
 # A custom chain with two prismatic joints (which can overflow to inf), a base and a tool
 # transform; given by parameters instead of a preset.
 SLIDER = ['slide1', 'turn2', 'slide3']
@@ -913,7 +916,7 @@ def test_fuzz_get_camera_model(ros, capsys):
 def huge_cases():
     """Yield (service, node key, request, expect success, check) with 10^5-element arrays."""
     rng = np.random.default_rng(2026)
-    quats = rng.normal(size=(HUGE, 4))
+    quats = rng.normal(size=(ROTATION_HUGE, 4))
     zero_last = quats.copy()
     zero_last[-1] = 0.0
     yield ('convert_rotation', 'rotation_converter',
@@ -924,25 +927,25 @@ def huge_cases():
                                    quaternions=quaternion_msgs(zero_last)), False, None)
     yield ('convert_rotation', 'rotation_converter',
            ConvertRotation.Request(input_type='euler',
-                                   euler_angles=rng.uniform(-4, 4, 3 * HUGE).tolist()),
+                                   euler_angles=rng.uniform(-4, 4, 3 * ROTATION_HUGE).tolist()),
            True, check_conversion)
     yield ('convert_rotation', 'rotation_converter',
-           ConvertRotation.Request(input_type='matrix', matrices=[0.0] * (9 * HUGE + 1)),
+           ConvertRotation.Request(input_type='matrix', matrices=[0.0] * (9 * ROTATION_HUGE + 1)),
            False, None)
     yield ('convert_rotation', 'rotation_converter',
            ConvertRotation.Request(input_type='axis_angle',
-                                   axes=vector_msgs(rng.normal(size=(HUGE, 3))),
-                                   angles=[1.0] * (HUGE - 1)), False, None)
+                                   axes=vector_msgs(rng.normal(size=(ROTATION_HUGE, 3))),
+                                   angles=[1.0] * (ROTATION_HUGE - 1)), False, None)
     transforms = [Transform(translation=Vector3(x=t[0], y=t[1], z=t[2]),
                             rotation=Quaternion(x=r[0], y=r[1], z=r[2], w=r[3]))
-                  for t, r in zip(rng.normal(0, 1e-3, (HUGE, 3)).tolist(),
-                                  rng.normal(size=(HUGE, 4)).tolist())]
+                  for t, r in zip(rng.normal(0, 1e-3, (ROTATION_HUGE, 3)).tolist(),
+                                  rng.normal(size=(ROTATION_HUGE, 4)).tolist())]
     yield ('compose_transforms', 'rotation_converter',
            ComposeTransforms.Request(transforms=transforms), True, check_composition)
     yield ('compose_transforms', 'rotation_converter',
-           ComposeTransforms.Request(transforms=transforms, invert=[True] * (HUGE - 1)),
+           ComposeTransforms.Request(transforms=transforms, invert=[True] * (ROTATION_HUGE - 1)),
            False, None)
-    names = UR5E + [f'unknown_{i}' for i in range(HUGE)]
+    names = UR5E + [f'unknown_{i}' for i in range(HUGE - len(UR5E))]   # max_items names
     yield ('compute_fk', 'ur5e', ComputeForwardKinematics.Request(joint_state=JointState(
         name=names, position=rng.uniform(-3, 3, len(names)).tolist()), include_jacobian=True),
         True, lambda req, res: check_fk('ur5e', req, res))

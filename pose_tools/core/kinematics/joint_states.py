@@ -112,6 +112,7 @@ class JointStateMerger:
         self._seen = np.zeros(count, dtype=bool)
         self._stamps = np.full(count, -math.inf)
         self._unknown = set()
+        self.matched = 0
 
     def update(self, names, positions, stamp):
         """
@@ -134,21 +135,34 @@ class JointStateMerger:
         Raises
         ------
         InputError
-            Field ``name`` when there are no names, ``position`` when the lengths differ or a
-            position is NaN or infinite (the joint is named).
+            Field ``name`` when there are no names or none of them is a joint of the
+            configuration (then :attr:`matched` is 0; its unknown names are still noted),
+            ``position`` when the lengths differ or a position is NaN or infinite (the joint
+            is named).
+
+        Notes
+        -----
+        :attr:`matched` is the number of the configuration's joints the last message named.
 
         """
+        self.matched = 0
         if not len(names):
             raise InputError('name', ' is empty (no joint names)')
         values = _positions(names, positions)
-        self._previous = self._positions.copy()
         index = self._index
-        for name, value in zip(names, values.tolist()):
-            i = index.get(name)
-            if i is None:
-                if len(self._unknown) < self.max_unknown:
-                    self._unknown.add(name)
-                continue
+        known = [(index[name], value) for name, value in zip(names, values.tolist())
+                 if name in index]
+        for name in names:
+            if len(self._unknown) >= self.max_unknown:
+                break
+            if name not in index:
+                self._unknown.add(name)
+        if not known:
+            raise InputError('name', f': none of the {len(self.joint_names)} joints of the '
+                             'configuration is named (the message has only unknown names)')
+        self.matched = len(known)
+        self._previous = self._positions.copy()
+        for i, value in known:
             self._positions[i] = value
             self._seen[i] = True
             self._stamps[i] = stamp

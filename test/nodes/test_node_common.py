@@ -1,0 +1,192 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The shared node pieces on a real rclpy node: guards, the resilient spin, limits, frame names.
+
+No ROS piece is mocked: the node, its timers and the messages are rclpy's own, in a context
+of this test module's domain (nothing is published across processes here).
+"""
+
+import threading
+import time
+
+from pose_tools.core import InputError
+from pose_tools.nodes.common import brief, brief_list, Health, SequenceGaps, spin
+from pose_tools.nodes.limits import check_distinct_frames, check_frame_name, SizeCheck
+from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
+import pytest
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from sensor_msgs.msg import CameraInfo, JointState
+
+
+@pytest.fixture
+def node(domain_id):
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.create_node('common_test', context=context)
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+
+
+def test_guard_counts_logs_once_and_returns_the_fallback(node):
+    health = Health(node)
+
+    def broken(value):
+        raise ZeroDivisionError(f'bad {value}')
+
+    guarded = health.guard('joint_states', broken, fallback=lambda err: f'fell back: {err}')
+    assert guarded(1) == 'fell back: bad 1'
+    assert guarded(2) == 'fell back: bad 2'
+    assert health.counts['callback_failures'] == 2
+    assert health.last['callback_failures'].startswith(
+        'joint_states: ZeroDivisionError: bad 2 at test_node_common.py:')
+    status = health.status('joint states', 'ok')
+    assert status.level == status.ERROR and status.message == 'callbacks failed'
+    values = {kv.key: kv.value for kv in status.values}
+    assert values['callback_failures'] == '2'
+
+
+def test_guard_keeps_the_signature_rclpy_reads(node):
+    """The guard keeps the two parameters rclpy needs to see to pass the message info."""
+    health = Health(node)
+    seen = []
+    sub = node.create_subscription(JointState, 'x', health.guard(
+        'x', lambda msg, info: seen.append(info)), 10)
+    assert sub._callback_type == sub.CallbackType.WithMessageInfo
+
+
+def test_spin_goes_on_after_a_callback_raises(node):
+    """An exception out of an (unguarded) callback must not end the spin of the process."""
+    ticks = []
+
+    def failing():
+        raise RuntimeError('a bug')
+
+    node.create_timer(0.01, failing)
+    node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    ended = []
+
+    def run():
+        try:
+            spin(executor, [node])
+        except ExternalShutdownException:   # how run_nodes learns of the shutdown
+            pass
+        ended.append(True)
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    time.sleep(1.0)
+    assert thread.is_alive()
+    count = len(ticks)
+    time.sleep(0.3)
+    assert len(ticks) > count > 10
+    rclpy.try_shutdown(context=node.context)
+    thread.join(5.0)
+    assert not thread.is_alive() and ended
+    executor.shutdown()
+
+
+def test_size_check_names_the_field_the_limit_and_the_parameter():
+    check = SizeCheck(ComputeForwardKinematics.Request)
+    request = ComputeForwardKinematics.Request(joint_state=JointState(
+        name=['a', 'b' * 300], position=[0.0, 0.0]))
+    with pytest.raises(InputError) as info:
+        check.check(request, 10, 256)
+    assert str(info.value) == ('joint_state.name[1]: 300 characters exceed the limit of 256 '
+                               '(parameter max_string_length raises it)')
+    request.joint_state.name = ['a'] * 11
+    with pytest.raises(InputError, match=r'^joint_state.name: 11 items exceed the limit of 10 '
+                                         r'items \(parameter max_items raises it\)$'):
+        check.check(request, 10, 256)
+    request.joint_state.name = ['a'] * 10
+    request.joint_state.position = [0.0] * 10
+    check.check(request, 10, 256)
+
+
+def test_size_check_counts_items_of_flat_arrays_by_their_width():
+    check = SizeCheck(ConvertRotation.Request, {'matrices': 9})
+    check.check(ConvertRotation.Request(matrices=[0.0] * 90), 10, 256)
+    with pytest.raises(InputError, match=r'^matrices: 99 values \(11 items of 9\) exceed the '
+                                         r'limit of 10 items'):
+        check.check(ConvertRotation.Request(matrices=[0.0] * 99), 10, 256)
+
+
+def test_size_check_reaches_nested_messages():
+    check = SizeCheck(ProjectPoints.Request)
+    request = ProjectPoints.Request(camera_info=CameraInfo(distortion_model='x' * 257))
+    with pytest.raises(InputError, match=r'^camera_info.distortion_model: 257 characters'):
+        check.check(request, 10, 256)
+    request = ProjectPoints.Request()
+    request.camera_info.header.frame_id = 'f' * 300
+    with pytest.raises(InputError, match=r'^camera_info.header.frame_id: 300 characters'):
+        check.check(request, 10, 256)
+    with pytest.raises(InputError, match=r'^camera_info.d: 11 items'):
+        check.check(ProjectPoints.Request(camera_info=CameraInfo(d=[0.0] * 11)), 10, 256)
+
+
+@pytest.mark.parametrize('name, needle', [
+    ('', 'must not be empty'),
+    ('base link', 'contains whitespace'),
+    ('base\tlink', 'contains whitespace'),
+    ('/base_link', 'starts with "/"'),
+    ('b' * 257, '257 characters; a frame name has at most 256'),
+])
+def test_bad_frame_names(name, needle):
+    with pytest.raises(InputError) as info:
+        check_frame_name(name, 'base_frame')
+    assert info.value.field == 'base_frame' and needle in str(info.value)
+
+
+def test_good_frame_names_and_distinct_frames():
+    for name in ('base_link', 'b' * 256, 'robot/tool0', 'dh_link1'):
+        check_frame_name(name, 'base_frame')
+    check_distinct_frames([('world_frame', 'map'), ('camera_frame', 'camera')])
+    with pytest.raises(InputError, match=r"^camera_frame: 'map' is also world_frame"):
+        check_distinct_frames([('world_frame', 'map'), ('camera_frame', 'map')])
+
+
+def test_sequence_gaps_count_what_one_publisher_lost():
+    gaps = SequenceGaps(lambda: 1)
+    for number in (1, 2, 3, 7, 8, 20):
+        gaps.update({'publication_sequence_number': number})
+    assert gaps.lost == 3 + 11
+    gaps.update({'publication_sequence_number': 1})   # a new publisher replaced the old one
+    gaps.update({'publication_sequence_number': 2})
+    assert gaps.lost == 14
+    gaps.update(None)                                 # no message info: nothing to count
+    assert gaps.lost == 14
+
+
+def test_sequence_gaps_follow_two_publishers_apart():
+    gaps = SequenceGaps(lambda: 2)
+    for a, b in zip(range(100, 110), range(5, 15)):
+        gaps.update({'publication_sequence_number': a})
+        gaps.update({'publication_sequence_number': b})
+    assert gaps.lost == 0
+    gaps.update({'publication_sequence_number': 115})  # 110 ... 114 lost
+    assert gaps.lost == 5
+
+
+def test_brief_texts():
+    assert brief('x' * 10, 20) == 'x' * 10
+    assert brief('x' * 400) == 'x' * 300 + '... (100 more characters)'
+    assert brief_list(['a', 'b']) == 'a, b'
+    text = brief_list([f'name{i}' for i in range(1000)], limit=50)
+    assert len(text) < 80 and text.endswith('more)')
+    assert len(brief_list(['n' * 10**6])) < 100
