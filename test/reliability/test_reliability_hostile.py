@@ -296,6 +296,39 @@ def test_oversized_joint_state_strings_are_dropped_with_bounded_diagnostics(suit
     assert 'nnnnnnnnnn' not in values['unknown_joints']
 
 
+def rss(pid):
+    """Return the resident set size of a process in MB."""
+    for line in open(f'/proc/{pid}/status'):
+        if line.startswith('VmRSS:'):
+            return int(line.split()[1]) / 1024
+    raise AssertionError(f'no VmRSS for {pid}')
+
+
+def test_flood_of_oversized_joint_states_stays_bounded(suite):
+    """Finding 4: a flood with 2 MB frame ids left the node at 2.1 GB (a 1000-deep queue)."""
+    node, client = suite
+    before, _, _ = diagnostics_of(suite, 'dh_pose_publisher')
+    start = rss(node.process.pid)
+    poses = Poses(suite)
+    try:
+        for sec in range(1000, 1300):
+            poses.publish(JOINTS, [0.1, 0.2, 0.3], sec=sec, frame_id='f' * 2_000_000)
+        poses.publish(JOINTS, [0.1, 0.2, 0.3], sec=1300)
+        assert client.spin_until(lambda: 1300 in poses.stamps(), 60.0)
+        assert not set(range(1000, 1300)) & set(poses.stamps())
+    finally:
+        poses.close()
+    grown = rss(node.process.pid) - start
+    after, _, _ = diagnostics_of(suite, 'dh_pose_publisher')
+    dropped = int(after['dropped']) - int(before['dropped'])
+    received = int(after['received']) - int(before['received'])
+    print(f'\nreliability: 300 joint states of 2 MB: VmRSS grew {grown:.0f} MB, {received} '
+          f'received, {dropped} dropped')
+    # The queue holds at most 100 messages (200 MB of these); 1000 held 2 GB.
+    assert grown < 350, f'VmRSS grew {grown:.0f} MB'
+    assert dropped == received - 1 and received >= 100
+
+
 # -- 5. silent wrong or stale output ---------------------------------------------------------
 
 @pytest.mark.parametrize('node_name, values, needle', [
