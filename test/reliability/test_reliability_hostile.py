@@ -219,6 +219,19 @@ def test_requests_over_max_items_are_refused_naming_the_limit(suite, service, sr
     assert client.call(srv_type, node.name(service), request_of(21)).success
 
 
+def test_a_huge_point_request_is_refused_at_once(suite):
+    """Finding 3: one project_points call of 10^6 points held the suite for 7.4 s."""
+    node, client = suite
+    points = [Point(x=0.1, y=0.2, z=1.0)] * 300_000
+    response = client.call(ProjectPoints, node.name('project_points'), ProjectPoints.Request(
+        points=points, points_frame='camera'), timeout=60.0)
+    assert not response.success
+    assert response.message == ('points: 300000 items exceed the limit of 100000 items '
+                                '(parameter max_items raises it)')
+    assert len(response.u) == 0
+    assert_suite_answers(suite)
+
+
 def test_long_strings_are_refused_naming_the_limit(suite):
     """Finding 4: a 10 MB euler_sequence was echoed whole into the answer and the logs."""
     node, client = suite
