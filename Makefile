@@ -7,7 +7,7 @@ export ROS_DOMAIN_ID ?= 61
 RUN := scripts/ros_env.sh
 PY := $(RUN) .venv/bin/python
 
-.PHONY: setup build test test-core lint demo bench clean
+.PHONY: setup build test test-core lint demo bench fuzz clean
 
 setup:
 	@scripts/setup.sh
@@ -44,6 +44,14 @@ bench: setup
 		--after build/bench-after/1/core.md build/bench-after/2/core.md bench/results/core.md \
 		> bench/results/before_after.md
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
+	$(PY) bench/report.py
+
+# A report, never a pass/fail test (issue #11): fuzzes every service, subscribed topic and
+# parameter of the four executables with FUZZ_COUNT inputs each (default 10,000; seed
+# FUZZ_SEED, random and printed when unset) and writes bench/results/fuzz.md, then
+# bench/RESULTS.md. Exits 0 with failures too; its last line names the failure total.
+fuzz: setup
+	ROS_DOMAIN_ID=64 $(PY) bench/fuzz.py
 	$(PY) bench/report.py
 
 clean:

@@ -15,7 +15,8 @@
 """
 Assemble bench/RESULTS.md from the machine description, bench/results/*.md and bench/NOTES.md.
 
-Run by ``make bench`` after the benchmark scripts; each script writes its own section.
+Run by ``make bench`` after the benchmark scripts and by ``make fuzz`` after bench/fuzz.py;
+each script writes its own section (fuzz.md: the fuzzing report of ``make fuzz``).
 """
 
 import datetime
@@ -24,7 +25,7 @@ import pathlib
 import platform
 
 HERE = pathlib.Path(__file__).resolve().parent
-SECTIONS = ('core.md', 'before_after.md', 'nodes.md')
+SECTIONS = ('core.md', 'before_after.md', 'nodes.md', 'fuzz.md')
 
 
 def cpu_model(default):
@@ -55,7 +56,8 @@ def main():
     parts = ['# pose_tools benchmark results', '',
              f'Measured {datetime.date.today().isoformat()} on {machine()}. Every figure '
              'compares pose_tools with a peer in the same run; medians of repeats, ratios are '
-             'ours / peer (below 1 is faster). Regenerate with `make bench`.', '']
+             'ours / peer (below 1 is faster). Regenerate with `make bench` (the fuzzing section '
+             'with `make fuzz`).', '']
     for name in SECTIONS:
         path = HERE / 'results' / name
         parts.append(path.read_text().rstrip() + '\n' if path.exists()
