@@ -42,7 +42,7 @@ from .kinematics import (chain_from_parameters, chain_from_preset, configuration
                          load_preset, out_of_limits, PARAMETER_KEYS, preset_names)
 from .ranges import (check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE, MAX_BASELINE_TERM,
                      MAX_COORDINATE, MAX_DH_ANGLE, MAX_DISTORTION, MAX_JOINT_ANGLE, MAX_LENGTH,
-                     MAX_PIXEL_COORDINATE)
+                     MAX_PIXEL_COORDINATE, MAX_PIXEL_PITCH)
 from .rotations import (axis_angle_from_matrix, axis_angle_from_quaternion, check_rotation_matrix,
                         describe_euler_sequence, euler_from_matrix, euler_from_quaternion,
                         EULER_SEQUENCES, GIMBAL_LOCK_TOLERANCE, is_rotation_matrix, matrix_about_x,
@@ -74,6 +74,7 @@ __all__ = [
     'load_preset', 'out_of_limits', 'PARAMETER_KEYS', 'preset_names', 'check_range',
     'FOCAL_LENGTH_RANGE', 'IMAGE_SIZE_RANGE', 'MAX_BASELINE_TERM', 'MAX_COORDINATE',
     'MAX_DH_ANGLE', 'MAX_DISTORTION', 'MAX_JOINT_ANGLE', 'MAX_LENGTH', 'MAX_PIXEL_COORDINATE',
+    'MAX_PIXEL_PITCH',
     'axis_angle_from_matrix',
     'axis_angle_from_quaternion', 'check_rotation_matrix', 'describe_euler_sequence',
     'euler_from_matrix', 'euler_from_quaternion', 'EULER_SEQUENCES', 'GIMBAL_LOCK_TOLERANCE',

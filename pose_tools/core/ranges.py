@@ -52,7 +52,7 @@ from ._arrays import batch_error, InputError
 
 __all__ = ['FOCAL_LENGTH_RANGE', 'IMAGE_SIZE_RANGE', 'MAX_BASELINE_TERM', 'MAX_COORDINATE',
            'MAX_DH_ANGLE', 'MAX_DISTORTION', 'MAX_JOINT_ANGLE', 'MAX_LENGTH',
-           'MAX_PIXEL_COORDINATE', 'check_range']
+           'MAX_PIXEL_COORDINATE', 'MAX_PIXEL_PITCH', 'check_range']
 
 #: Largest |length| in metres: DH a and d, base/tool translations, prismatic joint values,
 #: the camera position.
@@ -71,6 +71,8 @@ MAX_BASELINE_TERM = FOCAL_LENGTH_RANGE[1] * MAX_LENGTH
 IMAGE_SIZE_RANGE = (1, 65536)
 #: Largest |distortion coefficient|.
 MAX_DISTORTION = 1.0e4
+#: Largest physical pixel size in millimetres (sensor pixels are microns to tens of microns).
+MAX_PIXEL_PITCH = 10.0
 #: Largest |coordinate| of a point to project and largest back-projection depth, in metres.
 MAX_COORDINATE = 1.0e12
 

@@ -27,8 +27,9 @@ from pose_tools import core
 from pose_tools.core import InputError
 from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
                                      run_node)
-from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
-                                     limit_values, SizeCheck)
+from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
+                                     check_parameter_sizes, declare_limits, limit_values,
+                                     SizeCheck)
 from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
                                         point_msgs_from_array, row_major, vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
@@ -186,6 +187,7 @@ class CameraProjector(rclpy.node.Node):
         if self._starting:
             return SetParametersResult(successful=True)
         try:
+            check_parameter_sizes(self, parameters)
             Settings(self._values(parameters))
         except ValueError as err:
             self.get_logger().warning(f'rejected parameter update: {brief(err)}')
@@ -289,9 +291,9 @@ class CameraProjector(rclpy.node.Node):
         camera = self._camera_for(request)
         pitches = (request.pixel_pitch_x, request.pixel_pitch_y)
         for name, pitch in zip(('pixel_pitch_x', 'pixel_pitch_y'), pitches):
-            if not (math.isfinite(pitch) and pitch >= 0.0):
-                raise InputError(name, ': must be a finite pixel size in mm (0 = unknown), '
-                                 f'got {pitch}')
+            if not (math.isfinite(pitch) and 0.0 <= pitch <= core.MAX_PIXEL_PITCH):
+                raise InputError(name, ': must be a finite pixel size in mm from 0 (unknown) '
+                                 f'to {core.MAX_PIXEL_PITCH:g}, got {pitch}')
         response.k = row_major(camera.K)
         response.width, response.height = camera.width, camera.height
         response.fov_x, response.fov_y = (float(v) for v in core.field_of_view(camera))

@@ -53,11 +53,12 @@ DIAGNOSTIC_VALUE_LIMIT = 500
 
 
 def brief(text, limit=LOG_TEXT_LIMIT):
-    """Return text cut to ``limit`` characters, saying how much was left out."""
+    """Return text cut to at most ``limit`` characters, saying how much was left out."""
     text = str(text)
     if len(text) <= limit:
         return text
-    return f'{text[:limit]}... ({len(text) - limit} more characters)'
+    keep = max(limit - 40, limit // 2)
+    return f'{text[:keep]}... ({len(text) - keep} more characters)'
 
 
 def brief_list(names, limit=DIAGNOSTIC_VALUE_LIMIT):

@@ -30,8 +30,9 @@ import numpy as np
 from pose_tools import core
 from pose_tools.nodes.common import (brief, brief_list, create_service, DiagnosticsTimer,
                                      Health, PUBLISHER_EVENTS, refused, run_node, SequenceGaps)
-from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
-                                     LIMIT_RANGE, limit_values, SizeCheck)
+from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
+                                     check_parameter_sizes, declare_limits, LIMIT_RANGE,
+                                     limit_values, SizeCheck)
 from pose_tools.nodes.serialized import SerializedMessage
 from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
                                         row_major)
@@ -332,6 +333,7 @@ class DHPosePublisher(rclpy.node.Node):
         if self._starting or not any(p.name in _VALIDATED for p in parameters):
             return SetParametersResult(successful=True)
         try:
+            check_parameter_sizes(self, parameters)
             self._candidate = Config(self._parameter_values(parameters))
         except ValueError as err:
             reason = brief(err, 1000)

@@ -56,6 +56,30 @@ def limit_values(node):
             node.get_parameter('max_string_length').value)
 
 
+def check_parameter_sizes(node, parameters):
+    """
+    Raise ``InputError`` naming the first parameter of a run-time update over the limits.
+
+    Strings (and each string of an array) have at most ``max_string_length`` characters,
+    arrays at most ``max_items`` entries, as the node's limits are before the update (no
+    check while the limits are not declared yet, at start-up).
+    """
+    if not node.has_parameter('max_string_length'):
+        return
+    max_items, max_chars = limit_values(node)
+    for parameter in parameters:
+        value = parameter.value
+        if isinstance(value, str):
+            if len(value) > max_chars:
+                raise _too_long(parameter.name, len(value), max_chars)
+        elif isinstance(value, (list, tuple)) or hasattr(value, 'tolist'):
+            if len(value) > max_items:
+                raise _too_many(parameter.name, len(value), max_items)
+            for index, item in enumerate(value):
+                if isinstance(item, str) and len(item) > max_chars:
+                    raise _too_long(f'{parameter.name}[{index}]', len(item), max_chars)
+
+
 def _message_class(namespaced):
     module = importlib.import_module('.'.join(namespaced.namespaces))
     return getattr(module, namespaced.name)

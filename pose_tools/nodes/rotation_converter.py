@@ -20,7 +20,7 @@ from pose_tools import core
 from pose_tools.core import InputError
 from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
                                      run_node)
-from pose_tools.nodes.limits import declare_limits, SizeCheck
+from pose_tools.nodes.limits import check_parameter_sizes, declare_limits, SizeCheck
 from pose_tools.ros_conversions import (matrix_from_transform_msg, msgs_from_quaternions,
                                         quaternions_from_msgs, row_major,
                                         transform_msg_from_matrix, vector3_msgs_from_array,
@@ -185,6 +185,10 @@ class RotationConverter(rclpy.node.Node):
         self.get_logger().info('rotation_converter ready: convert_rotation, compose_transforms')
 
     def _check_parameters(self, parameters):
+        try:
+            check_parameter_sizes(self, parameters)
+        except InputError as err:
+            return SetParametersResult(successful=False, reason=str(err))
         for parameter in parameters:
             if parameter.name == 'default_euler_sequence':
                 try:

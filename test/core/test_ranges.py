@@ -322,3 +322,12 @@ def test_every_camera_inside_the_ranges_projects_finite_pixels(sample):
     assert np.isfinite(uv).all(), (cam, points, uv)
     single = core.project_points(cam, points[0])[0]
     np.testing.assert_array_equal(single, uv[0])
+
+
+def test_pixel_pitch_range():
+    assert core.focal_length_mm_from_pixels(500.0, core.MAX_PIXEL_PITCH) == 5000.0
+    for pitch in (1e308, core.MAX_PIXEL_PITCH * (1 + 1e-12)):
+        with pytest.raises(InputError, match=r'^pixel_pitch_mm = .* is outside \[0, 10\] mm'):
+            core.focal_length_mm_from_pixels(500.0, pitch)
+        with pytest.raises(InputError, match=r'^pixel_pitch_mm'):
+            core.focal_length_pixels_from_mm(4.0, pitch)

@@ -185,7 +185,10 @@ def test_sequence_gaps_follow_two_publishers_apart():
 
 def test_brief_texts():
     assert brief('x' * 10, 20) == 'x' * 10
-    assert brief('x' * 400) == 'x' * 300 + '... (100 more characters)'
+    assert brief('x' * 400) == 'x' * 260 + '... (140 more characters)'
+    for length in (301, 10**6):
+        assert len(brief('x' * length)) <= 300
+        assert len(brief('x' * length, 1000)) <= 1000
     assert brief_list(['a', 'b']) == 'a, b'
     text = brief_list([f'name{i}' for i in range(1000)], limit=50)
     assert len(text) < 80 and text.endswith('more)')

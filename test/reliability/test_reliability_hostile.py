@@ -353,6 +353,10 @@ def test_flood_of_oversized_joint_states_stays_bounded(suite):
     ('camera_projector', {'camera_frame': 'base_link'}, 'camera_frame'),
     ('camera_projector', {'world_frame': ' base_link'}, 'world_frame'),
     ('camera_projector', {'fx': 1e-300}, 'fx'),
+    ('rotation_converter', {'default_euler_sequence': 'x' * 5000},
+     'default_euler_sequence: 5000 characters exceed the limit of 256'),
+    ('dh_pose_publisher', {'dh_convention': 'ab ' * 2000}, 'dh_convention: 6000 characters'),
+    ('camera_projector', {'distortion_model': 'é' * 3000}, 'distortion_model: 3000 characters'),
     ('camera_projector', {'distortion_coefficients': [0.5, -1e308, -1e308, 0.0, 0.0]},
      'distortion_coefficients'),
 ])
@@ -427,6 +431,20 @@ def test_camera_info_is_checked_as_the_parameters_are(suite, info, needle):
     dropped = int(after.get('camera_info_dropped', 0)) - int(before.get('camera_info_dropped', 0))
     assert dropped == 1 and needle in after['last_camera_info_dropped_reason'], after
     assert after['camera_source'] == 'parameters'
+
+
+def test_pixel_pitch_is_checked_against_its_range(suite):
+    """Fuzzing: a pixel pitch of 1e308 mm answered focal_length_mm = inf."""
+    node, client = suite
+    for pitch in (1e308, 10.5, -1.0):
+        response = client.call(GetCameraModel, node.name('get_camera_model'),
+                               GetCameraModel.Request(pixel_pitch_x=0.0014, pixel_pitch_y=pitch))
+        assert not response.success
+        assert response.message.startswith('pixel_pitch_y: must be a finite pixel size in mm '
+                                           'from 0 (unknown) to 10'), response.message
+    response = client.call(GetCameraModel, node.name('get_camera_model'),
+                           GetCameraModel.Request(pixel_pitch_x=0.0014, pixel_pitch_y=10.0))
+    assert response.success and response.focal_length_mm_y == 525.0 * 10.0
 
 
 # -- 6. unreported loss ----------------------------------------------------------------------

@@ -29,7 +29,7 @@ import numpy as np
 
 from .._arrays import format_values, InputError
 from ..ranges import (check_magnitude, check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE,
-                      MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE)
+                      MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE, MAX_PIXEL_PITCH)
 from ..rotations.matrices import check_rotation_matrix
 
 __all__ = [
@@ -451,7 +451,8 @@ def focal_length_mm_from_pixels(f_px, pixel_pitch_mm):
     f_px : float or array-like
         Focal length(s) in pixels (> 0).
     pixel_pitch_mm : float or array-like
-        Physical pixel size on the sensor in mm (> 0), broadcast against f_px.
+        Physical pixel size on the sensor in mm (> 0, at most ``MAX_PIXEL_PITCH``),
+        broadcast against f_px.
 
     Returns
     -------
@@ -476,7 +477,9 @@ def focal_length_pixels_from_mm(f_mm, pixel_pitch_mm):
 def _with_pitch(value, name, pixel_pitch_mm, operation):
     """Return operation(value, pixel_pitch_mm) of checked positive inputs (float for 0-d)."""
     value = _positive_array(value, name)
-    return _scalar_or_array(operation(value, _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')))
+    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
+    check_range(pitch, 0.0, MAX_PIXEL_PITCH, 'pixel_pitch_mm', 'mm')
+    return _scalar_or_array(operation(value, pitch))
 
 
 def _positive_array(value, name):
