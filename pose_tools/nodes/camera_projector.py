@@ -17,11 +17,13 @@ Node ``camera_projector``: project_points, backproject_pixels and get_camera_mod
 
 The intrinsics come from the parameters, or from the latest valid ``camera_info`` message
 (whichever changed last); the camera pose from the ``camera_pose`` parameter. Every request can
-override both.
+override both. The camera pose is broadcast as ``world_frame -> camera_frame`` on ``/tf_static``
+(``publish_tf``).
 """
 
 import math
 
+from geometry_msgs.msg import Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools import core
 from pose_tools.core import InputError
@@ -29,6 +31,7 @@ from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, He
                                      run_node)
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
                                      limit_values, SizeCheck)
+from pose_tools.nodes.static_tf import StaticBroadcaster
 from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
                                         point_msgs_from_array, row_major, vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
@@ -67,6 +70,11 @@ PARAMETERS = {
     'world_frame': ('base_link', 'Name of the frame of camera_pose and of "world" points '
                                  '(a frame name).'),
 }
+#: Parameters of the /tf_static transform world_frame -> camera_frame.
+_STATIC_TF = ('camera_pose', 'camera_frame', 'world_frame', 'publish_tf')
+_PUBLISH_TF_DESCRIPTION = ('Broadcast world_frame -> camera_frame (camera_pose) on /tf_static '
+                           '(transient local, as tf2_ros static broadcasters do; needs '
+                           'tf2_msgs), at start-up and after every change of it.')
 _INTRINSICS = ('fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height', 'distortion_model',
                'distortion_coefficients')
 # The core's ranges (core.ranges), stated in the descriptors; Settings applies the same.
@@ -153,9 +161,13 @@ class CameraProjector(rclpy.node.Node):
                 description=description, integer_range=[_RANGES[name]] if name in _RANGES
                 else [], floating_point_range=[_FLOAT_RANGES[name]] if name in _FLOAT_RANGES
                 else []))
+        self.declare_parameter('publish_tf', True,
+                               ParameterDescriptor(description=_PUBLISH_TF_DESCRIPTION))
         declare_limits(self, DEFAULT_MAX_ITEMS)
         self._starting = False
         self.settings = Settings(self._values())
+        self.static_tf = StaticBroadcaster(self)
+        self._publish_static_tf()
         self.camera = self.settings.camera
         self.camera_source = 'parameters'
         self._info_check = SizeCheck(CameraInfo)
@@ -199,6 +211,18 @@ class CameraProjector(rclpy.node.Node):
         if any(p.name in _INTRINSICS for p in parameters):
             self.camera = self.settings.camera
             self.camera_source = 'parameters'
+        if any(p.name in _STATIC_TF for p in parameters):
+            self._publish_static_tf()
+
+    def _publish_static_tf(self):
+        """Send world_frame -> camera_frame on /tf_static (again only when it changed)."""
+        values = self.settings.values
+        x, y, z = (float(v) for v in values['camera_pose'][:3])
+        qx, qy, qz, qw = core.quaternion_normalize(values['camera_pose'][3:]).tolist()
+        transform = Transform(translation=Vector3(x=x, y=y, z=z),
+                              rotation=Quaternion(x=qx, y=qy, z=qz, w=qw))
+        self.static_tf.update([(values['world_frame'], values['camera_frame'], transform)],
+                              enabled=self.get_parameter('publish_tf').value)
 
     def _on_camera_info(self, msg):
         """Use a valid camera_info (the checks of the parameters); drop others, counted."""

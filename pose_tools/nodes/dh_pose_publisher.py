@@ -16,9 +16,10 @@
 Node ``dh_pose_publisher``: Denavit-Hartenberg forward kinematics from joint states.
 
 Subscribes ``joint_states`` and publishes ``end_effector_pose``, ``link_poses``,
-``robot_markers``, ``/diagnostics`` and (when tf2_msgs is installed) ``/tf``; serves
-``compute_fk``. The DH table comes from a preset (``robot_model``) whose values fill the table
-parameters, or from the parameters themselves.
+``robot_markers``, ``/diagnostics`` and (when tf2_msgs is installed) the moving hops of the
+TF chain on ``/tf``, the fixed links and the tool on ``/tf_static``; serves ``compute_fk``.
+The DH table comes from a preset (``robot_model``) whose values fill the table parameters, or
+from the parameters themselves.
 """
 
 import math
@@ -33,8 +34,9 @@ from pose_tools.nodes.common import (brief, brief_list, create_service, Diagnost
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
                                      LIMIT_RANGE, limit_values, SizeCheck)
 from pose_tools.nodes.serialized import SerializedMessage
+from pose_tools.nodes.static_tf import StaticBroadcaster, TFMessage
 from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
-                                        row_major)
+                                        row_major, transform_msgs_from_matrices)
 from pose_tools_interfaces.srv import ComputeForwardKinematics
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.event_handler import SubscriptionEventCallbacks
@@ -45,11 +47,6 @@ from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
-
-try:  # Every real Jazzy install has tf2_msgs; without it the node simply skips /tf.
-    from tf2_msgs.msg import TFMessage
-except ImportError:  # pragma: no cover - depends on the installation
-    TFMessage = None
 
 # joint_states queue: these machines stall for 5-90 ms a few times a second; 100 messages
 # hold a 1 kHz publisher through a 90 ms stall (override with qos_overrides.<topic>.depth).
@@ -97,7 +94,8 @@ _DESCRIPTIONS = {
                          'distinct from base_frame and end_effector_frame).',
     'publish_link_poses': 'Publish link_poses (geometry_msgs/PoseArray).',
     'publish_markers': 'Publish robot_markers (visualization_msgs/MarkerArray) for RViz.',
-    'publish_tf': 'Broadcast base_frame -> links -> end effector on /tf (needs tf2_msgs).',
+    'publish_tf': 'Broadcast base_frame -> links -> end effector: the moving links on /tf, '
+                  'the fixed links and the tool on /tf_static (needs tf2_msgs).',
     'markers_max_rate': 'Highest rate of robot_markers (Hz); joint states come faster.',
     'stale_timeout': 'A joint not updated for this long (s) is reported stale.',
     'max_links': 'Most links of the DH table, and most names in one joint_states message.',
@@ -185,40 +183,89 @@ class Config:
         self.values = dict(values)
 
 
+def frame_names(values, n_frames):
+    """Return the TF frames of a chain of ``n_frames`` hops: base, links, end effector."""
+    return ([values['base_frame']]
+            + [f'{values["link_frame_prefix"]}{i}' for i in range(1, n_frames)]
+            + [values['end_effector_frame']])
+
+
+def moving_hops(chain):
+    """
+    Return the hops of the TF chain that move with q (the others are static).
+
+    Hop k is frame k+1 in frame k (``base_frame`` is frame 0, the end effector frame n+1):
+    link k+1's transform, with the base transform in hop 0; it moves iff link k+1 is a joint.
+    The last hop, the tool transform, never moves.
+    """
+    return chain.joint_link_indices
+
+
+def static_hops(chain, hops):
+    """
+    Return the (len(hops), 4, 4) transforms of hops of a chain that do not move (fixed links).
+
+    Each from its own DH row at its offsets, standard ``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` or
+    modified ``Rx(alpha) Tx(a) Rz(theta) Tz(d)`` (with the base transform in front for hop
+    0), and the last hop from the tool transform alone: not from the frames in the base
+    frame, so a value depends on nothing else of the table and is as exact as its row.
+    """
+    rows = [k for k in hops if k < chain.n_links]
+    a, alpha, d, theta = (getattr(chain, name)[rows] for name in ('a', 'alpha', 'd', 'theta'))
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    zero = np.zeros_like(a)
+    if chain.convention == 'standard':
+        top = [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+               [zero, sa, ca, d]]
+    else:
+        top = [[ct, -st, zero, a], [st * ca, ct * ca, -sa, -sa * d],
+               [st * sa, ct * sa, ca, ca * d]]
+    matrices = np.zeros((len(hops), 4, 4))
+    matrices[:, 3, 3] = 1.0
+    matrices[:len(rows), :3] = np.moveaxis(np.array(top), 2, 0)
+    if rows and rows[0] == 0:
+        matrices[0] = chain.base_transform @ matrices[0]
+    if len(rows) < len(hops):
+        matrices[-1] = chain.tool_transform
+    return matrices
+
+
 class Outputs:
     """The messages published for every joint state, serialized once per configuration."""
 
-    def __init__(self, values, n_frames):
+    def __init__(self, values, n_frames, moving=None):
+        """Build the messages; ``moving`` lists the hops on /tf (None: all ``n_frames``)."""
         base = values['base_frame']
         self.header = Header(frame_id=base)
         pose = PoseStamped(header=Header(frame_id=base))
         self.pose = SerializedMessage(pose, [pose.header.stamp], [pose.pose])
         links = PoseArray(header=Header(frame_id=base), poses=[Pose() for _ in range(n_frames)])
         self.links = SerializedMessage(links, [links.header.stamp], links.poses)
-        names = ([base] + [f'{values["link_frame_prefix"]}{i}' for i in range(1, n_frames)]
-                 + [values['end_effector_frame']])
+        names = frame_names(values, n_frames)
+        self.moving = np.arange(n_frames) if moving is None else np.asarray(moving, np.intp)
         self.tf = None
-        if TFMessage is not None:
+        if TFMessage is not None and len(self.moving):
             tf = TFMessage(transforms=[
-                TransformStamped(header=Header(frame_id=parent), child_frame_id=child)
-                for parent, child in zip(names, names[1:])])
+                TransformStamped(header=Header(frame_id=names[k]), child_frame_id=names[k + 1])
+                for k in self.moving.tolist()])
             self.tf = SerializedMessage(tf, [t.header.stamp for t in tf.transforms],
                                         [t.transform for t in tf.transforms])
 
 
-def relative_frames(frames):
+def relative_frames(frames, hops=None):
     """
     Return each of ``frames`` relative to the one before it (the first relative to the base).
 
     ``frames`` (n, 4, 4) are poses in the base frame; frame i relative to frame i-1 is what
     TF wants: ``[[Rp^T R, Rp^T (t - tp)], [0, 0, 0, 1]]``, the rigid inverse of the parent
     times the child (``core.invert_transform``), without its validation: the chain builds
-    rigid frames.
+    rigid frames. ``hops`` (indices into ``frames``) picks the frames returned; None: all.
     """
-    rotations, translations = frames[:, :3, :3], frames[:, :3, 3]
-    parent_rotations = np.concatenate([np.eye(3)[np.newaxis], rotations[:-1]])
-    parent_translations = np.concatenate([np.zeros((1, 3)), translations[:-1]])
-    relative = np.zeros_like(frames)
+    hops = np.arange(len(frames)) if hops is None else np.asarray(hops, np.intp)
+    rotations, translations = frames[hops, :3, :3], frames[hops, :3, 3]
+    parents = np.concatenate([np.eye(4)[np.newaxis], frames])[hops]
+    parent_rotations, parent_translations = parents[:, :3, :3], parents[:, :3, 3]
+    relative = np.zeros((len(hops), 4, 4))
     transposed = parent_rotations.transpose(0, 2, 1)
     relative[:, :3, :3] = transposed @ rotations
     relative[:, :3, 3] = (transposed @ (translations - parent_translations)[:, :, np.newaxis])[
@@ -267,6 +314,8 @@ class DHPosePublisher(rclpy.node.Node):
         if TFMessage is not None:
             self.tf_pub = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100),
                                                 event_callbacks=PUBLISHER_EVENTS)
+        self.static_tf = StaticBroadcaster(self)
+        self._publish_static_tf()
         self.create_subscription(
             JointState, 'joint_states',
             self.health.guard('joint_states', self._on_joint_state),
@@ -349,12 +398,27 @@ class DHPosePublisher(rclpy.node.Node):
         if any(p.name in TABLE_PARAMETERS for p in parameters):
             self._reset_joint_state()
         else:
-            self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
+            self._out = self._outputs()
+        self._publish_static_tf()
         self.get_logger().info('parameters updated: ' + brief(
             ', '.join(p.name for p in parameters)))
 
+    def _outputs(self):
+        chain = self.config.chain
+        return Outputs(self.config.values, chain.n_links + 1, moving_hops(chain))
+
+    def _publish_static_tf(self):
+        """Send the hops that do not move on /tf_static (again only when they changed)."""
+        values, chain = self.config.values, self.config.chain
+        hops = np.setdiff1d(np.arange(chain.n_links + 1), moving_hops(chain)).tolist()
+        names = frame_names(values, chain.n_links + 1)
+        self.static_tf.update(
+            [(names[k], names[k + 1], transform) for k, transform in
+             zip(hops, transform_msgs_from_matrices(static_hops(chain, hops)))],
+            enabled=values['publish_tf'])
+
     def _reset_joint_state(self):
-        self._out = Outputs(self.config.values, self.config.chain.n_links + 1)
+        self._out = self._outputs()
         self._joints = core.JointStateMerger(self.config.joint_names, MAX_UNKNOWN_NAMES)
 
     # -- joint states -------------------------------------------------------------------
@@ -394,7 +458,7 @@ class DHPosePublisher(rclpy.node.Node):
 
     def _wants_links(self, now):
         values = self.config.values
-        return (values['publish_link_poses'] or (values['publish_tf'] and self.tf_pub is not None)
+        return (values['publish_link_poses'] or (values['publish_tf'] and self._out.tf is not None)
                 or self._markers_due(now))
 
     def _markers_due(self, now):
@@ -426,10 +490,10 @@ class DHPosePublisher(rclpy.node.Node):
                                                translations + [translation])):
                 out.links.set_pose(index, q, t)
             self.links_pub.publish(out.links.data())
-        if values['publish_tf'] and self.tf_pub is not None:
+        if values['publish_tf'] and out.tf is not None:
             out.tf.set_stamps(stamp)
             for index, (q, t) in enumerate(zip(*quaternions_translations(
-                    relative_frames(frames)))):
+                    relative_frames(frames, out.moving)))):
                 out.tf.set_pose(index, q, t)
             self.tf_pub.publish(out.tf.data())
         if self._markers_due(now):

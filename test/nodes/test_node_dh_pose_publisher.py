@@ -33,6 +33,7 @@ from pose_tools_interfaces.srv import ComputeForwardKinematics
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from ros_harness import NodeProcess, ScriptProcess, serving, Subscription, unique_namespace
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
@@ -46,6 +47,8 @@ UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joi
 # UR5e tool0 at q = 0 from the published DH table (standard DH):
 # x = a2 + a3, y = -(d4 + d6), z = d1 - d5.
 UR5E_HOME = (-0.425 - 0.3922, -(0.1333 + 0.0996), 0.1625 - 0.0997)
+#: A tf2 listener's /tf_static subscription: it gets what was sent before it started.
+TF_STATIC_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def matrix_of(pose):
@@ -156,6 +159,7 @@ def test_topics_from_split_publishers_with_bad_messages(ros, tmp_path):
     links = Subscription(client, PoseArray, node.name('link_poses'))
     markers = Subscription(client, MarkerArray, node.name('robot_markers'))
     tf = Subscription(client, TFMessage, '/tf')
+    tf_static = Subscription(client, TFMessage, '/tf_static', TF_STATIC_QOS)
     diagnostics = Subscription(client, DiagnosticArray, '/diagnostics')
     client.spin_for(0.5)
     rng = np.random.default_rng(11)
@@ -192,12 +196,17 @@ def test_topics_from_split_publishers_with_bad_messages(ros, tmp_path):
     assert markers.messages, 'robot_markers published'
     strip = markers.messages[-1].markers[0]
     assert len(strip.points) == 8
-    # The /tf chain base -> dh_link1 ... dh_link6 -> tool0 composes to the end-effector pose.
+    # The chain base -> dh_link1 ... dh_link6 -> tool0 composes to the end-effector pose: the
+    # six joints on /tf, the tool transform on /tf_static.
     latest = {}
+    names = ['base'] + [f'dh_link{i}' for i in range(1, 7)] + ['tool0']
     for message in tf.messages:
+        assert [t.child_frame_id for t in message.transforms] == names[1:-1]
         for t in message.transforms:
             latest[(t.header.frame_id, t.child_frame_id)] = t
-    names = ['base'] + [f'dh_link{i}' for i in range(1, 7)] + ['tool0']
+    assert [(t.header.frame_id, t.child_frame_id) for t in tf_static.messages[-1].transforms] \
+        == [('dh_link6', 'tool0')]
+    latest[('dh_link6', 'tool0')] = tf_static.messages[-1].transforms[0]
     composed = np.eye(4)
     for parent, child in zip(names, names[1:]):
         t = latest[(parent, child)].transform
@@ -346,6 +355,7 @@ def test_frame_parameters_apply_to_topics_at_run_time(domain_id):
         assert result.results[0].successful, result.results[0].reason
         poses = Subscription(client, PoseStamped, node.name('end_effector_pose'))
         tf = Subscription(client, TFMessage, '/tf')
+        tf_static = Subscription(client, TFMessage, '/tf_static', TF_STATIC_QOS)
         publisher = client.node.create_publisher(JointState, node.name('joint_states'), 10)
         assert client.spin_until(lambda: publisher.get_subscription_count() > 0, 20.0)
         msg = JointState(name=['joint1', 'joint2', 'joint3'], position=[0.1, 0.2, 0.3])
@@ -354,5 +364,10 @@ def test_frame_parameters_apply_to_topics_at_run_time(domain_id):
         assert client.spin_until(lambda: bool(tf.messages), 5.0)
         parents = [t.header.frame_id for t in tf.messages[-1].transforms]
         children = [t.child_frame_id for t in tf.messages[-1].transforms]
-        assert parents == ['world', 'dh_link1', 'dh_link2', 'dh_link3']
-        assert children == ['dh_link1', 'dh_link2', 'dh_link3', 'tool0']
+        assert parents == ['world', 'dh_link1', 'dh_link2']
+        assert children == ['dh_link1', 'dh_link2', 'dh_link3']
+        # The tool transform is static: on /tf_static (where the module's UR5e node sends
+        # its own message too).
+        static = lambda: [[(t.header.frame_id, t.child_frame_id)  # noqa: E731
+                           for t in m.transforms] for m in tf_static.messages]
+        assert client.spin_until(lambda: [('dh_link3', 'tool0')] in static(), 5.0), static()

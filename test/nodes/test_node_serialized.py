@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 import numpy as np
 from pose_tools import core
 from pose_tools.nodes import serialized
-from pose_tools.nodes.dh_pose_publisher import Outputs, relative_frames
+from pose_tools.nodes.dh_pose_publisher import moving_hops, Outputs, relative_frames
 from pose_tools.nodes.serialized import SerializedMessage
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -91,6 +91,10 @@ def test_subscribers_read_the_poses_and_stamps_written():
     names = ['base_link'] + [f'dh_link{i}' for i in range(1, 7)] + ['tool0']
     assert [x.header.frame_id for x in tf.transforms] == names[:-1]
     assert [x.child_frame_id for x in tf.transforms] == names[1:]
+    # The node's /tf message holds the moving hops only: the six joints, not the tool.
+    moving = Outputs(VALUES, len(frames), moving_hops(chain))
+    tf = deserialize_message(moving.tf.data(), TFMessage)
+    assert [x.child_frame_id for x in tf.transforms] == names[1:-1]
 
 
 def test_relative_frames_are_the_parent_inverse_times_the_child():
@@ -104,6 +108,8 @@ def test_relative_frames_are_the_parent_inverse_times_the_child():
         composed = composed @ frame
         np.testing.assert_allclose(composed, frames[index], atol=1e-14)
     assert (relative[:, 3] == [0.0, 0.0, 0.0, 1.0]).all()
+    hops = [0, 3, 7]
+    np.testing.assert_array_equal(relative_frames(frames, hops), relative[hops])
 
 
 def test_twenty_thousand_poses_and_transforms_round_trip_exactly():
