@@ -29,20 +29,29 @@ def domain_id():
 
 
 # `make test` sets POSE_TOOLS_FORBID_SKIPS=1: there every dependency is installed, so a skipped
-# test means a missing piece, and the run fails (a laptop without ROS may still skip).
+# test means a missing piece, and the run fails (a laptop without ROS may still skip). The one
+# allowed skip is a test of the real `ros2` command line on a machine without it (it is an
+# optional install, scripts/setup_cli.sh), unless POSE_TOOLS_REQUIRE_CLI=1 (CI: .ci/run).
+CLI_SKIP_REASON = 'the ros2 command line is not installed'
 _skipped = []
+
+
+def _record_skip(report):
+    """Record a skip unless it is an allowed one."""
+    allowed = (CLI_SKIP_REASON in str(report.longrepr)
+               and os.environ.get('POSE_TOOLS_REQUIRE_CLI') != '1')
+    if report.skipped and not allowed:
+        _skipped.append(report.nodeid)
 
 
 def pytest_runtest_logreport(report):
     """Record skipped tests."""
-    if report.skipped:
-        _skipped.append(report.nodeid)
+    _record_skip(report)
 
 
 def pytest_collectreport(report):
     """Record modules skipped at collection (importorskip)."""
-    if report.skipped:
-        _skipped.append(report.nodeid)
+    _record_skip(report)
 
 
 def pytest_sessionfinish(session, exitstatus):

@@ -1,0 +1,109 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Launch pose_tools: ``ros2 launch pose_tools pose_tools.launch.py robot_model:=ur5e``.
+
+Arguments: ``robot_model`` (``three_link``, ``ur5e``, ``panda``: the parameter file
+``share/pose_tools/config/<robot_model>.yaml`` of dh_pose_publisher), ``camera_params`` (the
+camera_projector parameter file, default the bundled ``config/camera.yaml``), ``namespace``
+(of every node, empty for the root), ``single_process`` (``true``: the ``pose_tools_suite``
+executable, one process; ``false``: rotation_converter, dh_pose_publisher and camera_projector
+as three processes) and ``rviz`` (``true``: also ``rviz2`` with ``share/pose_tools/rviz/
+pose_tools.rviz``, its fixed frame the preset's ``base_frame``, and a tf2_ros
+``static_transform_publisher`` of the camera's ``world_frame -> camera_frame`` from
+``camera_pose``, so RViz shows the camera frame). ``pose_tools.launch.xml`` includes this file.
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, GroupAction, OpaqueFunction
+from launch.conditions import IfCondition, UnlessCondition
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node, PushRosNamespace
+import yaml
+
+ROBOT_MODELS = ('three_link', 'ur5e', 'panda')
+SHARE = get_package_share_directory('pose_tools')
+
+
+def robot_params_file(robot_model):
+    """Return the bundled parameter file of a robot model (``config/<robot_model>.yaml``)."""
+    return os.path.join(SHARE, 'config', f'{robot_model}.yaml')
+
+
+def file_parameters(path):
+    """Return the ``/**: ros__parameters`` of a parameter file (empty when it has none)."""
+    with open(path) as stream:
+        content = yaml.safe_load(stream) or {}
+    return content.get('/**', {}).get('ros__parameters', {})
+
+
+def _rviz_actions(context):
+    """Return rviz2 and the camera's static transform, read from the chosen parameter files."""
+    robot = file_parameters(robot_params_file(LaunchConfiguration('robot_model')
+                                              .perform(context)))
+    camera = {**file_parameters(os.path.join(SHARE, 'config', 'camera.yaml')),
+              **file_parameters(LaunchConfiguration('camera_params').perform(context))}
+    pose = [str(float(value)) for value in camera['camera_pose']]
+    names = ('--x', '--y', '--z', '--qx', '--qy', '--qz', '--qw')
+    return [
+        Node(package='rviz2', executable='rviz2', name='rviz2', output='screen',
+             arguments=['-d', os.path.join(SHARE, 'rviz', 'pose_tools.rviz'),
+                        '-f', robot.get('base_frame', 'base_link')]),
+        Node(package='tf2_ros', executable='static_transform_publisher',
+             name='camera_frame_publisher', output='screen',
+             arguments=[item for pair in zip(names, pose) for item in pair]
+             + ['--frame-id', camera['world_frame'], '--child-frame-id', camera['camera_frame']]),
+    ]
+
+
+def generate_launch_description():
+    """Return the pose_tools launch description."""
+    robot_model = LaunchConfiguration('robot_model')
+    camera_params = LaunchConfiguration('camera_params')
+    single_process = LaunchConfiguration('single_process')
+    robot_params = [os.path.join(SHARE, 'config', ''), robot_model, '.yaml']
+    separate = UnlessCondition(single_process)
+    return LaunchDescription([
+        DeclareLaunchArgument('robot_model', default_value='three_link', choices=ROBOT_MODELS,
+                              description='DH preset of dh_pose_publisher'),
+        DeclareLaunchArgument('camera_params',
+                              default_value=os.path.join(SHARE, 'config', 'camera.yaml'),
+                              description='parameter file of camera_projector'),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='namespace of every node (empty: the root)'),
+        DeclareLaunchArgument('single_process', default_value='false',
+                              choices=('true', 'false'),
+                              description='true: pose_tools_suite; false: three processes'),
+        DeclareLaunchArgument('rviz', default_value='false', choices=('true', 'false'),
+                              description='also start rviz2 with rviz/pose_tools.rviz'),
+        GroupAction([
+            PushRosNamespace(LaunchConfiguration('namespace')),
+            # The suite loads three_link.yaml and camera.yaml itself; these files come after
+            # them and win, so robot_model (read-only, it fills the DH table) is the chosen one.
+            Node(package='pose_tools', executable='pose_tools_suite', output='screen',
+                 parameters=[robot_params, camera_params], condition=IfCondition(single_process)),
+            Node(package='pose_tools', executable='rotation_converter', output='screen',
+                 condition=separate),
+            Node(package='pose_tools', executable='dh_pose_publisher', output='screen',
+                 parameters=[robot_params], condition=separate),
+            Node(package='pose_tools', executable='camera_projector', output='screen',
+                 parameters=[camera_params], condition=separate),
+            OpaqueFunction(function=_rviz_actions,
+                           condition=IfCondition(LaunchConfiguration('rviz'))),
+        ]),
+    ])
