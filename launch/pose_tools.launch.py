@@ -21,9 +21,9 @@ camera_projector parameter file, default the bundled ``config/camera.yaml``), ``
 (of every node, empty for the root), ``single_process`` (``true``: the ``pose_tools_suite``
 executable, one process; ``false``: rotation_converter, dh_pose_publisher and camera_projector
 as three processes) and ``rviz`` (``true``: also ``rviz2`` with ``share/pose_tools/rviz/
-pose_tools.rviz``, its fixed frame the preset's ``base_frame``, and a tf2_ros
-``static_transform_publisher`` of the camera's ``world_frame -> camera_frame`` from
-``camera_pose``, so RViz shows the camera frame). ``pose_tools.launch.xml`` includes this file.
+pose_tools.rviz``, its fixed frame the preset's ``base_frame``; camera_projector itself puts
+``world_frame -> camera_frame`` on ``/tf_static``). ``pose_tools.launch.xml`` includes this
+file.
 """
 
 import os
@@ -53,22 +53,12 @@ def file_parameters(path):
 
 
 def _rviz_actions(context):
-    """Return rviz2 and the camera's static transform, read from the chosen parameter files."""
+    """Return rviz2 with the bundled configuration, its fixed frame the preset's base_frame."""
     robot = file_parameters(robot_params_file(LaunchConfiguration('robot_model')
                                               .perform(context)))
-    camera = {**file_parameters(os.path.join(SHARE, 'config', 'camera.yaml')),
-              **file_parameters(LaunchConfiguration('camera_params').perform(context))}
-    pose = [str(float(value)) for value in camera['camera_pose']]
-    names = ('--x', '--y', '--z', '--qx', '--qy', '--qz', '--qw')
-    return [
-        Node(package='rviz2', executable='rviz2', name='rviz2', output='screen',
-             arguments=['-d', os.path.join(SHARE, 'rviz', 'pose_tools.rviz'),
-                        '-f', robot.get('base_frame', 'base_link')]),
-        Node(package='tf2_ros', executable='static_transform_publisher',
-             name='camera_frame_publisher', output='screen',
-             arguments=[item for pair in zip(names, pose) for item in pair]
-             + ['--frame-id', camera['world_frame'], '--child-frame-id', camera['camera_frame']]),
-    ]
+    return [Node(package='rviz2', executable='rviz2', name='rviz2', output='screen',
+                 arguments=['-d', os.path.join(SHARE, 'rviz', 'pose_tools.rviz'),
+                            '-f', robot.get('base_frame', 'base_link')])]
 
 
 def generate_launch_description():

@@ -296,13 +296,10 @@ def test_rviz_argument_starts_rviz2_with_the_bundled_config(launch_file):
     nodes = _nodes(context, entities)
     assert [(package, executable) for package, executable, _ in nodes] == [
         ('pose_tools', 'rotation_converter'), ('pose_tools', 'dh_pose_publisher'),
-        ('pose_tools', 'camera_projector'), ('rviz2', 'rviz2'),
-        ('tf2_ros', 'static_transform_publisher')]
-    # The fixed frame is the preset's base_frame (UR5e: base).
+        ('pose_tools', 'camera_projector'), ('rviz2', 'rviz2')]
+    # The fixed frame is the preset's base_frame (UR5e: base); the camera frame comes from
+    # camera_projector's own /tf_static.
     assert nodes[3][2] == ['-d', rviz, '-f', 'base']
-    assert nodes[4][2] == ['--x', '2.0', '--y', '0.0', '--z', '0.5', '--qx', '-0.5',
-                           '--qy', '-0.5', '--qz', '0.5', '--qw', '0.5',
-                           '--frame-id', 'base_link', '--child-frame-id', 'camera_optical_frame']
     context, entities = _entities(launch_file, {'single_process': 'true'})
     assert [(package, executable) for package, executable, _ in _nodes(context, entities)] == [
         ('pose_tools', 'pose_tools_suite')]

@@ -36,7 +36,7 @@ TEST_DIRS = ('test', 'bench', 'scripts')
 IMPORT_KEYS = {
     'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'scipy': 'python3-scipy',
     'hypothesis': 'python3-hypothesis', 'cv2': 'python3-opencv', 'pytest': 'python3-pytest',
-    'matplotlib': 'python3-matplotlib',
+    'matplotlib': 'python3-matplotlib', 'PIL': 'python3-pil',
     **{name: name for name in (
         'ament_index_python', 'rclpy', 'builtin_interfaces', 'diagnostic_msgs',
         'geometry_msgs', 'rcl_interfaces', 'sensor_msgs', 'std_msgs', 'std_srvs', 'tf2_msgs',
@@ -54,7 +54,7 @@ KNOWN_ROSDEP_KEYS = {
     'rviz_default_plugins', 'sensor_msgs', 'std_msgs', 'std_srvs', 'tf2_msgs', 'tf2_ros',
     'visualization_msgs',
     'python3-hypothesis', 'python3-matplotlib', 'python3-numpy', 'python3-opencv',
-    'python3-pytest', 'python3-scipy', 'python3-yaml',
+    'python3-pil', 'python3-pytest', 'python3-scipy', 'python3-yaml',
 }
 EXEC_TAGS = ('depend', 'exec_depend')
 ALL_TAGS = EXEC_TAGS + ('build_depend', 'build_export_depend', 'test_depend')
@@ -123,7 +123,7 @@ def test_every_package_a_launch_file_starts_is_an_exec_dependency():
     for path in sorted((ROOT / 'launch').iterdir()):
         packages |= set(re.findall(r"""\b(?:pkg|package)=['"](\w+)['"]""", path.read_text()))
         packages |= set(re.findall(r'\$\(find-pkg-share (\w+)\)', path.read_text()))
-    assert {'pose_tools', 'rviz2', 'tf2_ros'} <= packages
+    assert {'pose_tools', 'rviz2'} <= packages
     assert not packages - {'pose_tools'} - _declared(EXEC_TAGS)
 
 
