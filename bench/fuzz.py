@@ -1055,7 +1055,7 @@ class Fuzzer:
         results = {name: Result(labels[name], 'parameter') for name in names}
         current = self.get_parameters(unit, node, names)
         vocab = vocabulary(descriptors, current)
-        rss_before = unit.rss()
+        rss_before, pid = unit.rss(), unit.process.process.pid
         for round_ in range(self.args.count):
             entries = []
             for d, value in zip(descriptors, current):
@@ -1084,10 +1084,12 @@ class Fuzzer:
                 self.log(f'{prefix}{node} parameters, round {round_}: {problem}'
                          + (f' (isolated: {culprit[0]})' if culprit else ' (not isolated)'))
                 blamed = culprit[0] if culprit else entries[-1].name
-                for entry in entries:
-                    if entry.name != blamed:
-                        results[entry.name].add('rejected' if answer is None else 'accepted',
-                                                seconds)
+                answered = (list(answer.results) if answer is not None and
+                            len(answer.results) == len(entries) else [None] * len(entries))
+                for entry, res in zip(entries, answered):
+                    if entry.name != blamed:  # the node's own verdict on the other entries
+                        results[entry.name].add('accepted' if res is not None and
+                                                res.successful else 'rejected', seconds)
                         continue
                     text = (f'{culprit[1]}' if culprit else
                             f'{problem} (not reproduced entry by entry: charged to the last '
@@ -1096,7 +1098,8 @@ class Fuzzer:
                         'failure', seconds, text,
                         f'round {round_}: {entry.name} = {short_value(entry.value)}, set on '
                         f'the state {state}'[:3000])
-                rss_before = None
+                if unit.process.process.pid != pid:
+                    rss_before, pid = None, unit.process.process.pid
                 current = self.get_parameters(unit, node, names) or current
                 continue
             for entry, res, before, after in zip(entries, answer.results, current, readback):
@@ -1128,19 +1131,18 @@ class Fuzzer:
 
     def isolate_parameters(self, unit, node, names, writable, before, entries):
         """
-        Replay one round entry by entry on a fresh process; return (name, problem) or None.
+        Replay one round entry by entry; return (name, problem) or None.
 
-        The fresh process first gets the values of before the round (atomically), so the
-        entries meet the state they met in the run.
+        The process (restarted only when it died or hangs) first gets the values of before
+        the round back (atomically), so the entries meet the state they met in the run; it is
+        left in that state afterwards.
         """
-        unit.start()
-        restore = [ParameterMsg(name=n, value=v) for n, v in zip(names, before)
-                   if n in writable and v.type != ParameterType.PARAMETER_NOT_SET]
-        answer, _ = unit.call(SetParametersAtomically,
-                              unit.param_service(node, 'set') + '_atomically',
-                              SetParametersAtomically.Request(parameters=restore))
+        if not unit.alive() or not self.restore(unit, node, names, writable, before):
+            unit.start()
+            if not self.restore(unit, node, names, writable, before):
+                return None
         culprit = None
-        if answer is not None and answer.result.successful and not self.health(unit, [node]):
+        if not self.health(unit, [node]):
             for entry in entries:
                 answer, _ = unit.call(SetParameters, unit.param_service(node, 'set'),
                                       SetParameters.Request(parameters=[entry]))
@@ -1150,8 +1152,19 @@ class Fuzzer:
                 if trouble:
                     culprit = entry.name, trouble
                     break
-        unit.start()
+        if not unit.alive() or not self.restore(unit, node, names, writable, before) or \
+                self.health(unit, [node]):
+            unit.start()
         return culprit
+
+    def restore(self, unit, node, names, writable, values):
+        """Set the writable parameters to ``values`` in one atomic call; tell whether it did."""
+        restore = [ParameterMsg(name=n, value=v) for n, v in zip(names, values)
+                   if n in writable and v.type != ParameterType.PARAMETER_NOT_SET]
+        answer, _ = unit.call(SetParametersAtomically,
+                              unit.param_service(node, 'set') + '_atomically',
+                              SetParametersAtomically.Request(parameters=restore))
+        return answer is not None and answer.result.successful
 
     # -- the run -----------------------------------------------------------------------
 
