@@ -50,6 +50,7 @@ import os
 import pathlib
 import random
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -1172,34 +1173,40 @@ class Fuzzer:
         for executable in self.args.executables:
             prefix = f'{executable}: ' if executable == 'pose_tools_suite' else ''
             unit = Unit(executable, self.client, self.domain_id)
-            services, topics = unit.discover()
-            self.log(f'{executable} in {unit.namespace}: services '
-                     f'{", ".join(s.rsplit("/", 1)[-1] for s in services) or "none"}; topics '
-                     f'{", ".join(t.rsplit("/", 1)[-1] for t in topics) or "none"}')
-            for service, type_string in sorted(services.items()):
-                label = prefix + service.rsplit('/', 1)[-1]
-                if not self.wanted(label):
-                    continue
-                if type_string not in SERVICES:
-                    self.not_fuzzed.append(f'{label} ({type_string}): no generator')
-                    continue
-                self.timed(label, lambda: [self.fuzz_service(unit, service, type_string,
-                                                             label)])
-            for topic, type_string in sorted(topics.items()):
-                label = prefix + 'topic ' + topic.rsplit('/', 1)[-1]
-                if not self.wanted(label):
-                    continue
-                if type_string not in TOPICS:
-                    self.not_fuzzed.append(f'{label} ({type_string}): no generator')
-                    continue
-                self.timed(label, lambda: [self.fuzz_topic(unit, topic, type_string, label)])
-            for node in unit.nodes:
-                self.timed(f'{prefix}{node} parameters',
-                           lambda: self.fuzz_parameters(unit, node, prefix))
-            unit.process.stop()
+            try:
+                self.fuzz_unit(unit, executable, prefix)
+            finally:  # also on Ctrl-C or a bug here: no node process is left behind
+                unit.process.stop()
             if 'Traceback' in unit.process.log():
                 self.not_fuzzed.append(f'{executable}: its log has a Traceback '
                                        f'({unit.process.log_path})')
+
+    def fuzz_unit(self, unit, executable, prefix):
+        """Fuzz every service, topic and parameter of one running executable."""
+        services, topics = unit.discover()
+        self.log(f'{executable} in {unit.namespace}: services '
+                 f'{", ".join(s.rsplit("/", 1)[-1] for s in services) or "none"}; topics '
+                 f'{", ".join(t.rsplit("/", 1)[-1] for t in topics) or "none"}')
+        for service, type_string in sorted(services.items()):
+            label = prefix + service.rsplit('/', 1)[-1]
+            if not self.wanted(label):
+                continue
+            if type_string not in SERVICES:
+                self.not_fuzzed.append(f'{label} ({type_string}): no generator')
+                continue
+            self.timed(label, lambda: [self.fuzz_service(unit, service, type_string,
+                                                         label)])
+        for topic, type_string in sorted(topics.items()):
+            label = prefix + 'topic ' + topic.rsplit('/', 1)[-1]
+            if not self.wanted(label):
+                continue
+            if type_string not in TOPICS:
+                self.not_fuzzed.append(f'{label} ({type_string}): no generator')
+                continue
+            self.timed(label, lambda: [self.fuzz_topic(unit, topic, type_string, label)])
+        for node in unit.nodes:
+            self.timed(f'{prefix}{node} parameters',
+                       lambda: self.fuzz_parameters(unit, node, prefix))
 
     def timed(self, label, fuzz):
         begin = time.monotonic()
@@ -1446,6 +1453,7 @@ def main(argv=None):
         raise SystemExit('fuzz: run through scripts/ros_env.sh (ROS_AUTOMATIC_DISCOVERY_RANGE)')
     print(f'fuzz: seed {args.seed} (FUZZ_SEED), {args.count} inputs per target, ROS domain '
           f'{domain_id}', flush=True)
+    signal.signal(signal.SIGTERM, _interrupt)  # rclpy takes SIGINT; SIGTERM stops a run too
     begin = time.monotonic()
     if args.jobs > 1 and len(args.executables) > 1 and args.index is None and not args.json:
         results, not_fuzzed = run_jobs(args)
@@ -1472,12 +1480,11 @@ def main(argv=None):
     return 0
 
 
-def run_jobs(args):
-    """Fuzz the executables in ``args.jobs`` parallel processes (longest first); merge."""
-    order = sorted(args.executables, key=lambda e: -len(EXECUTABLES[e]))
-    pending, running, done = list(order), [], {}
-    tmp = ROOT / 'build' / 'fuzz_jobs'
-    tmp.mkdir(parents=True, exist_ok=True)
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f'signal {signum}')
+
+
+def _run_jobs(args, pending, running, done, tmp):
     while pending or running:
         while pending and len(running) < args.jobs:
             executable = pending.pop(0)
@@ -1491,6 +1498,25 @@ def run_jobs(args):
             if item[2].poll() is not None:
                 running.remove(item)
                 done[item[0]] = item
+
+
+def run_jobs(args):
+    """Fuzz the executables in ``args.jobs`` parallel processes (longest first); merge."""
+    order = sorted(args.executables, key=lambda e: -len(EXECUTABLES[e]))
+    pending, running, done = list(order), [], {}
+    tmp = ROOT / 'build' / 'fuzz_jobs'
+    tmp.mkdir(parents=True, exist_ok=True)
+    try:
+        _run_jobs(args, pending, running, done, tmp)
+    except BaseException:  # Ctrl-C: each job stops its node processes on SIGTERM
+        for _, _, process in running:
+            process.terminate()
+        for _, _, process in running:
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+        raise
     results, not_fuzzed = [], []
     for executable in args.executables:
         _, out, process = done[executable]
