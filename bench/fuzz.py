@@ -50,6 +50,7 @@ import os
 import pathlib
 import random
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -1055,7 +1056,7 @@ class Fuzzer:
         results = {name: Result(labels[name], 'parameter') for name in names}
         current = self.get_parameters(unit, node, names)
         vocab = vocabulary(descriptors, current)
-        rss_before = unit.rss()
+        rss_before, pid = unit.rss(), unit.process.process.pid
         for round_ in range(self.args.count):
             entries = []
             for d, value in zip(descriptors, current):
@@ -1084,10 +1085,12 @@ class Fuzzer:
                 self.log(f'{prefix}{node} parameters, round {round_}: {problem}'
                          + (f' (isolated: {culprit[0]})' if culprit else ' (not isolated)'))
                 blamed = culprit[0] if culprit else entries[-1].name
-                for entry in entries:
-                    if entry.name != blamed:
-                        results[entry.name].add('rejected' if answer is None else 'accepted',
-                                                seconds)
+                answered = (list(answer.results) if answer is not None and
+                            len(answer.results) == len(entries) else [None] * len(entries))
+                for entry, res in zip(entries, answered):
+                    if entry.name != blamed:  # the node's own verdict on the other entries
+                        results[entry.name].add('accepted' if res is not None and
+                                                res.successful else 'rejected', seconds)
                         continue
                     text = (f'{culprit[1]}' if culprit else
                             f'{problem} (not reproduced entry by entry: charged to the last '
@@ -1096,7 +1099,8 @@ class Fuzzer:
                         'failure', seconds, text,
                         f'round {round_}: {entry.name} = {short_value(entry.value)}, set on '
                         f'the state {state}'[:3000])
-                rss_before = None
+                if unit.process.process.pid != pid:
+                    rss_before, pid = None, unit.process.process.pid
                 current = self.get_parameters(unit, node, names) or current
                 continue
             for entry, res, before, after in zip(entries, answer.results, current, readback):
@@ -1128,19 +1132,18 @@ class Fuzzer:
 
     def isolate_parameters(self, unit, node, names, writable, before, entries):
         """
-        Replay one round entry by entry on a fresh process; return (name, problem) or None.
+        Replay one round entry by entry; return (name, problem) or None.
 
-        The fresh process first gets the values of before the round (atomically), so the
-        entries meet the state they met in the run.
+        The process (restarted only when it died or hangs) first gets the values of before
+        the round back (atomically), so the entries meet the state they met in the run; it is
+        left in that state afterwards.
         """
-        unit.start()
-        restore = [ParameterMsg(name=n, value=v) for n, v in zip(names, before)
-                   if n in writable and v.type != ParameterType.PARAMETER_NOT_SET]
-        answer, _ = unit.call(SetParametersAtomically,
-                              unit.param_service(node, 'set') + '_atomically',
-                              SetParametersAtomically.Request(parameters=restore))
+        if not unit.alive() or not self.restore(unit, node, names, writable, before):
+            unit.start()
+            if not self.restore(unit, node, names, writable, before):
+                return None
         culprit = None
-        if answer is not None and answer.result.successful and not self.health(unit, [node]):
+        if not self.health(unit, [node]):
             for entry in entries:
                 answer, _ = unit.call(SetParameters, unit.param_service(node, 'set'),
                                       SetParameters.Request(parameters=[entry]))
@@ -1150,8 +1153,19 @@ class Fuzzer:
                 if trouble:
                     culprit = entry.name, trouble
                     break
-        unit.start()
+        if not unit.alive() or not self.restore(unit, node, names, writable, before) or \
+                self.health(unit, [node]):
+            unit.start()
         return culprit
+
+    def restore(self, unit, node, names, writable, values):
+        """Set the writable parameters to ``values`` in one atomic call; tell whether it did."""
+        restore = [ParameterMsg(name=n, value=v) for n, v in zip(names, values)
+                   if n in writable and v.type != ParameterType.PARAMETER_NOT_SET]
+        answer, _ = unit.call(SetParametersAtomically,
+                              unit.param_service(node, 'set') + '_atomically',
+                              SetParametersAtomically.Request(parameters=restore))
+        return answer is not None and answer.result.successful
 
     # -- the run -----------------------------------------------------------------------
 
@@ -1159,34 +1173,40 @@ class Fuzzer:
         for executable in self.args.executables:
             prefix = f'{executable}: ' if executable == 'pose_tools_suite' else ''
             unit = Unit(executable, self.client, self.domain_id)
-            services, topics = unit.discover()
-            self.log(f'{executable} in {unit.namespace}: services '
-                     f'{", ".join(s.rsplit("/", 1)[-1] for s in services) or "none"}; topics '
-                     f'{", ".join(t.rsplit("/", 1)[-1] for t in topics) or "none"}')
-            for service, type_string in sorted(services.items()):
-                label = prefix + service.rsplit('/', 1)[-1]
-                if not self.wanted(label):
-                    continue
-                if type_string not in SERVICES:
-                    self.not_fuzzed.append(f'{label} ({type_string}): no generator')
-                    continue
-                self.timed(label, lambda: [self.fuzz_service(unit, service, type_string,
-                                                             label)])
-            for topic, type_string in sorted(topics.items()):
-                label = prefix + 'topic ' + topic.rsplit('/', 1)[-1]
-                if not self.wanted(label):
-                    continue
-                if type_string not in TOPICS:
-                    self.not_fuzzed.append(f'{label} ({type_string}): no generator')
-                    continue
-                self.timed(label, lambda: [self.fuzz_topic(unit, topic, type_string, label)])
-            for node in unit.nodes:
-                self.timed(f'{prefix}{node} parameters',
-                           lambda: self.fuzz_parameters(unit, node, prefix))
-            unit.process.stop()
+            try:
+                self.fuzz_unit(unit, executable, prefix)
+            finally:  # also on Ctrl-C or a bug here: no node process is left behind
+                unit.process.stop()
             if 'Traceback' in unit.process.log():
                 self.not_fuzzed.append(f'{executable}: its log has a Traceback '
                                        f'({unit.process.log_path})')
+
+    def fuzz_unit(self, unit, executable, prefix):
+        """Fuzz every service, topic and parameter of one running executable."""
+        services, topics = unit.discover()
+        self.log(f'{executable} in {unit.namespace}: services '
+                 f'{", ".join(s.rsplit("/", 1)[-1] for s in services) or "none"}; topics '
+                 f'{", ".join(t.rsplit("/", 1)[-1] for t in topics) or "none"}')
+        for service, type_string in sorted(services.items()):
+            label = prefix + service.rsplit('/', 1)[-1]
+            if not self.wanted(label):
+                continue
+            if type_string not in SERVICES:
+                self.not_fuzzed.append(f'{label} ({type_string}): no generator')
+                continue
+            self.timed(label, lambda: [self.fuzz_service(unit, service, type_string,
+                                                         label)])
+        for topic, type_string in sorted(topics.items()):
+            label = prefix + 'topic ' + topic.rsplit('/', 1)[-1]
+            if not self.wanted(label):
+                continue
+            if type_string not in TOPICS:
+                self.not_fuzzed.append(f'{label} ({type_string}): no generator')
+                continue
+            self.timed(label, lambda: [self.fuzz_topic(unit, topic, type_string, label)])
+        for node in unit.nodes:
+            self.timed(f'{prefix}{node} parameters',
+                       lambda: self.fuzz_parameters(unit, node, prefix))
 
     def timed(self, label, fuzz):
         begin = time.monotonic()
@@ -1433,6 +1453,7 @@ def main(argv=None):
         raise SystemExit('fuzz: run through scripts/ros_env.sh (ROS_AUTOMATIC_DISCOVERY_RANGE)')
     print(f'fuzz: seed {args.seed} (FUZZ_SEED), {args.count} inputs per target, ROS domain '
           f'{domain_id}', flush=True)
+    signal.signal(signal.SIGTERM, _interrupt)  # rclpy takes SIGINT; SIGTERM stops a run too
     begin = time.monotonic()
     if args.jobs > 1 and len(args.executables) > 1 and args.index is None and not args.json:
         results, not_fuzzed = run_jobs(args)
@@ -1459,12 +1480,11 @@ def main(argv=None):
     return 0
 
 
-def run_jobs(args):
-    """Fuzz the executables in ``args.jobs`` parallel processes (longest first); merge."""
-    order = sorted(args.executables, key=lambda e: -len(EXECUTABLES[e]))
-    pending, running, done = list(order), [], {}
-    tmp = ROOT / 'build' / 'fuzz_jobs'
-    tmp.mkdir(parents=True, exist_ok=True)
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f'signal {signum}')
+
+
+def _run_jobs(args, pending, running, done, tmp):
     while pending or running:
         while pending and len(running) < args.jobs:
             executable = pending.pop(0)
@@ -1478,6 +1498,25 @@ def run_jobs(args):
             if item[2].poll() is not None:
                 running.remove(item)
                 done[item[0]] = item
+
+
+def run_jobs(args):
+    """Fuzz the executables in ``args.jobs`` parallel processes (longest first); merge."""
+    order = sorted(args.executables, key=lambda e: -len(EXECUTABLES[e]))
+    pending, running, done = list(order), [], {}
+    tmp = ROOT / 'build' / 'fuzz_jobs'
+    tmp.mkdir(parents=True, exist_ok=True)
+    try:
+        _run_jobs(args, pending, running, done, tmp)
+    except BaseException:  # Ctrl-C: each job stops its node processes on SIGTERM
+        for _, _, process in running:
+            process.terminate()
+        for _, _, process in running:
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+        raise
     results, not_fuzzed = [], []
     for executable in args.executables:
         _, out, process = done[executable]
