@@ -41,6 +41,7 @@ from pose_tools import core
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
 import rclpy
 from rclpy.experimental import EventsExecutor
+from sensor_msgs.msg import PointCloud2, PointField
 from std_srvs.srv import Trigger
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -113,6 +114,18 @@ class Bench:
             self.lost += 1
             print(f'bench: {name} lost a response; sending again', file=sys.stderr)
         raise SystemExit(f'bench: {name} did not answer')
+
+    def answer(self, srv_type, name, request):
+        """Return the response of one call (a new client, as round_trips uses)."""
+        client = self.node.create_client(srv_type, name)
+        if not self.spin_until(client.service_is_ready, 30.0):
+            raise SystemExit(f'bench: {name} did not appear')
+        future = client.call_async(request)
+        self.spin_until(future.done, 30.0)
+        self.node.destroy_client(client)
+        if not future.done():
+            raise SystemExit(f'bench: {name} did not answer')
+        return future.result()
 
     def close(self):
         self.executor.shutdown()
@@ -334,6 +347,90 @@ def scaling_plot(rows, out_dir):
     return 'Plot: `service_scaling.png`.'
 
 
+CLOUD_POINTS = 100_000
+#: Goals of issue #12: a cloud round trip carries at least 20x the points per second of the
+#: Point[] path and takes at most 2x the time of a bare server of the same type.
+CLOUD_GOAL_VS_POINTS, CLOUD_GOAL_VS_BARE = 20.0, 2.0
+CLOUD_ROUNDS = 3
+
+
+def cloud_requests(count, rng):
+    """Return (cloud request, Point[] request) of the same count camera-frame points."""
+    # PCL's PointXYZ layout: x, y, z FLOAT32 and 4 bytes of padding, 16 bytes a point.
+    packed = np.zeros((count, 4), dtype='<f4')
+    packed[:, :3] = rng.uniform(-0.5, 0.5, (count, 3)) + [0.0, 0.0, 2.0]
+    cloud = PointCloud2(height=1, width=count, point_step=16, row_step=16 * count,
+                        is_bigendian=False, is_dense=True, data=packed.tobytes(), fields=[
+                            PointField(name=name, offset=4 * i, datatype=PointField.FLOAT32,
+                                       count=1) for i, name in enumerate('xyz')])
+    cloud.header.frame_id = 'camera_optical_frame'  # the node's default camera_frame
+    points = [Point(x=x, y=y, z=z) for x, y, z in packed[:, :3].astype(float).tolist()]
+    return (ProjectPoints.Request(cloud=cloud),
+            ProjectPoints.Request(points=points, points_frame='camera'))
+
+
+def _same_answers(first, second):
+    return all(np.array_equal(np.asarray(getattr(first, name)),
+                              np.asarray(getattr(second, name)), equal_nan=True)
+               for name in ('u', 'v', 'depth', 'in_front', 'in_image'))
+
+
+def cloud_benchmarks(bench, quick):
+    """
+    Time project_points with a cloud, with the same points as Point[], and a bare server.
+
+    The three are timed in CLOUD_ROUNDS interleaved rounds (a VM stall moves one round, not
+    the median); returns (count, rows of (label, calls, median s), answers equal).
+    """
+    ours_ns, peer_ns = f'/bench_{RUN}_cloud_ours', f'/bench_{RUN}_cloud_peer'
+    processes = [start([executable('camera_projector')], ours_ns),
+                 start([sys.executable, str(HERE / 'peers' / 'bare_same_type.py')], peer_ns)]
+    count = 100 if quick else CLOUD_POINTS
+    cloud, points = cloud_requests(count, np.random.default_rng(7))
+    runs = [('project_points, cloud', f'{ours_ns}/project_points', cloud, 3 if quick else 30),
+            ('project_points, Point[]', f'{ours_ns}/project_points', points, 2 if quick else 4),
+            ('bare ProjectPoints server, cloud', f'{peer_ns}/project_points', cloud,
+             3 if quick else 30)]
+    times = {label: [] for label, *_ in runs}
+    try:
+        equal = _same_answers(bench.answer(ProjectPoints, runs[0][1], cloud),
+                              bench.answer(ProjectPoints, runs[1][1], points))
+        for _ in range(1 if quick else CLOUD_ROUNDS):
+            for label, name, request, calls in runs:
+                times[label].extend(bench.round_trips(ProjectPoints, name, request, calls,
+                                                      warmup=1 if quick else 3))
+    finally:
+        for process in processes:
+            stop(process)
+    return count, [(label, len(times[label]), float(np.median(times[label])))
+                   for label, *_ in runs], equal, 1 if quick else CLOUD_ROUNDS
+
+
+def cloud_markdown(count, rows, equal, rounds):
+    seconds = {label: median for label, _, median in rows}
+    cloud, points, bare = (seconds[label] for label, _, _ in rows)
+    lines = ['## Point clouds in project_points', '',
+             f'One request of {count:,} camera-frame points: a `sensor_msgs/PointCloud2` '
+             "(PCL's PointXYZ layout, FLOAT32 x, y, z and 4 bytes of padding, 16 bytes a "
+             'point) or the same points as `geometry_msgs/Point[]`, and the bare '
+             '`ProjectPoints` server of bench/peers/bare_same_type.py answering the same cloud '
+             f'with zeros of the same sizes; {rounds} interleaved round(s), median round '
+             'trip of all calls. The cloud and Point[] answers are '
+             f'{"bitwise equal" if equal else "NOT equal"}.', '',
+             '| request | calls | median round trip (ms) | points/s |',
+             '| --- | ---: | ---: | ---: |']
+    for label, calls, median in rows:
+        lines.append(f'| {label} | {calls} | {median * 1e3:,.1f} | {count / median:,.0f} |')
+    speedup, overhead = points / cloud, cloud / bare
+    met = {True: 'met', False: 'not met'}
+    lines += ['',
+              f'- cloud / Point[] points per second: {speedup:.1f}x (goal >= '
+              f'{CLOUD_GOAL_VS_POINTS:g}x: {met[speedup >= CLOUD_GOAL_VS_POINTS]}).',
+              f'- cloud / bare server round trip: {overhead:.2f}x (goal <= '
+              f'{CLOUD_GOAL_VS_BARE:g}x: {met[overhead <= CLOUD_GOAL_VS_BARE]}).', '']
+    return '\n'.join(lines)
+
+
 LATENCY_REPEATS = 9
 # A backlog shows as latency far above the hop's ~1 ms: the queue holds up to 1000 messages.
 BACKLOG_US = 20000.0
@@ -399,6 +496,9 @@ def main():
     parser.add_argument('--out', type=pathlib.Path, default=None,
                         help='directory for nodes.md and service_scaling.png '
                              '(default bench/results and bench/)')
+    parser.add_argument('--cloud-only', action='store_true',
+                        help='only the point-cloud section; prints it and writes '
+                             'nodes_cloud.md into --out if given (never bench/results)')
     args = parser.parse_args()
     calls = args.calls or (20 if args.quick else 2000)
     seconds = args.seconds or (1.0 if args.quick else 10.0)
@@ -407,14 +507,25 @@ def main():
     results_dir, plot_dir = (args.out, args.out) if args.out else (HERE / 'results', HERE)
     results_dir.mkdir(parents=True, exist_ok=True)
     bench = Bench()
+    if args.cloud_only:
+        try:
+            text = cloud_markdown(*cloud_benchmarks(bench, args.quick))
+        finally:
+            bench.close()
+        print(text)
+        if args.out:
+            (args.out / 'nodes_cloud.md').write_text(text)
+        return
     try:
         service_rows = service_benchmarks(bench, calls)
         scaling_rows = service_scaling(bench, args.quick)
         latency, sustained = topic_benchmarks(bench, seconds, rates, repeats)
+        clouds = cloud_benchmarks(bench, args.quick)
     finally:
         bench.close()
     text = markdown(service_rows, latency, sustained, calls, seconds, repeats) + '\n' + \
         scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir)) + '\n' + \
+        cloud_markdown(*clouds) + '\n' + \
         (f'Calls sent again after a lost response (a DDS discovery race on a new client, '
          f'not timed): {bench.lost}.\n')
     (results_dir / 'nodes.md').write_text(text)

@@ -20,11 +20,14 @@ fields by name (quaternions as ``x, y, z, w``), build new messages and never mod
 messages they are given.
 """
 
+import array
+
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
 
 from pose_tools.core import (camera_from_camera_info_fields, InputError,
                              matrix_from_quaternion, quaternion_from_matrix, transform_from)
+from sensor_msgs.msg import PointField
 
 
 def quaternions_from_msgs(msgs):
@@ -147,3 +150,101 @@ def camera_from_camera_info(msg):
             roi=(roi.x_offset, roi.y_offset, roi.height, roi.width, roi.do_rectify))
     except InputError as err:
         raise err.renamed(_CAMERA_INFO_FIELDS.get(err.field, err.field)) from None
+
+
+def float64_array(values):
+    """
+    Return the values of a numpy array as an ``array.array('d')``, in one copy.
+
+    A ``float64[]`` message field takes such an array as it is, where a list is converted
+    value by value.
+    """
+    return array.array('d', np.ascontiguousarray(values, dtype=np.float64).ravel().tobytes())
+
+
+def set_bool_sequence(msg, name, values):
+    """
+    Set the ``bool[]`` field ``name`` of ``msg`` to a numpy bool array's values.
+
+    The values are given as bytes (0 or 1 each), which rclpy serializes in one copy where it
+    walks a list item by item; a message that checks its fields (``ROS_PYTHON_CHECK_FIELDS``)
+    refuses bytes and gets the list.
+    """
+    flags = np.ascontiguousarray(values, dtype=bool).ravel()
+    try:
+        setattr(msg, name, flags.tobytes())
+    except AssertionError:
+        setattr(msg, name, flags.tolist())
+
+
+#: numpy formats of the PointField datatypes a coordinate may have (without byte order).
+_CLOUD_FORMATS = {PointField.FLOAT32: 'f4', PointField.FLOAT64: 'f8'}
+_DATATYPE_NAMES = {value: name for name, value in (
+    ('INT8', 1), ('UINT8', 2), ('INT16', 3), ('UINT16', 4), ('INT32', 5), ('UINT32', 6),
+    ('FLOAT32', 7), ('FLOAT64', 8))}
+
+
+def _coordinate_fields(fields):
+    """Return [(name, format, offset)] of the x, y, z PointFields; InputError 'fields'."""
+    found = {}
+    for field in fields:
+        if field.name not in 'xyz' or len(field.name) != 1:
+            continue
+        if field.name in found:
+            raise InputError('fields', f': field {field.name!r} appears more than once')
+        if field.datatype not in _CLOUD_FORMATS:
+            kind = _DATATYPE_NAMES.get(field.datatype, 'unknown')
+            raise InputError('fields', f': field {field.name!r} has datatype '
+                                       f'{field.datatype} ({kind}); expected FLOAT32 (7) or '
+                                       'FLOAT64 (8)')
+        if field.count != 1:
+            raise InputError('fields', f': field {field.name!r} has count {field.count}; '
+                                       'expected 1')
+        found[field.name] = (field.name, _CLOUD_FORMATS[field.datatype], field.offset)
+    missing = [name for name in 'xyz' if name not in found]
+    if missing:
+        names = ', '.join(repr(field.name) for field in fields) or 'none'
+        raise InputError('fields', f': no field {", ".join(missing)} (the cloud has '
+                                   f'{names}); expected x, y and z')
+    return [found[name] for name in 'xyz']
+
+
+def points_from_cloud(msg):
+    """
+    Return the (width * height, 3) float64 x, y, z of a ``sensor_msgs/PointCloud2``.
+
+    Points are in row-major order (row by row of an organized cloud). Fields ``x``, ``y``,
+    ``z`` are FLOAT32 or FLOAT64 with count 1 at any offsets inside ``point_step``; other
+    fields are skipped, ``is_bigendian`` gives the byte order, each row of ``row_step`` bytes
+    may end with padding, and ``len(data)`` must be exactly ``height * row_step`` (anything
+    else means the sizes disagree). NaN points are returned as they are. Raises
+    ``InputError`` whose ``field`` is the message field at fault: ``fields``, ``point_step``,
+    ``row_step`` or ``data``.
+    """
+    coordinates = _coordinate_fields(msg.fields)
+    width, height, point_step, row_step = msg.width, msg.height, msg.point_step, msg.row_step
+    for name, fmt, offset in coordinates:
+        end = offset + int(fmt[1])
+        if end > point_step:
+            raise InputError('point_step', f': {point_step} bytes, but field {name!r} '
+                                           f'(offset {offset}) ends at byte {end}')
+    if row_step < width * point_step:
+        raise InputError('row_step', f': {row_step} bytes is less than width * point_step = '
+                                     f'{width} * {point_step} = {width * point_step}')
+    data = msg.data
+    if len(data) != height * row_step:
+        raise InputError('data', f': {len(data)} bytes; expected height * row_step = '
+                                 f'{height} * {row_step} = {height * row_step}')
+    count = width * height
+    out = np.empty((count, 3))
+    if count == 0:
+        return out
+    order = '>' if msg.is_bigendian else '<'
+    dtype = np.dtype({'names': [c[0] for c in coordinates],
+                      'formats': [order + c[1] for c in coordinates],
+                      'offsets': [c[2] for c in coordinates], 'itemsize': point_step})
+    cloud = np.ndarray((height, width), dtype=dtype, buffer=data, strides=(row_step, point_step))
+    grid = out.reshape(height, width, 3)  # a view: one copy per coordinate, no other
+    for column, name in enumerate('xyz'):
+        grid[:, :, column] = cloud[name]
+    return out

@@ -50,7 +50,8 @@ def compute_fk(request, response):
 
 
 def project(request, response):
-    count = len(request.points)
+    # Point[] when given, else the cloud's points (as camera_projector reads them).
+    count = len(request.points) or request.cloud.width * request.cloud.height
     response.u = [0.0] * count
     response.v = [0.0] * count
     response.depth = [0.0] * count

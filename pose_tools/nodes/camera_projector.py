@@ -33,8 +33,10 @@ from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, limit_values,
                                      SizeCheck)
 from pose_tools.nodes.static_tf import StaticBroadcaster
-from pose_tools.ros_conversions import (camera_from_camera_info, matrix_from_pose_msg,
-                                        point_msgs_from_array, row_major, vectors_from_msgs)
+from pose_tools.ros_conversions import (camera_from_camera_info, float64_array,
+                                        matrix_from_pose_msg, point_msgs_from_array,
+                                        points_from_cloud, row_major, set_bool_sequence,
+                                        vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -96,6 +98,11 @@ _PARAMETER_OF_FIELD = {'D': 'distortion_coefficients'}
 #: Core argument names of a camera pose (camera_pose_from_translation_quat and the
 #: ros_conversions pose adapter) and the part of ``camera_pose`` they are.
 _POSE_PART_OF_FIELD = {'q_xyzw': 'orientation', 'translation': 'position', 't': 'position'}
+#: Bytes per point a project_points cloud may carry (point_step plus row padding): the size
+#: check lets ``cloud.data`` hold max_items points of up to this many bytes; _project counts
+#: the points (width * height) against max_items.
+CLOUD_BYTES_PER_POINT = 256
+_SIZE_WIDTHS = {'project_points': {'cloud.data': CLOUD_BYTES_PER_POINT}}
 
 
 def camera_from_parameters(values):
@@ -180,7 +187,7 @@ class CameraProjector(rclpy.node.Node):
                 (BackprojectPixels, 'backproject_pixels', self._backproject),
                 (GetCameraModel, 'get_camera_model', self._camera_model)):
             create_service(self, srv_type, name, handler, self.health,
-                           SizeCheck(srv_type.Request))
+                           SizeCheck(srv_type.Request, _SIZE_WIDTHS.get(name)))
         self.diagnostics = DiagnosticsTimer(self, self.health, lambda: self.health.status(
             'camera', 'ok', ('camera_source', self.camera_source)))
         self.get_logger().info(
@@ -262,25 +269,69 @@ class CameraProjector(rclpy.node.Node):
 
     def _project(self, request, response):
         camera = self._camera_for(request)
-        frame = _choice(request.points_frame, ProjectPoints.Request.WORLD,
-                        (ProjectPoints.Request.WORLD, ProjectPoints.Request.CAMERA),
-                        'points_frame')
-        points = vectors_from_msgs(request.points)
+        points, frame, source = self._request_points(request)
         extrinsics = None
         if frame == ProjectPoints.Request.WORLD:
             extrinsics = core.extrinsics_from_camera_pose(self._pose_for(request))
-        # InputErrors name the request field 'points' (and the item) as the core does.
-        uv, depth, in_front, in_image = core.project_points(
-            camera, points, T_camera_world=extrinsics, rectified=request.rectified)
-        response.u = uv[:, 0].tolist()
-        response.v = uv[:, 1].tolist()
-        response.depth = depth.tolist()
-        response.in_front = in_front.tolist()
-        response.in_image = in_image.tolist()
-        behind = int(points.shape[0] - np.count_nonzero(in_front))
-        response.message = (f'projected {points.shape[0]} point(s) from the {frame} frame; '
+        # InputErrors name the request field 'points' (and the item) as the core does, or
+        # 'cloud' and the cloud's point index.
+        uv, depth, in_front, in_image, missing = _project_measured(
+            camera, points, extrinsics, request.rectified, source == 'points')
+        response.u = float64_array(uv[:, 0])
+        response.v = float64_array(uv[:, 1])
+        response.depth = float64_array(depth)
+        set_bool_sequence(response, 'in_front', in_front)
+        set_bool_sequence(response, 'in_image', in_image)
+        count = points.shape[0]
+        behind = int(count - missing - np.count_nonzero(in_front))
+        if source == 'points':
+            what = f'{count} point(s)'
+            ignored = '; the cloud was ignored (points given)' if _cloud_size(
+                request.cloud) else ''
+        else:
+            cloud = request.cloud
+            what = (f'{count} cloud point(s) ({cloud.width} x {cloud.height}, frame_id '
+                    f'{brief(repr(cloud.header.frame_id), 300)})')
+            ignored = f', {missing} without a finite position (NaN answers)'
+        response.message = (f'projected {what} from the {frame} frame; '
                             f'{int(np.count_nonzero(in_image))} in the image, {behind} behind '
-                            'the camera')
+                            f'the camera{ignored}')
+
+    def _request_points(self, request):
+        """
+        Return (points (N, 3), frame, source) of a project_points request.
+
+        ``points`` when it has any, else the cloud when it has points (``source`` 'cloud'):
+        its header's frame_id names the frame (the node's camera_frame or world_frame, empty
+        means world) and at most max_items points are read.
+        """
+        cloud = request.cloud
+        count = _cloud_size(cloud)
+        if len(request.points) or not count:
+            frame = _choice(request.points_frame, ProjectPoints.Request.WORLD,
+                            (ProjectPoints.Request.WORLD, ProjectPoints.Request.CAMERA),
+                            'points_frame')
+            return vectors_from_msgs(request.points), frame, 'points'
+        max_items = limit_values(self)[0]
+        if count > max_items:
+            raise InputError('cloud', f': {count} points ({cloud.width} x {cloud.height}) '
+                                      f'exceed the limit of {max_items} items (parameter '
+                                      'max_items raises it)')
+        values = self.settings.values
+        frames = {values['camera_frame']: ProjectPoints.Request.CAMERA,
+                  values['world_frame']: ProjectPoints.Request.WORLD,
+                  '': ProjectPoints.Request.WORLD}
+        frame_id = cloud.header.frame_id
+        if frame_id not in frames:
+            raise InputError('cloud.header.frame_id', f': frame {brief(repr(frame_id), 300)} '
+                             f'is neither camera_frame {values["camera_frame"]!r} (camera '
+                             f'coordinates) nor world_frame {values["world_frame"]!r} (or '
+                             'empty: world coordinates)')
+        try:
+            points = points_from_cloud(cloud)
+        except InputError as err:  # its field is the PointCloud2 field
+            raise err.renamed(f'cloud.{err.field}') from None
+        return points, frames[frame_id], 'cloud'
 
     def _backproject(self, request, response):
         camera = self._camera_for(request)
@@ -336,6 +387,42 @@ class CameraProjector(rclpy.node.Node):
         values = self.settings.values
         response.message = (f'camera from {source}; world_frame {values["world_frame"]}, '
                             f'camera_frame {values["camera_frame"]}')
+
+
+def _cloud_size(cloud):
+    """Return the number of points of a PointCloud2 (width * height)."""
+    return cloud.width * cloud.height
+
+
+def _project_measured(camera, points, extrinsics, rectified, strict):
+    """
+    Return core.project_points' (uv, depth, in_front, in_image) and the unmeasured count.
+
+    With ``strict`` every point must be finite (the core names the bad ``points`` item).
+    Otherwise (a cloud) points with a NaN or infinite coordinate, no measurement as depth
+    sensors send, are answered NaN, not in front and not in the image, only the others are
+    projected, and the core's errors about them name ``cloud`` and the cloud's point index.
+    """
+    rows = None
+    if not strict:
+        measured = np.isfinite(points).all(axis=1)
+        if not measured.all():
+            rows = np.flatnonzero(measured)
+    try:
+        result = core.project_points(camera, points if rows is None else points[rows],
+                                     T_camera_world=extrinsics, rectified=rectified)
+    except InputError as err:
+        if strict or err.field != 'points':
+            raise
+        index = err.index if rows is None else int(rows[err.index or 0])
+        raise InputError('cloud', err.problem, index) from None
+    if rows is None:
+        return (*result, 0)
+    count = points.shape[0]
+    uv, depth = np.full((count, 2), np.nan), np.full(count, np.nan)
+    in_front, in_image = np.zeros(count, dtype=bool), np.zeros(count, dtype=bool)
+    uv[rows], depth[rows], in_front[rows], in_image[rows] = result
+    return uv, depth, in_front, in_image, count - rows.size
 
 
 def main(args=None):

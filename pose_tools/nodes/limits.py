@@ -128,7 +128,7 @@ def _check(plan, msg, max_items, max_chars, prefix='', widths=None):
             if len(value) > max_chars:
                 raise _too_long(prefix + path, len(value), max_chars)
         elif kind == 'message':
-            _check(inner, value, max_items, max_chars, prefix)
+            _check(inner, value, max_items, max_chars, prefix, widths)
         else:
             width = widths.get(path, 1) if widths else 1
             if len(value) > max_items * width:
