@@ -387,10 +387,18 @@ def cloud_benchmarks(bench, quick):
                  start([sys.executable, str(HERE / 'peers' / 'bare_same_type.py')], peer_ns)]
     count = 100 if quick else CLOUD_POINTS
     cloud, points = cloud_requests(count, np.random.default_rng(7))
-    runs = [('project_points, cloud', f'{ours_ns}/project_points', cloud, 3 if quick else 30),
+    # The two halves of the bare round trip: the cloud with width 0 (answered empty), and an
+    # empty cloud of width count (answered in full).
+    request_only, answer_only = cloud_requests(count, np.random.default_rng(7))[0], \
+        ProjectPoints.Request(cloud=PointCloud2(width=count, height=1))
+    request_only.cloud.width = 0
+    calls = 3 if quick else 30
+    peer = f'{peer_ns}/project_points'
+    runs = [('project_points, cloud', f'{ours_ns}/project_points', cloud, calls),
             ('project_points, Point[]', f'{ours_ns}/project_points', points, 2 if quick else 4),
-            ('bare ProjectPoints server, cloud', f'{peer_ns}/project_points', cloud,
-             3 if quick else 30)]
+            ('bare ProjectPoints server, cloud', peer, cloud, calls),
+            ('bare server, the cloud request only (empty answer)', peer, request_only, calls),
+            ('bare server, the answer only (empty request)', peer, answer_only, calls)]
     times = {label: [] for label, *_ in runs}
     try:
         equal = _same_answers(bench.answer(ProjectPoints, runs[0][1], cloud),
@@ -407,8 +415,7 @@ def cloud_benchmarks(bench, quick):
 
 
 def cloud_markdown(count, rows, equal, rounds):
-    seconds = {label: median for label, _, median in rows}
-    cloud, points, bare = (seconds[label] for label, _, _ in rows)
+    cloud, points, bare = (median for _, _, median in rows[:3])
     lines = ['## Point clouds in project_points', '',
              f'One request of {count:,} camera-frame points: a `sensor_msgs/PointCloud2` '
              "(PCL's PointXYZ layout, FLOAT32 x, y, z and 4 bytes of padding, 16 bytes a "
@@ -416,7 +423,8 @@ def cloud_markdown(count, rows, equal, rounds):
              '`ProjectPoints` server of bench/peers/bare_same_type.py answering the same cloud '
              f'with zeros of the same sizes; {rounds} interleaved round(s), median round '
              'trip of all calls. The cloud and Point[] answers are '
-             f'{"bitwise equal" if equal else "NOT equal"}.', '',
+             f'{"bitwise equal" if equal else "NOT equal"}. The last two rows split the bare '
+             'round trip into moving the request and moving the answer.', '',
              '| request | calls | median round trip (ms) | points/s |',
              '| --- | ---: | ---: | ---: |']
     for label, calls, median in rows:

@@ -154,12 +154,14 @@ def camera_from_camera_info(msg):
 
 def float64_array(values):
     """
-    Return the values of a numpy array as an ``array.array('d')``, in one copy.
+    Return the values of a numpy array as an ``array.array('d')`` (one copy when contiguous).
 
     A ``float64[]`` message field takes such an array as it is, where a list is converted
     value by value.
     """
-    return array.array('d', np.ascontiguousarray(values, dtype=np.float64).ravel().tobytes())
+    out = array.array('d')
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float64).ravel().view(np.uint8))
+    return out
 
 
 def set_bool_sequence(msg, name, values):

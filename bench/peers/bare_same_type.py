@@ -17,8 +17,12 @@ Benchmark peer: bare services of pose_tools' own types that answer without any m
 
 Serves ``convert_rotation``, ``compute_fk`` and ``project_points`` with responses of the same
 sizes as pose_tools' (identity rotations, zeros), so the time of moving the messages through
-rclpy is measured alone: pose_tools' latency minus this is the cost of its computation.
+rclpy is measured alone: pose_tools' latency minus this is the cost of its computation. A
+project_points cloud is answered with array-backed zeros and bytes of flags, which rclpy copies
+whole (the cheapest answer it takes).
 """
+
+import array
 
 from geometry_msgs.msg import Quaternion, Vector3
 from peer_main import run
@@ -50,8 +54,13 @@ def compute_fk(request, response):
 
 
 def project(request, response):
-    # Point[] when given, else the cloud's points (as camera_projector reads them).
-    count = len(request.points) or request.cloud.width * request.cloud.height
+    count = len(request.points)
+    if not count:  # a cloud's points, answered in the cheapest form rclpy takes (one copy)
+        count = request.cloud.width * request.cloud.height
+        response.u = response.v = response.depth = array.array('d', bytes(8 * count))
+        response.in_front = response.in_image = b'\x01' * count
+        response.success = True
+        return response
     response.u = [0.0] * count
     response.v = [0.0] * count
     response.depth = [0.0] * count
