@@ -174,7 +174,11 @@ def test_small_calls_during_a_big_one_are_all_answered(suite, domain_id):
 
     small = client.client(ConvertRotation, node.name('convert_rotation'))
     request = ConvertRotation.Request(input_type='euler', euler_angles=[0.1, 0.2, 0.3])
-    assert client.call(ConvertRotation, node.name('convert_rotation'), request).success
+    # Both clients are matched with the service first (a long-lived client's state): the
+    # first answer of a brand-new client can be lost to DDS discovery, which is not what
+    # this test is about.
+    for caller in (client, big_client):
+        assert caller.call(ConvertRotation, node.name('convert_rotation'), request).success
     thread = threading.Thread(target=big)
     thread.start()
     futures = []
@@ -188,6 +192,7 @@ def test_small_calls_during_a_big_one_are_all_answered(suite, domain_id):
         thread.join(180.0)
         big_client.close()
     assert all(f.result().success for f in futures)
+    assert 'big' in result, 'the big call got no answer'
     assert result['big'].success and len(result['big'].quaternions) == 20_000
 
 
