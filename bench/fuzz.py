@@ -376,11 +376,8 @@ def compute_fk_request(g, ctx):
     return req
 
 
-def project_points_request(g, ctx):
-    req = ProjectPoints.Request()
-    req.points_frame = g.string(('world', 'camera'))
-    offset = (0.0, 0.0, 2.0) if req.points_frame == 'camera' else (0.0, 0.0, 0.5)
-    req.points = [point(g, 1.0, offset) for _ in range(g.size())]
+def with_camera_overrides(g, req):
+    """Fill rectified and the camera_info / camera_pose overrides of a camera request."""
     req.rectified = g.chance(0.3)
     req.use_camera_info = g.chance(0.3)
     if req.use_camera_info or g.chance(0.05):
@@ -389,6 +386,14 @@ def project_points_request(g, ctx):
     if req.use_camera_pose or g.chance(0.05):
         req.camera_pose = pose(g)
     return req
+
+
+def project_points_request(g, ctx):
+    req = ProjectPoints.Request()
+    req.points_frame = g.string(('world', 'camera'))
+    offset = (0.0, 0.0, 2.0) if req.points_frame == 'camera' else (0.0, 0.0, 0.5)
+    req.points = [point(g, 1.0, offset) for _ in range(g.size())]
+    return with_camera_overrides(g, req)
 
 
 def backproject_pixels_request(g, ctx):
@@ -401,14 +406,7 @@ def backproject_pixels_request(g, ctx):
                      for x in g.floats(g.count_off(n), scale=3.0)]
     req.depth_type = g.string(('z', 'range'))
     req.output_frame = g.string(('camera', 'world'))
-    req.rectified = g.chance(0.3)
-    req.use_camera_info = g.chance(0.3)
-    if req.use_camera_info or g.chance(0.05):
-        req.camera_info = camera_info(g)
-    req.use_camera_pose = g.chance(0.3)
-    if req.use_camera_pose or g.chance(0.05):
-        req.camera_pose = pose(g)
-    return req
+    return with_camera_overrides(g, req)
 
 
 def get_camera_model_request(g, ctx):
