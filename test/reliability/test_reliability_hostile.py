@@ -21,7 +21,6 @@ it reproduces: a crash, lost answers, blocking without limits, unbounded memory 
 silent wrong or stale output, unreported loss.
 """
 
-import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -33,7 +32,7 @@ import pytest
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.qos import QoSProfile
-from ros_harness import Client, NodeProcess, running, ScriptProcess
+from ros_harness import NodeProcess, running, ScriptProcess
 from sensor_msgs.msg import CameraInfo, JointState
 
 JOINTS = ['joint1', 'joint2', 'joint3']
@@ -159,41 +158,27 @@ def test_huge_table_values_are_refused_naming_the_parameter(suite):
 
 # -- 2. lost answers -------------------------------------------------------------------------
 
-def test_small_calls_during_a_big_one_are_all_answered(suite, domain_id):
+def test_small_calls_during_a_big_one_are_all_answered(suite):
     """Finding 2: small calls every 10 ms beside a big call lost hundreds of answers."""
     node, client = suite
-    big_client = Client(domain_id, name='big_caller')
     quaternions = [Quaternion(x=0.1, y=0.2, z=0.3, w=0.9)] * 20_000   # max_items
-    result = {}
-
-    def big():
-        result['big'] = big_client.call(
-            ConvertRotation, node.name('convert_rotation'),
-            ConvertRotation.Request(input_type='quaternion', quaternions=quaternions),
-            timeout=120.0)
-
-    small = client.client(ConvertRotation, node.name('convert_rotation'))
+    service = client.client(ConvertRotation, node.name('convert_rotation'))
     request = ConvertRotation.Request(input_type='euler', euler_angles=[0.1, 0.2, 0.3])
-    # Both clients are matched with the service first (a long-lived client's state): the
-    # first answer of a brand-new client can be lost to DDS discovery, which is not what
-    # this test is about.
-    for caller in (client, big_client):
-        assert caller.call(ConvertRotation, node.name('convert_rotation'), request).success
-    thread = threading.Thread(target=big)
-    thread.start()
+    # The client is matched with the service first (a long-lived client's state): the first
+    # answer of a brand-new client can be lost to DDS discovery, which is not this test's
+    # subject. The big call goes first, so the small ones queue behind it in the node.
+    assert client.call(ConvertRotation, node.name('convert_rotation'), request).success
+    big = service.call_async(
+        ConvertRotation.Request(input_type='quaternion', quaternions=quaternions))
     futures = []
-    try:
-        for _ in range(300):
-            futures.append(small.call_async(request))
-            client.spin_for(0.01)
-        assert client.spin_until(lambda: all(f.done() for f in futures), 60.0), \
-            f'{sum(not f.done() for f in futures)} of {len(futures)} small calls unanswered'
-    finally:
-        thread.join(180.0)
-        big_client.close()
+    for _ in range(300):
+        futures.append(service.call_async(request))
+        client.spin_for(0.01)
+    assert client.spin_until(lambda: big.done() and all(f.done() for f in futures), 120.0), \
+        (f'{sum(not f.done() for f in futures)} of {len(futures)} small calls unanswered, '
+         f'big call answered: {big.done()}')
     assert all(f.result().success for f in futures)
-    assert 'big' in result, 'the big call got no answer'
-    assert result['big'].success and len(result['big'].quaternions) == 20_000
+    assert big.result().success and len(big.result().quaternions) == 20_000
 
 
 # -- 3. limits -------------------------------------------------------------------------------
