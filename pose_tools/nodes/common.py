@@ -265,7 +265,7 @@ def spin(executor, nodes):
     failures = 0
     while rclpy.ok(context=executor.context):
         try:
-            executor.spin_once(timeout_sec=0.5)
+            executor.spin_once()  # no timeout: shutdown wakes it (see the docstring)
         except (KeyboardInterrupt, ExternalShutdownException):
             raise
         except Exception as err:  # noqa: B902 - see the docstring

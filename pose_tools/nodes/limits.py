@@ -22,6 +22,7 @@ parameter that raises it, in microseconds. Frame names follow :func:`check_frame
 """
 
 import importlib
+import weakref
 
 from pose_tools.core import InputError
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
@@ -36,6 +37,9 @@ LIMIT_RANGE = IntegerRange(from_value=1, to_value=100_000_000, step=1)
 _STRINGS = (definition.UnboundedString, definition.BoundedString, definition.UnboundedWString,
             definition.BoundedWString)
 _SEQUENCES = (definition.UnboundedSequence, definition.BoundedSequence)
+_LIMIT_NAMES = ('max_items', 'max_string_length')
+#: The current limits of every node that declared them (see limit_values).
+_LIMITS = weakref.WeakKeyDictionary()
 
 
 def declare_limits(node, max_items):
@@ -48,12 +52,26 @@ def declare_limits(node, max_items):
         description='Most characters of any string in a request or message (frame ids, '
                     'joint names, euler_sequence, ...); longer ones are refused.',
         integer_range=[LIMIT_RANGE]))
+    _LIMITS[node] = [node.get_parameter(name).value for name in _LIMIT_NAMES]
+
+    def remember(parameters):  # after a successful update only: the last good values
+        for parameter in parameters:
+            if parameter.name in _LIMIT_NAMES:
+                _LIMITS[node][_LIMIT_NAMES.index(parameter.name)] = parameter.value
+    node.add_post_set_parameters_callback(remember)
 
 
 def limit_values(node):
-    """Return (max_items, max_string_length) as the node's parameters hold them now."""
-    return (node.get_parameter('max_items').value,
-            node.get_parameter('max_string_length').value)
+    """
+    Return (max_items, max_string_length) as the node's parameters hold them now.
+
+    Kept up to date by the post-set callback of :func:`declare_limits` (read on every request
+    and message, where two ``get_parameter`` calls would cost more than the check).
+    """
+    limits = _LIMITS.get(node)
+    if limits is None:
+        return tuple(node.get_parameter(name).value for name in _LIMIT_NAMES)
+    return limits[0], limits[1]
 
 
 def check_parameter_sizes(node, parameters):

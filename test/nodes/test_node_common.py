@@ -24,11 +24,13 @@ import time
 
 from pose_tools.core import InputError
 from pose_tools.nodes.common import brief, brief_list, Health, SequenceGaps, spin
-from pose_tools.nodes.limits import check_distinct_frames, check_frame_name, SizeCheck
+from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
+                                     limit_values, SizeCheck)
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
 import pytest
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from sensor_msgs.msg import CameraInfo, JointState
 
 
@@ -100,6 +102,19 @@ def test_spin_goes_on_after_a_callback_raises(node):
     thread.join(5.0)
     assert not thread.is_alive() and ended
     executor.shutdown()
+
+
+def test_limit_values_follow_accepted_updates_only(node):
+    """limit_values keeps the last good limits: an accepted update, never a refused one."""
+    declare_limits(node, 1234)
+    assert limit_values(node) == (1234, 256)
+    assert node.set_parameters([Parameter('max_items', value=5)])[0].successful
+    assert limit_values(node) == (5, 256)
+    refused = node.set_parameters([Parameter('max_items', value=0),
+                                   Parameter('max_string_length', value=7)])
+    assert not refused[0].successful and refused[1].successful
+    assert limit_values(node) == (5, 7)
+    assert node.get_parameter('max_items').value == 5
 
 
 def test_size_check_names_the_field_the_limit_and_the_parameter():
