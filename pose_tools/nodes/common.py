@@ -265,7 +265,9 @@ def spin(executor, nodes):
     failures = 0
     while rclpy.ok(context=executor.context):
         try:
-            executor.spin_once()  # no timeout: shutdown wakes it (see the docstring)
+            # No timeout: a shutdown wakes the executor, and rclpy builds an rcl timer for
+            # every wake-up of a spin_once with a timeout (about 10 us a request).
+            executor.spin_once()
         except (KeyboardInterrupt, ExternalShutdownException):
             raise
         except Exception as err:  # noqa: B902 - see the docstring
