@@ -1,9 +1,8 @@
 # three_link: the textbook anthropomorphic three-link arm (standard DH), the default preset.
 #
-# Source: the DH table of /work/shared/seed/pose_notes.md section 5 with the fix of
-# seed/ERRATA.md section 5 (link 2 a = l2, link 3 a = l3, not l1 and l2), i.e. the arm of
-# B. Siciliano et al., "Robotics: Modelling, Planning and Control", section 2.9.2 without the
-# spherical wrist:
+# Source: B. Siciliano et al., "Robotics: Modelling, Planning and Control", section 2.9.2,
+# the anthropomorphic arm without the spherical wrist (link 2 a = l2, link 3 a = l3; the
+# project's source notes had l1 and l2 there, corrected in their errata):
 #   link 1: a = 0,  alpha = pi/2, d = l1, theta = q1
 #   link 2: a = l2, alpha = 0,    d = 0,  theta = q2
 #   link 3: a = l3, alpha = 0,    d = 0,  theta = q3

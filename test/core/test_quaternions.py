@@ -170,6 +170,12 @@ def test_conjugate_inverse_norm_normalize(q):
 def test_norm_and_normalize_avoid_overflow_and_underflow():
     assert rot.quaternion_norm([3e200, 0, 0, 4e200]) == pytest.approx(5e200, rel=1e-15)
     assert rot.quaternion_norm([0, 3e-200, 4e-200, 0]) == pytest.approx(5e-200, rel=1e-15)
+    # A norm beyond the float range is inf, alone and in a batch, and warns of nothing.
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        assert rot.quaternion_norm([1e308] * 4) == np.inf
+        np.testing.assert_array_equal(rot.quaternion_norm([[1e308] * 4, [1e308, 0, 0, 0]]),
+                                      [np.inf, 1e308])
     np.testing.assert_allclose(rot.quaternion_normalize([1e-200, 0, 0, 1e-200]),
                                [S2, 0, 0, S2], atol=1e-15)
     assert_matrix_equal(rot.matrix_from_quaternion([0, 0, 1e300, 1e300]),

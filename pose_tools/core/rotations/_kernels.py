@@ -70,7 +70,8 @@ def norms(comp):
         scale = np.abs(part).max(axis=0)
         with np.errstate(invalid='ignore'):
             scaled = part / np.where(scale > 0.0, scale, 1.0)
-        lengths[unsafe] = np.sqrt(sum_squares(scaled)) * scale
+        with np.errstate(over='ignore'):  # a norm beyond the float range is inf
+            lengths[unsafe] = np.sqrt(sum_squares(scaled)) * scale
     return lengths
 
 

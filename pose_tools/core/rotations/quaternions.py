@@ -88,7 +88,8 @@ def quaternion_norm(q_xyzw):
     Return the Euclidean norms ``sqrt(x^2 + y^2 + z^2 + w^2)`` of (4,) or (N, 4) quaternions.
 
     A float for one quaternion, an (N,) array for a batch; huge and tiny quaternions are
-    rescaled first, so the norm neither overflows nor underflows.
+    rescaled first, so the norm neither overflows nor underflows on the way: it is inf only
+    when the norm itself exceeds the largest float (about 1.8e308), without a warning.
 
     """
     values = rb.norm_floats(q_xyzw)
