@@ -1070,7 +1070,7 @@ PARAMETER_NODES = {
                                      'stale_timeout']),
     'camera': ('camera_projector', ['fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height',
                                     'distortion_model', 'distortion_coefficients',
-                                    'camera_pose', 'camera_frame', 'world_frame']),
+                                    'camera_pose', 'camera_frame', 'world_frame', 'publish_tf']),
 }
 _FIELD = {ParameterType.PARAMETER_BOOL: 'bool_value',
           ParameterType.PARAMETER_INTEGER: 'integer_value',
