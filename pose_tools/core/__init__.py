@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Pure-numpy pose mathematics: rotations, transforms, DH kinematics and the pinhole camera.
+Pure-numpy pose mathematics: rotations, transforms, DH kinematics (FK and IK), the camera.
 
 No module below this package imports rclpy or any message package (a test enforces it).
 Conventions, shared by every module: quaternions are (x, y, z, w) (scalar last), angles
@@ -23,7 +23,7 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, evaluation, presets, joint_states) and ``camera`` (model, pose, projection); the
+(chain, evaluation, inverse, presets, joint_states) and ``camera`` (model, pose, projection); the
 module ``ranges`` holds the physical range of every input and the one range checker.
 """
 
@@ -38,8 +38,9 @@ from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_
                      UNDISTORT_TOLERANCE)
 from .kinematics import (chain_from_parameters, chain_from_preset, configuration_from_joint_state,
                          DEFAULT_DH_PRESET, DH_CONVENTIONS, DH_JOINT_TYPES, DHChain,
-                         forward_kinematics, jacobian, JointStateMerger, link_transforms,
-                         load_preset, out_of_limits, PARAMETER_KEYS, preset_names)
+                         forward_kinematics, IKResult, inverse_kinematics, jacobian,
+                         JointStateMerger, link_transforms, load_preset, out_of_limits,
+                         PARAMETER_KEYS, preset_names, SOLUTION_TOLERANCE)
 from .ranges import (check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE, MAX_BASELINE_TERM,
                      MAX_COORDINATE, MAX_DH_ANGLE, MAX_DISTORTION, MAX_JOINT_ANGLE, MAX_LENGTH,
                      MAX_PIXEL_COORDINATE, MAX_PIXEL_PITCH)
@@ -70,8 +71,9 @@ __all__ = [
     'project_points', 'R_BODY_OPTICAL', 'rotation_translation_from_extrinsics',
     'unconverged_message', 'UNDISTORT_TOLERANCE', 'chain_from_parameters', 'chain_from_preset',
     'configuration_from_joint_state', 'DEFAULT_DH_PRESET', 'DH_CONVENTIONS', 'DH_JOINT_TYPES',
-    'DHChain', 'forward_kinematics', 'jacobian', 'JointStateMerger', 'link_transforms',
-    'load_preset', 'out_of_limits', 'PARAMETER_KEYS', 'preset_names', 'check_range',
+    'DHChain', 'forward_kinematics', 'IKResult', 'inverse_kinematics', 'jacobian',
+    'JointStateMerger', 'link_transforms', 'load_preset', 'out_of_limits', 'PARAMETER_KEYS',
+    'preset_names', 'SOLUTION_TOLERANCE', 'check_range',
     'FOCAL_LENGTH_RANGE', 'IMAGE_SIZE_RANGE', 'MAX_BASELINE_TERM', 'MAX_COORDINATE',
     'MAX_DH_ANGLE', 'MAX_DISTORTION', 'MAX_JOINT_ANGLE', 'MAX_LENGTH', 'MAX_PIXEL_COORDINATE',
     'MAX_PIXEL_PITCH',

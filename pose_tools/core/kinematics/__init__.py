@@ -14,7 +14,7 @@
 
 
 """
-Denavit-Hartenberg kinematics: chains, evaluation (FK, Jacobian), presets, joint states.
+Denavit-Hartenberg kinematics: chains, evaluation (FK, Jacobian), IK, presets, joint states.
 
 Modules
 -------
@@ -23,6 +23,8 @@ Modules
 ``evaluation``
     The one chain walker (floats for one configuration, numpy rows for a batch), the pose,
     link frames, geometric Jacobian and limit flags.
+``inverse``
+    Numerical inverse kinematics (damped least squares with random restarts).
 ``presets``
     YAML presets and ROS-style parameter dicts.
 ``joint_states``
@@ -31,13 +33,15 @@ Modules
 
 from .chain import (DH_CONVENTIONS, DH_JOINT_TYPES, DHChain)
 from .evaluation import (forward_kinematics, jacobian, link_transforms, out_of_limits)
+from .inverse import (IKResult, inverse_kinematics, SOLUTION_TOLERANCE)
 from .joint_states import (configuration_from_joint_state, JointStateMerger)
 from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
                       PARAMETER_KEYS, preset_names)
 
 __all__ = [
     'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian',
-    'link_transforms', 'out_of_limits', 'configuration_from_joint_state', 'JointStateMerger',
+    'link_transforms', 'out_of_limits', 'IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE',
+    'configuration_from_joint_state', 'JointStateMerger',
     'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
     'PARAMETER_KEYS', 'preset_names',
 ]

@@ -120,6 +120,21 @@ def _run(chain, q, frames=None, axes=None):
                 math.sin if single else np.sin, frames, axes, cst.modified)
 
 
+def pose_and_jacobian_columns(chain, q):
+    """
+    Return the end-effector 12-tuple and the Jacobian columns of one walk.
+
+    ``q`` is a list of floats (one configuration) or its rows (a batch block, one entry per
+    configuration). The columns are those of :func:`jacobian`, one 6-tuple per joint.
+    """
+    cst = chain._const
+    axes = []
+    end = _run(chain, q, None, axes)
+    if cst.tool_rows is not None:
+        end = apply_tool(end, cst.tool_rows)
+    return end, _jacobian_columns(axes, end, cst.prismatic_flags)
+
+
 def _batch_result(chain, q, rows_of, items_per_config):
     """Fill an (N, K) array block by block: rows_of(q rows) gives the K rows of a block."""
     out = np.empty((q.shape[0], items_per_config))
@@ -213,11 +228,7 @@ def jacobian(chain, q):
     n_joints = cst.prismatic.shape[0]
 
     def rows_of(qt):
-        axes = []
-        end = _run(chain, qt, None, axes)
-        if cst.tool_rows is not None:
-            end = apply_tool(end, cst.tool_rows)
-        columns = _jacobian_columns(axes, end, cst.prismatic_flags)
+        columns = pose_and_jacobian_columns(chain, qt)[1]
         return [column[r] for r in range(6) for column in columns]
 
     if vals is not None:

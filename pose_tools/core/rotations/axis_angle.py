@@ -276,12 +276,17 @@ def _quaternions_from_rotvecs(rotvec):
     return out, single
 
 
-def _rotvec_of_floats(q):
-    """Return the (3,) rotation vector of one quaternion of 4 floats (_rotvec_rows' float path)."""
+def _rotvec_entries(q):
+    """Return the 3 floats of the rotation vector of one quaternion of 4 floats (as the rows)."""
     x, y, z, w = rb.canonical_floats(*q)
     length = math.sqrt(x * x + y * y + z * z)
     scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
-    return ar.vector3((x * scale, y * scale, z * scale))
+    return x * scale, y * scale, z * scale
+
+
+def _rotvec_of_floats(q):
+    """Return the (3,) rotation vector of one quaternion of 4 floats (_rotvec_rows' float path)."""
+    return ar.vector3(_rotvec_entries(q))
 
 
 def _rotvec_rows(q):
@@ -299,6 +304,21 @@ def _rotvec_rows(q):
     if zero.any():
         scale[zero] = 2.0 / q[3, zero]
     return q[:3] * scale
+
+
+def log_map_floats(m):
+    """
+    Return the rotation vector (3 floats, angle in [0, pi]) of a valid rotation's 9 floats.
+
+    The log map of SO(3), unchecked: the float path of :func:`rotation_vector_from_matrix`
+    (Shepperd's quaternion, then ``2 atan2(|v|, w)``), for callers that made the matrix.
+    """
+    return _rotvec_entries(rb.shepperd_floats(m))
+
+
+def log_map_rows(m):
+    """Return the rotation vectors (3, b) of valid rotations given as 9 rows (unchecked)."""
+    return _rotvec_rows(rb.shepperd_rows(m))
 
 
 def quaternion_from_rotation_vector(rotvec):
@@ -362,7 +382,7 @@ def rotation_vector_from_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     """
     m = rb.rotation_floats(R, tolerance)
     if m is not None:
-        return _rotvec_of_floats(rb.shepperd_floats(m))
+        return ar.vector3(log_map_floats(m))
     tol = ar.fast_tolerance(tolerance)
     if tol is None:
         rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
@@ -372,5 +392,5 @@ def rotation_vector_from_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     with np.errstate(divide='ignore', invalid='ignore'):
         for block in ar.blocks(arr.shape[0]):
             m = rb.rotation_rows(flat, block, tol, 'R', arr)
-            out[block] = _rotvec_rows(rb.shepperd_rows(m)).T
+            out[block] = log_map_rows(m).T
     return unbatch(out, single)

@@ -1,0 +1,565 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Numerical inverse kinematics of a DH chain: damped least squares with random restarts.
+
+Method
+------
+Levenberg-Marquardt on the twist error ``e = [p_t - p; log(R_t R^T)]`` (metres, and the
+rotation vector in radians, both in the base frame), with the geometric Jacobian of
+``evaluation``: the step ``h`` solves ``(J^T W J + lambda I) h = J^T W e``. The damping
+``lambda`` follows Nielsen's rule (lowered after a step that reduces ``e^T W e``, doubled
+and doubled again after one that does not), so it falls to nothing near a solution and the
+last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
+After every step revolute angles are wrapped by whole turns into the window of width 2 pi
+centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
+A run that stalls (no 1% gain in ``_STALL_STEPS`` steps) or reaches ``max_iterations``
+restarts from a configuration drawn uniformly inside the limits.
+
+One formula each: the pose and Jacobian come from the chain walker (floats for one target,
+numpy rows for a batch), the orientation error from the rotation log map of
+``rotations.axis_angle``, the step, the wrap and the damping rule are numpy expressions
+that serve one configuration and a stack alike.
+
+References
+----------
+K. Levenberg (1944), D. W. Marquardt (1963); H. B. Nielsen, "Damping parameter in
+Marquardt's method", IMM-REP-1999-05 (the damping update). K. Madsen, H. B. Nielsen,
+O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2.
+
+"""
+
+import math
+import numbers
+import time
+import typing
+
+import numpy as np
+
+from .chain import DHChain
+from .evaluation import pose_and_jacobian_columns
+from .._arrays import InputError
+from ..rotations.axis_angle import log_map_floats, log_map_rows
+from ..transforms import check_transform
+
+__all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
+
+#: Two solutions closer than this in every joint (rad or m, after wrapping) are the same.
+SOLUTION_TOLERANCE = 1e-6
+
+_TWO_PI = 2.0 * math.pi
+_TAU = 1e-3              # initial damping, relative to the largest diagonal of J^T W J
+_STALL_STEPS = 10        # steps without a 1% decrease of the cost end a run
+_STALL_GAIN = 0.99
+_MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
+_UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
+
+
+class IKResult(typing.NamedTuple):
+    """
+    The outcome of :func:`inverse_kinematics` (single target, or (N,) arrays for a batch).
+
+    Attributes
+    ----------
+    q : ndarray, shape (n_joints,) or (N, n_joints)
+        The solution [rad, m] inside the limits, or when it failed the configuration of
+        least weighted error found.
+    success : bool or ndarray of bool, shape (N,)
+        Whether the position error (and, unless ``position_only``, the orientation error)
+        of the weighted axes is within ``tolerance``.
+    position_error : float or ndarray, shape (N,)
+        ``|p_target - p(q)|`` [m], all three axes.
+    orientation_error : float or ndarray, shape (N,)
+        Angle of ``R_target R(q)^T`` [rad], in [0, pi].
+    iterations : int or ndarray of int, shape (N,)
+        Steps taken, summed over all runs.
+    restarts : int or ndarray of int, shape (N,)
+        Runs started from random configurations.
+    solutions : ndarray, shape (K, n_joints), or None
+        With ``all_solutions``: the distinct solutions found, nearest to the seed first
+        (``q`` is the first); None otherwise.
+
+    """
+
+    q: np.ndarray
+    success: typing.Any
+    position_error: typing.Any
+    orientation_error: typing.Any
+    iterations: typing.Any
+    restarts: typing.Any
+    solutions: typing.Any = None
+
+
+# -- formulas (floats for one configuration, numpy rows or stacks for a batch) ----------------
+
+def twist_error(target, current, log_map):
+    """
+    Return the 6 entries ``[p_t - p; log(R_t R^T)]`` of two frames given as 12-tuples.
+
+    Entries are floats or rows (a batch); ``log_map`` is ``log_map_floats`` or
+    ``log_map_rows`` of the rotation-vector module. Position in metres, rotation in radians,
+    both in the base frame (the frame of the Jacobian's rows).
+    """
+    t0, t1, t2 = target[0:3], target[4:7], target[8:11]
+    c0, c1, c2 = current[0:3], current[4:7], current[8:11]
+    m = [a[0] * b[0] + a[1] * b[1] + a[2] * b[2] for a in (t0, t1, t2) for b in (c0, c1, c2)]
+    wx, wy, wz = log_map(m)
+    return (target[3] - current[3], target[7] - current[7], target[11] - current[11],
+            wx, wy, wz)
+
+
+def damped_step(Jt, e, weights, damping):
+    """
+    Solve ``(J^T W J + damping I) h = J^T W e``; return h and ``g = J^T W e``.
+
+    ``Jt`` is J transposed, shape (..., n, 6); ``e`` (..., 6); ``weights`` (6,);
+    ``damping`` a float or (...,). Also returns the diagonal of ``J^T W J``.
+    """
+    JtW = Jt * weights
+    A = JtW @ np.swapaxes(Jt, -1, -2)
+    g = (JtW @ e[..., None])[..., 0]
+    diagonal = np.diagonal(A, axis1=-2, axis2=-1).copy()
+    n = A.shape[-1]
+    A.reshape(A.shape[:-2] + (n * n,))[..., ::n + 1] += np.asarray(damping)[..., None]
+    return np.linalg.solve(A, g[..., None])[..., 0], g, diagonal
+
+
+def damping_update(damping, nu, gain, accepted):
+    """
+    Return the next (damping, nu) of Nielsen's rule from the gain ratio of the last step.
+
+    Accepted: ``damping * max(1/3, 1 - (2 gain - 1)^3)``, nu = 2; rejected: ``damping * nu``,
+    nu doubled. Floats or arrays.
+    """
+    factor = np.maximum(1.0 / 3.0, 1.0 - (2.0 * gain - 1.0) ** 3)
+    return (np.where(accepted, damping * factor, damping * nu),
+            np.where(accepted, 2.0, 2.0 * nu))
+
+
+class _Plan:
+    """The per-call constants: limits, wrap windows, weights and the success masks."""
+
+    def __init__(self, chain, weights, tolerance):
+        lower, upper = chain.lower_limits, chain.upper_limits
+        revolute = ~chain._const.prismatic
+        centre = np.where(np.isfinite(lower) & np.isfinite(upper), 0.5 * (lower + upper),
+                          np.where(np.isfinite(lower), lower + math.pi,
+                                   np.where(np.isfinite(upper), upper - math.pi, 0.0)))
+        self.chain = chain
+        self.n = chain.n_joints
+        self.lower, self.upper = lower, upper
+        self.window_start = np.where(revolute, centre - math.pi, 0.0)
+        self.turn = np.where(revolute, _TWO_PI, 0.0)
+        self.per_turn = np.where(revolute, 1.0 / _TWO_PI, 0.0)
+        half = np.where(revolute, math.pi, _UNLIMITED_PRISMATIC)
+        middle = np.where(revolute, centre, 0.0)
+        self.random_low = np.where(np.isfinite(lower), lower, middle - half)
+        self.random_high = np.where(np.isfinite(upper), upper, middle + half)
+        self.weights = weights
+        self.weight_list = weights.tolist()
+        self.check_position = [i for i in range(3) if weights[i] > 0.0]
+        self.check_rotation = [i for i in range(3, 6) if weights[i] > 0.0]
+        self.tolerance = tolerance
+        self.tolerance_squared = tolerance * tolerance
+
+    def wrap(self, q):
+        """Wrap revolute angles into their window by whole turns, then clip into the limits."""
+        q = q - self.turn * np.floor((q - self.window_start) * self.per_turn)
+        return np.minimum(np.maximum(q, self.lower), self.upper)
+
+    def random(self, rng, count=None):
+        """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
+        size = self.n if count is None else (count, self.n)
+        return self.wrap(rng.uniform(self.random_low, self.random_high, size))
+
+    def cost(self, e):
+        """Return ``e^T W e`` of a twist error (6 floats, or rows)."""
+        w = self.weight_list
+        return (w[0] * e[0] * e[0] + w[1] * e[1] * e[1] + w[2] * e[2] * e[2]
+                + w[3] * e[3] * e[3] + w[4] * e[4] * e[4] + w[5] * e[5] * e[5])
+
+    def converged(self, e):
+        """Tell whether the checked position and rotation parts are within the tolerance."""
+        tol2 = self.tolerance_squared
+        p = sum(e[i] * e[i] for i in self.check_position)
+        r = sum(e[i] * e[i] for i in self.check_rotation)
+        return (p <= tol2) & (r <= tol2)
+
+    def nearest_turn(self, q, reference):
+        """Shift revolute angles by whole turns towards reference while inside the limits."""
+        k = np.round((reference - q) * self.per_turn)
+        for step in (k, k - np.sign(k)):
+            moved = q + self.turn * step
+            inside = (moved >= self.lower) & (moved <= self.upper)
+            q = np.where(inside, moved, q)
+            if inside.all():
+                break
+        return q
+
+
+# -- input --------------------------------------------------------------------------------------
+
+def _positive_int(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise InputError(name, f' must be an integer >= {minimum}, got {value!r}')
+    return int(value)
+
+
+def _check_options(tolerance, weights, position_only, max_iterations, max_restarts, timeout,
+                   seed):
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError):
+        tol = math.nan
+    if not (math.isfinite(tol) and tol > 0.0) or isinstance(tolerance, bool):
+        raise InputError('tolerance', f' must be a finite number > 0, got {tolerance!r}')
+    if weights is None:
+        w = np.ones(6)
+    else:
+        try:
+            w = np.array(weights, dtype=np.float64)
+        except (TypeError, ValueError) as err:
+            raise InputError('weights', f': cannot be read as numbers ({err})') from None
+        if w.shape != (6,):
+            raise InputError('weights', f': expected 6 values [vx, vy, vz, wx, wy, wz], got '
+                             f'shape {w.shape}')
+        if not np.isfinite(w).all() or (w < 0.0).any():
+            raise InputError('weights', f': every weight must be finite and >= 0, got {w}')
+    if position_only:
+        w[3:] = 0.0
+    if not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
+        raise InputError('weights', ': at least one weight must be > 0')
+    _positive_int(max_iterations, 'max_iterations', 1)
+    _positive_int(max_restarts, 'max_restarts', 0)
+    if timeout is not None:
+        try:
+            limit = float(timeout)
+        except (TypeError, ValueError):
+            limit = math.nan
+        if not limit >= 0.0 or isinstance(timeout, bool):
+            raise InputError('timeout', f' must be None or a number of seconds >= 0, got '
+                             f'{timeout!r}')
+    if not isinstance(seed, np.random.Generator) and (
+            isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+        raise InputError('seed', f' must be an integer >= 0 or a numpy Generator, got {seed!r}')
+    return tol, w
+
+
+def _targets(T_target):
+    """Return the validated targets as (N, 12) top rows and the single flag."""
+    try:
+        T = check_transform(T_target)
+    except InputError as err:
+        raise err.renamed('T_target') from None
+    single = T.ndim == 2
+    T = T.reshape(-1, 4, 4)
+    return T[:, :3, :].reshape(-1, 12), single
+
+
+def _seeds(plan, q_seed, count, single):
+    """Return the (count, n) seeds moved into the limits, and the seeds as given."""
+    if q_seed is None:
+        given = np.minimum(np.maximum(np.zeros(plan.n), plan.lower), plan.upper)
+        middle = 0.5 * (plan.lower + plan.upper)
+        given = np.where(given == 0.0, given, np.where(np.isfinite(middle), middle, given))
+    else:
+        try:
+            given = plan.chain._joint_values(q_seed)[0]
+        except InputError as err:
+            raise err.renamed('q_seed') from None
+        if given.ndim == 2 and (single or given.shape[0] != count):
+            raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
+                             f'(one seed for every target), got {given.shape}')
+    given = np.broadcast_to(given, (count, plan.n))
+    return plan.wrap(given), given
+
+
+# -- the solvers --------------------------------------------------------------------------------
+
+def _evaluate_one(plan, q):
+    """Return (end 12-tuple, J^T as an (n, 6) array) at one configuration (an ndarray)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, q.tolist())
+    return end, np.array(columns)
+
+
+def _run_one(plan, target, q, budget, deadline):
+    """Run LM from q; return (q, e, cost, steps, converged) of the best point of the run."""
+    end, Jt = _evaluate_one(plan, q)
+    e = twist_error(target, end, log_map_floats)
+    cost = plan.cost(e)
+    weights = plan.weights
+    damping, nu = None, 2.0
+    best_of_window, quiet = cost, 0
+    steps = 0
+    while steps < budget:
+        if plan.converged(e):
+            return q, e, cost, steps, True
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        e_array = np.array(e)
+        if damping is None:
+            g_scale = (Jt * Jt * weights).sum(axis=1).max()
+            damping = _TAU * max(g_scale, 1e-12)
+            floor = g_scale * 1e-16
+        h, g, _ = damped_step(Jt, e_array, weights, damping)
+        steps += 1
+        q_new = plan.wrap(q + h)
+        end_new, Jt_new = _evaluate_one(plan, q_new)
+        e_new = twist_error(target, end_new, log_map_floats)
+        cost_new = plan.cost(e_new)
+        predicted = float(h @ (damping * h + g))
+        accepted = cost_new < cost
+        gain = (cost - cost_new) / predicted if predicted > 0.0 else 0.0
+        damping, nu = damping_update(damping, nu, gain, accepted)
+        damping, nu = max(float(damping), floor), float(nu)
+        if accepted:
+            q, Jt, e, cost = q_new, Jt_new, e_new, cost_new
+        if cost < _STALL_GAIN * best_of_window:
+            best_of_window, quiet = cost, 0
+        else:
+            quiet += 1
+            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * g_scale:
+                break
+    return q, e, cost, steps, bool(plan.converged(e))
+
+
+def _errors(e):
+    """Return (position error [m], orientation error [rad]) of a twist error."""
+    return (math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
+            math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
+
+
+def _distinct(found, q, tolerance):
+    return all(np.abs(q - other).max() > tolerance for other in found)
+
+
+def _solve_one(plan, target, seed_q, given_seed, rng, options):
+    max_iterations, max_restarts, deadline, all_solutions = options
+    best = None
+    iterations, restarts = 0, 0
+    found = []
+    q0 = seed_q
+    while True:
+        q, e, cost, steps, ok = _run_one(plan, target, q0, max_iterations, deadline)
+        iterations += steps
+        if ok:
+            q = plan.nearest_turn(q, given_seed)
+            key = plan.wrap(q)
+            if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
+                found.append((key, q))
+        if best is None or (ok and not best[3]) or (ok == best[3] and cost < best[2]):
+            best = (q, e, cost, ok)
+        timed_out = deadline is not None and time.perf_counter() > deadline
+        if (ok and not all_solutions) or restarts >= max_restarts or timed_out:
+            break
+        restarts += 1
+        q0 = plan.random(rng)
+    q, e, cost, ok = best
+    position_error, orientation_error = _errors(e)
+    solutions = None
+    if all_solutions:
+        solutions = sorted((s for _, s in found),
+                           key=lambda s: float(np.linalg.norm(s - given_seed)))
+        solutions = np.array(solutions).reshape(-1, plan.n)
+        if len(solutions):
+            q = solutions[0]
+            end, _ = _evaluate_one(plan, q)
+            position_error, orientation_error = _errors(
+                twist_error(target, end, log_map_floats))
+    return IKResult(q, ok, position_error, orientation_error, iterations, restarts, solutions)
+
+
+def _evaluate_rows(plan, Q):
+    """Return (end 12-tuple of rows, J^T as an (M, n, 6) array) at configurations (M, n)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
+    Jt = np.empty((plan.n, 6, Q.shape[0]))
+    for j, column in enumerate(columns):
+        for r in range(6):
+            Jt[j, r] = column[r]
+    return end, np.ascontiguousarray(Jt.transpose(2, 0, 1))
+
+
+def _error_rows(plan, targets, end):
+    """Return the twist errors (6, M) of (12, M) target rows against end rows."""
+    e = twist_error(targets, end, log_map_rows)
+    out = np.empty((6, targets.shape[1]))
+    for r in range(6):
+        out[r] = e[r]
+    return out
+
+
+def _solve_block(plan, targets, seeds, given, rng, options):
+    """Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets."""
+    max_iterations, max_restarts, deadline = options[:3]
+    count = targets.shape[1]
+    q = seeds.copy()
+    end, Jt = _evaluate_rows(plan, q)
+    e = _error_rows(plan, targets, end)
+    cost = plan.cost(e)
+    scale = np.maximum((Jt * Jt * plan.weights).sum(axis=2).max(axis=1), 1e-12)
+    damping, nu = _TAU * scale, np.full(count, 2.0)
+    window, quiet = cost.copy(), np.zeros(count, dtype=np.intp)
+    run_steps = np.zeros(count, dtype=np.intp)
+    iterations = np.zeros(count, dtype=np.intp)
+    restarts = np.zeros(count, dtype=np.intp)
+    best_q, best_e, best_cost = q.copy(), e.copy(), cost.copy()
+    success = np.zeros(count, dtype=bool)
+    active = np.arange(count)
+    while active.size:
+        ok = plan.converged(e[:, active])
+        if ok.any():
+            done = active[ok]
+            success[done] = True
+            best_q[done], best_e[:, done], best_cost[done] = q[done], e[:, done], cost[done]
+            active = active[~ok]
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        # Runs that stalled or used their budget restart (or end, without restarts left).
+        ended = (quiet[active] >= _STALL_STEPS) | (run_steps[active] >= max_iterations) \
+            | (damping[active] > _MAX_DAMPING * scale[active])
+        if ended.any():
+            stop = active[ended]
+            better = cost[stop] < best_cost[stop]
+            keep = stop[better]
+            best_q[keep], best_e[:, keep], best_cost[keep] = q[keep], e[:, keep], cost[keep]
+            again = stop[restarts[stop] < max_restarts]
+            active = np.concatenate([active[~ended], again])
+            if again.size:
+                restarts[again] += 1
+                q[again] = plan.random(rng, again.size)
+                end_a, Jt_a = _evaluate_rows(plan, q[again])
+                Jt[again] = Jt_a
+                e[:, again] = _error_rows(plan, targets[:, again], end_a)
+                cost[again] = plan.cost(e[:, again])
+                scale[again] = np.maximum(
+                    (Jt_a * Jt_a * plan.weights).sum(axis=2).max(axis=1), 1e-12)
+                damping[again], nu[again] = _TAU * scale[again], 2.0
+                window[again], quiet[again], run_steps[again] = cost[again], 0, 0
+            if not active.size:
+                break
+        h, g, _ = damped_step(Jt[active], e[:, active].T, plan.weights, damping[active])
+        run_steps[active] += 1
+        iterations[active] += 1
+        q_new = plan.wrap(q[active] + h)
+        end_new, Jt_new = _evaluate_rows(plan, q_new)
+        e_new = _error_rows(plan, targets[:, active], end_new)
+        cost_new = plan.cost(e_new)
+        predicted = np.einsum('ij,ij->i', h, damping[active][:, None] * h + g)
+        accepted = cost_new < cost[active]
+        with np.errstate(divide='ignore', invalid='ignore'):
+            gain = np.where(predicted > 0.0, (cost[active] - cost_new) / predicted, 0.0)
+        damping[active], nu[active] = damping_update(damping[active], nu[active], gain,
+                                                     accepted)
+        damping[active] = np.maximum(damping[active], scale[active] * 1e-16)
+        take = active[accepted]
+        q[take], Jt[take] = q_new[accepted], Jt_new[accepted]
+        e[:, take], cost[take] = e_new[:, accepted], cost_new[accepted]
+        gained = cost[active] < _STALL_GAIN * window[active]
+        window[active[gained]] = cost[active[gained]]
+        quiet[active[gained]] = 0
+        quiet[active[~gained]] += 1
+    rest = np.flatnonzero(~success & (cost < best_cost))
+    best_q[rest], best_e[:, rest], best_cost[rest] = q[rest], e[:, rest], cost[rest]
+    best_q = plan.nearest_turn(best_q, given)
+    position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
+    orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
+    return best_q, success, position_error, orientation_error, iterations, restarts
+
+
+def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, weights=None,
+                       tolerance=1e-10, max_iterations=100, max_restarts=20, seed=0,
+                       timeout=None, all_solutions=False):
+    """
+    Find joint values that put the end effector at T_target (base frame), inside the limits.
+
+    Parameters
+    ----------
+    chain : DHChain
+        The chain; its limits bound every solution.
+    T_target : array-like, shape (4, 4) or (N, 4, 4)
+        Target poses ``T_base_ee`` (metres), rigid (the core's ``check_transform``).
+    q_seed : array-like, shape (n_joints,) or (N, n_joints), optional
+        Start of the first run [rad, m], moved into the limits as every iterate is. None:
+        zeros clipped into the limits (the middle of a range that excludes 0).
+    position_only : bool
+        Solve the position rows only (sets the orientation weights to 0).
+    weights : array-like, shape (6,), optional
+        Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame); axes of
+        weight 0 are neither solved nor checked. Default all 1.
+    tolerance : float
+        Success threshold, > 0, for the position error [m] and the orientation error [rad]
+        of the weighted axes.
+    max_iterations : int
+        Steps per run (the seed's run and each restart's).
+    max_restarts : int
+        Runs from random configurations inside the limits after the first.
+    seed : int or numpy.random.Generator
+        Source of the random restarts (the same seed gives the same result).
+    timeout : float, optional
+        Wall-clock seconds; when exceeded no further step or restart is taken and the best
+        configuration so far is returned.
+    all_solutions : bool
+        Single target only: run all ``max_restarts`` restarts and collect the distinct
+        solutions (those apart by more than ``SOLUTION_TOLERANCE`` in some joint, revolute
+        angles compared after wrapping by whole turns).
+
+    Returns
+    -------
+    result : IKResult
+        ``q``, ``success``, ``position_error``, ``orientation_error``, ``iterations``,
+        ``restarts`` and ``solutions``; scalars for one target, (N,) arrays for a batch.
+        An unreachable target is no error: ``success`` is False and ``q`` the closest
+        configuration found. Revolute angles of a solution are shifted by whole turns
+        towards the seed where the limits allow.
+
+    Raises
+    ------
+    InputError
+        Naming the field: ``chain``, ``T_target`` (shape, non-finite, not rigid),
+        ``q_seed`` (length, non-finite, batch length), ``weights``, ``tolerance``,
+        ``max_iterations``, ``max_restarts``, ``timeout``, ``seed``, ``all_solutions``
+        (given with a batch).
+
+    """
+    if not isinstance(chain, DHChain):
+        raise InputError('chain', f': expected a DHChain, got {type(chain).__name__}')
+    tol, w = _check_options(tolerance, weights, position_only, max_iterations, max_restarts,
+                            timeout, seed)
+    start = time.perf_counter()
+    deadline = None if timeout is None else start + float(timeout)
+    targets, single = _targets(T_target)
+    if all_solutions and not single:
+        raise InputError('all_solutions', ': is for a single target (T_target of shape '
+                         '(4, 4)); solve a batch without it')
+    plan = _Plan(chain, w, tol)
+    seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    if single:
+        return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], rng,
+                          (max_iterations, max_restarts, deadline, bool(all_solutions)))
+    count = targets.shape[0]
+    n = plan.n
+    q = np.empty((count, n))
+    success = np.zeros(count, dtype=bool)
+    position_error, orientation_error = np.empty(count), np.empty(count)
+    iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
+    block_size = 4096
+    for begin in range(0, count, block_size):
+        block = slice(begin, min(begin + block_size, count))
+        out = _solve_block(plan, np.ascontiguousarray(targets[block].T), seeds[block],
+                           given[block], rng, (max_iterations, max_restarts, deadline))
+        (q[block], success[block], position_error[block], orientation_error[block],
+         iterations[block], restarts[block]) = out
+    return IKResult(q, success, position_error, orientation_error, iterations, restarts, None)
