@@ -45,6 +45,7 @@ import math
 import numbers
 import time
 import typing
+import weakref
 
 import numpy as np
 
@@ -60,10 +61,12 @@ __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
-_TAU = 1e-3              # initial damping, relative to the largest diagonal of J^T W J
-_STALL_STEPS = 10        # steps without a 1% decrease of the cost end a run
-_STALL_GAIN = 0.99
+_TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
+_STALL_STEPS = 5        # steps without a 1% decrease of the cost end a run
+_STALL_GAIN = 0.9
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
+_MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
+_DELTA = 1
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
@@ -112,52 +115,100 @@ def twist_error(target, current, log_map):
     ``log_map_rows`` of the rotation-vector module. Position in metres, rotation in radians,
     both in the base frame (the frame of the Jacobian's rows).
     """
-    t0, t1, t2 = target[0:3], target[4:7], target[8:11]
-    c0, c1, c2 = current[0:3], current[4:7], current[8:11]
-    m = [a[0] * b[0] + a[1] * b[1] + a[2] * b[2] for a in (t0, t1, t2) for b in (c0, c1, c2)]
-    wx, wy, wz = log_map(m)
-    return (target[3] - current[3], target[7] - current[7], target[11] - current[11],
-            wx, wy, wz)
+    a0, a1, a2, ap, a3, a4, a5, aq, a6, a7, a8, ar_ = target
+    b0, b1, b2, bp, b3, b4, b5, bq, b6, b7, b8, br = current
+    wx, wy, wz = log_map((a0 * b0 + a1 * b1 + a2 * b2, a0 * b3 + a1 * b4 + a2 * b5,
+                          a0 * b6 + a1 * b7 + a2 * b8, a3 * b0 + a4 * b1 + a5 * b2,
+                          a3 * b3 + a4 * b4 + a5 * b5, a3 * b6 + a4 * b7 + a5 * b8,
+                          a6 * b0 + a7 * b1 + a8 * b2, a6 * b3 + a7 * b4 + a8 * b5,
+                          a6 * b6 + a7 * b7 + a8 * b8))
+    return (ap - bp, aq - bq, ar_ - br, wx, wy, wz)
 
 
-def damped_step(Jt, e, weights, damping):
+def damped_system(Jt, e, weights, damping, identity):
     """
-    Solve ``(J^T W J + damping I) h = J^T W e``; return h and ``g = J^T W e``.
+    Return ``A = J^T W J + damping I`` and ``g = J^T W e`` of the damped normal equations.
 
-    ``Jt`` is J transposed, shape (..., n, 6); ``e`` (..., 6); ``weights`` (6,);
-    ``damping`` a float or (...,). Also returns the diagonal of ``J^T W J``.
+    ``Jt`` is J transposed, shape (n, 6) or (M, n, 6); ``e`` (6,) or (M, 6); ``weights``
+    (6,); ``damping`` a float or (M,); ``identity`` the (n, n) identity.
     """
     JtW = Jt * weights
-    A = JtW @ np.swapaxes(Jt, -1, -2)
-    g = (JtW @ e[..., None])[..., 0]
-    diagonal = np.diagonal(A, axis1=-2, axis2=-1).copy()
-    n = A.shape[-1]
-    A.reshape(A.shape[:-2] + (n * n,))[..., ::n + 1] += np.asarray(damping)[..., None]
-    return np.linalg.solve(A, g[..., None])[..., 0], g, diagonal
+    A = JtW @ Jt.swapaxes(-1, -2)
+    A += np.multiply.outer(damping, identity)
+    return A, (JtW @ e[..., None])[..., 0]
 
 
-def damping_update(damping, nu, gain, accepted):
+def freeze(A, g, blocked, identity):
+    """Return A and g with the joints where ``blocked`` (0/1 floats, (n,) or (M, n)) held still."""
+    keep = 1.0 - blocked
+    return (A * (keep[..., :, None] * keep[..., None, :]) + blocked[..., None] * identity,
+            g * keep)
+
+
+def solve(A, g):
+    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite."""
+    return np.linalg.solve(A, g[..., None])[..., 0]
+
+
+def blocked_joints(q, h, lower, upper):
+    """Return 1.0 for joints on a limit that the step h would push out of it, else 0.0."""
+    return (((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))).astype(np.float64)
+
+
+def damping_update(mu, nu, gain, accepted):
     """
-    Return the next (damping, nu) of Nielsen's rule from the gain ratio of the last step.
+    Return the next (mu, nu) of Nielsen's rule from the gain ratio of the last step.
 
-    Accepted: ``damping * max(1/3, 1 - (2 gain - 1)^3)``, nu = 2; rejected: ``damping * nu``,
-    nu doubled. Floats or arrays.
+    Accepted (``accepted`` 1.0): ``mu * max(1/3, 1 - (2 gain - 1)^3)`` and nu = 2; rejected
+    (0.0): ``mu * nu`` and nu doubled. Floats or arrays alike (no branches).
     """
-    factor = np.maximum(1.0 / 3.0, 1.0 - (2.0 * gain - 1.0) ** 3)
-    return (np.where(accepted, damping * factor, damping * nu),
-            np.where(accepted, 2.0, 2.0 * nu))
+    factor = _larger(1.0 - (2.0 * gain - 1.0) ** 3, 1.0 / 3.0)
+    return (mu * (accepted * factor + (1.0 - accepted) * nu),
+            2.0 * (accepted + (1.0 - accepted) * nu))
 
 
-class _Plan:
-    """The per-call constants: limits, wrap windows, weights and the success masks."""
+def _larger(a, b):
+    """Return max(a, b) of floats or arrays: ``(a + b + |a - b|) / 2``."""
+    return 0.5 * (a + b + abs(a - b))
 
-    def __init__(self, chain, weights, tolerance):
+
+def damping_start(Jt, weights, cost):
+    """
+    Return (scale, mu) of a new run: the largest diagonal of ``J^T W J`` and the factor mu.
+
+    The damping of a step is ``mu |e|_W^_DELTA`` (at least ``_MIN_DAMPING scale``), so it
+    vanishes with the error and the last steps converge quadratically (Fan and Yuan); mu
+    starts at ``_TAU scale / |e|_W^_DELTA`` and follows Nielsen's rule.
+    """
+    scale = _larger((Jt * Jt * weights).sum(axis=-1).max(axis=-1), 1e-12)
+    return scale, _TAU * scale / (cost + 1e-300) ** (0.5 * _DELTA)
+
+
+def damping_of(mu, cost, scale):
+    """Return the damping ``max(mu |e|_W^_DELTA, _MIN_DAMPING scale)`` of a step."""
+    return _larger(mu * cost ** (0.5 * _DELTA), _MIN_DAMPING * scale)
+
+
+def gain_ratio(cost, cost_new, h, damping, g):
+    """
+    Return the actual over the predicted decrease of the cost, for Nielsen's rule.
+
+    The linear model predicts ``h^T (damping h + g)`` for the cost ``e^T W e``
+    (Madsen et al., eq. 3.14, for twice their F); floats or (M,) rows.
+    """
+    predicted = (h * (np.asarray(damping)[..., None] * h + g)).sum(axis=-1)
+    return (cost - cost_new) / (predicted + 1e-300)
+
+
+class _Limits:
+    """Constants of a chain's limits: wrap windows and the random range (cached per chain)."""
+
+    def __init__(self, chain):
         lower, upper = chain.lower_limits, chain.upper_limits
         revolute = ~chain._const.prismatic
         centre = np.where(np.isfinite(lower) & np.isfinite(upper), 0.5 * (lower + upper),
                           np.where(np.isfinite(lower), lower + math.pi,
                                    np.where(np.isfinite(upper), upper - math.pi, 0.0)))
-        self.chain = chain
         self.n = chain.n_joints
         self.lower, self.upper = lower, upper
         self.window_start = np.where(revolute, centre - math.pi, 0.0)
@@ -167,10 +218,28 @@ class _Plan:
         middle = np.where(revolute, centre, 0.0)
         self.random_low = np.where(np.isfinite(lower), lower, middle - half)
         self.random_high = np.where(np.isfinite(upper), upper, middle + half)
+        self.identity = np.eye(self.n)
+        zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
+        self.default_seed = np.where(zero == 0.0, zero,
+                                     np.where(np.isfinite(lower + upper), 0.5 * (lower + upper),
+                                              zero))
+
+
+_LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
+
+
+class _Plan:
+    """The per-call constants: the chain, its limits, the weights and the tolerance."""
+
+    def __init__(self, chain, weights, tolerance):
+        limits = _LIMITS.get(chain)
+        if limits is None:
+            limits = _LIMITS.setdefault(chain, _Limits(chain))
+        self.chain = chain
+        self.__dict__.update(limits.__dict__)
         self.weights = weights
         self.weight_list = weights.tolist()
-        self.check_position = [i for i in range(3) if weights[i] > 0.0]
-        self.check_rotation = [i for i in range(3, 6) if weights[i] > 0.0]
+        self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
         self.tolerance = tolerance
         self.tolerance_squared = tolerance * tolerance
 
@@ -192,21 +261,14 @@ class _Plan:
 
     def converged(self, e):
         """Tell whether the checked position and rotation parts are within the tolerance."""
-        tol2 = self.tolerance_squared
-        p = sum(e[i] * e[i] for i in self.check_position)
-        r = sum(e[i] * e[i] for i in self.check_rotation)
-        return (p <= tol2) & (r <= tol2)
+        m, tol2 = self.check_mask, self.tolerance_squared
+        return ((m[0] * e[0] * e[0] + m[1] * e[1] * e[1] + m[2] * e[2] * e[2] <= tol2)
+                & (m[3] * e[3] * e[3] + m[4] * e[4] * e[4] + m[5] * e[5] * e[5] <= tol2))
 
     def nearest_turn(self, q, reference):
-        """Shift revolute angles by whole turns towards reference while inside the limits."""
-        k = np.round((reference - q) * self.per_turn)
-        for step in (k, k - np.sign(k)):
-            moved = q + self.turn * step
-            inside = (moved >= self.lower) & (moved <= self.upper)
-            q = np.where(inside, moved, q)
-            if inside.all():
-                break
-        return q
+        """Shift revolute angles by whole turns towards reference where the limits allow."""
+        moved = q + self.turn * np.round((reference - q) * self.per_turn)
+        return np.where((moved >= self.lower) & (moved <= self.upper), moved, q)
 
 
 # -- input --------------------------------------------------------------------------------------
@@ -271,9 +333,7 @@ def _targets(T_target):
 def _seeds(plan, q_seed, count, single):
     """Return the (count, n) seeds moved into the limits, and the seeds as given."""
     if q_seed is None:
-        given = np.minimum(np.maximum(np.zeros(plan.n), plan.lower), plan.upper)
-        middle = 0.5 * (plan.lower + plan.upper)
-        given = np.where(given == 0.0, given, np.where(np.isfinite(middle), middle, given))
+        given = plan.default_seed
     else:
         try:
             given = plan.chain._joint_values(q_seed)[0]
@@ -282,6 +342,8 @@ def _seeds(plan, q_seed, count, single):
         if given.ndim == 2 and (single or given.shape[0] != count):
             raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
                              f'(one seed for every target), got {given.shape}')
+    if single:
+        return plan.wrap(given)[None], given[None]
     given = np.broadcast_to(given, (count, plan.n))
     return plan.wrap(given), given
 
@@ -299,40 +361,39 @@ def _run_one(plan, target, q, budget, deadline):
     end, Jt = _evaluate_one(plan, q)
     e = twist_error(target, end, log_map_floats)
     cost = plan.cost(e)
-    weights = plan.weights
-    damping, nu = None, 2.0
-    best_of_window, quiet = cost, 0
-    steps = 0
+    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    scale, mu = damping_start(Jt, weights, cost)
+    nu, window, quiet, steps = 2.0, cost, 0, 0
+    converged = plan.converged
     while steps < budget:
-        if plan.converged(e):
+        if converged(e):
             return q, e, cost, steps, True
         if deadline is not None and time.perf_counter() > deadline:
             break
-        e_array = np.array(e)
-        if damping is None:
-            g_scale = (Jt * Jt * weights).sum(axis=1).max()
-            damping = _TAU * max(g_scale, 1e-12)
-            floor = g_scale * 1e-16
-        h, g, _ = damped_step(Jt, e_array, weights, damping)
+        damping = damping_of(mu, cost, scale)
+        A, g = damped_system(Jt, np.array(e), weights, damping, identity)
+        h = solve(A, g)
+        blocked = blocked_joints(q, h, lower, upper)
+        if blocked.any():
+            A, g = freeze(A, g, blocked, identity)
+            h = solve(A, g)
         steps += 1
         q_new = plan.wrap(q + h)
         end_new, Jt_new = _evaluate_one(plan, q_new)
         e_new = twist_error(target, end_new, log_map_floats)
         cost_new = plan.cost(e_new)
-        predicted = float(h @ (damping * h + g))
         accepted = cost_new < cost
-        gain = (cost - cost_new) / predicted if predicted > 0.0 else 0.0
-        damping, nu = damping_update(damping, nu, gain, accepted)
-        damping, nu = max(float(damping), floor), float(nu)
+        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, h, damping, g),
+                                1.0 if accepted else 0.0)
         if accepted:
             q, Jt, e, cost = q_new, Jt_new, e_new, cost_new
-        if cost < _STALL_GAIN * best_of_window:
-            best_of_window, quiet = cost, 0
+        if cost < _STALL_GAIN * window:
+            window, quiet = cost, 0
         else:
             quiet += 1
-            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * g_scale:
+            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * scale:
                 break
-    return q, e, cost, steps, bool(plan.converged(e))
+    return q, e, cost, steps, bool(converged(e))
 
 
 def _errors(e):
@@ -345,12 +406,16 @@ def _distinct(found, q, tolerance):
     return all(np.abs(q - other).max() > tolerance for other in found)
 
 
-def _solve_one(plan, target, seed_q, given_seed, rng, options):
+def _generator(seed):
+    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+
+
+def _solve_one(plan, target, seed_q, given_seed, seed, options):
     max_iterations, max_restarts, deadline, all_solutions = options
     best = None
     iterations, restarts = 0, 0
     found = []
-    q0 = seed_q
+    q0, rng = seed_q, None
     while True:
         q, e, cost, steps, ok = _run_one(plan, target, q0, max_iterations, deadline)
         iterations += steps
@@ -365,6 +430,8 @@ def _solve_one(plan, target, seed_q, given_seed, rng, options):
         if (ok and not all_solutions) or restarts >= max_restarts or timed_out:
             break
         restarts += 1
+        if rng is None:
+            rng = _generator(seed)  # made on the first restart only (it costs ~10 us)
         q0 = plan.random(rng)
     q, e, cost, ok = best
     position_error, orientation_error = _errors(e)
@@ -400,78 +467,89 @@ def _error_rows(plan, targets, end):
     return out
 
 
+class _Runs:
+    """The state of the unfinished runs of a batch, compacted as runs finish."""
+
+    def __init__(self, plan, index, targets, q):
+        self.index, self.targets, self.q = index, targets, q
+        end, self.Jt = _evaluate_rows(plan, q)
+        self.e = _error_rows(plan, targets, end)
+        self.cost = plan.cost(self.e)
+        self.scale, self.mu = damping_start(self.Jt, plan.weights, self.cost)
+        self.nu = np.full(index.size, 2.0)
+        self.window = self.cost.copy()
+        self.quiet = np.zeros(index.size, dtype=np.intp)
+        self.steps = np.zeros(index.size, dtype=np.intp)
+
+    def keep(self, mask):
+        """Drop the runs where mask is False."""
+        for name, value in vars(self).items():
+            setattr(self, name, value[..., mask] if name in ('targets', 'e') else value[mask])
+
+    def join(self, other):
+        """Append the runs of another _Runs."""
+        for name, value in vars(self).items():
+            axis = -1 if name in ('targets', 'e') else 0
+            setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
+
+
 def _solve_block(plan, targets, seeds, given, rng, options):
     """Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets."""
     max_iterations, max_restarts, deadline = options[:3]
     count = targets.shape[1]
-    q = seeds.copy()
-    end, Jt = _evaluate_rows(plan, q)
-    e = _error_rows(plan, targets, end)
-    cost = plan.cost(e)
-    scale = np.maximum((Jt * Jt * plan.weights).sum(axis=2).max(axis=1), 1e-12)
-    damping, nu = _TAU * scale, np.full(count, 2.0)
-    window, quiet = cost.copy(), np.zeros(count, dtype=np.intp)
-    run_steps = np.zeros(count, dtype=np.intp)
+    runs = _Runs(plan, np.arange(count), targets, seeds.copy())
     iterations = np.zeros(count, dtype=np.intp)
     restarts = np.zeros(count, dtype=np.intp)
-    best_q, best_e, best_cost = q.copy(), e.copy(), cost.copy()
+    best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
-    active = np.arange(count)
-    while active.size:
-        ok = plan.converged(e[:, active])
-        if ok.any():
-            done = active[ok]
-            success[done] = True
-            best_q[done], best_e[:, done], best_cost[done] = q[done], e[:, done], cost[done]
-            active = active[~ok]
-        if deadline is not None and time.perf_counter() > deadline:
-            break
-        # Runs that stalled or used their budget restart (or end, without restarts left).
-        ended = (quiet[active] >= _STALL_STEPS) | (run_steps[active] >= max_iterations) \
-            | (damping[active] > _MAX_DAMPING * scale[active])
+    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    while runs.index.size:
+        ok = plan.converged(runs.e)
+        ended = ok | (runs.quiet >= _STALL_STEPS) | (runs.steps >= max_iterations)
+        timed_out = deadline is not None and time.perf_counter() > deadline
+        if timed_out:
+            ended[:] = True
         if ended.any():
-            stop = active[ended]
-            better = cost[stop] < best_cost[stop]
-            keep = stop[better]
-            best_q[keep], best_e[:, keep], best_cost[keep] = q[keep], e[:, keep], cost[keep]
-            again = stop[restarts[stop] < max_restarts]
-            active = np.concatenate([active[~ended], again])
-            if again.size:
-                restarts[again] += 1
-                q[again] = plan.random(rng, again.size)
-                end_a, Jt_a = _evaluate_rows(plan, q[again])
-                Jt[again] = Jt_a
-                e[:, again] = _error_rows(plan, targets[:, again], end_a)
-                cost[again] = plan.cost(e[:, again])
-                scale[again] = np.maximum(
-                    (Jt_a * Jt_a * plan.weights).sum(axis=2).max(axis=1), 1e-12)
-                damping[again], nu[again] = _TAU * scale[again], 2.0
-                window[again], quiet[again], run_steps[again] = cost[again], 0, 0
-            if not active.size:
+            # Finished runs report their point when it beats the target's best so far.
+            done = runs.index[ended]
+            better = ok[ended] | (~success[done] & (runs.cost[ended] < best_cost[done]))
+            take = done[better]
+            best_q[take] = runs.q[ended][better]
+            best_e[:, take] = runs.e[:, ended][:, better]
+            best_cost[take] = runs.cost[ended][better]
+            success[done[ok[ended]]] = True
+            again = ended & ~ok & (restarts[runs.index] < max_restarts) & (not timed_out)
+            fresh = runs.index[again]
+            fresh_targets = runs.targets[:, again]
+            runs.keep(~ended)
+            if fresh.size:
+                restarts[fresh] += 1
+                runs.join(_Runs(plan, fresh, fresh_targets, plan.random(rng, fresh.size)))
+            if not runs.index.size:
                 break
-        h, g, _ = damped_step(Jt[active], e[:, active].T, plan.weights, damping[active])
-        run_steps[active] += 1
-        iterations[active] += 1
-        q_new = plan.wrap(q[active] + h)
+        damping = damping_of(runs.mu, runs.cost, runs.scale)
+        A, g = damped_system(runs.Jt, runs.e.T, weights, damping, identity)
+        h = solve(A, g)
+        blocked = blocked_joints(runs.q, h, lower, upper)
+        if blocked.any():
+            A, g = freeze(A, g, blocked, identity)
+            h = solve(A, g)
+        runs.steps += 1
+        iterations[runs.index] += 1
+        q_new = plan.wrap(runs.q + h)
         end_new, Jt_new = _evaluate_rows(plan, q_new)
-        e_new = _error_rows(plan, targets[:, active], end_new)
+        e_new = _error_rows(plan, runs.targets, end_new)
         cost_new = plan.cost(e_new)
-        predicted = np.einsum('ij,ij->i', h, damping[active][:, None] * h + g)
-        accepted = cost_new < cost[active]
-        with np.errstate(divide='ignore', invalid='ignore'):
-            gain = np.where(predicted > 0.0, (cost[active] - cost_new) / predicted, 0.0)
-        damping[active], nu[active] = damping_update(damping[active], nu[active], gain,
-                                                     accepted)
-        damping[active] = np.maximum(damping[active], scale[active] * 1e-16)
-        take = active[accepted]
-        q[take], Jt[take] = q_new[accepted], Jt_new[accepted]
-        e[:, take], cost[take] = e_new[:, accepted], cost_new[accepted]
-        gained = cost[active] < _STALL_GAIN * window[active]
-        window[active[gained]] = cost[active[gained]]
-        quiet[active[gained]] = 0
-        quiet[active[~gained]] += 1
-    rest = np.flatnonzero(~success & (cost < best_cost))
-    best_q[rest], best_e[:, rest], best_cost[rest] = q[rest], e[:, rest], cost[rest]
+        accepted = cost_new < runs.cost
+        runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
+                                          gain_ratio(runs.cost, cost_new, h, damping, g),
+                                          accepted.astype(np.float64))
+        runs.q[accepted], runs.Jt[accepted] = q_new[accepted], Jt_new[accepted]
+        runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
+        gained = runs.cost < _STALL_GAIN * runs.window
+        runs.window[gained] = runs.cost[gained]
+        runs.quiet = np.where(gained, 0, runs.quiet + 1)
+        runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
@@ -545,10 +623,10 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
                          '(4, 4)); solve a batch without it')
     plan = _Plan(chain, w, tol)
     seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
-    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     if single:
-        return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], rng,
+        return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
                           (max_iterations, max_restarts, deadline, bool(all_solutions)))
+    rng = _generator(seed)
     count = targets.shape[0]
     n = plan.n
     q = np.empty((count, n))
