@@ -206,9 +206,10 @@ class _Limits:
     def __init__(self, chain):
         lower, upper = chain.lower_limits, chain.upper_limits
         revolute = ~chain._const.prismatic
-        centre = np.where(np.isfinite(lower) & np.isfinite(upper), 0.5 * (lower + upper),
-                          np.where(np.isfinite(lower), lower + math.pi,
-                                   np.where(np.isfinite(upper), upper - math.pi, 0.0)))
+        low, high = np.isfinite(lower), np.isfinite(upper)
+        middle = 0.5 * (np.where(low, lower, 0.0) + np.where(high, upper, 0.0))
+        centre = np.where(low & high, middle, np.where(low, lower + math.pi,
+                                                       np.where(high, upper - math.pi, 0.0)))
         self.n = chain.n_joints
         self.lower, self.upper = lower, upper
         self.window_start = np.where(revolute, centre - math.pi, 0.0)
@@ -220,9 +221,7 @@ class _Limits:
         self.random_high = np.where(np.isfinite(upper), upper, middle + half)
         self.identity = np.eye(self.n)
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
-        self.default_seed = np.where(zero == 0.0, zero,
-                                     np.where(np.isfinite(lower + upper), 0.5 * (lower + upper),
-                                              zero))
+        self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
 
 
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)

@@ -1,0 +1,389 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Tests of pose_tools.core.kinematics.inverse: IK reaches FK's poses, inside the limits.
+
+The reference is forward kinematics itself (FK of random in-limit configurations gives
+reachable targets) and, for the position and orientation errors, numpy and scipy formulas
+written here (distance of translations, angle of the relative rotation).
+"""
+
+import math
+import time
+
+from hypothesis import given, settings, strategies as st
+from kinematics_samples import L1, L2, L3, PI, random_rigid
+import numpy as np
+from pose_tools import core
+from pose_tools.core.kinematics import DHChain, IKResult, inverse_kinematics
+import pytest
+from scipy.spatial.transform import Rotation
+
+TOL = 1e-10
+
+
+def pose_errors(T_a, T_b):
+    """Return (|t_a - t_b|, angle of R_a R_b^T) by numpy and scipy."""
+    position = float(np.linalg.norm(T_a[:3, 3] - T_b[:3, 3]))
+    angle = float(Rotation.from_matrix(T_a[:3, :3] @ T_b[:3, :3].T).magnitude())
+    return position, angle
+
+
+def random_inside(rng, chain, count=None):
+    """Draw configurations uniformly inside the limits (+-pi, +-1 m where unlimited)."""
+    prismatic = np.array([t == 'prismatic' for t in np.array(chain.joint_types)[
+        chain.joint_link_indices]])
+    span = np.where(prismatic, 1.0, PI)
+    low = np.where(np.isfinite(chain.lower_limits), chain.lower_limits, -span)
+    high = np.where(np.isfinite(chain.upper_limits), chain.upper_limits, span)
+    return rng.uniform(low, high, None if count is None else (count, chain.n_joints))
+
+
+def assert_solution(chain, result, T, tolerance=TOL, position_only=False):
+    assert result.success
+    assert np.all(result.q >= chain.lower_limits) and np.all(result.q <= chain.upper_limits)
+    position, angle = pose_errors(chain.forward_kinematics(result.q), T)
+    assert position <= tolerance
+    assert result.position_error == pytest.approx(position, abs=1e-13)
+    if not position_only:
+        assert angle <= tolerance * 1.0001 + 1e-15
+        assert result.orientation_error == pytest.approx(angle, abs=1e-12)
+
+
+# -- presets -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize('name', ['ur5e', 'panda'])
+def test_presets_reach_random_reachable_targets(name):
+    chain = core.chain_from_preset(name)
+    rng = np.random.default_rng(13)
+    for q_true in random_inside(rng, chain, 60):
+        T = chain.forward_kinematics(q_true)
+        result = inverse_kinematics(chain, T, random_inside(rng, chain))
+        assert isinstance(result, IKResult)
+        assert_solution(chain, result, T)
+        assert result.iterations >= 1 and result.restarts >= 0 and result.solutions is None
+
+
+def test_default_seed_is_zero_or_the_middle_of_the_range():
+    chain = core.chain_from_preset('panda')   # q4 = 0 is outside [-3.0718, -0.0698]
+    T = chain.forward_kinematics([0.1, 0.2, 0.3, -1.5, 0.5, 1.0, 0.7])
+    result = inverse_kinematics(chain, T)
+    assert_solution(chain, result, T)
+    seeded = inverse_kinematics(chain, T, [0, 0, 0, -(3.0718 + 0.0698) / 2, 0, 0, 0])
+    np.testing.assert_array_equal(result.q, seeded.q)
+    assert result.iterations == seeded.iterations
+
+
+def test_three_link_position_only_reaches_positions():
+    chain = core.chain_from_preset('three_link')
+    rng = np.random.default_rng(3)
+    for q_true in rng.uniform(-PI, PI, (40, 3)):
+        T = chain.forward_kinematics(q_true)
+        T_wrong = T.copy()
+        T_wrong[:3, :3] = Rotation.random(random_state=rng).as_matrix()  # ignored
+        seed = rng.uniform(-PI, PI, 3)
+        result = inverse_kinematics(chain, T_wrong, seed, position_only=True)
+        assert_solution(chain, result, T_wrong, position_only=True)
+        # closed form of the preset (its YAML): the position of the solution
+        q1, q2, q3 = result.q
+        r = L2 * math.cos(q2) + L3 * math.cos(q2 + q3)
+        np.testing.assert_allclose([r * math.cos(q1), r * math.sin(q1),
+                                    L1 + L2 * math.sin(q2) + L3 * math.sin(q2 + q3)],
+                                   T[:3, 3], atol=1e-10)
+        assert np.all(np.abs(result.q - seed) <= PI)   # unlimited: the turn nearest the seed
+
+
+def test_weights_select_the_checked_axes():
+    """three_link, position and the rotation about the base z (yaw = q1) only."""
+    chain = core.chain_from_preset('three_link')
+    rng = np.random.default_rng(4)
+    for q_true in rng.uniform(-PI, PI, (20, 3)):
+        T = chain.forward_kinematics(q_true)
+        result = inverse_kinematics(chain, T, rng.uniform(-PI, PI, 3),
+                                    weights=[1, 1, 1, 0, 0, 0])
+        assert_solution(chain, result, T, position_only=True)
+        heavy = inverse_kinematics(chain, T, rng.uniform(-PI, PI, 3),
+                                   weights=[10, 10, 10, 0, 0, 0])
+        assert_solution(chain, heavy, T, position_only=True)
+
+
+def test_solutions_of_limited_joints_stay_inside_and_unlimited_ones_wrap():
+    chain = core.chain_from_preset('ur5e')
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        q_true = rng.uniform(-PI, PI, 6)
+        T = chain.forward_kinematics(q_true)
+        # one turn away where the +-2 pi limits allow it; the elbow (+-pi) has no other turn
+        seed = q_true - np.sign(q_true) * 2 * PI + rng.normal(0, 0.05, 6)
+        seed[2] = q_true[2] + rng.normal(0, 0.05)
+        result = inverse_kinematics(chain, T, seed)
+        assert_solution(chain, result, T)
+        # near the seed: the solution is the true one shifted by the seed's turns
+        np.testing.assert_allclose(result.q, q_true + np.round((seed - q_true) / (2 * PI))
+                                   * 2 * PI, atol=1e-8)
+
+
+def test_narrow_limits_are_respected():
+    chain = core.chain_from_preset('ur5e', lower_limits=[-1.0] * 6, upper_limits=[1.0] * 6)
+    rng = np.random.default_rng(9)
+    for q_true in rng.uniform(-1.0, 1.0, (20, 6)):
+        T = chain.forward_kinematics(q_true)
+        result = inverse_kinematics(chain, T, rng.uniform(-1.0, 1.0, 6))
+        assert_solution(chain, result, T)
+
+
+# -- random chains -----------------------------------------------------------------------------
+
+@st.composite
+def random_chains(draw):
+    """Draw a 6-joint DHChain: random table, revolute and prismatic joints, base and tool."""
+    seed = draw(st.integers(0, 2 ** 32 - 1))
+    rng = np.random.default_rng(seed)
+    n = 6
+    types = ['prismatic' if rng.random() < 0.3 else 'revolute' for _ in range(n)]
+    if draw(st.booleans()):
+        types.append('fixed')
+    m = len(types)
+    chain = DHChain(a=rng.uniform(-0.5, 0.5, m), alpha=rng.uniform(-PI, PI, m),
+                    d=rng.uniform(-0.5, 0.5, m), theta=rng.uniform(-PI, PI, m),
+                    joint_types=types,
+                    convention=draw(st.sampled_from(['standard', 'modified'])),
+                    base_transform=random_rigid(rng), tool_transform=random_rigid(rng, 0.2),
+                    lower_limits=[-0.5 if t == 'prismatic' else -PI for t in types[:n]],
+                    upper_limits=[0.5 if t == 'prismatic' else PI for t in types[:n]])
+    return chain, rng
+
+
+@settings(max_examples=40, deadline=None)
+@given(sample=random_chains())
+def test_random_chains_reach_fk_targets(sample):
+    chain, rng = sample
+    q_true = random_inside(rng, chain)
+    T = chain.forward_kinematics(q_true)
+    result = inverse_kinematics(chain, T, random_inside(rng, chain), max_restarts=40)
+    assert_solution(chain, result, T)
+
+
+def test_prismatic_only_chain_is_solved_exactly():
+    """Three orthogonal sliders: the error is linear in q, a few damped steps solve it."""
+    chain = DHChain(a=[0, 0, 0], alpha=[-PI / 2, -PI / 2, 0], d=[0, 0, 0],
+                    theta=[0, -PI / 2, 0], joint_types=['prismatic'] * 3,
+                    lower_limits=[-1, -1, -1], upper_limits=[1, 1, 1])
+    T = chain.forward_kinematics([0.3, -0.2, 0.7])
+    result = inverse_kinematics(chain, T, position_only=True)
+    assert_solution(chain, result, T, position_only=True)
+    np.testing.assert_allclose(result.q, [0.3, -0.2, 0.7], atol=1e-12)
+    assert result.iterations <= 6 and result.restarts == 0
+
+
+# -- unreachable targets -----------------------------------------------------------------------
+
+def test_target_beyond_reach_gives_the_closest_pose():
+    """three_link: beyond reach, the arm points straight at the target (l2 + l3 from joint 2)."""
+    chain = core.chain_from_preset('three_link')
+    target = np.eye(4)
+    target[:3, 3] = (3.0, 4.0, L1)       # in the shoulder plane, 5 m from the shoulder
+    result = inverse_kinematics(chain, target, [0.5, 0.1, 0.1], position_only=True,
+                                max_restarts=3)
+    assert result.success is False or result.success == np.False_
+    T = chain.forward_kinematics(result.q)
+    position, _ = pose_errors(T, target)
+    assert result.position_error == pytest.approx(position, abs=1e-12)
+    assert position == pytest.approx(5.0 - (L2 + L3), abs=1e-4)
+    np.testing.assert_allclose(T[:3, 3], [0.6 * (L2 + L3), 0.8 * (L2 + L3), L1], atol=1e-3)
+    assert result.restarts == 3
+
+
+def test_unreachable_orientation_reports_its_error():
+    """three_link cannot turn its tool about its own x axis (no wrist)."""
+    chain = core.chain_from_preset('three_link')
+    T = chain.forward_kinematics([0.2, 0.3, 0.4])
+    target = T @ np.array([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1.0]])
+    result = inverse_kinematics(chain, target, max_restarts=2)
+    assert not result.success
+    position, angle = pose_errors(chain.forward_kinematics(result.q), target)
+    assert result.position_error == pytest.approx(position, abs=1e-12)
+    assert result.orientation_error == pytest.approx(angle, abs=1e-12)
+    assert angle > 0.1
+
+
+# -- batches -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize('name', ['ur5e', 'panda'])
+def test_batch_matches_singles(name):
+    chain = core.chain_from_preset(name)
+    rng = np.random.default_rng(21)
+    Q = random_inside(rng, chain, 40)
+    T = chain.forward_kinematics(Q)
+    far = np.eye(4)
+    far[:3, 3] = (5.0, 0.0, 0.0)
+    T = np.concatenate([T, far[None]])
+    seeds = random_inside(rng, chain, len(T))
+    batch = inverse_kinematics(chain, T, seeds)
+    assert batch.q.shape == (41, chain.n_joints) and batch.success.shape == (41,)
+    singles = [inverse_kinematics(chain, T[i], seeds[i]) for i in range(41)]
+    np.testing.assert_array_equal(batch.success, [s.success for s in singles])
+    assert batch.success[:40].all() and not batch.success[40]
+    assert batch.restarts[40] == 20 and singles[40].restarts == 20
+    for i in range(41):
+        position, angle = pose_errors(chain.forward_kinematics(batch.q[i]), T[i])
+        assert batch.position_error[i] == pytest.approx(position, abs=1e-12)
+        assert batch.orientation_error[i] == pytest.approx(angle, abs=1e-12)
+        assert np.all(batch.q[i] >= chain.lower_limits)
+        assert np.all(batch.q[i] <= chain.upper_limits)
+    assert batch.position_error[:40].max() <= TOL
+    assert batch.orientation_error[:40].max() <= TOL
+    # the far target's closest pose is about as far as the single solve's
+    assert batch.position_error[40] == pytest.approx(singles[40].position_error, abs=1e-2)
+
+
+def test_batch_with_one_seed_and_without_seed():
+    chain = core.chain_from_preset('ur5e')
+    Q = random_inside(np.random.default_rng(2), chain, 10)
+    T = chain.forward_kinematics(Q)
+    for seed in (None, np.zeros(6)):
+        result = inverse_kinematics(chain, T, seed)
+        assert result.success.all()
+        np.testing.assert_allclose(chain.forward_kinematics(result.q), T, atol=1e-9)
+
+
+def test_same_seed_same_result_and_generator_seeds():
+    chain = core.chain_from_preset('panda')
+    T = chain.forward_kinematics(random_inside(np.random.default_rng(5), chain, 8))
+    a = inverse_kinematics(chain, T, seed=7)
+    b = inverse_kinematics(chain, T, seed=7)
+    np.testing.assert_array_equal(a.q, b.q)
+    c = inverse_kinematics(chain, T, seed=np.random.default_rng(7))
+    np.testing.assert_array_equal(a.q, c.q)
+
+
+# -- all solutions -----------------------------------------------------------------------------
+
+def test_all_solutions_are_distinct_sorted_and_solve_the_target():
+    chain = core.chain_from_preset('ur5e', lower_limits=[-PI] * 6, upper_limits=[PI] * 6)
+    q_true = np.array([0.3, -1.0, 1.2, -0.5, 1.1, 0.4])
+    T = chain.forward_kinematics(q_true)
+    seed = q_true + 0.05
+    result = inverse_kinematics(chain, T, seed, all_solutions=True, max_restarts=60)
+    sols = result.solutions
+    assert sols.ndim == 2 and sols.shape[1] == 6
+    assert 2 <= len(sols) <= 8          # a UR arm has at most 8 solutions per pose
+    distances = np.linalg.norm(sols - seed, axis=1)
+    assert np.all(np.diff(distances) >= 0.0)
+    np.testing.assert_array_equal(result.q, sols[0])
+    np.testing.assert_allclose(sols[0], q_true, atol=1e-8)   # the seed's own solution
+    for i, q in enumerate(sols):
+        position, angle = pose_errors(chain.forward_kinematics(q), T)
+        assert position <= TOL and angle <= TOL * 1.0001
+        for other in sols[:i]:
+            difference = np.abs((q - other + PI) % (2 * PI) - PI)
+            assert difference.max() > core.SOLUTION_TOLERANCE
+    assert result.restarts == 60
+
+
+def test_all_solutions_of_a_batch_is_refused():
+    chain = core.chain_from_preset('ur5e')
+    T = chain.forward_kinematics(np.zeros((2, 6)))
+    with pytest.raises(core.InputError) as info:
+        inverse_kinematics(chain, T, all_solutions=True)
+    assert info.value.field == 'all_solutions'
+
+
+# -- timeout -----------------------------------------------------------------------------------
+
+def test_timeout_returns_promptly_with_the_best_so_far():
+    chain = core.chain_from_preset('panda')
+    far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    start = time.perf_counter()
+    result = inverse_kinematics(chain, far, max_restarts=100000, timeout=0.01)
+    assert time.perf_counter() - start < 1.0
+    assert not result.success and result.restarts < 100000
+    position, _ = pose_errors(chain.forward_kinematics(result.q), far)
+    assert result.position_error == pytest.approx(position, abs=1e-12)
+    start = time.perf_counter()
+    batch = inverse_kinematics(chain, np.stack([far] * 50), max_restarts=100000, timeout=0.01)
+    assert time.perf_counter() - start < 1.0
+    assert not batch.success.any()
+
+
+# -- bad input ---------------------------------------------------------------------------------
+
+def _bad_cases():
+    T = np.eye(4)
+    not_rigid = np.eye(4)
+    not_rigid[0, 0] = 2.0
+    nan = np.eye(4)
+    nan[0, 3] = math.nan
+    bottom = np.eye(4)
+    bottom[3, 0] = 1.0
+    return [
+        ('T_target', {'T_target': nan}),
+        ('T_target', {'T_target': not_rigid}),
+        ('T_target', {'T_target': bottom}),
+        ('T_target', {'T_target': np.eye(3)}),
+        ('T_target', {'T_target': 'pose'}),
+        ('q_seed', {'T_target': T, 'q_seed': [0.0] * 5}),
+        ('q_seed', {'T_target': T, 'q_seed': [0.0, 0.0, math.nan, 0.0, 0.0, 0.0]}),
+        ('q_seed', {'T_target': T, 'q_seed': np.zeros((2, 6))}),
+        ('q_seed', {'T_target': np.stack([T] * 3), 'q_seed': np.zeros((2, 6))}),
+        ('weights', {'T_target': T, 'weights': [1, 1, 1]}),
+        ('weights', {'T_target': T, 'weights': [1, 1, 1, 1, 1, -1]}),
+        ('weights', {'T_target': T, 'weights': [1, 1, 1, 1, math.inf, 1]}),
+        ('weights', {'T_target': T, 'weights': [0] * 6}),
+        ('weights', {'T_target': T, 'weights': [0, 0, 0, 1, 1, 1], 'position_only': True}),
+        ('tolerance', {'T_target': T, 'tolerance': 0.0}),
+        ('tolerance', {'T_target': T, 'tolerance': math.nan}),
+        ('tolerance', {'T_target': T, 'tolerance': 'small'}),
+        ('max_iterations', {'T_target': T, 'max_iterations': 0}),
+        ('max_iterations', {'T_target': T, 'max_iterations': 2.5}),
+        ('max_restarts', {'T_target': T, 'max_restarts': -1}),
+        ('timeout', {'T_target': T, 'timeout': -1.0}),
+        ('timeout', {'T_target': T, 'timeout': math.nan}),
+        ('seed', {'T_target': T, 'seed': 'x'}),
+        ('seed', {'T_target': T, 'seed': -3}),
+    ]
+
+
+@pytest.mark.parametrize('field, kwargs', _bad_cases())
+def test_bad_input_names_the_field(field, kwargs):
+    chain = core.chain_from_preset('ur5e')
+    with pytest.raises(core.InputError) as info:
+        inverse_kinematics(chain, **kwargs)
+    assert info.value.field == field
+    assert str(info.value).startswith(field) or str(info.value).startswith('item')
+
+
+def test_bad_chain_and_batch_item_are_named():
+    with pytest.raises(core.InputError) as info:
+        inverse_kinematics('ur5e', np.eye(4))
+    assert info.value.field == 'chain'
+    chain = core.chain_from_preset('ur5e')
+    T = np.stack([np.eye(4)] * 3)
+    T[2, 1, 3] = math.inf
+    with pytest.raises(core.InputError) as info:
+        inverse_kinematics(chain, T)
+    assert info.value.field == 'T_target' and info.value.index == 2
+
+
+def test_inputs_are_not_modified():
+    chain = core.chain_from_preset('ur5e')
+    T = chain.forward_kinematics([0.1] * 6)
+    seed = np.full(6, 7.0)        # outside the window, inside the limits
+    T_copy, seed_copy = T.copy(), seed.copy()
+    result = inverse_kinematics(chain, T, seed)
+    np.testing.assert_array_equal(T, T_copy)
+    np.testing.assert_array_equal(seed, seed_copy)
+    assert result.success
