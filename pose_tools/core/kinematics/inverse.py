@@ -67,6 +67,7 @@ _STALL_GAIN = 0.9
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
+_SMALL_TAIL = 4          # a batch hands its last runs to the single-target path
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
@@ -409,14 +410,17 @@ def _generator(seed):
     return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
 
-def _solve_one(plan, target, seed_q, given_seed, seed, options):
+def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=None):
+    """Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost)."""
     max_iterations, max_restarts, deadline, all_solutions = options
     best = None
     iterations, restarts = 0, 0
     found = []
     q0, rng = seed_q, None
+    budget = max_iterations if first_budget is None else first_budget
     while True:
-        q, e, cost, steps, ok = _run_one(plan, target, q0, max_iterations, deadline)
+        q, e, cost, steps, ok = _run_one(plan, target, q0, budget, deadline)
+        budget = max_iterations
         iterations += steps
         if ok:
             q = plan.nearest_turn(q, given_seed)
@@ -444,7 +448,8 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options):
             end, _ = _evaluate_one(plan, q)
             position_error, orientation_error = _errors(
                 twist_error(target, end, log_map_floats))
-    return IKResult(q, ok, position_error, orientation_error, iterations, restarts, solutions)
+    return IKResult(q, ok, position_error, orientation_error, iterations, restarts,
+                    solutions), best[2]
 
 
 def _evaluate_rows(plan, Q):
@@ -502,6 +507,7 @@ def _solve_block(plan, targets, seeds, given, rng, options):
     best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
     weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    tail = None
     while runs.index.size:
         ok = plan.converged(runs.e)
         ended = ok | (runs.quiet >= _STALL_STEPS) | (runs.steps >= max_iterations)
@@ -526,6 +532,9 @@ def _solve_block(plan, targets, seeds, given, rng, options):
                 runs.join(_Runs(plan, fresh, fresh_targets, plan.random(rng, fresh.size)))
             if not runs.index.size:
                 break
+        if runs.index.size <= _SMALL_TAIL:
+            tail = runs
+            break
         damping = damping_of(runs.mu, runs.cost, runs.scale)
         A, g = damped_system(runs.Jt, runs.e.T, weights, damping, identity)
         h = solve(A, g)
@@ -552,6 +561,20 @@ def _solve_block(plan, targets, seeds, given, rng, options):
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
+    if tail is not None:
+        # The last few runs go on one by one on the float path (the same runs and formulas,
+        # without the fixed cost of a numpy step for a handful of rows).
+        for k, i in enumerate(tail.index.tolist()):
+            result, cost = _solve_one(
+                plan, tuple(tail.targets[:, k].tolist()), tail.q[k], given[i], rng,
+                (max_iterations, max_restarts - int(restarts[i]), deadline, False),
+                first_budget=max(max_iterations - int(tail.steps[k]), 1))
+            iterations[i] += result.iterations
+            restarts[i] += result.restarts
+            if result.success or (not success[i] and cost < best_cost[i]):
+                best_q[i], success[i] = result.q, result.success
+                position_error[i] = result.position_error
+                orientation_error[i] = result.orientation_error
     return best_q, success, position_error, orientation_error, iterations, restarts
 
 
@@ -624,7 +647,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
     if single:
         return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
-                          (max_iterations, max_restarts, deadline, bool(all_solutions)))
+                          (max_iterations, max_restarts, deadline, bool(all_solutions)))[0]
     rng = _generator(seed)
     count = targets.shape[0]
     n = plan.n
@@ -632,11 +655,12 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     success = np.zeros(count, dtype=bool)
     position_error, orientation_error = np.empty(count), np.empty(count)
     iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
-    block_size = 4096
+    block_size = 16384
     for begin in range(0, count, block_size):
         block = slice(begin, min(begin + block_size, count))
-        out = _solve_block(plan, np.ascontiguousarray(targets[block].T), seeds[block],
-                           given[block], rng, (max_iterations, max_restarts, deadline))
+        with np.errstate(divide='ignore', invalid='ignore'):  # the log map's zero angles
+            out = _solve_block(plan, np.ascontiguousarray(targets[block].T), seeds[block],
+                               given[block], rng, (max_iterations, max_restarts, deadline))
         (q[block], success[block], position_error[block], orientation_error[block],
          iterations[block], restarts[block]) = out
     return IKResult(q, success, position_error, orientation_error, iterations, restarts, None)
