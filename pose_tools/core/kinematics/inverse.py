@@ -25,7 +25,7 @@ and doubled again after one that does not), so it falls to nothing near a soluti
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
-A run that stalls (no 1% gain in ``_STALL_STEPS`` steps) or reaches ``max_iterations``
+A run that stalls (the cost not 10% lower within 5 steps) or reaches ``max_iterations``
 restarts from a configuration drawn uniformly inside the limits.
 
 One formula each: the pose and Jacobian come from the chain walker (floats for one target,
@@ -62,7 +62,7 @@ SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
-_STALL_STEPS = 5        # steps without a 1% decrease of the cost end a run
+_STALL_STEPS = 5         # steps without a 10% decrease of the cost end a run
 _STALL_GAIN = 0.9
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
