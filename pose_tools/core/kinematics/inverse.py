@@ -1,0 +1,666 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Numerical inverse kinematics of a DH chain: damped least squares with random restarts.
+
+Method
+------
+Levenberg-Marquardt on the twist error ``e = [p_t - p; log(R_t R^T)]`` (metres, and the
+rotation vector in radians, both in the base frame), with the geometric Jacobian of
+``evaluation``: the step ``h`` solves ``(J^T W J + lambda I) h = J^T W e``. The damping
+``lambda`` follows Nielsen's rule (lowered after a step that reduces ``e^T W e``, doubled
+and doubled again after one that does not), so it falls to nothing near a solution and the
+last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
+After every step revolute angles are wrapped by whole turns into the window of width 2 pi
+centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
+A run that stalls (the cost not 10% lower within 5 steps) or reaches ``max_iterations``
+restarts from a configuration drawn uniformly inside the limits.
+
+One formula each: the pose and Jacobian come from the chain walker (floats for one target,
+numpy rows for a batch), the orientation error from the rotation log map of
+``rotations.axis_angle``, the step, the wrap and the damping rule are numpy expressions
+that serve one configuration and a stack alike.
+
+References
+----------
+K. Levenberg (1944), D. W. Marquardt (1963); H. B. Nielsen, "Damping parameter in
+Marquardt's method", IMM-REP-1999-05 (the damping update). K. Madsen, H. B. Nielsen,
+O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2.
+
+"""
+
+import math
+import numbers
+import time
+import typing
+import weakref
+
+import numpy as np
+
+from .chain import DHChain
+from .evaluation import pose_and_jacobian_columns
+from .._arrays import InputError
+from ..rotations.axis_angle import log_map_floats, log_map_rows
+from ..transforms import check_transform
+
+__all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
+
+#: Two solutions closer than this in every joint (rad or m, after wrapping) are the same.
+SOLUTION_TOLERANCE = 1e-6
+
+_TWO_PI = 2.0 * math.pi
+_TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
+_STALL_STEPS = 5         # steps without a 10% decrease of the cost end a run
+_STALL_GAIN = 0.9
+_MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
+_MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
+_DELTA = 1
+_SMALL_TAIL = 4          # a batch hands its last runs to the single-target path
+_UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
+
+
+class IKResult(typing.NamedTuple):
+    """
+    The outcome of :func:`inverse_kinematics` (single target, or (N,) arrays for a batch).
+
+    Attributes
+    ----------
+    q : ndarray, shape (n_joints,) or (N, n_joints)
+        The solution [rad, m] inside the limits, or when it failed the configuration of
+        least weighted error found.
+    success : bool or ndarray of bool, shape (N,)
+        Whether the position error (and, unless ``position_only``, the orientation error)
+        of the weighted axes is within ``tolerance``.
+    position_error : float or ndarray, shape (N,)
+        ``|p_target - p(q)|`` [m], all three axes.
+    orientation_error : float or ndarray, shape (N,)
+        Angle of ``R_target R(q)^T`` [rad], in [0, pi].
+    iterations : int or ndarray of int, shape (N,)
+        Steps taken, summed over all runs.
+    restarts : int or ndarray of int, shape (N,)
+        Runs started from random configurations.
+    solutions : ndarray, shape (K, n_joints), or None
+        With ``all_solutions``: the distinct solutions found, nearest to the seed first
+        (``q`` is the first); None otherwise.
+
+    """
+
+    q: np.ndarray
+    success: typing.Any
+    position_error: typing.Any
+    orientation_error: typing.Any
+    iterations: typing.Any
+    restarts: typing.Any
+    solutions: typing.Any = None
+
+
+# -- formulas (floats for one configuration, numpy rows or stacks for a batch) ----------------
+
+def twist_error(target, current, log_map):
+    """
+    Return the 6 entries ``[p_t - p; log(R_t R^T)]`` of two frames given as 12-tuples.
+
+    Entries are floats or rows (a batch); ``log_map`` is ``log_map_floats`` or
+    ``log_map_rows`` of the rotation-vector module. Position in metres, rotation in radians,
+    both in the base frame (the frame of the Jacobian's rows).
+    """
+    a0, a1, a2, ap, a3, a4, a5, aq, a6, a7, a8, ar_ = target
+    b0, b1, b2, bp, b3, b4, b5, bq, b6, b7, b8, br = current
+    wx, wy, wz = log_map((a0 * b0 + a1 * b1 + a2 * b2, a0 * b3 + a1 * b4 + a2 * b5,
+                          a0 * b6 + a1 * b7 + a2 * b8, a3 * b0 + a4 * b1 + a5 * b2,
+                          a3 * b3 + a4 * b4 + a5 * b5, a3 * b6 + a4 * b7 + a5 * b8,
+                          a6 * b0 + a7 * b1 + a8 * b2, a6 * b3 + a7 * b4 + a8 * b5,
+                          a6 * b6 + a7 * b7 + a8 * b8))
+    return (ap - bp, aq - bq, ar_ - br, wx, wy, wz)
+
+
+def damped_system(Jt, e, weights, damping, identity):
+    """
+    Return ``A = J^T W J + damping I`` and ``g = J^T W e`` of the damped normal equations.
+
+    ``Jt`` is J transposed, shape (n, 6) or (M, n, 6); ``e`` (6,) or (M, 6); ``weights``
+    (6,); ``damping`` a float or (M,); ``identity`` the (n, n) identity.
+    """
+    JtW = Jt * weights
+    A = JtW @ Jt.swapaxes(-1, -2)
+    A += np.multiply.outer(damping, identity)
+    return A, (JtW @ e[..., None])[..., 0]
+
+
+def freeze(A, g, blocked, identity):
+    """Return A and g with the joints where ``blocked`` (0/1 floats, (n,) or (M, n)) held still."""
+    keep = 1.0 - blocked
+    return (A * (keep[..., :, None] * keep[..., None, :]) + blocked[..., None] * identity,
+            g * keep)
+
+
+def solve(A, g):
+    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite."""
+    return np.linalg.solve(A, g[..., None])[..., 0]
+
+
+def blocked_joints(q, h, lower, upper):
+    """Return 1.0 for joints on a limit that the step h would push out of it, else 0.0."""
+    return (((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))).astype(np.float64)
+
+
+def damping_update(mu, nu, gain, accepted):
+    """
+    Return the next (mu, nu) of Nielsen's rule from the gain ratio of the last step.
+
+    Accepted (``accepted`` 1.0): ``mu * max(1/3, 1 - (2 gain - 1)^3)`` and nu = 2; rejected
+    (0.0): ``mu * nu`` and nu doubled. Floats or arrays alike (no branches).
+    """
+    factor = _larger(1.0 - (2.0 * gain - 1.0) ** 3, 1.0 / 3.0)
+    return (mu * (accepted * factor + (1.0 - accepted) * nu),
+            2.0 * (accepted + (1.0 - accepted) * nu))
+
+
+def _larger(a, b):
+    """Return max(a, b) of floats or arrays: ``(a + b + |a - b|) / 2``."""
+    return 0.5 * (a + b + abs(a - b))
+
+
+def damping_start(Jt, weights, cost):
+    """
+    Return (scale, mu) of a new run: the largest diagonal of ``J^T W J`` and the factor mu.
+
+    The damping of a step is ``mu |e|_W^_DELTA`` (at least ``_MIN_DAMPING scale``), so it
+    vanishes with the error and the last steps converge quadratically (Fan and Yuan); mu
+    starts at ``_TAU scale / |e|_W^_DELTA`` and follows Nielsen's rule.
+    """
+    scale = _larger((Jt * Jt * weights).sum(axis=-1).max(axis=-1), 1e-12)
+    return scale, _TAU * scale / (cost + 1e-300) ** (0.5 * _DELTA)
+
+
+def damping_of(mu, cost, scale):
+    """Return the damping ``max(mu |e|_W^_DELTA, _MIN_DAMPING scale)`` of a step."""
+    return _larger(mu * cost ** (0.5 * _DELTA), _MIN_DAMPING * scale)
+
+
+def gain_ratio(cost, cost_new, h, damping, g):
+    """
+    Return the actual over the predicted decrease of the cost, for Nielsen's rule.
+
+    The linear model predicts ``h^T (damping h + g)`` for the cost ``e^T W e``
+    (Madsen et al., eq. 3.14, for twice their F); floats or (M,) rows.
+    """
+    predicted = (h * (np.asarray(damping)[..., None] * h + g)).sum(axis=-1)
+    return (cost - cost_new) / (predicted + 1e-300)
+
+
+class _Limits:
+    """Constants of a chain's limits: wrap windows and the random range (cached per chain)."""
+
+    def __init__(self, chain):
+        lower, upper = chain.lower_limits, chain.upper_limits
+        revolute = ~chain._const.prismatic
+        low, high = np.isfinite(lower), np.isfinite(upper)
+        middle = 0.5 * (np.where(low, lower, 0.0) + np.where(high, upper, 0.0))
+        centre = np.where(low & high, middle, np.where(low, lower + math.pi,
+                                                       np.where(high, upper - math.pi, 0.0)))
+        self.n = chain.n_joints
+        self.lower, self.upper = lower, upper
+        self.window_start = np.where(revolute, centre - math.pi, 0.0)
+        self.turn = np.where(revolute, _TWO_PI, 0.0)
+        self.per_turn = np.where(revolute, 1.0 / _TWO_PI, 0.0)
+        half = np.where(revolute, math.pi, _UNLIMITED_PRISMATIC)
+        middle = np.where(revolute, centre, 0.0)
+        self.random_low = np.where(np.isfinite(lower), lower, middle - half)
+        self.random_high = np.where(np.isfinite(upper), upper, middle + half)
+        self.identity = np.eye(self.n)
+        zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
+        self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
+
+
+_LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
+
+
+class _Plan:
+    """The per-call constants: the chain, its limits, the weights and the tolerance."""
+
+    def __init__(self, chain, weights, tolerance):
+        limits = _LIMITS.get(chain)
+        if limits is None:
+            limits = _LIMITS.setdefault(chain, _Limits(chain))
+        self.chain = chain
+        self.__dict__.update(limits.__dict__)
+        self.weights = weights
+        self.weight_list = weights.tolist()
+        self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
+        self.tolerance = tolerance
+        self.tolerance_squared = tolerance * tolerance
+
+    def wrap(self, q):
+        """Wrap revolute angles into their window by whole turns, then clip into the limits."""
+        q = q - self.turn * np.floor((q - self.window_start) * self.per_turn)
+        return np.minimum(np.maximum(q, self.lower), self.upper)
+
+    def random(self, rng, count=None):
+        """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
+        size = self.n if count is None else (count, self.n)
+        return self.wrap(rng.uniform(self.random_low, self.random_high, size))
+
+    def cost(self, e):
+        """Return ``e^T W e`` of a twist error (6 floats, or rows)."""
+        w = self.weight_list
+        return (w[0] * e[0] * e[0] + w[1] * e[1] * e[1] + w[2] * e[2] * e[2]
+                + w[3] * e[3] * e[3] + w[4] * e[4] * e[4] + w[5] * e[5] * e[5])
+
+    def converged(self, e):
+        """Tell whether the checked position and rotation parts are within the tolerance."""
+        m, tol2 = self.check_mask, self.tolerance_squared
+        return ((m[0] * e[0] * e[0] + m[1] * e[1] * e[1] + m[2] * e[2] * e[2] <= tol2)
+                & (m[3] * e[3] * e[3] + m[4] * e[4] * e[4] + m[5] * e[5] * e[5] <= tol2))
+
+    def nearest_turn(self, q, reference):
+        """Shift revolute angles by whole turns towards reference where the limits allow."""
+        moved = q + self.turn * np.round((reference - q) * self.per_turn)
+        return np.where((moved >= self.lower) & (moved <= self.upper), moved, q)
+
+
+# -- input --------------------------------------------------------------------------------------
+
+def _positive_int(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise InputError(name, f' must be an integer >= {minimum}, got {value!r}')
+    return int(value)
+
+
+def _check_options(tolerance, weights, position_only, max_iterations, max_restarts, timeout,
+                   seed):
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError):
+        tol = math.nan
+    if not (math.isfinite(tol) and tol > 0.0) or isinstance(tolerance, bool):
+        raise InputError('tolerance', f' must be a finite number > 0, got {tolerance!r}')
+    if weights is None:
+        w = np.ones(6)
+    else:
+        try:
+            w = np.array(weights, dtype=np.float64)
+        except (TypeError, ValueError) as err:
+            raise InputError('weights', f': cannot be read as numbers ({err})') from None
+        if w.shape != (6,):
+            raise InputError('weights', f': expected 6 values [vx, vy, vz, wx, wy, wz], got '
+                             f'shape {w.shape}')
+        if not np.isfinite(w).all() or (w < 0.0).any():
+            raise InputError('weights', f': every weight must be finite and >= 0, got {w}')
+    if position_only:
+        w[3:] = 0.0
+    if not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
+        raise InputError('weights', ': at least one weight must be > 0')
+    _positive_int(max_iterations, 'max_iterations', 1)
+    _positive_int(max_restarts, 'max_restarts', 0)
+    if timeout is not None:
+        try:
+            limit = float(timeout)
+        except (TypeError, ValueError):
+            limit = math.nan
+        if not limit >= 0.0 or isinstance(timeout, bool):
+            raise InputError('timeout', f' must be None or a number of seconds >= 0, got '
+                             f'{timeout!r}')
+    if not isinstance(seed, np.random.Generator) and (
+            isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
+        raise InputError('seed', f' must be an integer >= 0 or a numpy Generator, got {seed!r}')
+    return tol, w
+
+
+def _targets(T_target):
+    """Return the validated targets as (N, 12) top rows and the single flag."""
+    try:
+        T = check_transform(T_target)
+    except InputError as err:
+        raise err.renamed('T_target') from None
+    single = T.ndim == 2
+    T = T.reshape(-1, 4, 4)
+    return T[:, :3, :].reshape(-1, 12), single
+
+
+def _seeds(plan, q_seed, count, single):
+    """Return the (count, n) seeds moved into the limits, and the seeds as given."""
+    if q_seed is None:
+        given = plan.default_seed
+    else:
+        try:
+            given = plan.chain._joint_values(q_seed)[0]
+        except InputError as err:
+            raise err.renamed('q_seed') from None
+        if given.ndim == 2 and (single or given.shape[0] != count):
+            raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
+                             f'(one seed for every target), got {given.shape}')
+    if single:
+        return plan.wrap(given)[None], given[None]
+    given = np.broadcast_to(given, (count, plan.n))
+    return plan.wrap(given), given
+
+
+# -- the solvers --------------------------------------------------------------------------------
+
+def _evaluate_one(plan, q):
+    """Return (end 12-tuple, J^T as an (n, 6) array) at one configuration (an ndarray)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, q.tolist())
+    return end, np.array(columns)
+
+
+def _run_one(plan, target, q, budget, deadline):
+    """Run LM from q; return (q, e, cost, steps, converged) of the best point of the run."""
+    end, Jt = _evaluate_one(plan, q)
+    e = twist_error(target, end, log_map_floats)
+    cost = plan.cost(e)
+    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    scale, mu = damping_start(Jt, weights, cost)
+    nu, window, quiet, steps = 2.0, cost, 0, 0
+    converged = plan.converged
+    while steps < budget:
+        if converged(e):
+            return q, e, cost, steps, True
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        damping = damping_of(mu, cost, scale)
+        A, g = damped_system(Jt, np.array(e), weights, damping, identity)
+        h = solve(A, g)
+        blocked = blocked_joints(q, h, lower, upper)
+        if blocked.any():
+            A, g = freeze(A, g, blocked, identity)
+            h = solve(A, g)
+        steps += 1
+        q_new = plan.wrap(q + h)
+        end_new, Jt_new = _evaluate_one(plan, q_new)
+        e_new = twist_error(target, end_new, log_map_floats)
+        cost_new = plan.cost(e_new)
+        accepted = cost_new < cost
+        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, h, damping, g),
+                                1.0 if accepted else 0.0)
+        if accepted:
+            q, Jt, e, cost = q_new, Jt_new, e_new, cost_new
+        if cost < _STALL_GAIN * window:
+            window, quiet = cost, 0
+        else:
+            quiet += 1
+            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * scale:
+                break
+    return q, e, cost, steps, bool(converged(e))
+
+
+def _errors(e):
+    """Return (position error [m], orientation error [rad]) of a twist error."""
+    return (math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
+            math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
+
+
+def _distinct(found, q, tolerance):
+    return all(np.abs(q - other).max() > tolerance for other in found)
+
+
+def _generator(seed):
+    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+
+
+def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=None):
+    """Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost)."""
+    max_iterations, max_restarts, deadline, all_solutions = options
+    best = None
+    iterations, restarts = 0, 0
+    found = []
+    q0, rng = seed_q, None
+    budget = max_iterations if first_budget is None else first_budget
+    while True:
+        q, e, cost, steps, ok = _run_one(plan, target, q0, budget, deadline)
+        budget = max_iterations
+        iterations += steps
+        if ok:
+            q = plan.nearest_turn(q, given_seed)
+            key = plan.wrap(q)
+            if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
+                found.append((key, q))
+        if best is None or (ok and not best[3]) or (ok == best[3] and cost < best[2]):
+            best = (q, e, cost, ok)
+        timed_out = deadline is not None and time.perf_counter() > deadline
+        if (ok and not all_solutions) or restarts >= max_restarts or timed_out:
+            break
+        restarts += 1
+        if rng is None:
+            rng = _generator(seed)  # made on the first restart only (it costs ~10 us)
+        q0 = plan.random(rng)
+    q, e, cost, ok = best
+    position_error, orientation_error = _errors(e)
+    solutions = None
+    if all_solutions:
+        solutions = sorted((s for _, s in found),
+                           key=lambda s: float(np.linalg.norm(s - given_seed)))
+        solutions = np.array(solutions).reshape(-1, plan.n)
+        if len(solutions):
+            q = solutions[0]
+            end, _ = _evaluate_one(plan, q)
+            position_error, orientation_error = _errors(
+                twist_error(target, end, log_map_floats))
+    return IKResult(q, ok, position_error, orientation_error, iterations, restarts,
+                    solutions), best[2]
+
+
+def _evaluate_rows(plan, Q):
+    """Return (end 12-tuple of rows, J^T as an (M, n, 6) array) at configurations (M, n)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
+    Jt = np.empty((plan.n, 6, Q.shape[0]))
+    for j, column in enumerate(columns):
+        for r in range(6):
+            Jt[j, r] = column[r]
+    return end, np.ascontiguousarray(Jt.transpose(2, 0, 1))
+
+
+def _error_rows(plan, targets, end):
+    """Return the twist errors (6, M) of (12, M) target rows against end rows."""
+    e = twist_error(targets, end, log_map_rows)
+    out = np.empty((6, targets.shape[1]))
+    for r in range(6):
+        out[r] = e[r]
+    return out
+
+
+class _Runs:
+    """The state of the unfinished runs of a batch, compacted as runs finish."""
+
+    def __init__(self, plan, index, targets, q):
+        self.index, self.targets, self.q = index, targets, q
+        end, self.Jt = _evaluate_rows(plan, q)
+        self.e = _error_rows(plan, targets, end)
+        self.cost = plan.cost(self.e)
+        self.scale, self.mu = damping_start(self.Jt, plan.weights, self.cost)
+        self.nu = np.full(index.size, 2.0)
+        self.window = self.cost.copy()
+        self.quiet = np.zeros(index.size, dtype=np.intp)
+        self.steps = np.zeros(index.size, dtype=np.intp)
+
+    def keep(self, mask):
+        """Drop the runs where mask is False."""
+        for name, value in vars(self).items():
+            setattr(self, name, value[..., mask] if name in ('targets', 'e') else value[mask])
+
+    def join(self, other):
+        """Append the runs of another _Runs."""
+        for name, value in vars(self).items():
+            axis = -1 if name in ('targets', 'e') else 0
+            setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
+
+
+def _solve_block(plan, targets, seeds, given, rng, options):
+    """Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets."""
+    max_iterations, max_restarts, deadline = options[:3]
+    count = targets.shape[1]
+    runs = _Runs(plan, np.arange(count), targets, seeds.copy())
+    iterations = np.zeros(count, dtype=np.intp)
+    restarts = np.zeros(count, dtype=np.intp)
+    best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
+    success = np.zeros(count, dtype=bool)
+    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    tail = None
+    while runs.index.size:
+        ok = plan.converged(runs.e)
+        ended = ok | (runs.quiet >= _STALL_STEPS) | (runs.steps >= max_iterations)
+        timed_out = deadline is not None and time.perf_counter() > deadline
+        if timed_out:
+            ended[:] = True
+        if ended.any():
+            # Finished runs report their point when it beats the target's best so far.
+            done = runs.index[ended]
+            better = ok[ended] | (~success[done] & (runs.cost[ended] < best_cost[done]))
+            take = done[better]
+            best_q[take] = runs.q[ended][better]
+            best_e[:, take] = runs.e[:, ended][:, better]
+            best_cost[take] = runs.cost[ended][better]
+            success[done[ok[ended]]] = True
+            again = ended & ~ok & (restarts[runs.index] < max_restarts) & (not timed_out)
+            fresh = runs.index[again]
+            fresh_targets = runs.targets[:, again]
+            runs.keep(~ended)
+            if fresh.size:
+                restarts[fresh] += 1
+                runs.join(_Runs(plan, fresh, fresh_targets, plan.random(rng, fresh.size)))
+            if not runs.index.size:
+                break
+        if runs.index.size <= _SMALL_TAIL:
+            tail = runs
+            break
+        damping = damping_of(runs.mu, runs.cost, runs.scale)
+        A, g = damped_system(runs.Jt, runs.e.T, weights, damping, identity)
+        h = solve(A, g)
+        blocked = blocked_joints(runs.q, h, lower, upper)
+        if blocked.any():
+            A, g = freeze(A, g, blocked, identity)
+            h = solve(A, g)
+        runs.steps += 1
+        iterations[runs.index] += 1
+        q_new = plan.wrap(runs.q + h)
+        end_new, Jt_new = _evaluate_rows(plan, q_new)
+        e_new = _error_rows(plan, runs.targets, end_new)
+        cost_new = plan.cost(e_new)
+        accepted = cost_new < runs.cost
+        runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
+                                          gain_ratio(runs.cost, cost_new, h, damping, g),
+                                          accepted.astype(np.float64))
+        runs.q[accepted], runs.Jt[accepted] = q_new[accepted], Jt_new[accepted]
+        runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
+        gained = runs.cost < _STALL_GAIN * runs.window
+        runs.window[gained] = runs.cost[gained]
+        runs.quiet = np.where(gained, 0, runs.quiet + 1)
+        runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
+    best_q = plan.nearest_turn(best_q, given)
+    position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
+    orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
+    if tail is not None:
+        # The last few runs go on one by one on the float path (the same runs and formulas,
+        # without the fixed cost of a numpy step for a handful of rows).
+        for k, i in enumerate(tail.index.tolist()):
+            result, cost = _solve_one(
+                plan, tuple(tail.targets[:, k].tolist()), tail.q[k], given[i], rng,
+                (max_iterations, max_restarts - int(restarts[i]), deadline, False),
+                first_budget=max(max_iterations - int(tail.steps[k]), 1))
+            iterations[i] += result.iterations
+            restarts[i] += result.restarts
+            if result.success or (not success[i] and cost < best_cost[i]):
+                best_q[i], success[i] = result.q, result.success
+                position_error[i] = result.position_error
+                orientation_error[i] = result.orientation_error
+    return best_q, success, position_error, orientation_error, iterations, restarts
+
+
+def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, weights=None,
+                       tolerance=1e-10, max_iterations=100, max_restarts=20, seed=0,
+                       timeout=None, all_solutions=False):
+    """
+    Find joint values that put the end effector at T_target (base frame), inside the limits.
+
+    Parameters
+    ----------
+    chain : DHChain
+        The chain; its limits bound every solution.
+    T_target : array-like, shape (4, 4) or (N, 4, 4)
+        Target poses ``T_base_ee`` (metres), rigid (the core's ``check_transform``).
+    q_seed : array-like, shape (n_joints,) or (N, n_joints), optional
+        Start of the first run [rad, m], moved into the limits as every iterate is. None:
+        zeros clipped into the limits (the middle of a range that excludes 0).
+    position_only : bool
+        Solve the position rows only (sets the orientation weights to 0).
+    weights : array-like, shape (6,), optional
+        Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame); axes of
+        weight 0 are neither solved nor checked. Default all 1.
+    tolerance : float
+        Success threshold, > 0, for the position error [m] and the orientation error [rad]
+        of the weighted axes.
+    max_iterations : int
+        Steps per run (the seed's run and each restart's).
+    max_restarts : int
+        Runs from random configurations inside the limits after the first.
+    seed : int or numpy.random.Generator
+        Source of the random restarts (the same seed gives the same result).
+    timeout : float, optional
+        Wall-clock seconds; when exceeded no further step or restart is taken and the best
+        configuration so far is returned.
+    all_solutions : bool
+        Single target only: run all ``max_restarts`` restarts and collect the distinct
+        solutions (those apart by more than ``SOLUTION_TOLERANCE`` in some joint, revolute
+        angles compared after wrapping by whole turns).
+
+    Returns
+    -------
+    result : IKResult
+        ``q``, ``success``, ``position_error``, ``orientation_error``, ``iterations``,
+        ``restarts`` and ``solutions``; scalars for one target, (N,) arrays for a batch.
+        An unreachable target is no error: ``success`` is False and ``q`` the closest
+        configuration found. Revolute angles of a solution are shifted by whole turns
+        towards the seed where the limits allow.
+
+    Raises
+    ------
+    InputError
+        Naming the field: ``chain``, ``T_target`` (shape, non-finite, not rigid),
+        ``q_seed`` (length, non-finite, batch length), ``weights``, ``tolerance``,
+        ``max_iterations``, ``max_restarts``, ``timeout``, ``seed``, ``all_solutions``
+        (given with a batch).
+
+    """
+    if not isinstance(chain, DHChain):
+        raise InputError('chain', f': expected a DHChain, got {type(chain).__name__}')
+    tol, w = _check_options(tolerance, weights, position_only, max_iterations, max_restarts,
+                            timeout, seed)
+    start = time.perf_counter()
+    deadline = None if timeout is None else start + float(timeout)
+    targets, single = _targets(T_target)
+    if all_solutions and not single:
+        raise InputError('all_solutions', ': is for a single target (T_target of shape '
+                         '(4, 4)); solve a batch without it')
+    plan = _Plan(chain, w, tol)
+    seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
+    if single:
+        return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
+                          (max_iterations, max_restarts, deadline, bool(all_solutions)))[0]
+    rng = _generator(seed)
+    count = targets.shape[0]
+    n = plan.n
+    q = np.empty((count, n))
+    success = np.zeros(count, dtype=bool)
+    position_error, orientation_error = np.empty(count), np.empty(count)
+    iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
+    block_size = 16384
+    for begin in range(0, count, block_size):
+        block = slice(begin, min(begin + block_size, count))
+        with np.errstate(divide='ignore', invalid='ignore'):  # the log map's zero angles
+            out = _solve_block(plan, np.ascontiguousarray(targets[block].T), seeds[block],
+                               given[block], rng, (max_iterations, max_restarts, deadline))
+        (q[block], success[block], position_error[block], orientation_error[block],
+         iterations[block], restarts[block]) = out
+    return IKResult(q, success, position_error, orientation_error, iterations, restarts, None)
