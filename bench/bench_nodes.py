@@ -16,11 +16,13 @@
 Node benchmarks: pose_tools' services and topics against bare rclpy peers in the same run.
 
 Every node and peer runs as its own process on loopback (run through scripts/ros_env.sh, which
-confines DDS to localhost). Service round trips are timed from this process for 2,000 calls
-each (after a warm-up); the peers are a bare ``std_srvs/Trigger`` service and bare services of
-our own types that answer without math. The DH topic path is timed against a bare echo node,
-and dh_pose_publisher is driven at fixed rates to find the highest it sustains. The service
-scaling section times one request of N items (1 to 100,000) against the same-type peer.
+confines DDS to localhost). Service round trips are timed from this process: every service
+at 1 and 10 items, 2,000 calls each (after a warm-up), interleaved in chunks with a bare
+``std_srvs/Trigger`` service and a bare service of our own type that answers without math,
+with the CPU time each server process spends per call. The DH topic path is timed against a
+bare echo node, and dh_pose_publisher is driven at fixed rates to find the highest it
+sustains. The service scaling section times one request of N items (1 to 100,000) against the
+same-type peer.
 Writes bench/results/nodes.md and bench/service_scaling.png (or into --out) and prints the
 tables; ``--quick`` runs tiny sizes so a test can check the code (its numbers mean nothing).
 """
@@ -35,10 +37,12 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
-from geometry_msgs.msg import Point, PoseStamped, Quaternion
+from geometry_msgs.msg import Point, PoseStamped, Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools import core
-from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
+from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+                                       ComputeForwardKinematics, ConvertRotation, GetCameraModel,
+                                       ProjectPoints)
 import rclpy
 from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import PointCloud2, PointField
@@ -137,55 +141,207 @@ def stats(times):
     return float(np.median(times) * 1e6), float(np.percentile(times, 99) * 1e6)
 
 
-def requests():
-    """Return the requests timed: name -> (srv_type, service, request)."""
-    convert = ConvertRotation.Request(input_type='quaternion',
-                                      quaternions=[Quaternion(x=0.1, y=0.2, z=0.3, w=0.9)])
-    fk = ComputeForwardKinematics.Request()
-    fk.joint_state.name = UR5E
-    fk.joint_state.position = [0.1, -0.5, 0.6, 0.2, 0.3, 0.4]
-    rng = np.random.default_rng(0)
-    few, many = ([Point(x=float(p[0]), y=float(p[1]), z=float(p[2]))
-                  for p in rng.uniform(-0.5, 0.5, (n, 3))] for n in (10, 10000))
-    return {
-        'convert_rotation (1 quaternion)': (ConvertRotation, 'convert_rotation', convert),
-        'compute_fk (UR5e)': (ComputeForwardKinematics, 'compute_fk', fk),
-        'project_points (10 points)': (ProjectPoints, 'project_points',
-                                       ProjectPoints.Request(points=few, points_frame='camera')),
-        'project_points (10,000 points)': (ProjectPoints, 'project_points',
-                                           ProjectPoints.Request(points=many,
-                                                                 points_frame='camera')),
-    }
+#: Goal of issue #12: every service within 1.2x of a bare server of its own type (1, 10 items).
+SERVICE_GOAL_VS_SAME = 1.2
+SERVICE_ROUNDS, SERVICE_ROUNDS_QUICK = 10, 2
+#: The service rows: (service, srv_type, item counts (None: items do not apply)).
+SERVICE_SIZES = (('convert_rotation', ConvertRotation, (1, 10)),
+                 ('compose_transforms', ComposeTransforms, (1, 10)),
+                 ('compute_fk', ComputeForwardKinematics, (None,)),
+                 ('project_points', ProjectPoints, (1, 10, 10000)),
+                 ('backproject_pixels', BackprojectPixels, (1, 10)),
+                 ('get_camera_model', GetCameraModel, (None,)))
+#: Items of a row that has no 1.2x goal (the issue asks for 1 and 10 items).
+NO_GOAL_COUNT = 10000
+_NOUNS = {'convert_rotation': 'quaternion', 'compose_transforms': 'transform',
+          'project_points': 'point', 'backproject_pixels': 'pixel'}
+_SCHEDSTAT = os.path.exists('/proc/self/schedstat')
 
 
-def service_benchmarks(bench, calls):
+def cpu_seconds(pid):
+    """
+    Return the CPU time (user + system, s) the live threads of process ``pid`` have used.
+
+    From each thread's /proc/<pid>/task/<tid>/schedstat (nanoseconds), else /proc/<pid>/stat's
+    utime + stime, whose clock ticks (10 ms) are too coarse for a chunk of fast calls.
+    """
+    if _SCHEDSTAT:
+        total = 0
+        for task in os.listdir(f'/proc/{pid}/task'):
+            try:
+                with open(f'/proc/{pid}/task/{task}/schedstat') as stat:
+                    total += int(stat.read().split()[0])
+            except FileNotFoundError:  # the thread just ended
+                pass
+        return total * 1e-9
+    with open(f'/proc/{pid}/stat') as stat:
+        fields = stat.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def service_label(service, count):
+    if service == 'compute_fk':
+        return 'compute_fk (UR5e)'
+    if count is None:
+        return service
+    noun = _NOUNS[service] + ('' if count == 1 else 's')
+    return f'{service} ({count:,} {noun})'
+
+
+def service_request(service, count, rng):
+    """Return the request of one ``service`` call carrying ``count`` items."""
+    if service == 'convert_rotation':
+        return scaling_request(service, count, rng)[1]
+    if service == 'compose_transforms':
+        q = rng.normal(size=(count, 4))
+        q /= np.linalg.norm(q, axis=1)[:, None]
+        t = rng.uniform(-1.0, 1.0, (count, 3))
+        return ComposeTransforms.Request(transforms=[
+            Transform(translation=Vector3(x=float(a), y=float(b), z=float(c)),
+                      rotation=Quaternion(x=float(x), y=float(y), z=float(z), w=float(w)))
+            for (a, b, c), (x, y, z, w) in zip(t, q)])
+    if service == 'compute_fk':
+        fk = ComputeForwardKinematics.Request()
+        fk.joint_state.name = UR5E
+        fk.joint_state.position = [0.1, -0.5, 0.6, 0.2, 0.3, 0.4]
+        return fk
+    if service == 'project_points':
+        return scaling_request(service, count, rng)[1]
+    if service == 'backproject_pixels':
+        return BackprojectPixels.Request(u=rng.uniform(0.0, 640.0, count).tolist(),
+                                         v=rng.uniform(0.0, 480.0, count).tolist(),
+                                         depth=rng.uniform(1.0, 3.0, count).tolist())
+    return GetCameraModel.Request()
+
+
+def interleaved(bench, targets, rounds, chunk, warmup):
+    """
+    Time ``targets`` [(key, srv_type, name, request, pid)] in alternating chunks.
+
+    Each target gets one client, ``warmup`` untimed calls, then ``rounds`` chunks of ``chunk``
+    calls, the targets taking turns (in reverse order every other round, so neither drift nor
+    position favours one). Returns {key: (round-trip times (s), server CPU s per call of each
+    chunk)}; the CPU is read from the server process before and after its chunk.
+    """
+    clients = {}
+    try:
+        for key, srv_type, name, request, _ in targets:
+            clients[key] = bench.node.create_client(srv_type, name)
+            if not bench.spin_until(clients[key].service_is_ready, 30.0):
+                raise SystemExit(f'bench: {name} did not appear')
+            for _ in range(warmup):
+                bench._call(clients[key], request, name)
+        times = {key: [] for key, *_ in targets}
+        cpu = {key: [] for key, *_ in targets}
+        for index in range(rounds):
+            for key, _, name, request, pid in targets[::1 if index % 2 == 0 else -1]:
+                before = cpu_seconds(pid)
+                for _ in range(chunk):
+                    times[key].append(bench._call(clients[key], request, name))
+                cpu[key].append((cpu_seconds(pid) - before) / chunk)
+    finally:
+        for client in clients.values():
+            bench.node.destroy_client(client)
+    return {key: (np.array(times[key]), np.array(cpu[key])) for key in times}
+
+
+def service_benchmarks(bench, calls, rounds):
+    """
+    Time every service against its same-type bare peer and the bare Trigger, interleaved.
+
+    Returns (rows, Trigger row): rows of (label, count, ours, same type, Trigger), each a
+    (times, cpu per call) pair; the Trigger row pools every row's Trigger chunks.
+    """
     ours_ns, peer_ns = f'/bench_{RUN}_ours', f'/bench_{RUN}_peer'
     ur5e = str(HERE.parent / 'config' / 'ur5e.yaml')
-    processes = [
-        start([executable('rotation_converter')], ours_ns),
-        start([executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e,
-               '-p', 'publish_tf:=false'], ours_ns),
-        start([executable('camera_projector')], ours_ns),
-        start([sys.executable, str(HERE / 'peers' / 'bare_trigger.py')], peer_ns),
-        start([sys.executable, str(HERE / 'peers' / 'bare_same_type.py')], peer_ns),
-    ]
+    rotation = start([executable('rotation_converter')], ours_ns)
+    dh = start([executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e,
+                '-p', 'publish_tf:=false'], ours_ns)
+    camera = start([executable('camera_projector')], ours_ns)
+    trigger = start([sys.executable, str(HERE / 'peers' / 'bare_trigger.py')], peer_ns)
+    same = start([sys.executable, str(HERE / 'peers' / 'bare_same_type.py')], peer_ns)
+    server = {'convert_rotation': rotation, 'compose_transforms': rotation, 'compute_fk': dh,
+              'project_points': camera, 'backproject_pixels': camera,
+              'get_camera_model': camera}
+    chunk = max(1, calls // rounds)
+    rng = np.random.default_rng(3)
     rows = []
     try:
-        warmup = min(100, calls)
-        trigger = bench.round_trips(Trigger, f'{peer_ns}/trigger', Trigger.Request(), calls,
-                                    warmup)
-        t_med, t_p99 = stats(trigger)
-        rows.append(('std_srvs/Trigger (bare peer)', t_med, t_p99, 1.0, None))
-        for label, (srv_type, name, request) in requests().items():
-            ours = stats(bench.round_trips(srv_type, f'{ours_ns}/{name}', request, calls,
-                                           warmup))
-            bare = stats(bench.round_trips(srv_type, f'{peer_ns}/{name}', request, calls,
-                                           warmup))
-            rows.append((label, ours[0], ours[1], ours[0] / t_med, ours[0] / bare[0]))
+        for service, srv_type, counts in SERVICE_SIZES:
+            for count in counts:
+                request = service_request(service, count, rng)
+                big = count is not None and count >= 1000
+                # A 10,000-point call takes ~70 ms: a fortieth of the calls (0.4 s a chunk).
+                size = max(1, chunk // 40) if big else chunk
+                result = interleaved(bench, [
+                    ('ours', srv_type, f'{ours_ns}/{service}', request, server[service].pid),
+                    ('same', srv_type, f'{peer_ns}/{service}', request, same.pid),
+                    ('trigger', Trigger, f'{peer_ns}/trigger', Trigger.Request(), trigger.pid)],
+                    rounds, size, min(3 if big else 100, calls))
+                rows.append((service_label(service, count), count, result['ours'],
+                             result['same'], result['trigger']))
     finally:
-        for process in processes:
+        for process in (rotation, dh, camera, trigger, same):
             stop(process)
-    return rows
+    pooled = tuple(np.concatenate([row[4][i] for row in rows]) for i in range(2))
+    return rows, pooled
+
+
+def _has_goal(count):
+    return count != NO_GOAL_COUNT
+
+
+def services_markdown(result, calls, rounds):
+    rows, trigger = result
+    chunk = max(1, calls // rounds)
+    met = {True: 'met', False: '**not met**'}
+    lines = ['## Nodes (real processes on loopback)', '',
+             'Service round trips from a separate rclpy process (EventsExecutor client). Each '
+             'row times three servers of the same run, interleaved: ours, a bare service of '
+             'the same type that answers without math with zeros of the same sizes (the pure '
+             'message cost, bench/peers/bare_same_type.py) and a bare `std_srvs/Trigger`; one '
+             f'client each, {min(100, calls)} warm-up calls, then {rounds} rounds of {chunk} '
+             'calls per server taking turns (the order reversed every other round; the '
+             f'10,000-point row: chunks of {max(1, chunk // 40)} calls after 3 warm-ups). '
+             'Medians and p99 are of all timed calls; `ratio vs Trigger` and `ratio vs same '
+             'type` are our median over the median of the Trigger or same-type calls of the '
+             "same row (the Trigger row pools every row's Trigger calls). `CPU` is the "
+             "median, over the chunks, of the server process's CPU time per call (user + "
+             'system of all its threads, read from /proc before and after its chunk: '
+             'schedstat, else stat): what the server spends on a call, which other processes '
+             'and VM stalls barely move, unlike the round trip; `CPU ratio` is ours over the '
+             f"same-type server's. Goal (issue #12): within {SERVICE_GOAL_VS_SAME:g}x the "
+             'same-type round trip at 1 and 10 items. `compute_fk` takes one UR5e joint state '
+             '(six joints; items do not apply) and `get_camera_model` has no items: one row '
+             'each.', '',
+             '| call | median (us) | p99 (us) | ratio vs Trigger | ratio vs same type | '
+             'same type (us) | Trigger (us) | CPU ours (us) | CPU same type (us) | '
+             f'CPU Trigger (us) | CPU ratio | goal <= {SERVICE_GOAL_VS_SAME:g}x same type |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |']
+    t_med, t_p99 = stats(trigger[0])
+    t_cpu = float(np.median(trigger[1]) * 1e6)
+    lines.append(f'| std_srvs/Trigger (bare peer) | {t_med:.0f} | {t_p99:.0f} | 1.00 |  |  | '
+                 f'{t_med:.0f} |  |  | {t_cpu:.0f} |  |  |')
+    missed, goals = [], 0
+    for label, count, ours, same, trig in rows:
+        median, p99 = stats(ours[0])
+        same_med, trig_med = stats(same[0])[0], stats(trig[0])[0]
+        cpu_ours, cpu_same, cpu_trig = (float(np.median(x[1]) * 1e6) for x in (ours, same, trig))
+        ratio = median / same_med
+        goal = ''
+        if _has_goal(count):
+            goals += 1
+            goal = met[ratio <= SERVICE_GOAL_VS_SAME]
+            if ratio > SERVICE_GOAL_VS_SAME:
+                missed.append(f'{label} {ratio:.2f}x')
+        cpu_ratio = f'{cpu_ours / cpu_same:.2f}' if cpu_same > 0 else ''
+        lines.append(f'| {label} | {median:.0f} | {p99:.0f} | {median / trig_med:.2f} | '
+                     f'{ratio:.2f} | {same_med:.0f} | {trig_med:.0f} | {cpu_ours:.0f} | '
+                     f'{cpu_same:.0f} | {cpu_trig:.0f} | {cpu_ratio} | {goal} |')
+    lines += ['', f'- services within {SERVICE_GOAL_VS_SAME:g}x of the same-type bare server '
+              f'(round-trip medians, 1 and 10 items): {goals - len(missed)} of {goals} rows'
+              + (f'; not met: {", ".join(missed)}.' if missed else ' (goal met).'), '']
+    return '\n'.join(lines)
 
 
 def topic_run(bench, namespace, rate, seconds, chain=None):
@@ -454,17 +610,8 @@ LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pos
           '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only'}
 
 
-def markdown(service_rows, latency, sustained, calls, seconds, repeats):
-    lines = ['## Nodes (real processes on loopback)', '',
-             f'Service round trips from a separate rclpy process, {calls} calls each after '
-             f'{min(100, calls)} warm-up calls (EventsExecutor client). `ratio vs Trigger` is '
-             'our median over the bare Trigger median; `vs same type` is over a bare service of '
-             'the same type that answers without math (the pure message cost).', '',
-             '| call | median (us) | p99 (us) | ratio vs Trigger | ratio vs same type |',
-             '| --- | ---: | ---: | ---: | ---: |']
-    for label, median, p99, ratio, same in service_rows:
-        same_text = '' if same is None else f'{same:.2f}'
-        lines.append(f'| {label} | {median:.0f} | {p99:.0f} | {ratio:.2f} | {same_text} |')
+def markdown(services, latency, sustained, seconds, repeats):
+    lines = [services.rstrip('\n')]
     echo = latency['echo']['latency_median_us']
     lines += ['', 'joint_states -> end_effector_pose latency at 200 Hz (median, stamp to '
               'receipt, includes the publisher-to-node hop; UR5e; the median run of '
@@ -493,9 +640,15 @@ def markdown(service_rows, latency, sustained, calls, seconds, repeats):
     return '\n'.join(lines)
 
 
+def lost_text(bench):
+    return ('Calls sent again after a lost response (a DDS discovery race on a new client, '
+            f'not timed): {bench.lost}.\n')
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument('--calls', type=int, default=None, help='service calls (2000)')
+    parser.add_argument('--calls', type=int, default=None,
+                        help='service calls per server and row (2000: 10 rounds of 200)')
     parser.add_argument('--seconds', type=float, default=None, help='per rate (10 s)')
     parser.add_argument('--rates', type=int, nargs='+', default=None,
                         help='joint-state rates in Hz (500 1000 1500 2000)')
@@ -507,11 +660,15 @@ def main():
     parser.add_argument('--cloud-only', action='store_true',
                         help='only the point-cloud section; prints it and writes '
                              'nodes_cloud.md into --out if given (never bench/results)')
+    parser.add_argument('--services-only', action='store_true',
+                        help='only the service table; prints it and writes nodes_services.md '
+                             'into --out if given (never bench/results)')
     args = parser.parse_args()
     calls = args.calls or (20 if args.quick else 2000)
     seconds = args.seconds or (1.0 if args.quick else 10.0)
     rates = args.rates or ([200] if args.quick else [500, 1000, 1500, 2000])
     repeats = 1 if args.quick else LATENCY_REPEATS
+    rounds = SERVICE_ROUNDS_QUICK if args.quick else SERVICE_ROUNDS
     results_dir, plot_dir = (args.out, args.out) if args.out else (HERE / 'results', HERE)
     results_dir.mkdir(parents=True, exist_ok=True)
     bench = Bench()
@@ -524,18 +681,26 @@ def main():
         if args.out:
             (args.out / 'nodes_cloud.md').write_text(text)
         return
+    if args.services_only:
+        try:
+            text = services_markdown(service_benchmarks(bench, calls, rounds), calls, rounds)
+        finally:
+            bench.close()
+        text += f'\n{lost_text(bench)}'
+        print(text)
+        if args.out:
+            (args.out / 'nodes_services.md').write_text(text)
+        return
     try:
-        service_rows = service_benchmarks(bench, calls)
+        services = services_markdown(service_benchmarks(bench, calls, rounds), calls, rounds)
         scaling_rows = service_scaling(bench, args.quick)
         latency, sustained = topic_benchmarks(bench, seconds, rates, repeats)
         clouds = cloud_benchmarks(bench, args.quick)
     finally:
         bench.close()
-    text = markdown(service_rows, latency, sustained, calls, seconds, repeats) + '\n' + \
+    text = markdown(services, latency, sustained, seconds, repeats) + '\n' + \
         scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir)) + '\n' + \
-        cloud_markdown(*clouds) + '\n' + \
-        (f'Calls sent again after a lost response (a DDS discovery race on a new client, '
-         f'not timed): {bench.lost}.\n')
+        cloud_markdown(*clouds) + '\n' + lost_text(bench)
     (results_dir / 'nodes.md').write_text(text)
     print(text)
     print(f'wrote {results_dir / "nodes.md"}')

@@ -15,18 +15,22 @@
 """
 Benchmark peer: bare services of pose_tools' own types that answer without any math.
 
-Serves ``convert_rotation``, ``compute_fk`` and ``project_points`` with responses of the same
-sizes as pose_tools' (identity rotations, zeros), so the time of moving the messages through
-rclpy is measured alone: pose_tools' latency minus this is the cost of its computation. A
-project_points cloud is answered with array-backed zeros and bytes of flags, which rclpy copies
-whole (the cheapest answer it takes).
+Serves ``convert_rotation``, ``compose_transforms``, ``compute_fk``, ``project_points``,
+``backproject_pixels`` and ``get_camera_model`` with responses of the same sizes as
+pose_tools' (identity rotations, zeros; get_camera_model: the default camera's 640 x 480 and
+five plumb_bob coefficients, or the request camera_info's), so the time of moving the messages
+through rclpy is measured alone: pose_tools' latency minus this is the cost of its computation.
+A project_points cloud is answered with array-backed zeros and bytes of flags, which rclpy
+copies whole (the cheapest answer it takes).
 """
 
 import array
 
-from geometry_msgs.msg import Quaternion, Vector3
+from geometry_msgs.msg import Point, Quaternion, Transform, Vector3
 from peer_main import run
-from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
+from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+                                       ComputeForwardKinematics, ConvertRotation, GetCameraModel,
+                                       ProjectPoints)
 
 
 def convert(request, response):
@@ -39,6 +43,13 @@ def convert(request, response):
     response.axes = [Vector3() for _ in range(count)]
     response.angles = [0.0] * count
     response.rotation_vectors = [Vector3() for _ in range(count)]
+    response.success = True
+    return response
+
+
+def compose(request, response):
+    response.transform = Transform()
+    response.matrix = [0.0] * 16
     response.success = True
     return response
 
@@ -70,10 +81,35 @@ def project(request, response):
     return response
 
 
+def backproject(request, response):
+    count = len(request.u)
+    response.points = [Point() for _ in range(count)]
+    response.converged = [True] * count
+    response.success = True
+    return response
+
+
+def camera_model(request, response):
+    """Answer with the sizes of camera_projector's default camera (or the request's)."""
+    info = request.camera_info
+    response.k = [0.0] * 9
+    response.width, response.height = (info.width, info.height) if request.use_camera_info \
+        else (640, 480)
+    response.world_to_camera = [0.0] * 16
+    response.distortion_model = info.distortion_model if request.use_camera_info \
+        else 'plumb_bob'
+    response.d = [0.0] * (len(info.d) if request.use_camera_info else 5)
+    response.success = True
+    return response
+
+
 def setup(node):
     node.create_service(ConvertRotation, 'convert_rotation', convert)
+    node.create_service(ComposeTransforms, 'compose_transforms', compose)
     node.create_service(ComputeForwardKinematics, 'compute_fk', compute_fk)
     node.create_service(ProjectPoints, 'project_points', project)
+    node.create_service(BackprojectPixels, 'backproject_pixels', backproject)
+    node.create_service(GetCameraModel, 'get_camera_model', camera_model)
 
 
 def main():

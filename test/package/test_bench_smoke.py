@@ -70,6 +70,21 @@ def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
                   'compute_fk (UR5e)', 'project_points (10,000 points)'):
         assert re.search(rf'^\| {re.escape(label)} \| \d+ \| \d+ \| [\d.]+ \|', report,
                          re.MULTILINE), label
+    # Every service at 1 and 10 items (compute_fk and get_camera_model: one row), against its
+    # interleaved same-type and Trigger peers, with the server CPU and the 1.2x goal marked.
+    rows = re.findall(r'^\| ([a-z_]+)(?: \(([\d,]+|UR5e)[^|]*\))? \| \d+ \| \d+ \| [\d.]+ \| '
+                      r'([\d.]+) \| \d+ \| \d+ \| \d+ \| \d+ \| \d+ \| [\d.]* \| '
+                      r'(met|\*\*not met\*\*|) \|$', report, re.MULTILINE)
+    assert [(service, count, goal != '') for service, count, _, goal in rows] == [
+        ('convert_rotation', '1', True), ('convert_rotation', '10', True),
+        ('compose_transforms', '1', True), ('compose_transforms', '10', True),
+        ('compute_fk', 'UR5e', True), ('project_points', '1', True),
+        ('project_points', '10', True), ('project_points', '10,000', False),
+        ('backproject_pixels', '1', True), ('backproject_pixels', '10', True),
+        ('get_camera_model', '', True)], report
+    assert all(float(ratio) > 0.0 for _, _, ratio, _ in rows)
+    assert re.search(r'^- services within 1\.2x of the same-type bare server .*: \d+ of 10 rows',
+                     report, re.MULTILINE), report
     # One scaling row per service and size, with a positive ratio to the same-type peer.
     rows = re.findall(r'^\| (convert_rotation|project_points) \| ([\d,]+) \| 10 \| [\d,]+ \| '
                       r'[\d,]+ \| [\d,.]+ \| ([\d.]+) \|$', report, re.MULTILINE)
