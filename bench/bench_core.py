@@ -352,12 +352,15 @@ def rtb_robot(rtb, chain):
                                 joint_types=['fixed'], convention=chain.convention)
             tool = tool @ fixed.forward_kinematics(np.zeros(0))
             continue
+        j = len(links)
+        limits = (float(chain.lower_limits[j]), float(chain.upper_limits[j]))
+        qlim = limits if all(map(math.isfinite, limits)) else None  # the IK bench uses them
         if kind == 'revolute':
             cls = rtb.RevoluteMDH if modified else rtb.RevoluteDH
-            links.append(cls(a=a, alpha=alpha, d=d, offset=theta))
+            links.append(cls(a=a, alpha=alpha, d=d, offset=theta, qlim=qlim))
         else:
             cls = rtb.PrismaticMDH if modified else rtb.PrismaticDH
-            links.append(cls(a=a, alpha=alpha, theta=theta, offset=d))
+            links.append(cls(a=a, alpha=alpha, theta=theta, offset=d, qlim=qlim))
     robot = rtb.DHRobot(links, base=SE3(chain.base_transform, check=False),
                         tool=SE3(tool @ chain.tool_transform, check=False))
     return robot, robot.ets()

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Smoke runs of bench/bench_core.py and bench/bench_nodes.py --quick: the code cannot rot.
+Smoke runs of bench/bench_core.py, bench_nodes.py and bench_ik.py --quick: the code cannot rot.
 
 Only the report's structure is checked (tables with ratios, plots written), never a timing:
 the numbers of a quick run on a shared machine mean nothing.
@@ -53,6 +53,28 @@ def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
     for plot in ('fk_scaling.png', 'projection_scaling.png'):
         assert (tmp_path / plot).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n', plot
     # A quick run never touches the committed results.
+    assert str(tmp_path) in result.stdout
+
+
+def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
+    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_ik.py'), '--quick',
+                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
+                            timeout=TIME_BUDGET)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    report = (tmp_path / 'ik.md').read_text()
+    for heading in ('# Inverse kinematics', '## Targets', '### ur5e', '### panda',
+                    '## Scaling with the number of joints'):
+        assert heading in report, heading
+    for preset in ('ur5e', 'panda'):
+        # Our rows and rtb's, each with a success rate and a median time.
+        for solver in ('pose_tools, one target per call', 'pose_tools, one batch of 30',
+                       'rtb ets().ik_LM (defaults: tol 1e-6)'):
+            assert re.search(rf'^\| {re.escape(solver)} \| 30 \| [\d.]+% \| [\d.]+% \|',
+                             report, re.MULTILINE), (preset, solver)
+    targets = re.findall(r'^\| IK (ur5e|panda) .* \| (yes|\*\*no\*\*) \|$', report,
+                         re.MULTILINE)
+    assert len(targets) == 8, report
+    assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     assert str(tmp_path) in result.stdout
 
 
