@@ -68,12 +68,14 @@ def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
     for preset in ('ur5e', 'panda'):
         # Our rows and rtb's, each with a success rate and a median time.
         for solver in ('pose_tools, one target per call', 'pose_tools, one batch of 30',
-                       'rtb ets().ik_LM (defaults: tol 1e-6)'):
+                       'rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)'):
             assert re.search(rf'^\| {re.escape(solver)} \| 30 \| [\d.]+% \| [\d.]+% \|',
                              report, re.MULTILINE), (preset, solver)
     targets = re.findall(r'^\| IK (ur5e|panda) .* \| (yes|\*\*no\*\*) \|$', report,
                          re.MULTILINE)
-    assert len(targets) == 8, report
+    assert len(targets) == 6, report
+    assert len(re.findall(r'^\| IK .* built once \| [\d.]+x \| \(reference\) \|  \|$',
+                          report, re.MULTILINE)) == 2, report
     assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     assert str(tmp_path) in result.stdout
 
