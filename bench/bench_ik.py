@@ -144,12 +144,13 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
     rows.append(batch)
     times, q, claimed = rtb_single(lambda T, q0: solution(ets.ik_LM(T, q0=q0)), targets, seeds,
                                    chain.n_joints)
-    rows.append(summary('rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)', times, q, claimed, chain,
-                        targets))
+    rows.append(summary('rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)', times, q, claimed,
+                        chain, targets))
     lm = rows[-1]
     times, q, claimed = rtb_single(lambda T, q0: solution(ets.ik_LM(T, q0=q0, tol=1e-20)), targets,
                                    seeds, chain.n_joints)
-    rows.append(summary('rtb ets.ik_LM, ETS built once (tol 1e-20)', times, q, claimed, chain, targets))
+    rows.append(summary('rtb ets.ik_LM, ETS built once (tol 1e-20)', times, q, claimed, chain,
+                        targets))
     k = sizes['per_call']
     times, q, claimed = rtb_single(lambda T, q0: solution(robot.ets().ik_LM(T, q0=q0)),
                                    targets[:k], seeds[:k], chain.n_joints)
