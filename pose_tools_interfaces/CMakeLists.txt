@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/BackprojectPixels.srv"
   "srv/ComposeTransforms.srv"
   "srv/ComputeForwardKinematics.srv"
+  "srv/ComputeInverseKinematics.srv"
   "srv/ConvertRotation.srv"
   "srv/GetCameraModel.srv"
   "srv/ProjectPoints.srv"

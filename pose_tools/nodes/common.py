@@ -204,9 +204,11 @@ def serve(node, srv_type, handler, health, size_check=None):
     ``size_check`` (a ``limits.SizeCheck`` of the request type) measures the request against
     the node's ``max_items`` and ``max_string_length`` first. The handler fills the response
     and may raise ``ValueError`` for bad input; the answer is then a fresh response with
-    ``success=False`` and the reason (shortened), and a throttled warning. Any other
-    exception is a bug: answered ``success=False`` as an internal error, counted and logged
-    once by ``health``. Either way the node keeps serving.
+    ``success=False`` and the reason (shortened), and a throttled warning. A handler that
+    returns ``False`` answered a valid request it could not meet (e.g. an unreachable pose):
+    its filled response goes out with ``success=False`` and its message, counted as
+    ``unmet_requests``. Any other exception is a bug: answered ``success=False`` as an
+    internal error, counted and logged once by ``health``. Either way the node keeps serving.
     """
     service = srv_type.__name__
 
@@ -214,7 +216,7 @@ def serve(node, srv_type, handler, health, size_check=None):
         try:
             if size_check is not None:
                 size_check.check(request, *limit_values(node))
-            handler(request, response)
+            met = handler(request, response) is not False
         except ValueError as err:
             health.count('rejected_requests', f'{service}: {err}')
             node.get_logger().warning(f'rejected {service} request: {brief(err)}',
@@ -225,7 +227,9 @@ def serve(node, srv_type, handler, health, size_check=None):
             return _failure(srv_type, f'internal error in {service} (a bug, please report '
                             f'it): {type(err).__name__}: {brief(err)}')
         health.count('answered_requests')
-        response.success = True
+        if not met:
+            health.count('unmet_requests', f'{service}: {response.message}')
+        response.success = met
         response.message = brief(response.message, MESSAGE_LIMIT)
         return response
     return callback

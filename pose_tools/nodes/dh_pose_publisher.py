@@ -17,7 +17,8 @@ Node ``dh_pose_publisher``: Denavit-Hartenberg forward kinematics from joint sta
 
 Subscribes ``joint_states`` and publishes ``end_effector_pose``, ``link_poses``,
 ``robot_markers``, ``/diagnostics`` and (when tf2_msgs is installed) the moving hops of the
-TF chain on ``/tf``, the fixed links and the tool on ``/tf_static``; serves ``compute_fk``.
+TF chain on ``/tf``, the fixed links and the tool on ``/tf_static``; serves ``compute_fk``
+and ``compute_ik`` (module ``inverse_kinematics``).
 The DH table comes from a preset (``robot_model``) whose values fill the table parameters, or
 from the parameters themselves.
 """
@@ -29,6 +30,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TransformStamped
 import numpy as np
 from pose_tools import core
+from pose_tools.nodes import inverse_kinematics as ik
 from pose_tools.nodes.common import (brief, brief_list, create_service, DiagnosticsTimer,
                                      Health, PUBLISHER_EVENTS, refused, run_node, SequenceGaps)
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
@@ -38,8 +40,9 @@ from pose_tools.nodes.serialized import SerializedMessage
 from pose_tools.nodes.static_tf import StaticBroadcaster, TFMessage
 from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
                                         row_major, transform_msgs_from_matrices)
-from pose_tools_interfaces.srv import ComputeForwardKinematics
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from pose_tools_interfaces.srv import ComputeForwardKinematics, ComputeInverseKinematics
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
 from rclpy.event_handler import SubscriptionEventCallbacks
 import rclpy.node
 from rclpy.parameter import Parameter
@@ -100,17 +103,25 @@ _DESCRIPTIONS = {
     'markers_max_rate': 'Highest rate of robot_markers (Hz); joint states come faster.',
     'stale_timeout': 'A joint not updated for this long (s) is reported stale.',
     'max_links': 'Most links of the DH table, and most names in one joint_states message.',
+    **ik.DESCRIPTIONS,
 }
 # Unknown joint names kept for the diagnostics (the first ones seen).
 MAX_UNKNOWN_NAMES = 32
 _DYNAMIC = ('base_frame', 'end_effector_frame', 'link_frame_prefix', 'publish_link_poses',
-            'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout', 'max_links')
+            'publish_markers', 'publish_tf', 'markers_max_rate', 'stale_timeout',
+            'max_links') + tuple(ik.DEFAULTS)
 _DEFAULTS = {'base_frame': 'base_link', 'end_effector_frame': 'tool0',
              'link_frame_prefix': 'dh_link', 'publish_link_poses': True,
              'publish_markers': True, 'publish_tf': True, 'markers_max_rate': 20.0,
-             'stale_timeout': 1.0, 'max_links': DEFAULT_MAX_LINKS}
+             'stale_timeout': 1.0, 'max_links': DEFAULT_MAX_LINKS, **ik.DEFAULTS}
 #: Highest markers_max_rate and stale_timeout (Hz, s).
 MAX_RATE, MAX_TIMEOUT = 1000.0, 3600.0
+#: The ranges rclpy enforces (the descriptors); Config checks them too, and the rest.
+_RANGES = {'max_links': {'integer_range': [LIMIT_RANGE]}, **{
+    name: ({'integer_range': [IntegerRange(from_value=low, to_value=high, step=1)]}
+           if isinstance(ik.DEFAULTS[name], int) else
+           {'floating_point_range': [FloatingPointRange(from_value=low, to_value=high)]})
+    for name, (low, high) in ik.RANGES.items()}}
 
 
 def parameter_error(err):
@@ -125,6 +136,7 @@ def check_settings(values):
             raise core.InputError(name, f': must be in (0, {high:g}], got {values[name]}')
     for name in ('base_frame', 'end_effector_frame'):
         check_frame_name(values[name], name)
+    ik.check_settings(values)
 
 
 def check_table_size(values):
@@ -318,6 +330,8 @@ class DHPosePublisher(rclpy.node.Node):
                 'message lost event', self._on_message_lost)))
         create_service(self, ComputeForwardKinematics, 'compute_fk', self._compute_fk,
                        self.health, SizeCheck(ComputeForwardKinematics.Request))
+        create_service(self, ComputeInverseKinematics, 'compute_ik', self._compute_ik,
+                       self.health, SizeCheck(ComputeInverseKinematics.Request))
         self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'dh_pose_publisher ready: {self.config.values["robot_model"] or "custom"} '
@@ -344,8 +358,7 @@ class DHPosePublisher(rclpy.node.Node):
                                    ParameterDescriptor(description=_DESCRIPTIONS[name]))
         for name in _DYNAMIC:
             self.declare_parameter(name, _DEFAULTS[name], ParameterDescriptor(
-                description=_DESCRIPTIONS[name],
-                integer_range=[LIMIT_RANGE] if name == 'max_links' else []))
+                description=_DESCRIPTIONS[name], **_RANGES.get(name, {})))
         declare_limits(self, DEFAULT_MAX_ITEMS)
 
     def _parameter_values(self, changes=()):
@@ -538,6 +551,10 @@ class DHPosePublisher(rclpy.node.Node):
         if unknown:
             notes.append('ignored unknown joint(s): ' + brief_list(unknown))
         response.message = '; '.join(notes) if notes else 'ok'
+
+    def _compute_ik(self, request, response):
+        return ik.solve(self.config, request, response, self._joints,
+                        self.get_clock().now().to_msg())
 
     # -- diagnostics --------------------------------------------------------------------
 
