@@ -5,3 +5,9 @@
     robot_model: three_link
     base_frame: base_link
     end_effector_frame: tool0
+    # compute_ik defaults: a request's 0 (timeout, tolerance, max_restarts) means these; a
+    # request timeout above ik_max_timeout is capped to it.
+    ik_timeout: 1.0
+    ik_max_timeout: 10.0
+    ik_max_restarts: 20
+    ik_tolerance: 1.0e-10

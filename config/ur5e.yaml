@@ -7,3 +7,9 @@
     base_frame: base
     end_effector_frame: tool0
     # base_transform: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    # compute_ik defaults: a request's 0 (timeout, tolerance, max_restarts) means these; a
+    # request timeout above ik_max_timeout is capped to it.
+    ik_timeout: 1.0
+    ik_max_timeout: 10.0
+    ik_max_restarts: 20
+    ik_tolerance: 1.0e-10

@@ -41,7 +41,8 @@ import numpy as np
 from pose_tools import core
 from pose_tools.msg_format import message_to_yaml
 from pose_tools_interfaces.srv import (ComposeTransforms, ComputeForwardKinematics,
-                                       ConvertRotation, GetCameraModel, ProjectPoints)
+                                       ComputeInverseKinematics, ConvertRotation,
+                                       GetCameraModel, ProjectPoints)
 import rclpy
 from sensor_msgs.msg import JointState
 
@@ -49,6 +50,8 @@ NAMESPACE = f'/pose_tools_demo_{os.getpid()}'
 OUT_DIR = pathlib.Path(__file__).resolve().parent.parent / 'demo'
 #: The sweep of the three-link arm: five configurations (rad), linear in joint space.
 SWEEP = [(0.25 * k, 0.3 + 0.1 * k, 0.0 - 0.4 * k) for k in range(5)]
+#: The configuration whose end-effector position compute_ik solves back to joints (rad).
+IK_Q = (0.6, 0.4, -0.8)
 #: Samples of the end-effector path between two configurations of the sweep.
 PATH_STEPS = 8
 WIDTH = 99
@@ -220,8 +223,33 @@ def arm_demo(node):
     request.joint_state.name = ['joint3', 'joint1', 'joint2']
     request.joint_state.position = [-0.5, 0.2, 0.4]
     call(node, ComputeForwardKinematics, 'compute_fk', request)
+    ik_demo(node)
     return call(node, GetCameraModel, 'get_camera_model',
                 GetCameraModel.Request(pixel_pitch_x=0.0014, pixel_pitch_y=0.0014))
+
+
+def ik_demo(node):
+    """Solve the end-effector position of IK_Q back to joints; check it by compute_fk."""
+    names = ['joint1', 'joint2', 'joint3']
+    fk = call(node, ComputeForwardKinematics, 'compute_fk', ComputeForwardKinematics.Request(
+        joint_state=JointState(name=names, position=list(IK_Q))), quiet=True)
+    p = fk.end_effector_pose.pose.position
+    print(f'compute_fk puts the end effector of q = {list(IK_Q)} at ({p.x:.6f}, {p.y:.6f}, '
+          f'{p.z:.6f}).\ncompute_ik solves that position back to joints (position_only: the '
+          'three-link arm cannot take\nevery orientation; the empty seed is the last joint '
+          'state of the sweep):')
+    request = ComputeInverseKinematics.Request(position_only=True)
+    request.target.pose.position = Point(x=p.x, y=p.y, z=p.z)
+    answer = call(node, ComputeInverseKinematics, 'compute_ik', request)
+    if not answer.success:
+        raise SystemExit(f'demo: compute_ik failed: {answer.message}')
+    q = list(answer.solution.position)
+    check = call(node, ComputeForwardKinematics, 'compute_fk', ComputeForwardKinematics.Request(
+        joint_state=JointState(name=list(answer.solution.name), position=q)), quiet=True)
+    r = check.end_effector_pose.pose.position
+    error = math.dist((p.x, p.y, p.z), (r.x, r.y, r.z))
+    print(f'compute_ik: joints [{", ".join(f"{v:.6f}" for v in q)}]; compute_fk of them: '
+          f'({r.x:.6f}, {r.y:.6f}, {r.z:.6f}),\n{error:.1e} m from the target.\n')
 
 
 def link_frames(node, q):

@@ -76,7 +76,7 @@ def target_matrix(target, base_frame):
     frame = target.header.frame_id
     if frame and frame != base_frame:
         raise core.InputError('target.header.frame_id', f': frame {brief(repr(frame), 300)} is '
-                              f'not the node\'s base_frame {base_frame!r}; give the target in '
+                              f"not the node's base_frame {base_frame!r}; give the target in "
                               f'{base_frame!r} (or leave frame_id empty)')
     position = target.pose.position
     for axis in 'xyz':
@@ -144,7 +144,7 @@ def request_seed(chain, seed, joints):
         chain.forward_kinematics(q)  # the chain's range checks of joint values
     except core.InputError as err:
         raise err.renamed('seed.position') if err.field == 'q' else err from None
-    return q, 'seed: the request\'s'
+    return q, 'seed: from the request'
 
 
 def reach(chain):
@@ -188,7 +188,7 @@ def solve(config, request, response, joints, stamp):
     JointStateMerger and ``stamp`` the builtin_interfaces/Time of now. Raises InputError
     naming the request field of a request that cannot be used.
     """
-    begin = time.monotonic()
+    begin = time.perf_counter()
     values, chain = config.values, config.chain
     target = target_matrix(request.target, values['base_frame'])
     tolerance = request_tolerance(request.tolerance, values['ik_tolerance'])
@@ -196,11 +196,13 @@ def solve(config, request, response, joints, stamp):
     q_seed, seed_note = request_seed(chain, request.seed, joints)
     restarts = request.max_restarts or values['ik_max_restarts']
     margin = min(_ANSWER_MARGIN[0] * timeout, _ANSWER_MARGIN[1])
-    budget = max(timeout - margin - (time.monotonic() - begin), 0.0)
+    solving = time.perf_counter()
+    budget = max(timeout - margin - (solving - begin), 0.0)
     with np.errstate(over='ignore', invalid='ignore'):
         result = core.inverse_kinematics(
             chain, target, q_seed, position_only=request.position_only, tolerance=tolerance,
             max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions)
+    timed_out = time.perf_counter() - solving >= budget
     q = np.asarray(result.q, dtype=np.float64)
     if not np.isfinite(q).all():
         raise ValueError('the solver returned a non-finite configuration (a bug, please '
@@ -213,7 +215,7 @@ def solve(config, request, response, joints, stamp):
     response.position_error = float(result.position_error)
     response.orientation_error = float(result.orientation_error)
     response.iterations = min(int(result.iterations), _UINT32_MAX)
-    elapsed = time.monotonic() - begin
+    elapsed = time.perf_counter() - begin
     errors = (f'position error {result.position_error:.3g} m, orientation error '
               f'{result.orientation_error:.3g} rad' + (' (not used: position_only)'
                                                        if request.position_only else ''))
@@ -222,9 +224,10 @@ def solve(config, request, response, joints, stamp):
     if result.success:
         notes = [f'solved: {errors}; {search}']
         if request.all_solutions:
-            notes.append(f'{len(result.solutions)} distinct solution(s)')
+            notes.append(f'{len(result.solutions)} distinct solution(s)' + (
+                ' (the timeout ended the search)' if timed_out else ''))
     else:
-        ended = ' (the timeout ended the search)' if elapsed >= 0.95 * timeout else ''
+        ended = ' (the timeout ended the search)' if timed_out else ''
         notes = [f'target not met within tolerance {tolerance:g}: {errors}; returned the '
                  f'closest configuration found after {search}{ended}']
         notes += unmet_notes(chain, target, request.position_only)

@@ -328,7 +328,7 @@ NAN, INF = math.nan, math.inf
     ({'tolerance': 2.0}, r'^tolerance: must be in \[0, 1\]'),
     ({'timeout': -0.5}, r'^timeout: must be >= 0 s .*-0\.5$'),
     ({'timeout': NAN}, r'^timeout: must be >= 0 s .*nan$'),
-    ({'seed': ([0.0] * 6, UR5E + ['gripper_joint'])},
+    ({'seed': ([0.0] * 7, UR5E + ['gripper_joint'])},
      r'^seed\.name: unknown joint\(s\) gripper_joint \(the configured joints are '
      r'shoulder_pan_joint, .*wrist_3_joint\)$'),
     ({'seed': ([0.0] * 5, UR5E[:5])}, r'^seed\.name: missing joint\(s\) wrist_3_joint$'),
@@ -423,15 +423,14 @@ def test_timeout_is_honoured_and_capped(ros):
 
 @pytest.mark.parametrize('values, needle', [
     ({'ik_timeout': 20.0}, 'ik_timeout: 20 s is more than ik_max_timeout = 10 s'),
-    ({'ik_tolerance': 0.0}, 'ik_tolerance'),
-    ({'ik_max_timeout': 1e6}, 'ik_max_timeout'),
-    ({'ik_max_restarts': -1}, 'ik_max_restarts'),
+    ({'ik_tolerance': 0.0}, 'ik_tolerance out of range'),
+    ({'ik_max_timeout': 1e6}, 'ik_max_timeout out of range'),
+    ({'ik_max_restarts': -1}, 'ik_max_restarts out of range'),
 ])
 def test_ik_parameters_are_checked(ros, values, needle):
     result, = set_parameters(ros, 'ur5e', **values)
     assert not result.successful
-    assert needle in result.reason or 'out of range' in result.reason.lower() or \
-        'range' in result.reason, result.reason
+    assert needle in result.reason, result.reason
 
 
 def test_ik_default_parameters_apply(ros):

@@ -17,7 +17,7 @@
 import pathlib
 
 from pose_tools import core
-from pose_tools.nodes import camera_projector, dh_pose_publisher
+from pose_tools.nodes import camera_projector, dh_pose_publisher, inverse_kinematics
 import yaml
 
 CONFIG = pathlib.Path(__file__).resolve().parents[2] / 'config'
@@ -43,3 +43,10 @@ def test_three_link_yaml_equals_node_defaults():
 def test_every_preset_has_a_parameter_file():
     for preset in core.preset_names():
         assert parameters(f'{preset}.yaml')['robot_model'] == preset
+
+
+def test_every_dh_yaml_has_the_compute_ik_defaults():
+    for preset in core.preset_names():
+        values = parameters(f'{preset}.yaml')
+        assert {name: values[name] for name in inverse_kinematics.DEFAULTS} == \
+            inverse_kinematics.DEFAULTS, preset

@@ -71,7 +71,7 @@ def near_run(domain_id, tmp_path_factory):
 
 def test_demo_prints_correct_conversions_poses_and_pixels(default_run):
     out, _ = default_run
-    assert out.count('success: true') == 5, out
+    assert out.count('success: true') == 6, out
     # 10, 20, 30 degrees roll, pitch, yaw come back as the principal solution.
     first = out.split('response:\n', 1)[1].split('\n\n', 1)[0]
     answer = yaml.safe_load(first)
@@ -95,7 +95,19 @@ def test_demo_prints_correct_conversions_poses_and_pixels(default_run):
     numbers = [float(n) for n in re.findall(r'-?\d+\.\d+', row.group(0))]
     assert numbers[3:8] == [round(x, 3), 0.0, round(z, 3), 319.5, round(v, 2)], numbers
     assert row.group(0).endswith('True')
-    assert len(out.splitlines()) < 260, len(out.splitlines())
+    assert len(out.splitlines()) < 290, len(out.splitlines())
+    # compute_ik solves the position of a compute_fk answer back to joints, which compute_fk
+    # confirms; the empty seed (the sweep's last joint state) picks the branch of IK_Q.
+    ik = out.split('ComputeInverseKinematics ...\n', 1)[1].split('\n\n', 2)
+    assert ik[0].startswith('requester: making request:\ntarget:\n  pose:\n    position:'), ik
+    assert ik[0].endswith('position_only: true'), ik[0]
+    answer = yaml.safe_load(ik[1].split('response:\n', 1)[1])
+    assert answer['success'] and 'seed: the latest joint state' in answer['message'], answer
+    assert answer['solution']['name'] == ['joint1', 'joint2', 'joint3']
+    assert [round(v, 9) for v in answer['solution']['position']] == [0.6, 0.4, -0.8]
+    assert answer['position_error'] < 1e-9
+    distance = re.search(r'^(\S+) m from the target\.$', out, re.M)
+    assert distance and float(distance.group(1)) < 1e-9, out
 
 
 def png_size(path):
