@@ -60,8 +60,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
-                                       ComputeForwardKinematics, ConvertRotation,
-                                       GetCameraModel, ProjectPoints)
+                                       ComputeForwardKinematics, ComputeInverseKinematics,
+                                       ConvertRotation, GetCameraModel, ProjectPoints)
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import (DescribeParameters, GetParameters, ListParameters,
@@ -376,6 +376,59 @@ def compute_fk_request(g, ctx):
     return req
 
 
+def seed_state(g, names):
+    """Return a compute_ik seed: empty (the node's joint state), unnamed or named, perturbed."""
+    state = JointState()
+    kind = g.r.random()
+    if kind < 0.3:
+        return state
+    if kind < 0.6:
+        state.position = g.floats(g.count_off(len(names)), scale=2.0)
+        return state
+    chosen = list(names)
+    g.r.shuffle(chosen)
+    if g.mode != 'valid' and g.chance(0.3):
+        g.hostile = True
+        chosen = chosen[:-1] if g.chance(0.5) else chosen + [g.string(('gripper', 'j'))]
+    state.name = chosen
+    state.position = g.floats(g.count_off(len(chosen)), scale=2.0)
+    return state
+
+
+def compute_ik_request(g, ctx):
+    """
+    Return a compute_ik request: mostly reachable-sized targets, bounded search times.
+
+    A search ends at its timeout or after its restarts, whichever comes first: a long (0, huge
+    or infinite: the node's default or cap) timeout goes with at most 5 restarts and many
+    restarts with a short timeout, so every answer comes well within TIMEOUT.
+    """
+    req = ComputeInverseKinematics.Request()
+    names = list(ctx.get('joint_names') or ['joint1', 'joint2', 'joint3'])
+    req.target.header.stamp = g.stamp()
+    req.target.header.frame_id = g.string(('', ctx.get('base_frame', 'base_link')))
+    req.target.pose = Pose(position=point(g, 0.5), orientation=quaternion_msg(g))
+    if g.chance(0.5):
+        req.seed = seed_state(g, names)
+    req.position_only = g.chance(0.5)
+    req.all_solutions = g.chance(0.2)
+    if g.mode == 'valid':
+        req.tolerance = g.choice((0.0, 0.0, 1e-10, 1e-6, 1e-3))
+        req.timeout = g.choice((0.005, 0.01, 0.02, 0.05))
+        req.max_restarts = g.r.randint(0, 5)
+        return req
+    req.tolerance = g.choice((0.0, 1e-12, 1e-300, 1.0, 1.5, -1e-9, 1e308)) if g.chance(0.5) \
+        else abs(g.value(1e-6)) if g.mode == 'edge' else g.value(1e-6)
+    long_search = g.chance(0.3)
+    if long_search:
+        req.timeout = g.choice((0.0, 1e9, INF, 1.7976931348623157e308))
+        req.max_restarts = g.r.randint(1, 5)
+    else:
+        req.timeout = g.choice((1e-9, 5e-324, 0.001, 0.02, -0.0, -1.0, NAN, -INF))
+        req.max_restarts = g.uint32()
+    return req
+
+
 def with_camera_overrides(g, req):
     """Fill rectified and the camera_info / camera_pose overrides of a camera request."""
     req.rectified = g.chance(0.3)
@@ -449,6 +502,9 @@ SERVICES = {
     'pose_tools_interfaces/srv/ComputeForwardKinematics': (
         ComputeForwardKinematics, compute_fk_request, lambda r: ('joint_state.position',),
         None),
+    'pose_tools_interfaces/srv/ComputeInverseKinematics': (
+        ComputeInverseKinematics, compute_ik_request,
+        lambda r: ('target.pose', 'seed.position', 'tolerance'), None),
     'pose_tools_interfaces/srv/ProjectPoints': (
         ProjectPoints, project_points_request,
         lambda r: ['points'] + used_camera(r, 'points_frame', 'world'), None),
@@ -585,6 +641,17 @@ def item_count_problems(request, response):
         expect = {'out_of_limits': n}
         if request.include_jacobian:
             expect['jacobian'] = 6 * n
+    elif isinstance(response, ComputeInverseKinematics.Response):
+        states = [response.solution] + list(response.solutions)
+        n = len(response.solution.name)
+        problems = [f'{label} has {len(s.position)} positions for {len(s.name)} names'
+                    for label, s in zip(['solution'] + [f'solutions[{i}]' for i in range(
+                        len(response.solutions))], states) if len(s.position) != len(s.name)]
+        if n == 0:
+            problems.append('success=True without a solution')
+        if request.all_solutions and not response.solutions:
+            problems.append('all_solutions: success=True with no solutions')
+        return problems
     return [f'{name} has {len(getattr(response, name))} entries, expected {count}'
             for name, count in expect.items() if len(getattr(response, name)) != count]
 
@@ -800,9 +867,12 @@ class Fuzzer:
     def context(self, unit):
         ctx = {}
         if 'dh_pose_publisher' in unit.nodes:
-            values = self.get_parameters(unit, 'dh_pose_publisher', ['joint_names'])
+            values = self.get_parameters(unit, 'dh_pose_publisher', ['joint_names',
+                                                                     'base_frame'])
             if values and values[0].type == ParameterType.PARAMETER_STRING_ARRAY:
                 ctx['joint_names'] = list(values[0].string_array_value)
+            if values and values[1].type == ParameterType.PARAMETER_STRING:
+                ctx['base_frame'] = values[1].string_value
         return ctx
 
     def get_parameters(self, unit, node, names):

@@ -32,7 +32,7 @@ COUNT = 20
 TIME_BUDGET = 300.0  # seconds; the run takes ~30 s, the rest is slack for a busy machine
 ROW = re.compile(r'^\| (.+?) \| (service|topic|parameter) \| ([\d,]+) \| ([\d,]+) \| ([\d,]+) \| '
                  r'\**([\d,]+)\** \| ([\d.]+) \| ([^|]+) \|$', re.MULTILINE)
-SERVICES = ('convert_rotation', 'compose_transforms', 'compute_fk', 'project_points',
+SERVICES = ('convert_rotation', 'compose_transforms', 'compute_fk', 'compute_ik', 'project_points',
             'backproject_pixels', 'get_camera_model')
 # A few parameters of every node that exist now; any parameter found at run time is listed too.
 PARAMETERS = ('rotation_converter.default_euler_sequence', 'dh_pose_publisher.robot_model',

@@ -31,6 +31,7 @@ import collections
 import math
 import os
 import re
+import time
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, Transform, Vector3
@@ -40,8 +41,8 @@ import numpy as np
 from pose_tools import core
 from pose_tools.ros_conversions import camera_from_camera_info
 from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
-                                       ComputeForwardKinematics, ConvertRotation,
-                                       GetCameraModel, ProjectPoints)
+                                       ComputeForwardKinematics, ComputeInverseKinematics,
+                                       ConvertRotation, GetCameraModel, ProjectPoints)
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
@@ -87,6 +88,7 @@ SERVICES = {
     'convert_rotation': ('rotation_converter', ConvertRotation),
     'compose_transforms': ('rotation_converter', ComposeTransforms),
     'compute_fk': ('ur5e', ComputeForwardKinematics),
+    'compute_ik': ('ur5e', ComputeInverseKinematics),
     'project_points': ('camera', ProjectPoints),
     'backproject_pixels': ('camera', BackprojectPixels),
     'get_camera_model': ('camera', GetCameraModel),
@@ -108,6 +110,7 @@ def ros(domain_id, tmp_path_factory):
     services = [(srv_type, nodes[key].name(service))
                 for service, (key, srv_type) in SERVICES.items()]
     services.append((ComputeForwardKinematics, nodes['slider'].name('compute_fk')))
+    services.append((ComputeInverseKinematics, nodes['slider'].name('compute_ik')))
     with running(domain_id, nodes, services, 'reliability_fuzz_client') as ros:
         yield ros
 
@@ -620,6 +623,108 @@ def test_fuzz_compute_fk(ros, capsys, key, examples):
                  lambda fuzz: valid_fk(fuzz, key), examples, [overflow])
 
 
+# -- compute_ik ------------------------------------------------------------------------------
+
+BASE_FRAMES = {'ur5e': 'base', 'slider': 'base_link'}
+
+
+@st.composite
+def ik_requests(draw, key):
+    """Return compute_ik requests: FK targets, random and hostile poses, seeds and options."""
+    joints, chain = CHAINS[key]
+    req = ComputeInverseKinematics.Request()
+    if draw(st.booleans()):  # a reachable target: the pose of a configuration
+        q = np.array(draw(st.lists(st.floats(-1.0, 1.0), min_size=len(joints),
+                                   max_size=len(joints))))
+        T = core.forward_kinematics(chain, np.clip(q, chain.lower_limits, chain.upper_limits))
+        x, y, z, w = Rotation.from_matrix(T[:3, :3]).as_quat().tolist()
+        req.target.pose = Pose(position=Point(x=T[0, 3], y=T[1, 3], z=T[2, 3]),
+                               orientation=Quaternion(x=x, y=y, z=z, w=w))
+    else:
+        req.target.pose = draw(poses())
+    req.target.header.frame_id = draw(mostly(('', BASE_FRAMES[key]), ('map', ' base', 'Base')))
+    style = draw(st.sampled_from(('empty', 'empty', 'unnamed', 'names')))
+    if style == 'unnamed':
+        count = len(joints) + draw(st.sampled_from((0, 0, 0, 1, -1)))
+        req.seed = JointState(position=draw(st.lists(numbers(draw(cleanliness)),
+                                                     min_size=count, max_size=count)))
+    elif style == 'names':
+        names = list(draw(st.permutations(joints)))
+        names += draw(st.lists(st.sampled_from(('gripper', '')) | strings, max_size=1))
+        count = len(names) + draw(st.sampled_from((0, 0, 0, -1)))
+        req.seed = JointState(name=names, position=draw(st.lists(
+            numbers(draw(cleanliness)), min_size=max(count, 0), max_size=max(count, 0))))
+    req.position_only = draw(st.booleans())
+    req.all_solutions = draw(st.sampled_from((False, False, True)))
+    clean = draw(cleanliness)
+    tolerances = (0.0, 0.0, 1e-10, 1e-6, 1e-3, 1.0)
+    req.tolerance = draw(st.sampled_from(tolerances if clean else tolerances + (
+        -1e-9, 2.0, math.nan, math.inf, 1e-300)))
+    if draw(st.integers(0, 4)) == 0:  # a long timeout: the restarts end the search
+        req.timeout = draw(st.sampled_from((0.0, 1e9, math.inf)))
+        req.max_restarts = draw(st.integers(0, 3))
+    else:
+        timeouts = (0.01, 0.05, 0.2)
+        req.timeout = draw(st.sampled_from(timeouts if clean else timeouts + (
+            1e-9, -1.0, math.nan, -math.inf)))
+        req.max_restarts = draw(st.sampled_from((0, 1, 5, 2 ** 32 - 1)))
+    return req
+
+
+def check_ik(key, req, res):
+    """Check a successful compute_ik answer by the core's forward kinematics."""
+    joints, chain = CHAINS[key]
+    assert req.target.header.frame_id in ('', BASE_FRAMES[key]), 'a wrong frame was accepted'
+    tolerance = req.tolerance or 1e-10
+    assert 0.0 < tolerance <= 1.0 and req.timeout >= 0.0, 'a bad option was accepted'
+    states = [res.solution] + list(res.solutions)
+    assert len(res.solutions) == 0 or req.all_solutions
+    if req.all_solutions:
+        assert len(res.solutions) >= 1
+        np.testing.assert_array_equal(res.solutions[0].position, res.solution.position)
+    target = pose_matrix(req.target.pose)
+    for state in states:
+        assert list(state.name) == joints
+        assert state.header.frame_id == BASE_FRAMES[key]
+        q = np.array(state.position)
+        assert q.shape == (len(joints),) and np.isfinite(q).all()
+        assert not chain.out_of_limits(q).any(), 'solutions are inside the limits'
+        T = core.forward_kinematics(chain, q)
+        position = float(np.linalg.norm(T[:3, 3] - target[:3, 3]))
+        angle = Rotation.from_matrix(target[:3, :3] @ T[:3, :3].T).magnitude()
+        assert position <= tolerance * (1 + 1e-6) + 1e-12, (position, tolerance)
+        if not req.position_only:
+            assert angle <= tolerance * (1 + 1e-6) + 1e-9, (angle, tolerance)
+    assert res.position_error == pytest.approx(np.linalg.norm(core.forward_kinematics(
+        chain, np.array(res.solution.position))[:3, 3] - target[:3, 3]), abs=1e-9)
+
+
+def valid_ik(fuzz, key):
+    joints, chain = CHAINS[key]
+    q = np.linspace(-0.4, 0.3, len(joints))
+    T = core.forward_kinematics(chain, q)
+    x, y, z, w = Rotation.from_matrix(T[:3, :3]).as_quat().tolist()
+    req = ComputeInverseKinematics.Request(timeout=5.0)
+    req.target.pose = Pose(position=Point(x=T[0, 3], y=T[1, 3], z=T[2, 3]),
+                           orientation=Quaternion(x=x, y=y, z=z, w=w))
+    req.seed = JointState(position=(q + 0.05).tolist())
+    res = fuzz.call(req)
+    assert res.success, res.message
+    check_ik(key, req, res)
+
+
+@pytest.mark.parametrize('key, examples', [('ur5e', 200), ('slider', 120)])
+def test_fuzz_compute_ik(ros, capsys, key, examples):
+    fuzz = Fuzz(ros, 'compute_ik', key=key, srv_type=ComputeInverseKinematics)
+    joints, _ = CHAINS[key]
+    overflow = ComputeInverseKinematics.Request(seed=JointState(
+        name=joints, position=[1.7976931348623157e308] * len(joints)), timeout=0.05)
+    far = ComputeInverseKinematics.Request(timeout=math.inf, max_restarts=2)
+    far.target.pose.position.x = 1e4
+    fuzz_service(fuzz, capsys, ik_requests(key), lambda req, res: check_ik(key, req, res),
+                 lambda fuzz: valid_ik(fuzz, key), examples, [overflow, far])
+
+
 # -- camera_projector ------------------------------------------------------------------------
 
 DISTORTION = {'plumb_bob': 5, 'rational_polynomial': 8, 'equidistant': 4, 'none': 0, '': 0}
@@ -951,6 +1056,8 @@ def huge_cases():
         True, lambda req, res: check_fk('ur5e', req, res))
     yield ('compute_fk', 'ur5e', ComputeForwardKinematics.Request(joint_state=JointState(
         position=[0.1] * HUGE)), False, None)
+    yield ('compute_ik', 'ur5e', ComputeInverseKinematics.Request(seed=JointState(
+        name=names, position=[0.1] * len(names))), False, None)   # unknown names refused
     points = rng.uniform(-1, 1, (HUGE, 3)) + [0.0, 0.0, 1.0]
     yield ('project_points', 'camera',
            ProjectPoints.Request(points=vector_msgs(points, Point), points_frame='camera'),
@@ -992,6 +1099,7 @@ def test_huge_requests(ros, capsys):
             fuzz.healthy()
         valid_conversion(Fuzz(ros, 'convert_rotation'))
         valid_fk(Fuzz(ros, 'compute_fk'), 'ur5e')
+        valid_ik(Fuzz(ros, 'compute_ik'), 'ur5e')
         valid_projection(Fuzz(ros, 'project_points'))
     finally:
         report(capsys, f'sent {sum(counts.values())} requests with {HUGE} elements '
@@ -1067,7 +1175,8 @@ PARAMETER_NODES = {
                                      'upper_limits', 'base_frame', 'end_effector_frame',
                                      'link_frame_prefix', 'publish_link_poses',
                                      'publish_markers', 'publish_tf', 'markers_max_rate',
-                                     'stale_timeout']),
+                                     'stale_timeout', 'ik_timeout', 'ik_max_timeout',
+                                     'ik_max_restarts', 'ik_tolerance']),
     'camera': ('camera_projector', ['fx', 'fy', 'cx', 'cy', 'skew', 'width', 'height',
                                     'distortion_model', 'distortion_coefficients',
                                     'camera_pose', 'camera_frame', 'world_frame']),
@@ -1186,6 +1295,18 @@ def test_fuzz_parameter_updates(ros, capsys, key):
             assert res.success, res.message
             np.testing.assert_allclose(np.reshape(res.matrix, (4, 4)),
                                        core.forward_kinematics(chain, q), atol=1e-12)
+            # compute_ik with the fuzzed table and compute_ik parameters: the pose of q, from
+            # q, within an explicit tolerance and timeout, is met at once (inside the limits).
+            request = ComputeInverseKinematics.Request(
+                seed=JointState(position=q.tolist()), tolerance=1e-9, timeout=2.0,
+                max_restarts=1)
+            request.target.pose = res.end_effector_pose.pose
+            begin = time.monotonic()
+            ik = Fuzz(ros, 'compute_ik', key='slider', srv_type=ComputeInverseKinematics).call(
+                request)
+            assert time.monotonic() - begin < 2.0 + 10.0
+            if not chain.out_of_limits(q).any():
+                assert ik.success and ik.position_error <= 1e-9, ik.message
 
     try:
         run(fuzz, capsys, one, valid, what='parameter updates')

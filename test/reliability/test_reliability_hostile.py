@@ -26,8 +26,8 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, PoseStamped, Quaternion
 import numpy as np
-from pose_tools_interfaces.srv import (ComputeForwardKinematics, ConvertRotation,
-                                       GetCameraModel, ProjectPoints)
+from pose_tools_interfaces.srv import (ComputeForwardKinematics, ComputeInverseKinematics,
+                                       ConvertRotation, GetCameraModel, ProjectPoints)
 import pytest
 from rcl_interfaces.srv import GetParameters, SetParameters, SetParametersAtomically
 from rclpy.parameter import Parameter, parameter_value_to_python
@@ -37,7 +37,7 @@ from sensor_msgs.msg import CameraInfo, JointState
 
 JOINTS = ['joint1', 'joint2', 'joint3']
 SERVICES = [(ConvertRotation, 'convert_rotation'), (ComputeForwardKinematics, 'compute_fk'),
-            (ProjectPoints, 'project_points')]
+            (ComputeInverseKinematics, 'compute_ik'), (ProjectPoints, 'project_points')]
 
 
 @pytest.fixture(scope='module')
@@ -84,6 +84,13 @@ def fk_request(positions, names=JOINTS):
                                                                    position=positions))
 
 
+def ik_request(x, y, z, **fields):
+    """Return a position_only compute_ik request of the three-link arm."""
+    request = ComputeInverseKinematics.Request(position_only=True, **fields)
+    request.target.pose.position = Point(x=x, y=y, z=z)
+    return request
+
+
 def assert_suite_answers(suite):
     """Every node of the suite still answers a valid request."""
     node, client = suite
@@ -92,6 +99,8 @@ def assert_suite_answers(suite):
         input_type='quaternion', quaternions=[Quaternion(w=1.0)])).success
     assert client.call(ComputeForwardKinematics, node.name('compute_fk'),
                        fk_request([0.1, 0.2, 0.3])).success
+    assert client.call(ComputeInverseKinematics, node.name('compute_ik'),
+                       ik_request(0.4, 0.2, 0.7, timeout=5.0)).success
     assert client.call(ProjectPoints, node.name('project_points'), ProjectPoints.Request(
         points=[Point(z=1.0)], points_frame='camera')).success
 
@@ -181,6 +190,31 @@ def test_small_calls_during_a_big_one_are_all_answered(suite):
     assert big.result().success and len(big.result().quaternions) == 20_000
 
 
+def test_calls_during_a_long_compute_ik_search_are_all_answered(suite):
+    """An unmet compute_ik search holds the suite's executor until its timeout, no longer."""
+    node, client = suite
+    fk = client.client(ComputeForwardKinematics, node.name('compute_fk'))
+    ik = client.client(ComputeInverseKinematics, node.name('compute_ik'))
+    assert client.call(ComputeInverseKinematics, node.name('compute_ik'),
+                       ik_request(0.4, 0.2, 0.7)).success   # matched first (see above)
+    begin = time.monotonic()
+    search = ik.call_async(ik_request(5.0, 0.0, 0.0, timeout=2.0, max_restarts=2 ** 32 - 1))
+    futures = []
+    for _ in range(100):
+        futures.append(fk.call_async(fk_request([0.1, 0.2, 0.3])))
+        client.spin_for(0.01)
+    assert client.spin_until(lambda: search.done() and all(f.done() for f in futures), 60.0), \
+        f'{sum(not f.done() for f in futures)} of {len(futures)} compute_fk calls unanswered'
+    took = time.monotonic() - begin
+    answer = search.result()
+    assert not answer.success and 'the timeout ended the search' in answer.message, \
+        answer.message
+    assert 'out of reach' in answer.message and len(answer.solution.position) == 3
+    assert all(f.result().success for f in futures)
+    assert took < 2.0 + 20.0, took  # generous: 100 calls and a loaded machine
+    assert_suite_answers(suite)
+
+
 # -- 3. limits -------------------------------------------------------------------------------
 
 @pytest.mark.parametrize('service, srv_type, node_name, request_of', [
@@ -207,6 +241,40 @@ def test_requests_over_max_items_are_refused_naming_the_limit(suite, service, sr
     finally:
         set_parameters(suite, node_name, max_items=default)
     assert client.call(srv_type, node.name(service), request_of(21)).success
+
+
+def test_compute_ik_requests_over_the_limits_are_refused_naming_them(suite):
+    """The request limits apply to compute_ik's seed and target as to every request."""
+    node, client = suite
+    service = node.name('compute_ik')
+    default = get_parameter(suite, 'dh_pose_publisher', 'max_items')
+    result, = set_parameters(suite, 'dh_pose_publisher', max_items=20)
+    assert result.successful, result.reason
+    try:
+        seed = JointState(name=JOINTS + [f'extra{i}' for i in range(18)], position=[0.0] * 21)
+        over = client.call(ComputeInverseKinematics, service, ik_request(0.4, 0.2, 0.7,
+                                                                         seed=seed))
+        assert not over.success
+        assert over.message == ('seed.name: 21 items exceed the limit of 20 items (parameter '
+                                'max_items raises it)'), over.message
+        within = client.call(ComputeInverseKinematics, service, ik_request(
+            0.4, 0.2, 0.7, seed=JointState(name=JOINTS, position=[0.1, 0.2, 0.3])))
+        assert within.success, within.message
+    finally:
+        set_parameters(suite, 'dh_pose_publisher', max_items=default)
+    before = len(node.log())
+    request = ik_request(0.4, 0.2, 0.7)
+    request.target.header.frame_id = 'm' * 5_000_000
+    response = client.call(ComputeInverseKinematics, service, request, timeout=30.0)
+    assert not response.success
+    assert response.message == ('target.header.frame_id: 5000000 characters exceed the limit of '
+                                '256 (parameter max_string_length raises it)')
+    request.target.header.frame_id = 'map ' * 60   # within the limit, not the base frame
+    response = client.call(ComputeInverseKinematics, service, request)
+    assert not response.success and len(response.message) < 1000, response.message
+    client.spin_for(0.5)
+    assert len(node.log()) - before < 2000, node.log()[before:][:3000]
+    assert_suite_answers(suite)
 
 
 def test_a_huge_point_request_is_refused_at_once(suite):
