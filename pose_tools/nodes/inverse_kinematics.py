@@ -159,6 +159,25 @@ def reach(chain):
     return float(np.hypot(chain.a, chain.d).sum() + np.linalg.norm(chain.tool_transform[:3, 3]))
 
 
+def distinct_solutions(chain, solutions):
+    """
+    Return ``solutions`` without repeats, in their order (the nearest to the seed first).
+
+    Two solutions are one when every joint differs by at most ``core.SOLUTION_TOLERANCE``, a
+    revolute joint's difference taken modulo a whole turn (so -pi and pi are one angle).
+    """
+    revolute = np.array([chain.joint_types[k] == 'revolute' for k in chain.joint_link_indices],
+                        dtype=bool)
+    kept = []
+    for q in solutions:
+        q = np.asarray(q, dtype=np.float64)
+        if all(np.abs(np.where(revolute, np.remainder(q - other + math.pi, 2.0 * math.pi)
+                                - math.pi, q - other)).max() > core.SOLUTION_TOLERANCE
+               for other in kept):
+            kept.append(q)
+    return kept
+
+
 def joint_state(header, names, q):
     """Return a JointState of one configuration (floats in the configured order)."""
     return JointState(header=header, name=list(names),
@@ -209,9 +228,9 @@ def solve(config, request, response, joints, stamp):
                          'report it)')
     header = Header(stamp=stamp, frame_id=values['base_frame'])
     response.solution = joint_state(header, config.joint_names, q)
+    solutions = distinct_solutions(chain, result.solutions) if request.all_solutions else []
     if request.all_solutions:
-        response.solutions = [joint_state(header, config.joint_names, s)
-                              for s in result.solutions]
+        response.solutions = [joint_state(header, config.joint_names, s) for s in solutions]
     response.position_error = float(result.position_error)
     response.orientation_error = float(result.orientation_error)
     response.iterations = min(int(result.iterations), _UINT32_MAX)
@@ -224,7 +243,7 @@ def solve(config, request, response, joints, stamp):
     if result.success:
         notes = [f'solved: {errors}; {search}']
         if request.all_solutions:
-            notes.append(f'{len(result.solutions)} distinct solution(s)' + (
+            notes.append(f'{len(solutions)} distinct solution(s)' + (
                 ' (the timeout ended the search)' if timed_out else ''))
     else:
         ended = ' (the timeout ended the search)' if timed_out else ''

@@ -27,6 +27,7 @@ import time
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 import numpy as np
 from pose_tools import core
+from pose_tools.nodes.inverse_kinematics import distinct_solutions
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ComputeInverseKinematics
 import pytest
 from rcl_interfaces.srv import SetParameters
@@ -227,6 +228,24 @@ def test_all_solutions_are_distinct_and_each_satisfies_fk(ros):
     assert len({tuple(np.sign(np.round(wrapped(q, 0.0)[[2, 4]], 9))) for q in solutions}) >= 2
 
 
+def test_readme_ur5e_example_has_at_most_the_eight_solutions(ros):
+    """The README's pose (tool down, wrist_3 at pi on some branches): no solution twice."""
+    target = Pose(position=Point(x=-0.4919, y=-0.1333, z=0.4879),
+                  orientation=Quaternion(x=0.7071068, y=0.7071068, z=0.0, w=0.0))
+    response = compute_ik(ros, 'ur5e', target, seed=[0.0, -1.5, 1.5, -1.5, -1.5, 0.0],
+                          all_solutions=True, max_restarts=100, timeout=2.0)
+    assert response.success, response.message
+    solutions = [np.array(s.position) for s in response.solutions]
+    # A UR arm has at most 8 solutions modulo whole turns (an analytic count).
+    assert 6 <= len(solutions) <= 8, [np.round(wrapped(q, 0.0), 4) for q in solutions]
+    for index, q in enumerate(solutions):
+        for other in solutions[:index]:
+            assert np.abs(wrapped(q, other)).max() > 1e-6, (q, other)
+    np.testing.assert_allclose(wrapped(response.solution.position,
+                                       [0.0, -math.pi / 2, math.pi / 2, -math.pi / 2,
+                                        -math.pi / 2, 0.0]), 0.0, atol=1e-6)
+
+
 class JointStates:
     """Publish joint states to one node and wait until its pose of each is published."""
 
@@ -257,20 +276,21 @@ def test_empty_seed_uses_the_latest_joint_state(ros):
     target = pose_of(T)
     every = core.inverse_kinematics(chain, T, np.array(Q_UR5E), all_solutions=True,
                                     max_restarts=200, timeout=20.0)
-    assert len(every.solutions) >= 4
+    branches = distinct_solutions(chain, every.solutions)  # as the node dedupes them
+    assert len(branches) >= 4
     states = JointStates(ros, 'ur5e')
     try:
-        for sec, branch in enumerate(every.solutions[:4], start=700):
+        for sec, branch in enumerate(branches[:4], start=700):
             near = np.asarray(branch) + 0.05  # the last joint state: near this branch
             states.publish(near, sec)
             response = compute_ik(ros, 'ur5e', target)   # empty seed
             solved = check_solution(ros, 'ur5e', response, target)
             assert 'seed: the latest joint state' in response.message, response.message
-            distances = [np.abs(wrapped(solved, s)).max() for s in every.solutions]
+            distances = [np.abs(wrapped(solved, s)).max() for s in branches]
             assert int(np.argmin(distances)) == sec - 700, distances
             assert np.abs(solved - near).max() < 0.2, (solved, near)
             # An explicit seed wins over the joint state.
-            other = every.solutions[(sec - 700 + 1) % 4]
+            other = branches[(sec - 700 + 1) % 4]
             explicit = compute_ik(ros, 'ur5e', target, seed=other)
             np.testing.assert_allclose(wrapped(explicit.solution.position, other), 0.0,
                                        atol=1e-6)
