@@ -168,12 +168,16 @@ def distinct_solutions(chain, solutions):
     """
     revolute = np.array([chain.joint_types[k] == 'revolute' for k in chain.joint_link_indices],
                         dtype=bool)
+
+    def apart(q, other):
+        d = q - other
+        d = np.where(revolute, np.remainder(d + math.pi, 2.0 * math.pi) - math.pi, d)
+        return np.abs(d).max() > core.SOLUTION_TOLERANCE
+
     kept = []
     for q in solutions:
         q = np.asarray(q, dtype=np.float64)
-        if all(np.abs(np.where(revolute, np.remainder(q - other + math.pi, 2.0 * math.pi)
-                                - math.pi, q - other)).max() > core.SOLUTION_TOLERANCE
-               for other in kept):
+        if all(apart(q, other) for other in kept):
             kept.append(q)
     return kept
 
