@@ -1236,6 +1236,21 @@ def same_value(a, b):
         repr(getattr(b, _FIELD.get(b.type, 'type')))
 
 
+def as_sent(value):
+    """
+    Return a ParameterValue as the node receives it: strings cut at their first NUL.
+
+    rcl strings end at NUL, so the client's SetParameters request already carries 'ab' for
+    'ab\\x00c' (the node never sees the rest, and reads back 'ab').
+    """
+    out = ParameterValue()
+    for name in value.get_fields_and_field_types():
+        setattr(out, name, getattr(value, name))
+    out.string_value = value.string_value.split('\x00', 1)[0]
+    out.string_array_value = [v.split('\x00', 1)[0] for v in value.string_array_value]
+    return out
+
+
 @pytest.mark.parametrize('key', list(PARAMETER_NODES))
 def test_fuzz_parameter_updates(ros, capsys, key):
     """Run last: accepted updates change the node, the check below accounts for that."""
@@ -1256,7 +1271,7 @@ def test_fuzz_parameter_updates(ros, capsys, key):
         if res.results[0].successful:
             changed.append(name)
             if name in after and value.type != ParameterType.PARAMETER_NOT_SET:
-                assert same_value(after[name], value), (name, value, after[name])
+                assert same_value(after[name], as_sent(value)), (name, value, after[name])
         else:
             fuzz.rejected += 1
             assert res.results[0].reason.strip(), 'a rejection without a reason'
