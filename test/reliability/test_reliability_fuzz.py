@@ -1241,7 +1241,7 @@ def as_sent(value):
     Return a ParameterValue as the node receives it: strings cut at their first NUL.
 
     rcl strings end at NUL, so the client's SetParameters request already carries 'ab' for
-    'ab\\x00c' (the node never sees the rest, and reads back 'ab').
+    'ab', NUL, 'c' (the node never sees the rest, and reads back 'ab').
     """
     out = ParameterValue()
     for name in value.get_fields_and_field_types():
