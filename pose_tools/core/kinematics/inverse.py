@@ -126,17 +126,19 @@ def twist_error(target, current, log_map):
     return (ap - bp, aq - bq, ar_ - br, wx, wy, wz)
 
 
-def damped_system(Jt, e, weights, damping, identity):
+def normal_matrix(X, weights, unit_weights):
     """
-    Return ``A = J^T W J + damping I`` and ``g = J^T W e`` of the damped normal equations.
+    Return ``G = X W X^T`` of ``X = [J^T; e^T]``, shape (n + 1, 6) or (M, n + 1, 6).
 
-    ``Jt`` is J transposed, shape (n, 6) or (M, n, 6); ``e`` (6,) or (M, 6); ``weights``
-    (6,); ``damping`` a float or (M,); ``identity`` the (n, n) identity.
+    One product gives the normal equations: ``G[:n, :n] = J^T W J``, ``G[:n, n] = J^T W e``
+    (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``.
     """
-    JtW = Jt * weights
-    A = JtW @ Jt.swapaxes(-1, -2)
-    A += np.multiply.outer(damping, identity)
-    return A, (JtW @ e[..., None])[..., 0]
+    return (X if unit_weights else X * weights) @ X.swapaxes(-1, -2)
+
+
+def damped(A, damping, identity):
+    """Return ``A + damping I``: A (n, n) or (M, n, n), damping a float or (M,)."""
+    return A + np.multiply.outer(damping, identity)
 
 
 def freeze(A, g, blocked, identity):
@@ -146,14 +148,39 @@ def freeze(A, g, blocked, identity):
             g * keep)
 
 
+try:  # the gufunc behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
+    from numpy.linalg._umath_linalg import solve1 as _solve1
+except ImportError:  # pragma: no cover - other numpy layouts
+    def _solve1(A, g):
+        return np.linalg.solve(A, g[..., None])[..., 0]
+
+
 def solve(A, g):
-    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite."""
-    return np.linalg.solve(A, g[..., None])[..., 0]
+    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite, g (n,) or (M, n)."""
+    return _solve1(A, g)
 
 
 def blocked_joints(q, h, lower, upper):
-    """Return 1.0 for joints on a limit that the step h would push out of it, else 0.0."""
-    return (((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))).astype(np.float64)
+    """Tell the joints on a limit that the step h would push out of it (floats or arrays)."""
+    return ((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))
+
+
+def wrapped(q, lower, upper, start, turn, per_turn, floor, larger, smaller):
+    """
+    Return q moved by whole turns into ``[start, start + turn)``, then clipped into the limits.
+
+    Floats (math.floor, max, min: one joint) or arrays (numpy's: broadcast over joints and
+    configurations); ``turn`` and ``per_turn`` are 0 for prismatic joints.
+    """
+    return smaller(larger(q - turn * floor((q - start) * per_turn), lower), upper)
+
+
+def model_decrease(h, damping, g):
+    """
+    Return the terms of the decrease ``h^T (damping h + g)`` of ``e^T W e`` that the linear
+    model predicts for the step h (Madsen et al., eq. 3.14, for twice their F).
+    """
+    return h * (damping * h + g)
 
 
 def damping_update(mu, nu, gain, accepted):
@@ -173,15 +200,15 @@ def _larger(a, b):
     return 0.5 * (a + b + abs(a - b))
 
 
-def damping_start(Jt, weights, cost):
+def damping_start(largest_diagonal, cost):
     """
-    Return (scale, mu) of a new run: the largest diagonal of ``J^T W J`` and the factor mu.
+    Return (scale, mu) of a new run from the largest diagonal entry of ``J^T W J``.
 
     The damping of a step is ``mu |e|_W^_DELTA`` (at least ``_MIN_DAMPING scale``), so it
     vanishes with the error and the last steps converge quadratically (Fan and Yuan); mu
     starts at ``_TAU scale / |e|_W^_DELTA`` and follows Nielsen's rule.
     """
-    scale = _larger((Jt * Jt * weights).sum(axis=-1).max(axis=-1), 1e-12)
+    scale = _larger(largest_diagonal, 1e-12)
     return scale, _TAU * scale / (cost + 1e-300) ** (0.5 * _DELTA)
 
 
@@ -190,14 +217,8 @@ def damping_of(mu, cost, scale):
     return _larger(mu * cost ** (0.5 * _DELTA), _MIN_DAMPING * scale)
 
 
-def gain_ratio(cost, cost_new, h, damping, g):
-    """
-    Return the actual over the predicted decrease of the cost, for Nielsen's rule.
-
-    The linear model predicts ``h^T (damping h + g)`` for the cost ``e^T W e``
-    (Madsen et al., eq. 3.14, for twice their F); floats or (M,) rows.
-    """
-    predicted = (h * (np.asarray(damping)[..., None] * h + g)).sum(axis=-1)
+def gain_ratio(cost, cost_new, predicted):
+    """Return the actual over the predicted decrease of the cost, for Nielsen's rule."""
     return (cost - cost_new) / (predicted + 1e-300)
 
 
@@ -223,6 +244,9 @@ class _Limits:
         self.identity = np.eye(self.n)
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
         self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
+        # per joint, as floats for one configuration: the arguments of ``wrapped``
+        self.joints = list(zip(lower.tolist(), upper.tolist(), self.window_start.tolist(),
+                               self.turn.tolist(), self.per_turn.tolist()))
 
 
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
@@ -239,14 +263,25 @@ class _Plan:
         self.__dict__.update(limits.__dict__)
         self.weights = weights
         self.weight_list = weights.tolist()
+        self.unit_weights = all(w == 1.0 for w in self.weight_list)
         self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
         self.tolerance = tolerance
         self.tolerance_squared = tolerance * tolerance
 
     def wrap(self, q):
         """Wrap revolute angles into their window by whole turns, then clip into the limits."""
-        q = q - self.turn * np.floor((q - self.window_start) * self.per_turn)
-        return np.minimum(np.maximum(q, self.lower), self.upper)
+        return wrapped(q, self.lower, self.upper, self.window_start, self.turn, self.per_turn,
+                       np.floor, np.maximum, np.minimum)
+
+    def wrap_floats(self, q):
+        """Return ``wrap`` of one configuration given as a list of floats, as a list."""
+        floor = math.floor
+        return [wrapped(v, lo, up, start, turn, per_turn, floor, max, min)
+                for v, (lo, up, start, turn, per_turn) in zip(q, self.joints)]
+
+    def on_limit(self, q):
+        """Tell whether a joint of one configuration (list of floats) is on a limit."""
+        return any(v <= lo or v >= up for v, (lo, up, _, _, _) in zip(q, self.joints))
 
     def random(self, rng, count=None):
         """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
@@ -350,43 +385,62 @@ def _seeds(plan, q_seed, count, single):
 
 # -- the solvers --------------------------------------------------------------------------------
 
-def _evaluate_one(plan, q):
-    """Return (end 12-tuple, J^T as an (n, 6) array) at one configuration (an ndarray)."""
-    end, columns = pose_and_jacobian_columns(plan.chain, q.tolist())
-    return end, np.array(columns)
+def _evaluate_one(plan, target, q):
+    """Return (Jacobian columns + [e], e, cost) at one configuration q (a list of floats)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, q)
+    e = twist_error(target, end, log_map_floats)
+    columns.append(e)
+    return columns, e, plan.cost(e)
+
+
+def _normal_one(plan, rows):
+    """Return (A = J^T W J, g = J^T W e, g as a list) of the rows ``[J^T; e^T]``."""
+    n = plan.n
+    G = normal_matrix(np.array(rows), plan.weights, plan.unit_weights)
+    g = G[:n, n]
+    return G[:n, :n], g, g.tolist()
 
 
 def _run_one(plan, target, q, budget, deadline):
-    """Run LM from q; return (q, e, cost, steps, converged) of the best point of the run."""
-    end, Jt = _evaluate_one(plan, q)
-    e = twist_error(target, end, log_map_floats)
-    cost = plan.cost(e)
-    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
-    scale, mu = damping_start(Jt, weights, cost)
+    """Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run."""
+    rows, e, cost = _evaluate_one(plan, target, q)
+    A, g, g_list = _normal_one(plan, rows)
+    scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
+    identity, joints, floor = plan.identity, plan.joints, math.floor
     converged = plan.converged
+    on_limit = plan.on_limit(q)
     while steps < budget:
         if converged(e):
             return q, e, cost, steps, True
         if deadline is not None and time.perf_counter() > deadline:
             break
         damping = damping_of(mu, cost, scale)
-        A, g = damped_system(Jt, np.array(e), weights, damping, identity)
-        h = solve(A, g)
-        blocked = blocked_joints(q, h, lower, upper)
-        if blocked.any():
-            A, g = freeze(A, g, blocked, identity)
-            h = solve(A, g)
+        A_damped = damped(A, damping, identity)
+        h = solve(A_damped, g).tolist()
+        g_step = g_list
+        if on_limit:
+            blocked = [blocked_joints(v, dv, lo, up)
+                       for v, dv, (lo, up, _, _, _) in zip(q, h, joints)]
+            if any(blocked):
+                A_damped, g_frozen = freeze(A_damped, g, np.array(blocked, dtype=np.float64),
+                                            identity)
+                h = solve(A_damped, g_frozen).tolist()
+                g_step = g_frozen.tolist()
         steps += 1
-        q_new = plan.wrap(q + h)
-        end_new, Jt_new = _evaluate_one(plan, q_new)
-        e_new = twist_error(target, end_new, log_map_floats)
-        cost_new = plan.cost(e_new)
+        if not math.isfinite(sum(h)):
+            break
+        q_new = [wrapped(v + dv, lo, up, start, turn, per_turn, floor, max, min)
+                 for v, dv, (lo, up, start, turn, per_turn) in zip(q, h, joints)]
+        rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
-        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, h, damping, g),
+        predicted = sum(map(model_decrease, h, [damping] * len(h), g_step))
+        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, predicted),
                                 1.0 if accepted else 0.0)
         if accepted:
-            q, Jt, e, cost = q_new, Jt_new, e_new, cost_new
+            q, e, cost = q_new, e_new, cost_new
+            A, g, g_list = _normal_one(plan, rows_new)
+            on_limit = plan.on_limit(q)
         if cost < _STALL_GAIN * window:
             window, quiet = cost, 0
         else:
@@ -416,10 +470,11 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
     best = None
     iterations, restarts = 0, 0
     found = []
-    q0, rng = seed_q, None
+    q0, rng = seed_q.tolist(), None
     budget = max_iterations if first_budget is None else first_budget
     while True:
         q, e, cost, steps, ok = _run_one(plan, target, q0, budget, deadline)
+        q = np.array(q)
         budget = max_iterations
         iterations += steps
         if ok:
@@ -435,7 +490,7 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         restarts += 1
         if rng is None:
             rng = _generator(seed)  # made on the first restart only (it costs ~10 us)
-        q0 = plan.random(rng)
+        q0 = plan.random(rng).tolist()
     q, e, cost, ok = best
     position_error, orientation_error = _errors(e)
     solutions = None
@@ -445,30 +500,26 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         solutions = np.array(solutions).reshape(-1, plan.n)
         if len(solutions):
             q = solutions[0]
-            end, _ = _evaluate_one(plan, q)
             position_error, orientation_error = _errors(
-                twist_error(target, end, log_map_floats))
+                _evaluate_one(plan, target, q.tolist())[1])
     return IKResult(q, ok, position_error, orientation_error, iterations, restarts,
                     solutions), best[2]
 
 
-def _evaluate_rows(plan, Q):
-    """Return (end 12-tuple of rows, J^T as an (M, n, 6) array) at configurations (M, n)."""
+def _evaluate_rows(plan, targets, Q):
+    """
+    Return (G, e, cost) at configurations Q (M, n) for targets (12, M): the normal matrices
+    (M, n + 1, n + 1) of ``normal_matrix``, the twist errors (6, M) and ``e^T W e`` (M,).
+    """
+    n, count = plan.n, Q.shape[0]
     end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
-    Jt = np.empty((plan.n, 6, Q.shape[0]))
+    columns.append(twist_error(targets, end, log_map_rows))
+    X = np.empty((count, n + 1, 6))
     for j, column in enumerate(columns):
         for r in range(6):
-            Jt[j, r] = column[r]
-    return end, np.ascontiguousarray(Jt.transpose(2, 0, 1))
-
-
-def _error_rows(plan, targets, end):
-    """Return the twist errors (6, M) of (12, M) target rows against end rows."""
-    e = twist_error(targets, end, log_map_rows)
-    out = np.empty((6, targets.shape[1]))
-    for r in range(6):
-        out[r] = e[r]
-    return out
+            X[:, j, r] = column[r]
+    e = X[:, n].T
+    return normal_matrix(X, plan.weights, plan.unit_weights), e, plan.cost(e)
 
 
 class _Runs:
@@ -476,10 +527,10 @@ class _Runs:
 
     def __init__(self, plan, index, targets, q):
         self.index, self.targets, self.q = index, targets, q
-        end, self.Jt = _evaluate_rows(plan, q)
-        self.e = _error_rows(plan, targets, end)
-        self.cost = plan.cost(self.e)
-        self.scale, self.mu = damping_start(self.Jt, plan.weights, self.cost)
+        self.G, self.e, self.cost = _evaluate_rows(plan, targets, q)
+        n = plan.n
+        self.scale, self.mu = damping_start(
+            self.G[:, :n, :n].diagonal(axis1=1, axis2=2).max(axis=1), self.cost)
         self.nu = np.full(index.size, 2.0)
         self.window = self.cost.copy()
         self.quiet = np.zeros(index.size, dtype=np.intp)
@@ -506,7 +557,7 @@ def _solve_block(plan, targets, seeds, given, rng, options):
     restarts = np.zeros(count, dtype=np.intp)
     best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
-    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    identity, lower, upper, n = plan.identity, plan.lower, plan.upper, plan.n
     tail = None
     while runs.index.size:
         ok = plan.converged(runs.e)
@@ -536,23 +587,23 @@ def _solve_block(plan, targets, seeds, given, rng, options):
             tail = runs
             break
         damping = damping_of(runs.mu, runs.cost, runs.scale)
-        A, g = damped_system(runs.Jt, runs.e.T, weights, damping, identity)
+        A = damped(runs.G[:, :n, :n], damping, identity)
+        g = runs.G[:, :n, n]
         h = solve(A, g)
         blocked = blocked_joints(runs.q, h, lower, upper)
         if blocked.any():
-            A, g = freeze(A, g, blocked, identity)
+            A, g = freeze(A, g, blocked.astype(np.float64), identity)
             h = solve(A, g)
         runs.steps += 1
         iterations[runs.index] += 1
         q_new = plan.wrap(runs.q + h)
-        end_new, Jt_new = _evaluate_rows(plan, q_new)
-        e_new = _error_rows(plan, runs.targets, end_new)
-        cost_new = plan.cost(e_new)
+        G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
+        predicted = model_decrease(h, damping[:, None], g).sum(axis=1)
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
-                                          gain_ratio(runs.cost, cost_new, h, damping, g),
+                                          gain_ratio(runs.cost, cost_new, predicted),
                                           accepted.astype(np.float64))
-        runs.q[accepted], runs.Jt[accepted] = q_new[accepted], Jt_new[accepted]
+        runs.q[accepted], runs.G[accepted] = q_new[accepted], G_new[accepted]
         runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
         gained = runs.cost < _STALL_GAIN * runs.window
         runs.window[gained] = runs.cost[gained]
