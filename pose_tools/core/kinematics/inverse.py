@@ -177,8 +177,10 @@ def wrapped(q, lower, upper, start, turn, per_turn, floor, larger, smaller):
 
 def model_decrease(h, damping, g):
     """
-    Return the terms of the decrease ``h^T (damping h + g)`` of ``e^T W e`` that the linear
-    model predicts for the step h (Madsen et al., eq. 3.14, for twice their F).
+    Return the terms of ``h^T (damping h + g)``, the decrease the linear model predicts.
+
+    The decrease of ``e^T W e`` for the step h (Madsen et al., eq. 3.14, for twice their F);
+    floats (one joint) or arrays.
     """
     return h * (damping * h + g)
 
@@ -508,8 +510,10 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
 
 def _evaluate_rows(plan, targets, Q):
     """
-    Return (G, e, cost) at configurations Q (M, n) for targets (12, M): the normal matrices
-    (M, n + 1, n + 1) of ``normal_matrix``, the twist errors (6, M) and ``e^T W e`` (M,).
+    Return (G, e, cost) at configurations Q (M, n) for targets (12, M).
+
+    G: the normal matrices (M, n + 1, n + 1) of ``normal_matrix``; e: the twist errors
+    (6, M); cost: ``e^T W e`` (M,).
     """
     n, count = plan.n, Q.shape[0]
     end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
