@@ -244,6 +244,7 @@ class _Limits:
         self.random_low = np.where(np.isfinite(lower), lower, middle - half)
         self.random_high = np.where(np.isfinite(upper), upper, middle + half)
         self.identity = np.eye(self.n)
+        self.plans = {}   # (weights, tolerance) -> _Plan
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
         self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
         # per joint, as floats for one configuration: the arguments of ``wrapped``
@@ -254,21 +255,38 @@ class _Limits:
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
 
 
+def _plan(chain, weights, tolerance):
+    """Return the _Plan of a chain, weights and tolerance (cached with the chain's limits)."""
+    limits = _LIMITS.get(chain)
+    if limits is None:
+        limits = _LIMITS.setdefault(chain, _Limits(chain))
+    key = (tuple(weights.tolist()), tolerance)
+    plan = limits.plans.get(key)
+    if plan is None:
+        if len(limits.plans) > 16:
+            limits.plans.clear()
+        plan = limits.plans[key] = _Plan(chain, limits, weights, tolerance)
+    return plan
+
+
 class _Plan:
     """The per-call constants: the chain, its limits, the weights and the tolerance."""
 
-    def __init__(self, chain, weights, tolerance):
-        limits = _LIMITS.get(chain)
-        if limits is None:
-            limits = _LIMITS.setdefault(chain, _Limits(chain))
-        self.chain = chain
+    def __init__(self, chain, limits, weights, tolerance):
+        self._chain = weakref.ref(chain)  # cached with the chain's limits: no strong reference
         self.__dict__.update(limits.__dict__)
+        del self.plans
         self.weights = weights
         self.weight_list = weights.tolist()
         self.unit_weights = all(w == 1.0 for w in self.weight_list)
         self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
         self.tolerance = tolerance
         self.tolerance_squared = tolerance * tolerance
+
+    @property
+    def chain(self):
+        """The DHChain."""
+        return self._chain()
 
     def wrap(self, q):
         """Wrap revolute angles into their window by whole turns, then clip into the limits."""
@@ -311,6 +329,8 @@ class _Plan:
 # -- input --------------------------------------------------------------------------------------
 
 def _positive_int(value, name, minimum):
+    if type(value) is int and value >= minimum:  # the common case, without the ABC checks
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
         raise InputError(name, f' must be an integer >= {minimum}, got {value!r}')
     return int(value)
@@ -338,7 +358,7 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
             raise InputError('weights', f': every weight must be finite and >= 0, got {w}')
     if position_only:
         w[3:] = 0.0
-    if not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
+    if weights is not None and not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
         raise InputError('weights', ': at least one weight must be > 0')
     _positive_int(max_iterations, 'max_iterations', 1)
     _positive_int(max_restarts, 'max_restarts', 0)
@@ -350,7 +370,8 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
         if not limit >= 0.0 or isinstance(timeout, bool):
             raise InputError('timeout', f' must be None or a number of seconds >= 0, got '
                              f'{timeout!r}')
-    if not isinstance(seed, np.random.Generator) and (
+    fast_seed = type(seed) is int and seed >= 0
+    if not fast_seed and not isinstance(seed, np.random.Generator) and (
             isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
         raise InputError('seed', f' must be an integer >= 0 or a numpy Generator, got {seed!r}')
     return tol, w
@@ -698,7 +719,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     if all_solutions and not single:
         raise InputError('all_solutions', ': is for a single target (T_target of shape '
                          '(4, 4)); solve a batch without it')
-    plan = _Plan(chain, w, tol)
+    plan = _plan(chain, w, tol)
     seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
     if single:
         return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
