@@ -247,9 +247,14 @@ class _Limits:
         self.plans = {}   # (weights, tolerance) -> _Plan
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
         self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
-        # per joint, as floats for one configuration: the arguments of ``wrapped``
+        # per joint, as floats for one configuration: the arguments of ``wrapped``, and a
+        # range inside the limits and the window (1e-9 rad from its ends) that it leaves alone
         self.joints = list(zip(lower.tolist(), upper.tolist(), self.window_start.tolist(),
                                self.turn.tolist(), self.per_turn.tolist()))
+        window_end = np.where(revolute, self.window_start + _TWO_PI - 1e-9, np.inf)
+        self.untouched = list(zip(np.maximum(lower, np.where(
+            revolute, self.window_start + 1e-9, -np.inf)).tolist(),
+            np.minimum(upper, window_end).tolist()))
 
 
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
@@ -295,6 +300,8 @@ class _Plan:
 
     def wrap_floats(self, q):
         """Return ``wrap`` of one configuration given as a list of floats, as a list."""
+        if all(low <= v < high for v, (low, high) in zip(q, self.untouched)):
+            return q  # what wrapped gives, without its calls
         floor = math.floor
         return [wrapped(v, lo, up, start, turn, per_turn, floor, max, min)
                 for v, (lo, up, start, turn, per_turn) in zip(q, self.joints)]
@@ -430,7 +437,7 @@ def _run_one(plan, target, q, budget, deadline):
     A, g, g_list = _normal_one(plan, rows)
     scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
-    identity, joints, floor = plan.identity, plan.joints, math.floor
+    identity, joints = plan.identity, plan.joints
     converged = plan.converged
     on_limit = plan.on_limit(q)
     while steps < budget:
@@ -453,8 +460,7 @@ def _run_one(plan, target, q, budget, deadline):
         steps += 1
         if not math.isfinite(sum(h)):
             break
-        q_new = [wrapped(v + dv, lo, up, start, turn, per_turn, floor, max, min)
-                 for v, dv, (lo, up, start, turn, per_turn) in zip(q, h, joints)]
+        q_new = plan.wrap_floats([v + dv for v, dv in zip(q, h)])
         rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
         predicted = sum(map(model_decrease, h, [damping] * len(h), g_step))
