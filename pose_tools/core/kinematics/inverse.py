@@ -67,7 +67,7 @@ _STALL_GAIN = 0.9
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
-_SMALL_TAIL = 4          # a batch hands its last runs to the single-target path
+_SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
@@ -128,24 +128,31 @@ def twist_error(target, current, log_map):
 
 def normal_matrix(X, weights, unit_weights):
     """
-    Return ``G = X W X^T`` of ``X = [J^T; e^T]``, shape (n + 1, 6) or (M, n + 1, 6).
+    Return ``G = X W X^T`` of ``X = [J^T; e^T]``, shape (n + 1, 6) or rows (n + 1, 6, M).
 
     One product gives the normal equations: ``G[:n, :n] = J^T W J``, ``G[:n, n] = J^T W e``
-    (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``.
+    (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``. G is
+    (n + 1, n + 1), or (n + 1, n + 1, M) for rows (the batch keeps the configurations last).
     """
-    return (X if unit_weights else X * weights) @ X.swapaxes(-1, -2)
+    if X.ndim == 2:
+        return (X if unit_weights else X * weights) @ X.T
+    return np.einsum('irm,jrm->ijm', X if unit_weights else X * weights[:, None], X)
 
 
 def damped(A, damping, identity):
-    """Return ``A + damping I``: A (n, n) or (M, n, n), damping a float or (M,)."""
-    return A + np.multiply.outer(damping, identity)
+    """Return ``A + damping I``: A (n, n) with identity (n, n), or (n, n, M) with (n, n, 1)."""
+    return A + identity * damping
 
 
 def freeze(A, g, blocked, identity):
-    """Return A and g with the joints where ``blocked`` (0/1 floats, (n,) or (M, n)) held still."""
+    """
+    Return A and g with the joints where ``blocked`` (0/1 floats) is 1 held still.
+
+    One configuration: A (n, n), g and blocked (n,), identity (n, n); rows: A (n, n, M),
+    g and blocked (n, M), identity (n, n, 1).
+    """
     keep = 1.0 - blocked
-    return (A * (keep[..., :, None] * keep[..., None, :]) + blocked[..., None] * identity,
-            g * keep)
+    return A * (keep[:, None] * keep[None, :]) + blocked[:, None] * identity, g * keep
 
 
 try:  # the gufunc behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
@@ -156,8 +163,46 @@ except ImportError:  # pragma: no cover - other numpy layouts
 
 
 def solve(A, g):
-    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite, g (n,) or (M, n)."""
+    """Return h with ``A h = g`` of one configuration: A (n, n) positive definite, g (n,)."""
     return _solve1(A, g)
+
+
+def solve_rows(A, g):
+    """
+    Return h (n, M) with ``A h = g`` for rows: A (n, n, M) positive definite, g (n, M).
+
+    Cholesky ``A = L L^T`` entry by entry on rows of M systems, then the two triangular
+    solves; some 250 numpy operations on M values each instead of M LAPACK calls (about 6
+    times faster for 7 x 7 systems).
+    """
+    n = g.shape[0]
+    L = [[None] * n for _ in range(n)]
+    inverse_diagonal = [None] * n
+    for j in range(n):
+        Lj = L[j]
+        s = A[j, j]
+        for k in range(j):
+            s = s - Lj[k] * Lj[k]
+        inverse_diagonal[j] = 1.0 / np.sqrt(s)
+        for i in range(j + 1, n):
+            Li = L[i]
+            s = A[i, j]
+            for k in range(j):
+                s = s - Li[k] * Lj[k]
+            Li[j] = s * inverse_diagonal[j]
+    y = [None] * n
+    for i in range(n):
+        s = g[i]
+        for k in range(i):
+            s = s - L[i][k] * y[k]
+        y[i] = s * inverse_diagonal[i]
+    h = np.empty(g.shape)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s = s - L[k][i] * h[k]
+        h[i] = s * inverse_diagonal[i]
+    return h
 
 
 def blocked_joints(q, h, lower, upper):
@@ -539,18 +584,21 @@ def _evaluate_rows(plan, targets, Q):
     """
     Return (G, e, cost) at configurations Q (M, n) for targets (12, M).
 
-    G: the normal matrices (M, n + 1, n + 1) of ``normal_matrix``; e: the twist errors
+    G: the normal matrices (n + 1, n + 1, M) of ``normal_matrix``; e: the twist errors
     (6, M); cost: ``e^T W e`` (M,).
     """
     n, count = plan.n, Q.shape[0]
     end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
     columns.append(twist_error(targets, end, log_map_rows))
-    X = np.empty((count, n + 1, 6))
+    X = np.empty((n + 1, 6, count))
     for j, column in enumerate(columns):
         for r in range(6):
-            X[:, j, r] = column[r]
-    e = X[:, n].T
+            X[j, r] = column[r]
+    e = X[n]
     return normal_matrix(X, plan.weights, plan.unit_weights), e, plan.cost(e)
+
+
+_LAST_AXIS = ('targets', 'e', 'G')   # the run state kept as rows (configurations last)
 
 
 class _Runs:
@@ -561,7 +609,7 @@ class _Runs:
         self.G, self.e, self.cost = _evaluate_rows(plan, targets, q)
         n = plan.n
         self.scale, self.mu = damping_start(
-            self.G[:, :n, :n].diagonal(axis1=1, axis2=2).max(axis=1), self.cost)
+            self.G[:n, :n].diagonal(axis1=0, axis2=1).max(axis=1), self.cost)
         self.nu = np.full(index.size, 2.0)
         self.window = self.cost.copy()
         self.quiet = np.zeros(index.size, dtype=np.intp)
@@ -570,12 +618,12 @@ class _Runs:
     def keep(self, mask):
         """Drop the runs where mask is False."""
         for name, value in vars(self).items():
-            setattr(self, name, value[..., mask] if name in ('targets', 'e') else value[mask])
+            setattr(self, name, value[..., mask] if name in _LAST_AXIS else value[mask])
 
     def join(self, other):
         """Append the runs of another _Runs."""
         for name, value in vars(self).items():
-            axis = -1 if name in ('targets', 'e') else 0
+            axis = -1 if name in _LAST_AXIS else 0
             setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
 
 
@@ -588,7 +636,7 @@ def _solve_block(plan, targets, seeds, given, rng, options):
     restarts = np.zeros(count, dtype=np.intp)
     best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
-    identity, lower, upper, n = plan.identity, plan.lower, plan.upper, plan.n
+    identity, lower, upper, n = plan.identity[:, :, None], plan.lower, plan.upper, plan.n
     tail = None
     while runs.index.size:
         ok = plan.converged(runs.e)
@@ -618,23 +666,23 @@ def _solve_block(plan, targets, seeds, given, rng, options):
             tail = runs
             break
         damping = damping_of(runs.mu, runs.cost, runs.scale)
-        A = damped(runs.G[:, :n, :n], damping, identity)
-        g = runs.G[:, :n, n]
-        h = solve(A, g)
-        blocked = blocked_joints(runs.q, h, lower, upper)
+        A = damped(runs.G[:n, :n], damping, identity)
+        g = runs.G[:n, n]
+        h = solve_rows(A, g)
+        blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
         if blocked.any():
             A, g = freeze(A, g, blocked.astype(np.float64), identity)
-            h = solve(A, g)
+            h = solve_rows(A, g)
         runs.steps += 1
         iterations[runs.index] += 1
-        q_new = plan.wrap(runs.q + h)
+        q_new = plan.wrap(runs.q + h.T)
         G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
-        predicted = model_decrease(h, damping[:, None], g).sum(axis=1)
+        predicted = model_decrease(h, damping, g).sum(axis=0)
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
                                           gain_ratio(runs.cost, cost_new, predicted),
                                           accepted.astype(np.float64))
-        runs.q[accepted], runs.G[accepted] = q_new[accepted], G_new[accepted]
+        runs.q[accepted], runs.G[..., accepted] = q_new[accepted], G_new[..., accepted]
         runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
         gained = runs.cost < _STALL_GAIN * runs.window
         runs.window[gained] = runs.cost[gained]
