@@ -682,10 +682,12 @@ def _solve_block(plan, targets, seeds, given, rng, options):
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
                                           gain_ratio(runs.cost, cost_new, predicted),
                                           accepted.astype(np.float64))
-        runs.q[accepted], runs.G[..., accepted] = q_new[accepted], G_new[..., accepted]
-        runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
+        np.copyto(runs.q, q_new, where=accepted[:, None])
+        np.copyto(runs.G, G_new, where=accepted)
+        np.copyto(runs.e, e_new, where=accepted)
+        np.copyto(runs.cost, cost_new, where=accepted)
         gained = runs.cost < _STALL_GAIN * runs.window
-        runs.window[gained] = runs.cost[gained]
+        np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
         runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
     best_q = plan.nearest_turn(best_q, given)
