@@ -43,6 +43,7 @@ O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2
 
 import math
 import numbers
+import operator
 import time
 import typing
 import weakref
@@ -297,9 +298,10 @@ class _Limits:
         self.joints = list(zip(lower.tolist(), upper.tolist(), self.window_start.tolist(),
                                self.turn.tolist(), self.per_turn.tolist()))
         window_end = np.where(revolute, self.window_start + _TWO_PI - 1e-9, np.inf)
-        self.untouched = list(zip(np.maximum(lower, np.where(
-            revolute, self.window_start + 1e-9, -np.inf)).tolist(),
-            np.minimum(upper, window_end).tolist()))
+        self.untouched_low = np.maximum(lower, np.where(
+            revolute, self.window_start + 1e-9, -np.inf)).tolist()
+        self.untouched_high = np.minimum(upper, window_end).tolist()
+        self.lower_list, self.upper_list = lower.tolist(), upper.tolist()
 
 
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
@@ -345,7 +347,8 @@ class _Plan:
 
     def wrap_floats(self, q):
         """Return ``wrap`` of one configuration given as a list of floats, as a list."""
-        if all(low <= v < high for v, (low, high) in zip(q, self.untouched)):
+        if all(map(operator.le, self.untouched_low, q)) and all(
+                map(operator.lt, q, self.untouched_high)):
             return q  # what wrapped gives, without its calls
         floor = math.floor
         return [wrapped(v, lo, up, start, turn, per_turn, floor, max, min)
@@ -353,7 +356,8 @@ class _Plan:
 
     def on_limit(self, q):
         """Tell whether a joint of one configuration (list of floats) is on a limit."""
-        return any(v <= lo or v >= up for v, (lo, up, _, _, _) in zip(q, self.joints))
+        return any(map(operator.le, q, self.lower_list)) or any(
+            map(operator.ge, q, self.upper_list))
 
     def random(self, rng, count=None):
         """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
@@ -505,7 +509,7 @@ def _run_one(plan, target, q, budget, deadline):
         steps += 1
         if not math.isfinite(sum(h)):
             break
-        q_new = plan.wrap_floats([v + dv for v, dv in zip(q, h)])
+        q_new = plan.wrap_floats(list(map(operator.add, q, h)))
         rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
         predicted = sum(map(model_decrease, h, [damping] * len(h), g_step))
@@ -513,6 +517,8 @@ def _run_one(plan, target, q, budget, deadline):
                                 1.0 if accepted else 0.0)
         if accepted:
             q, e, cost = q_new, e_new, cost_new
+            if converged(e):
+                return q, e, cost, steps, True
             A, g, g_list = _normal_one(plan, rows_new)
             on_limit = plan.on_limit(q)
         if cost < _STALL_GAIN * window:
