@@ -457,7 +457,7 @@ def _seeds(plan, q_seed, count, single):
             raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
                              f'(one seed for every target), got {given.shape}')
     if single:
-        return plan.wrap(given)[None], given[None]
+        return np.array([plan.wrap_floats(given.tolist())]), given[None]
     given = np.broadcast_to(given, (count, plan.n))
     return plan.wrap(given), given
 
@@ -482,12 +482,14 @@ def _normal_one(plan, rows):
 
 def _run_one(plan, target, q, budget, deadline):
     """Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run."""
+    converged = plan.converged
     rows, e, cost = _evaluate_one(plan, target, q)
+    if converged(e):
+        return q, e, cost, 0, True
     A, g, g_list = _normal_one(plan, rows)
     scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
     identity, joints = plan.identity, plan.joints
-    converged = plan.converged
     on_limit = plan.on_limit(q)
     while steps < budget:
         if converged(e):
@@ -559,9 +561,10 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         iterations += steps
         if ok:
             q = plan.nearest_turn(q, given_seed)
-            key = plan.wrap(q)
-            if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
-                found.append((key, q))
+            if all_solutions:
+                key = plan.wrap(q)
+                if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
+                    found.append((key, q))
         if best is None or (ok and not best[3]) or (ok == best[3] and cost < best[2]):
             best = (q, e, cost, ok)
         timed_out = deadline is not None and time.perf_counter() > deadline
