@@ -156,11 +156,35 @@ def freeze(A, g, blocked, identity):
     return A * (keep[:, None] * keep[None, :]) + blocked[:, None] * identity, g * keep
 
 
-try:  # the gufunc behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
-    from numpy.linalg._umath_linalg import solve1 as _solve1
+def held(h, columns, joints):
+    """
+    Return the step h (list of floats) with the given joints held still, by elimination.
+
+    ``columns[k]`` is ``A^-1 e_j`` for ``j = joints[k]``: ``h - z (z_j)^-1 h_j`` joint after
+    joint, updating the remaining columns alike (the inverse of the reduced system). This is
+    the step of ``freeze`` for one configuration, from one solve with extra right-hand sides
+    instead of a second factorization.
+    """
+    columns = list(columns)
+    for k, j in enumerate(joints):
+        z = columns[k]
+        pivot = z[j]
+        t = h[j] / pivot
+        h = [a - t * b for a, b in zip(h, z)]
+        h[j] = 0.0
+        for m in range(k + 1, len(joints)):
+            t = columns[m][j] / pivot
+            columns[m] = [a - t * b for a, b in zip(columns[m], z)]
+    return h
+
+
+try:  # the gufuncs behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
+    from numpy.linalg._umath_linalg import solve as _solve, solve1 as _solve1
 except ImportError:  # pragma: no cover - other numpy layouts
     def _solve1(A, g):
         return np.linalg.solve(A, g[..., None])[..., 0]
+
+    _solve = np.linalg.solve
 
 
 def solve(A, g):
@@ -491,6 +515,8 @@ def _run_one(plan, target, q, budget, deadline):
     nu, window, quiet, steps = 2.0, cost, 0, 0
     identity, joints = plan.identity, plan.joints
     on_limit = plan.on_limit(q)
+    if on_limit:
+        on_limit, rhs = _on_limit_rhs(plan, q, g)
     while steps < budget:
         if converged(e):
             return q, e, cost, steps, True
@@ -498,23 +524,22 @@ def _run_one(plan, target, q, budget, deadline):
             break
         damping = damping_of(mu, cost, scale)
         A_damped = damped(A, damping, identity)
-        h = solve(A_damped, g).tolist()
-        g_step = g_list
         if on_limit:
-            blocked = [blocked_joints(v, dv, lo, up)
-                       for v, dv, (lo, up, _, _, _) in zip(q, h, joints)]
-            if any(blocked):
-                A_damped, g_frozen = freeze(A_damped, g, np.array(blocked, dtype=np.float64),
-                                            identity)
-                h = solve(A_damped, g_frozen).tolist()
-                g_step = g_frozen.tolist()
+            # one solve for h and the inverse's columns of the joints on a limit
+            h, *columns = _solve(A_damped, rhs).T.tolist()
+            blocked = [k for k, j in enumerate(on_limit)
+                       if blocked_joints(q[j], h[j], joints[j][0], joints[j][1])]
+            if blocked:
+                h = held(h, [columns[k] for k in blocked], [on_limit[k] for k in blocked])
+        else:
+            h = solve(A_damped, g).tolist()
         steps += 1
         if not math.isfinite(sum(h)):
             break
         q_new = plan.wrap_floats(list(map(operator.add, q, h)))
         rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
-        predicted = sum(map(model_decrease, h, [damping] * len(h), g_step))
+        predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
         mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, predicted),
                                 1.0 if accepted else 0.0)
         if accepted:
@@ -523,6 +548,8 @@ def _run_one(plan, target, q, budget, deadline):
                 return q, e, cost, steps, True
             A, g, g_list = _normal_one(plan, rows_new)
             on_limit = plan.on_limit(q)
+            if on_limit:
+                on_limit, rhs = _on_limit_rhs(plan, q, g)
         if cost < _STALL_GAIN * window:
             window, quiet = cost, 0
         else:
@@ -530,6 +557,13 @@ def _run_one(plan, target, q, budget, deadline):
             if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * scale:
                 break
     return q, e, cost, steps, bool(converged(e))
+
+
+def _on_limit_rhs(plan, q, g):
+    """Return the joints of q (list) on a limit and the right-hand sides ``[g, e_j...]``."""
+    joints = [j for j, (v, lo, up) in enumerate(zip(q, plan.lower_list, plan.upper_list))
+              if v <= lo or v >= up]
+    return joints, np.concatenate((g[:, None], plan.identity[:, joints]), axis=1)
 
 
 def _errors(e):
