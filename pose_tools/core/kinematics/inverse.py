@@ -41,6 +41,7 @@ O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2
 
 """
 
+import itertools
 import math
 import numbers
 import operator
@@ -136,7 +137,7 @@ def normal_matrix(X, weights, unit_weights):
     (n + 1, n + 1), or (n + 1, n + 1, M) for rows (the batch keeps the configurations last).
     """
     if X.ndim == 2:
-        return (X if unit_weights else X * weights) @ X.T
+        return (X if unit_weights else X * weights).dot(X.T)
     return np.einsum('irm,jrm->ijm', X if unit_weights else X * weights[:, None], X)
 
 
@@ -499,7 +500,8 @@ def _evaluate_one(plan, target, q):
 def _normal_one(plan, rows):
     """Return (A = J^T W J, g = J^T W e, g as a list) of the rows ``[J^T; e^T]``."""
     n = plan.n
-    G = normal_matrix(np.array(rows), plan.weights, plan.unit_weights)
+    X = np.fromiter(itertools.chain.from_iterable(rows), np.float64, 6 * n + 6).reshape(n + 1, 6)
+    G = normal_matrix(X, plan.weights, plan.unit_weights)
     g = G[:n, n]
     return G[:n, :n], g, g.tolist()
 
@@ -587,14 +589,17 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
     iterations, restarts = 0, 0
     found = []
     q0, rng = seed_q.tolist(), None
+    reference = given_seed.tolist()
     budget = max_iterations if first_budget is None else first_budget
     while True:
         q, e, cost, steps, ok = _run_one(plan, target, q0, budget, deadline)
+        near = ok and max(map(abs, map(operator.sub, reference, q))) < math.pi
         q = np.array(q)
         budget = max_iterations
         iterations += steps
         if ok:
-            q = plan.nearest_turn(q, given_seed)
+            if not near:  # (every joint within half a turn of the seed: no turn to move)
+                q = plan.nearest_turn(q, given_seed)
             if all_solutions:
                 key = plan.wrap(q)
                 if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
