@@ -201,9 +201,28 @@ def test_target_beyond_reach_gives_the_closest_pose():
     T = chain.forward_kinematics(result.q)
     position, _ = pose_errors(T, target)
     assert result.position_error == pytest.approx(position, abs=1e-12)
-    assert position == pytest.approx(5.0 - (L2 + L3), abs=1e-4)
-    np.testing.assert_allclose(T[:3, 3], [0.6 * (L2 + L3), 0.8 * (L2 + L3), L1], atol=1e-3)
+    # the failed runs end in a polishing run from the best point: the closest pose, not
+    # just where a run stalled
+    assert position == pytest.approx(5.0 - (L2 + L3), abs=1e-9)
+    np.testing.assert_allclose(T[:3, 3], [0.6 * (L2 + L3), 0.8 * (L2 + L3), L1], atol=1e-6)
     assert result.restarts == 3
+
+
+def test_targets_beyond_reach_in_a_batch_give_the_closest_poses():
+    """The batch polishes its failures as the single path does (three_link, as above)."""
+    chain = core.chain_from_preset('three_link')
+    targets = np.stack([np.eye(4)] * 20)
+    angles = np.linspace(-3.0, 3.0, 20)
+    targets[:, 0, 3] = 5 * np.cos(angles)
+    targets[:, 1, 3] = 5 * np.sin(angles)
+    targets[:, 2, 3] = L1
+    result = inverse_kinematics(chain, targets, position_only=True, max_restarts=2)
+    assert not result.success.any()
+    reached = chain.forward_kinematics(result.q)[:, :3, 3]
+    np.testing.assert_allclose(np.linalg.norm(reached - targets[:, :3, 3], axis=1),
+                               5.0 - (L2 + L3), atol=1e-9)
+    np.testing.assert_allclose(result.position_error, 5.0 - (L2 + L3), atol=1e-9)
+    np.testing.assert_allclose(reached[:, :2] * 5 / (L2 + L3), targets[:, :2, 3], atol=1e-5)
 
 
 def test_unreachable_orientation_reports_its_error():
@@ -245,7 +264,8 @@ def test_batch_matches_singles(name):
         assert np.all(batch.q[i] <= chain.upper_limits)
     assert batch.position_error[:40].max() <= TOL
     assert batch.orientation_error[:40].max() <= TOL
-    # the far target's closest pose is about as far as the single solve's
+    # the far target's closest pose is about as far as the single solve's (other restarts
+    # may end in another local minimum)
     assert batch.position_error[40] == pytest.approx(singles[40].position_error, abs=1e-2)
 
 

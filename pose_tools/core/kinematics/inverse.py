@@ -66,6 +66,7 @@ _TWO_PI = 2.0 * math.pi
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
 _STALL_STEPS = 5         # steps without a 10% decrease of the cost end a run
 _STALL_GAIN = 0.9
+_POLISH_GAIN = 1.0 - 1e-12   # the stall rule of the final run from the best point of a failure
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
@@ -362,7 +363,7 @@ class _Plan:
 
     @property
     def chain(self):
-        """The DHChain."""
+        """Return the DHChain (held weakly: plans are cached with the chain)."""
         return self._chain()
 
     def wrap(self, q):
@@ -506,8 +507,13 @@ def _normal_one(plan, rows):
     return G[:n, :n], g, g.tolist()
 
 
-def _run_one(plan, target, q, budget, deadline):
-    """Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run."""
+def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
+    """
+    Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run.
+
+    The run stalls when the cost has not fallen below ``stall_gain`` times its value of
+    ``_STALL_STEPS`` steps before.
+    """
     converged = plan.converged
     rows, e, cost = _evaluate_one(plan, target, q)
     if converged(e):
@@ -552,7 +558,7 @@ def _run_one(plan, target, q, budget, deadline):
             on_limit = plan.on_limit(q)
             if on_limit:
                 on_limit, rhs = _on_limit_rhs(plan, q, g)
-        if cost < _STALL_GAIN * window:
+        if cost < stall_gain * window:
             window, quiet = cost, 0
         else:
             quiet += 1
@@ -583,7 +589,12 @@ def _generator(seed):
 
 
 def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=None):
-    """Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost)."""
+    """
+    Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost).
+
+    When every run failed, a last run from the best point polishes it (``_POLISH_GAIN``):
+    the closest pose of an unreachable target, not just where a run stalled.
+    """
     max_iterations, max_restarts, deadline, all_solutions = options
     best = None
     iterations, restarts = 0, 0
@@ -614,6 +625,14 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
             rng = _generator(seed)  # made on the first restart only (it costs ~10 us)
         q0 = plan.random(rng).tolist()
     q, e, cost, ok = best
+    if not ok and not (deadline is not None and time.perf_counter() > deadline):
+        q_list, e, cost, steps, ok = _run_one(plan, target, q.tolist(), max_iterations,
+                                              deadline, _POLISH_GAIN)
+        iterations += steps
+        q = np.array(q_list)
+        if ok:
+            q = plan.nearest_turn(q, given_seed)
+        best = (q, e, cost, ok)
     position_error, orientation_error = _errors(e)
     solutions = None
     if all_solutions:
@@ -675,8 +694,13 @@ class _Runs:
             setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
 
 
-def _solve_block(plan, targets, seeds, given, rng, options):
-    """Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets."""
+def _solve_block(plan, targets, seeds, given, rng, options, stall_gain=_STALL_GAIN):
+    """
+    Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets.
+
+    Targets that every run failed get a last run from their best point (``_POLISH_GAIN``),
+    as ``_solve_one`` does.
+    """
     max_iterations, max_restarts, deadline = options[:3]
     count = targets.shape[1]
     runs = _Runs(plan, np.arange(count), targets, seeds.copy())
@@ -734,7 +758,7 @@ def _solve_block(plan, targets, seeds, given, rng, options):
         np.copyto(runs.G, G_new, where=accepted)
         np.copyto(runs.e, e_new, where=accepted)
         np.copyto(runs.cost, cost_new, where=accepted)
-        gained = runs.cost < _STALL_GAIN * runs.window
+        gained = runs.cost < stall_gain * runs.window
         np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
         runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
@@ -755,6 +779,14 @@ def _solve_block(plan, targets, seeds, given, rng, options):
                 best_q[i], success[i] = result.q, result.success
                 position_error[i] = result.position_error
                 orientation_error[i] = result.orientation_error
+    failed = np.flatnonzero(~success)
+    if (stall_gain == _STALL_GAIN and failed.size
+            and not (deadline is not None and time.perf_counter() > deadline)):
+        out = _solve_block(plan, targets[:, failed], best_q[failed], given[failed], rng,
+                           (max_iterations, 0, deadline), _POLISH_GAIN)
+        (best_q[failed], success[failed], position_error[failed],
+         orientation_error[failed]) = out[:4]
+        iterations[failed] += out[4]
     return best_q, success, position_error, orientation_error, iterations, restarts
 
 
