@@ -525,9 +525,7 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
     on_limit = plan.on_limit(q)
     if on_limit:
         on_limit, rhs = _on_limit_rhs(plan, q, g)
-    while steps < budget:
-        if converged(e):
-            return q, e, cost, steps, True
+    while steps < budget:  # (e changes only with an accepted step, where it is checked)
         if deadline is not None and time.perf_counter() > deadline:
             break
         damping = damping_of(mu, cost, scale)
