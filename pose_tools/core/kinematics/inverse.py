@@ -26,12 +26,21 @@ last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 an
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
 A run that stalls (the cost not 10% lower within 5 steps) or reaches ``max_iterations``
-restarts from a configuration drawn uniformly inside the limits.
+restarts from a configuration drawn uniformly inside the limits. When every run failed, a
+last run from the best point stalls only when the cost stops falling (relative 1e-12), so
+an unreachable target gets its closest pose to ~1e-9 m, not where a run stalled.
 
 One formula each: the pose and Jacobian come from the chain walker (floats for one target,
 numpy rows for a batch), the orientation error from the rotation log map of
-``rotations.axis_angle``, the step, the wrap and the damping rule are numpy expressions
-that serve one configuration and a stack alike.
+``rotations.axis_angle``; the normal matrix, the damping, the wrap, the limit rule and the
+damping rule are expressions that serve floats, one configuration and rows alike.
+
+Cost (issue #13): one target runs on Python floats except the normal matrix ``[J^T; e^T]
+W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
+gufunc behind ``np.linalg.solve``, without its wrapper); joints held on a limit come from
+the same solve with extra right-hand sides (``held``). A batch keeps its state as rows
+(configurations last), builds the normal matrices with one einsum and solves them with a
+Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
 
 References
 ----------
