@@ -79,6 +79,7 @@ _POLISH_GAIN = 1.0 - 1e-12   # the stall rule of the final run from the best poi
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
+_BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
@@ -874,7 +875,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     success = np.zeros(count, dtype=bool)
     position_error, orientation_error = np.empty(count), np.empty(count)
     iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
-    block_size = 16384
+    block_size = _BLOCK
     for begin in range(0, count, block_size):
         block = slice(begin, min(begin + block_size, count))
         with np.errstate(divide='ignore', invalid='ignore'):  # the log map's zero angles
