@@ -79,6 +79,7 @@ _POLISH_GAIN = 1.0 - 1e-12   # the stall rule of the final run from the best poi
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
+_FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
@@ -210,9 +211,11 @@ def solve_rows(A, g):
 
     Cholesky ``A = L L^T`` entry by entry on rows of M systems, then the two triangular
     solves; some 250 numpy operations on M values each instead of M LAPACK calls (about 6
-    times faster for 7 x 7 systems).
+    times faster for 7 x 7 systems). Below ``_FEW_ROWS`` systems the LAPACK calls are faster.
     """
-    n = g.shape[0]
+    n, count = g.shape
+    if count < _FEW_ROWS:
+        return _solve1(A.transpose(2, 0, 1), g.T).T
     L = [[None] * n for _ in range(n)]
     inverse_diagonal = [None] * n
     for j in range(n):
