@@ -390,8 +390,9 @@ class _Plan:
                 map(operator.lt, q, self.untouched_high)):
             return q  # what wrapped gives, without its calls
         floor = math.floor
-        return [wrapped(v, lo, up, start, turn, per_turn, floor, max, min)
-                for v, (lo, up, start, turn, per_turn) in zip(q, self.joints)]
+        return [v if low <= v < high else wrapped(v, *joint, floor, max, min)
+                for v, low, high, joint in zip(q, self.untouched_low, self.untouched_high,
+                                               self.joints)]
 
     def on_limit(self, q):
         """Tell whether a joint of one configuration (list of floats) is on a limit."""
@@ -535,9 +536,9 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
     scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
     identity, joints = plan.identity, plan.joints
-    on_limit = plan.on_limit(q)
+    on_limit, rhs = plan.on_limit(q), None
     if on_limit:
-        on_limit, rhs = _on_limit_rhs(plan, q, g)
+        on_limit, rhs = _on_limit_rhs(plan, q, g, None)
     while steps < budget:  # (e changes only with an accepted step, where it is checked)
         if deadline is not None and time.perf_counter() > deadline:
             break
@@ -545,7 +546,7 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
         A_damped = damped(A, damping, identity)
         if on_limit:
             # one solve for h and the inverse's columns of the joints on a limit
-            h, *columns = _solve(A_damped, rhs).T.tolist()
+            h, *columns = _solve(A_damped, rhs[1]).T.tolist()
             blocked = [k for k, j in enumerate(on_limit)
                        if blocked_joints(q[j], h[j], joints[j][0], joints[j][1])]
             if blocked:
@@ -566,9 +567,10 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
             if converged(e):
                 return q, e, cost, steps, True
             A, g, g_list = _normal_one(plan, rows_new)
-            on_limit = plan.on_limit(q)
-            if on_limit:
-                on_limit, rhs = _on_limit_rhs(plan, q, g)
+            if plan.on_limit(q):
+                on_limit, rhs = _on_limit_rhs(plan, q, g, rhs if on_limit else None)
+            else:
+                on_limit = []
         if cost < stall_gain * window:
             window, quiet = cost, 0
         else:
@@ -578,11 +580,20 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
     return q, e, cost, steps, bool(converged(e))
 
 
-def _on_limit_rhs(plan, q, g):
-    """Return the joints of q (list) on a limit and the right-hand sides ``[g, e_j...]``."""
+def _on_limit_rhs(plan, q, g, last):
+    """
+    Return the joints of q (list) on a limit and the right-hand sides ``[g, e_j...]``.
+
+    ``last`` is the previous (joints, right-hand sides) or None; the same joints reuse it.
+    """
     joints = [j for j, (v, lo, up) in enumerate(zip(q, plan.lower_list, plan.upper_list))
               if v <= lo or v >= up]
-    return joints, np.concatenate((g[:, None], plan.identity[:, joints]), axis=1)
+    if last is not None and last[0] == joints:
+        rhs = last[1]
+    else:
+        rhs = np.concatenate((g[:, None], plan.identity[:, joints]), axis=1)
+    rhs[:, 0] = g
+    return joints, (joints, rhs)
 
 
 def _errors(e):
