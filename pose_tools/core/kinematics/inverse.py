@@ -25,7 +25,7 @@ and doubled again after one that does not), so it falls to nothing near a soluti
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
-A run that stalls (the cost not 10% lower within 5 steps) or reaches ``max_iterations``
+A run that stalls (the cost not 10% lower within 3 steps) or reaches ``max_iterations``
 restarts from a configuration drawn uniformly inside the limits (from the middle 60% of a
 range narrower than a turn, away from the limits). When every run failed, a
 last run from the best point stalls only when the cost stops falling (relative 1e-12), so
@@ -74,9 +74,10 @@ SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
-_STALL_STEPS = 5         # steps without a 10% decrease of the cost end a run
+_STALL_STEPS = 3         # steps without a 10% decrease of the cost end a run (measured)
 _STALL_GAIN = 0.9
-_POLISH_GAIN = 1.0 - 1e-12   # the stall rule of the final run from the best point of a failure
+_STALL = (_STALL_GAIN, _STALL_STEPS)
+_POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best point of a failure
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
@@ -533,13 +534,14 @@ def _normal_one(plan, rows):
     return G[:n, :n], g, g.tolist()
 
 
-def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
+def _run_one(plan, target, q, budget, deadline, stall=_STALL):
     """
     Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run.
 
-    The run stalls when the cost has not fallen below ``stall_gain`` times its value of
-    ``_STALL_STEPS`` steps before.
+    The run stalls when the cost has not fallen below ``stall[0]`` times its value of
+    ``stall[1]`` steps before.
     """
+    stall_gain, stall_steps = stall
     converged = plan.converged
     rows, e, cost = _evaluate_one(plan, target, q)
     if converged(e):
@@ -587,7 +589,7 @@ def _run_one(plan, target, q, budget, deadline, stall_gain=_STALL_GAIN):
             window, quiet = cost, 0
         else:
             quiet += 1
-            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * scale:
+            if quiet >= stall_steps or damping > _MAX_DAMPING * scale:
                 break
     return q, e, cost, steps, bool(converged(e))
 
@@ -626,7 +628,7 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
     """
     Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost).
 
-    When every run failed, a last run from the best point polishes it (``_POLISH_GAIN``):
+    When every run failed, a last run from the best point polishes it (``_POLISH``):
     the closest pose of an unreachable target, not just where a run stalled.
     """
     max_iterations, max_restarts, deadline, all_solutions = options
@@ -661,7 +663,7 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
     q, e, cost, ok = best
     if not ok and not (deadline is not None and time.perf_counter() > deadline):
         q_list, e, cost, steps, ok = _run_one(plan, target, q.tolist(), max_iterations,
-                                              deadline, _POLISH_GAIN)
+                                              deadline, _POLISH)
         iterations += steps
         q = np.array(q_list)
         if ok:
@@ -728,13 +730,14 @@ class _Runs:
             setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
 
 
-def _solve_block(plan, targets, seeds, given, rng, options, stall_gain=_STALL_GAIN):
+def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     """
     Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets.
 
-    Targets that every run failed get a last run from their best point (``_POLISH_GAIN``),
-    as ``_solve_one`` does.
+    Targets that every run failed get a last run from their best point (``_POLISH``), as
+    ``_solve_one`` does.
     """
+    stall_gain, stall_steps = stall
     max_iterations, max_restarts, deadline = options[:3]
     count = targets.shape[1]
     runs = _Runs(plan, np.arange(count), targets, seeds.copy())
@@ -746,7 +749,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall_gain=_STALL_GA
     tail = None
     while runs.index.size:
         ok = plan.converged(runs.e)
-        ended = ok | (runs.quiet >= _STALL_STEPS) | (runs.steps >= max_iterations)
+        ended = ok | (runs.quiet >= stall_steps) | (runs.steps >= max_iterations)
         timed_out = deadline is not None and time.perf_counter() > deadline
         if timed_out:
             ended[:] = True
@@ -795,7 +798,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall_gain=_STALL_GA
         gained = runs.cost < stall_gain * runs.window
         np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
-        runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
+        runs.quiet[damping > _MAX_DAMPING * runs.scale] = stall_steps
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
@@ -814,10 +817,10 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall_gain=_STALL_GA
                 position_error[i] = result.position_error
                 orientation_error[i] = result.orientation_error
     failed = np.flatnonzero(~success)
-    if (stall_gain == _STALL_GAIN and failed.size
+    if (stall is _STALL and failed.size
             and not (deadline is not None and time.perf_counter() > deadline)):
         out = _solve_block(plan, targets[:, failed], best_q[failed], given[failed], rng,
-                           (max_iterations, 0, deadline), _POLISH_GAIN)
+                           (max_iterations, 0, deadline), _POLISH)
         (best_q[failed], success[failed], position_error[failed],
          orientation_error[failed]) = out[:4]
         iterations[failed] += out[4]
