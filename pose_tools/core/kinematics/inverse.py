@@ -25,9 +25,8 @@ and doubled again after one that does not), so it falls to nothing near a soluti
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
-A run that stalls (the cost not 10% lower within 3 steps) or reaches ``max_iterations``
-restarts from a configuration drawn uniformly inside the limits (from the middle 60% of a
-range narrower than a turn, away from the limits). When every run failed, a
+A run that stalls (the cost not 10% lower within 4 steps) or reaches ``max_iterations``
+restarts from a configuration drawn uniformly inside the limits. When every run failed, a
 last run from the best point stalls only when the cost stops falling (relative 1e-12), so
 an unreachable target gets its closest pose to ~1e-9 m, not where a run stalled.
 
@@ -74,7 +73,7 @@ SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
-_STALL_STEPS = 3         # steps without a 10% decrease of the cost end a run (measured)
+_STALL_STEPS = 4         # steps without a 10% decrease of the cost end a run (measured)
 _STALL_GAIN = 0.9
 _STALL = (_STALL_GAIN, _STALL_STEPS)
 _POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best point of a failure
@@ -84,7 +83,6 @@ _DELTA = 1
 _FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
-_RESTART_SPREAD = 0.6    # restarts: the middle part of a range narrower than a turn
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
@@ -329,14 +327,8 @@ class _Limits:
         self.per_turn = np.where(revolute, 1.0 / _TWO_PI, 0.0)
         half = np.where(revolute, math.pi, _UNLIMITED_PRISMATIC)
         middle = np.where(revolute, centre, 0.0)
-        random_low = np.where(np.isfinite(lower), lower, middle - half)
-        random_high = np.where(np.isfinite(upper), upper, middle + half)
-        # restarts come from the middle of a range narrower than a turn: a run started near a
-        # limit is clipped onto it and fails more often (Panda: 0.72 -> 0.58 restarts a target)
-        spread = np.where(random_high - random_low < _TWO_PI, _RESTART_SPREAD, 1.0)
-        centre_of_range = 0.5 * (random_low + random_high)
-        self.random_low = centre_of_range - spread * (centre_of_range - random_low)
-        self.random_high = centre_of_range + spread * (random_high - centre_of_range)
+        self.random_low = np.where(np.isfinite(lower), lower, middle - half)
+        self.random_high = np.where(np.isfinite(upper), upper, middle + half)
         self.identity = np.eye(self.n)
         self.plans = {}   # (weights, tolerance) -> _Plan
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
@@ -409,11 +401,7 @@ class _Plan:
             map(operator.ge, q, self.upper_list))
 
     def random(self, rng, count=None):
-        """
-        Return configurations drawn uniformly inside the limits (windows where unlimited).
-
-        From the middle ``_RESTART_SPREAD`` of every range narrower than a turn.
-        """
+        """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
         size = self.n if count is None else (count, self.n)
         return self.wrap(rng.uniform(self.random_low, self.random_high, size))
 
