@@ -25,13 +25,22 @@ and doubled again after one that does not), so it falls to nothing near a soluti
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
-A run that stalls (the cost not 10% lower within 5 steps) or reaches ``max_iterations``
-restarts from a configuration drawn uniformly inside the limits.
+A run that stalls (the cost not 10% lower within 4 steps) or reaches ``max_iterations``
+restarts from a configuration drawn uniformly inside the limits. When every run failed, a
+last run from the best point stalls only when the cost stops falling (relative 1e-12), so
+an unreachable target gets its closest pose to ~1e-9 m, not where a run stalled.
 
 One formula each: the pose and Jacobian come from the chain walker (floats for one target,
 numpy rows for a batch), the orientation error from the rotation log map of
-``rotations.axis_angle``, the step, the wrap and the damping rule are numpy expressions
-that serve one configuration and a stack alike.
+``rotations.axis_angle``; the normal matrix, the damping, the wrap, the limit rule and the
+damping rule are expressions that serve floats, one configuration and rows alike.
+
+Cost (issue #13): one target runs on Python floats except the normal matrix ``[J^T; e^T]
+W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
+gufunc behind ``np.linalg.solve``, without its wrapper); joints held on a limit come from
+the same solve with extra right-hand sides (``held``). A batch keeps its state as rows
+(configurations last), builds the normal matrices with one einsum and solves them with a
+Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
 
 References
 ----------
@@ -41,8 +50,10 @@ O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2
 
 """
 
+import itertools
 import math
 import numbers
+import operator
 import time
 import typing
 import weakref
@@ -62,12 +73,16 @@ SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
-_STALL_STEPS = 5         # steps without a 10% decrease of the cost end a run
+_STALL_STEPS = 4         # steps without a 10% decrease of the cost end a run (measured)
 _STALL_GAIN = 0.9
+_STALL = (_STALL_GAIN, _STALL_STEPS)
+_POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best point of a failure
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
-_SMALL_TAIL = 4          # a batch hands its last runs to the single-target path
+_FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
+_BLOCK = 16384           # targets solved together (the rows of one batch pass)
+_SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
@@ -126,34 +141,134 @@ def twist_error(target, current, log_map):
     return (ap - bp, aq - bq, ar_ - br, wx, wy, wz)
 
 
-def damped_system(Jt, e, weights, damping, identity):
+def normal_matrix(X, weights, unit_weights):
     """
-    Return ``A = J^T W J + damping I`` and ``g = J^T W e`` of the damped normal equations.
+    Return ``G = X W X^T`` of ``X = [J^T; e^T]``, shape (n + 1, 6) or rows (n + 1, 6, M).
 
-    ``Jt`` is J transposed, shape (n, 6) or (M, n, 6); ``e`` (6,) or (M, 6); ``weights``
-    (6,); ``damping`` a float or (M,); ``identity`` the (n, n) identity.
+    One product gives the normal equations: ``G[:n, :n] = J^T W J``, ``G[:n, n] = J^T W e``
+    (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``. G is
+    (n + 1, n + 1), or (n + 1, n + 1, M) for rows (the batch keeps the configurations last).
     """
-    JtW = Jt * weights
-    A = JtW @ Jt.swapaxes(-1, -2)
-    A += np.multiply.outer(damping, identity)
-    return A, (JtW @ e[..., None])[..., 0]
+    if X.ndim == 2:
+        return (X if unit_weights else X * weights).dot(X.T)
+    return np.einsum('irm,jrm->ijm', X if unit_weights else X * weights[:, None], X)
+
+
+def damped(A, damping, identity):
+    """Return ``A + damping I``: A (n, n) with identity (n, n), or (n, n, M) with (n, n, 1)."""
+    return A + identity * damping
 
 
 def freeze(A, g, blocked, identity):
-    """Return A and g with the joints where ``blocked`` (0/1 floats, (n,) or (M, n)) held still."""
+    """
+    Return A and g with the joints where ``blocked`` (0/1 floats) is 1 held still.
+
+    One configuration: A (n, n), g and blocked (n,), identity (n, n); rows: A (n, n, M),
+    g and blocked (n, M), identity (n, n, 1).
+    """
     keep = 1.0 - blocked
-    return (A * (keep[..., :, None] * keep[..., None, :]) + blocked[..., None] * identity,
-            g * keep)
+    return A * (keep[:, None] * keep[None, :]) + blocked[:, None] * identity, g * keep
+
+
+def held(h, columns, joints):
+    """
+    Return the step h (list of floats) with the given joints held still, by elimination.
+
+    ``columns[k]`` is ``A^-1 e_j`` for ``j = joints[k]``: ``h - z (z_j)^-1 h_j`` joint after
+    joint, updating the remaining columns alike (the inverse of the reduced system). This is
+    the step of ``freeze`` for one configuration, from one solve with extra right-hand sides
+    instead of a second factorization.
+    """
+    columns = list(columns)
+    for k, j in enumerate(joints):
+        z = columns[k]
+        pivot = z[j]
+        t = h[j] / pivot
+        h = [a - t * b for a, b in zip(h, z)]
+        h[j] = 0.0
+        for m in range(k + 1, len(joints)):
+            t = columns[m][j] / pivot
+            columns[m] = [a - t * b for a, b in zip(columns[m], z)]
+    return h
+
+
+try:  # the gufuncs behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
+    from numpy.linalg._umath_linalg import solve as _solve, solve1 as _solve1
+except ImportError:  # pragma: no cover - other numpy layouts
+    def _solve1(A, g):
+        return np.linalg.solve(A, g[..., None])[..., 0]
+
+    _solve = np.linalg.solve
 
 
 def solve(A, g):
-    """Return h with ``A h = g``, A (n, n) or (M, n, n) positive definite."""
-    return np.linalg.solve(A, g[..., None])[..., 0]
+    """Return h with ``A h = g`` of one configuration: A (n, n) positive definite, g (n,)."""
+    return _solve1(A, g)
+
+
+def solve_rows(A, g):
+    """
+    Return h (n, M) with ``A h = g`` for rows: A (n, n, M) positive definite, g (n, M).
+
+    Cholesky ``A = L L^T`` entry by entry on rows of M systems, then the two triangular
+    solves; some 250 numpy operations on M values each instead of M LAPACK calls (about 6
+    times faster for 7 x 7 systems). Below ``_FEW_ROWS`` systems the LAPACK calls are faster.
+    """
+    n, count = g.shape
+    if count < _FEW_ROWS:
+        return _solve1(A.transpose(2, 0, 1), g.T).T
+    L = [[None] * n for _ in range(n)]
+    inverse_diagonal = [None] * n
+    for j in range(n):
+        Lj = L[j]
+        s = A[j, j]
+        for k in range(j):
+            s = s - Lj[k] * Lj[k]
+        inverse_diagonal[j] = 1.0 / np.sqrt(s)
+        for i in range(j + 1, n):
+            Li = L[i]
+            s = A[i, j]
+            for k in range(j):
+                s = s - Li[k] * Lj[k]
+            Li[j] = s * inverse_diagonal[j]
+    y = [None] * n
+    for i in range(n):
+        s = g[i]
+        for k in range(i):
+            s = s - L[i][k] * y[k]
+        y[i] = s * inverse_diagonal[i]
+    h = np.empty(g.shape)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s = s - L[k][i] * h[k]
+        h[i] = s * inverse_diagonal[i]
+    return h
 
 
 def blocked_joints(q, h, lower, upper):
-    """Return 1.0 for joints on a limit that the step h would push out of it, else 0.0."""
-    return (((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))).astype(np.float64)
+    """Tell the joints on a limit that the step h would push out of it (floats or arrays)."""
+    return ((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))
+
+
+def wrapped(q, lower, upper, start, turn, per_turn, floor, larger, smaller):
+    """
+    Return q moved by whole turns into ``[start, start + turn)``, then clipped into the limits.
+
+    Floats (math.floor, max, min: one joint) or arrays (numpy's: broadcast over joints and
+    configurations); ``turn`` and ``per_turn`` are 0 for prismatic joints.
+    """
+    return smaller(larger(q - turn * floor((q - start) * per_turn), lower), upper)
+
+
+def model_decrease(h, damping, g):
+    """
+    Return the terms of ``h^T (damping h + g)``, the decrease the linear model predicts.
+
+    The decrease of ``e^T W e`` for the step h (Madsen et al., eq. 3.14, for twice their F);
+    floats (one joint) or arrays.
+    """
+    return h * (damping * h + g)
 
 
 def damping_update(mu, nu, gain, accepted):
@@ -173,15 +288,15 @@ def _larger(a, b):
     return 0.5 * (a + b + abs(a - b))
 
 
-def damping_start(Jt, weights, cost):
+def damping_start(largest_diagonal, cost):
     """
-    Return (scale, mu) of a new run: the largest diagonal of ``J^T W J`` and the factor mu.
+    Return (scale, mu) of a new run from the largest diagonal entry of ``J^T W J``.
 
     The damping of a step is ``mu |e|_W^_DELTA`` (at least ``_MIN_DAMPING scale``), so it
     vanishes with the error and the last steps converge quadratically (Fan and Yuan); mu
     starts at ``_TAU scale / |e|_W^_DELTA`` and follows Nielsen's rule.
     """
-    scale = _larger((Jt * Jt * weights).sum(axis=-1).max(axis=-1), 1e-12)
+    scale = _larger(largest_diagonal, 1e-12)
     return scale, _TAU * scale / (cost + 1e-300) ** (0.5 * _DELTA)
 
 
@@ -190,14 +305,8 @@ def damping_of(mu, cost, scale):
     return _larger(mu * cost ** (0.5 * _DELTA), _MIN_DAMPING * scale)
 
 
-def gain_ratio(cost, cost_new, h, damping, g):
-    """
-    Return the actual over the predicted decrease of the cost, for Nielsen's rule.
-
-    The linear model predicts ``h^T (damping h + g)`` for the cost ``e^T W e``
-    (Madsen et al., eq. 3.14, for twice their F); floats or (M,) rows.
-    """
-    predicted = (h * (np.asarray(damping)[..., None] * h + g)).sum(axis=-1)
+def gain_ratio(cost, cost_new, predicted):
+    """Return the actual over the predicted decrease of the cost, for Nielsen's rule."""
     return (cost - cost_new) / (predicted + 1e-300)
 
 
@@ -221,32 +330,75 @@ class _Limits:
         self.random_low = np.where(np.isfinite(lower), lower, middle - half)
         self.random_high = np.where(np.isfinite(upper), upper, middle + half)
         self.identity = np.eye(self.n)
+        self.plans = {}   # (weights, tolerance) -> _Plan
         zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
         self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
+        # per joint, as floats for one configuration: the arguments of ``wrapped``, and a
+        # range inside the limits and the window (1e-9 rad from its ends) that it leaves alone
+        self.joints = list(zip(lower.tolist(), upper.tolist(), self.window_start.tolist(),
+                               self.turn.tolist(), self.per_turn.tolist()))
+        window_end = np.where(revolute, self.window_start + _TWO_PI - 1e-9, np.inf)
+        self.untouched_low = np.maximum(lower, np.where(
+            revolute, self.window_start + 1e-9, -np.inf)).tolist()
+        self.untouched_high = np.minimum(upper, window_end).tolist()
+        self.lower_list, self.upper_list = lower.tolist(), upper.tolist()
 
 
 _LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
 
 
+def _plan(chain, weights, tolerance):
+    """Return the _Plan of a chain, weights and tolerance (cached with the chain's limits)."""
+    limits = _LIMITS.get(chain)
+    if limits is None:
+        limits = _LIMITS.setdefault(chain, _Limits(chain))
+    key = (tuple(weights.tolist()), tolerance)
+    plan = limits.plans.get(key)
+    if plan is None:
+        if len(limits.plans) > 16:
+            limits.plans.clear()
+        plan = limits.plans[key] = _Plan(chain, limits, weights, tolerance)
+    return plan
+
+
 class _Plan:
     """The per-call constants: the chain, its limits, the weights and the tolerance."""
 
-    def __init__(self, chain, weights, tolerance):
-        limits = _LIMITS.get(chain)
-        if limits is None:
-            limits = _LIMITS.setdefault(chain, _Limits(chain))
-        self.chain = chain
+    def __init__(self, chain, limits, weights, tolerance):
+        self._chain = weakref.ref(chain)  # cached with the chain's limits: no strong reference
         self.__dict__.update(limits.__dict__)
+        del self.plans
         self.weights = weights
         self.weight_list = weights.tolist()
+        self.unit_weights = all(w == 1.0 for w in self.weight_list)
         self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
         self.tolerance = tolerance
         self.tolerance_squared = tolerance * tolerance
 
+    @property
+    def chain(self):
+        """Return the DHChain (held weakly: plans are cached with the chain)."""
+        return self._chain()
+
     def wrap(self, q):
         """Wrap revolute angles into their window by whole turns, then clip into the limits."""
-        q = q - self.turn * np.floor((q - self.window_start) * self.per_turn)
-        return np.minimum(np.maximum(q, self.lower), self.upper)
+        return wrapped(q, self.lower, self.upper, self.window_start, self.turn, self.per_turn,
+                       np.floor, np.maximum, np.minimum)
+
+    def wrap_floats(self, q):
+        """Return ``wrap`` of one configuration given as a list of floats, as a list."""
+        if all(map(operator.le, self.untouched_low, q)) and all(
+                map(operator.lt, q, self.untouched_high)):
+            return q  # what wrapped gives, without its calls
+        floor = math.floor
+        return [v if low <= v < high else wrapped(v, *joint, floor, max, min)
+                for v, low, high, joint in zip(q, self.untouched_low, self.untouched_high,
+                                               self.joints)]
+
+    def on_limit(self, q):
+        """Tell whether a joint of one configuration (list of floats) is on a limit."""
+        return any(map(operator.le, q, self.lower_list)) or any(
+            map(operator.ge, q, self.upper_list))
 
     def random(self, rng, count=None):
         """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
@@ -274,6 +426,8 @@ class _Plan:
 # -- input --------------------------------------------------------------------------------------
 
 def _positive_int(value, name, minimum):
+    if type(value) is int and value >= minimum:  # the common case, without the ABC checks
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
         raise InputError(name, f' must be an integer >= {minimum}, got {value!r}')
     return int(value)
@@ -301,7 +455,7 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
             raise InputError('weights', f': every weight must be finite and >= 0, got {w}')
     if position_only:
         w[3:] = 0.0
-    if not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
+    if weights is not None and not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
         raise InputError('weights', ': at least one weight must be > 0')
     _positive_int(max_iterations, 'max_iterations', 1)
     _positive_int(max_restarts, 'max_restarts', 0)
@@ -313,7 +467,8 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
         if not limit >= 0.0 or isinstance(timeout, bool):
             raise InputError('timeout', f' must be None or a number of seconds >= 0, got '
                              f'{timeout!r}')
-    if not isinstance(seed, np.random.Generator) and (
+    fast_seed = type(seed) is int and seed >= 0
+    if not fast_seed and not isinstance(seed, np.random.Generator) and (
             isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
         raise InputError('seed', f' must be an integer >= 0 or a numpy Generator, got {seed!r}')
     return tol, w
@@ -343,57 +498,104 @@ def _seeds(plan, q_seed, count, single):
             raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
                              f'(one seed for every target), got {given.shape}')
     if single:
-        return plan.wrap(given)[None], given[None]
+        return np.array([plan.wrap_floats(given.tolist())]), given[None]
     given = np.broadcast_to(given, (count, plan.n))
     return plan.wrap(given), given
 
 
 # -- the solvers --------------------------------------------------------------------------------
 
-def _evaluate_one(plan, q):
-    """Return (end 12-tuple, J^T as an (n, 6) array) at one configuration (an ndarray)."""
-    end, columns = pose_and_jacobian_columns(plan.chain, q.tolist())
-    return end, np.array(columns)
-
-
-def _run_one(plan, target, q, budget, deadline):
-    """Run LM from q; return (q, e, cost, steps, converged) of the best point of the run."""
-    end, Jt = _evaluate_one(plan, q)
+def _evaluate_one(plan, target, q):
+    """Return (Jacobian columns + [e], e, cost) at one configuration q (a list of floats)."""
+    end, columns = pose_and_jacobian_columns(plan.chain, q)
     e = twist_error(target, end, log_map_floats)
-    cost = plan.cost(e)
-    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
-    scale, mu = damping_start(Jt, weights, cost)
-    nu, window, quiet, steps = 2.0, cost, 0, 0
+    columns.append(e)
+    return columns, e, plan.cost(e)
+
+
+def _normal_one(plan, rows):
+    """Return (A = J^T W J, g = J^T W e, g as a list) of the rows ``[J^T; e^T]``."""
+    n = plan.n
+    X = np.fromiter(itertools.chain.from_iterable(rows), np.float64, 6 * n + 6).reshape(n + 1, 6)
+    G = normal_matrix(X, plan.weights, plan.unit_weights)
+    g = G[:n, n]
+    return G[:n, :n], g, g.tolist()
+
+
+def _run_one(plan, target, q, budget, deadline, stall=_STALL):
+    """
+    Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run.
+
+    The run stalls when the cost has not fallen below ``stall[0]`` times its value of
+    ``stall[1]`` steps before.
+    """
+    stall_gain, stall_steps = stall
     converged = plan.converged
-    while steps < budget:
-        if converged(e):
-            return q, e, cost, steps, True
+    rows, e, cost = _evaluate_one(plan, target, q)
+    if converged(e):
+        return q, e, cost, 0, True
+    A, g, g_list = _normal_one(plan, rows)
+    scale, mu = damping_start(float(A.diagonal().max()), cost)
+    nu, window, quiet, steps = 2.0, cost, 0, 0
+    identity, joints = plan.identity, plan.joints
+    on_limit, rhs = plan.on_limit(q), None
+    if on_limit:
+        on_limit, rhs = _on_limit_rhs(plan, q, g, None)
+    while steps < budget:  # (e changes only with an accepted step, where it is checked)
         if deadline is not None and time.perf_counter() > deadline:
             break
         damping = damping_of(mu, cost, scale)
-        A, g = damped_system(Jt, np.array(e), weights, damping, identity)
-        h = solve(A, g)
-        blocked = blocked_joints(q, h, lower, upper)
-        if blocked.any():
-            A, g = freeze(A, g, blocked, identity)
-            h = solve(A, g)
+        A_damped = damped(A, damping, identity)
+        if on_limit:
+            # one solve for h and the inverse's columns of the joints on a limit
+            h, *columns = _solve(A_damped, rhs[1]).T.tolist()
+            blocked = [k for k, j in enumerate(on_limit)
+                       if blocked_joints(q[j], h[j], joints[j][0], joints[j][1])]
+            if blocked:
+                h = held(h, [columns[k] for k in blocked], [on_limit[k] for k in blocked])
+        else:
+            h = solve(A_damped, g).tolist()
         steps += 1
-        q_new = plan.wrap(q + h)
-        end_new, Jt_new = _evaluate_one(plan, q_new)
-        e_new = twist_error(target, end_new, log_map_floats)
-        cost_new = plan.cost(e_new)
+        if not math.isfinite(sum(h)):
+            break
+        q_new = plan.wrap_floats(list(map(operator.add, q, h)))
+        rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
-        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, h, damping, g),
+        predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
+        mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, predicted),
                                 1.0 if accepted else 0.0)
         if accepted:
-            q, Jt, e, cost = q_new, Jt_new, e_new, cost_new
-        if cost < _STALL_GAIN * window:
+            q, e, cost = q_new, e_new, cost_new
+            if converged(e):
+                return q, e, cost, steps, True
+            A, g, g_list = _normal_one(plan, rows_new)
+            if plan.on_limit(q):
+                on_limit, rhs = _on_limit_rhs(plan, q, g, rhs if on_limit else None)
+            else:
+                on_limit = []
+        if cost < stall_gain * window:
             window, quiet = cost, 0
         else:
             quiet += 1
-            if quiet >= _STALL_STEPS or damping > _MAX_DAMPING * scale:
+            if quiet >= stall_steps or damping > _MAX_DAMPING * scale:
                 break
     return q, e, cost, steps, bool(converged(e))
+
+
+def _on_limit_rhs(plan, q, g, last):
+    """
+    Return the joints of q (list) on a limit and the right-hand sides ``[g, e_j...]``.
+
+    ``last`` is the previous (joints, right-hand sides) or None; the same joints reuse it.
+    """
+    joints = [j for j, (v, lo, up) in enumerate(zip(q, plan.lower_list, plan.upper_list))
+              if v <= lo or v >= up]
+    if last is not None and last[0] == joints:
+        rhs = last[1]
+    else:
+        rhs = np.concatenate((g[:, None], plan.identity[:, joints]), axis=1)
+    rhs[:, 0] = g
+    return joints, (joints, rhs)
 
 
 def _errors(e):
@@ -411,22 +613,32 @@ def _generator(seed):
 
 
 def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=None):
-    """Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost)."""
+    """
+    Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost).
+
+    When every run failed, a last run from the best point polishes it (``_POLISH``):
+    the closest pose of an unreachable target, not just where a run stalled.
+    """
     max_iterations, max_restarts, deadline, all_solutions = options
     best = None
     iterations, restarts = 0, 0
     found = []
-    q0, rng = seed_q, None
+    q0, rng = seed_q.tolist(), None
+    reference = given_seed.tolist()
     budget = max_iterations if first_budget is None else first_budget
     while True:
         q, e, cost, steps, ok = _run_one(plan, target, q0, budget, deadline)
+        near = ok and max(map(abs, map(operator.sub, reference, q))) < math.pi
+        q = np.array(q)
         budget = max_iterations
         iterations += steps
         if ok:
-            q = plan.nearest_turn(q, given_seed)
-            key = plan.wrap(q)
-            if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
-                found.append((key, q))
+            if not near:  # (every joint within half a turn of the seed: no turn to move)
+                q = plan.nearest_turn(q, given_seed)
+            if all_solutions:
+                key = plan.wrap(q)
+                if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
+                    found.append((key, q))
         if best is None or (ok and not best[3]) or (ok == best[3] and cost < best[2]):
             best = (q, e, cost, ok)
         timed_out = deadline is not None and time.perf_counter() > deadline
@@ -435,8 +647,16 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         restarts += 1
         if rng is None:
             rng = _generator(seed)  # made on the first restart only (it costs ~10 us)
-        q0 = plan.random(rng)
+        q0 = plan.random(rng).tolist()
     q, e, cost, ok = best
+    if not ok and not (deadline is not None and time.perf_counter() > deadline):
+        q_list, e, cost, steps, ok = _run_one(plan, target, q.tolist(), max_iterations,
+                                              deadline, _POLISH)
+        iterations += steps
+        q = np.array(q_list)
+        if ok:
+            q = plan.nearest_turn(q, given_seed)
+        best = (q, e, cost, ok)
     position_error, orientation_error = _errors(e)
     solutions = None
     if all_solutions:
@@ -445,30 +665,31 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         solutions = np.array(solutions).reshape(-1, plan.n)
         if len(solutions):
             q = solutions[0]
-            end, _ = _evaluate_one(plan, q)
             position_error, orientation_error = _errors(
-                twist_error(target, end, log_map_floats))
+                _evaluate_one(plan, target, q.tolist())[1])
     return IKResult(q, ok, position_error, orientation_error, iterations, restarts,
                     solutions), best[2]
 
 
-def _evaluate_rows(plan, Q):
-    """Return (end 12-tuple of rows, J^T as an (M, n, 6) array) at configurations (M, n)."""
+def _evaluate_rows(plan, targets, Q):
+    """
+    Return (G, e, cost) at configurations Q (M, n) for targets (12, M).
+
+    G: the normal matrices (n + 1, n + 1, M) of ``normal_matrix``; e: the twist errors
+    (6, M); cost: ``e^T W e`` (M,).
+    """
+    n, count = plan.n, Q.shape[0]
     end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
-    Jt = np.empty((plan.n, 6, Q.shape[0]))
+    columns.append(twist_error(targets, end, log_map_rows))
+    X = np.empty((n + 1, 6, count))
     for j, column in enumerate(columns):
         for r in range(6):
-            Jt[j, r] = column[r]
-    return end, np.ascontiguousarray(Jt.transpose(2, 0, 1))
+            X[j, r] = column[r]
+    e = X[n]
+    return normal_matrix(X, plan.weights, plan.unit_weights), e, plan.cost(e)
 
 
-def _error_rows(plan, targets, end):
-    """Return the twist errors (6, M) of (12, M) target rows against end rows."""
-    e = twist_error(targets, end, log_map_rows)
-    out = np.empty((6, targets.shape[1]))
-    for r in range(6):
-        out[r] = e[r]
-    return out
+_LAST_AXIS = ('targets', 'e', 'G')   # the run state kept as rows (configurations last)
 
 
 class _Runs:
@@ -476,10 +697,10 @@ class _Runs:
 
     def __init__(self, plan, index, targets, q):
         self.index, self.targets, self.q = index, targets, q
-        end, self.Jt = _evaluate_rows(plan, q)
-        self.e = _error_rows(plan, targets, end)
-        self.cost = plan.cost(self.e)
-        self.scale, self.mu = damping_start(self.Jt, plan.weights, self.cost)
+        self.G, self.e, self.cost = _evaluate_rows(plan, targets, q)
+        n = plan.n
+        self.scale, self.mu = damping_start(
+            self.G[:n, :n].diagonal(axis1=0, axis2=1).max(axis=1), self.cost)
         self.nu = np.full(index.size, 2.0)
         self.window = self.cost.copy()
         self.quiet = np.zeros(index.size, dtype=np.intp)
@@ -488,17 +709,23 @@ class _Runs:
     def keep(self, mask):
         """Drop the runs where mask is False."""
         for name, value in vars(self).items():
-            setattr(self, name, value[..., mask] if name in ('targets', 'e') else value[mask])
+            setattr(self, name, value[..., mask] if name in _LAST_AXIS else value[mask])
 
     def join(self, other):
         """Append the runs of another _Runs."""
         for name, value in vars(self).items():
-            axis = -1 if name in ('targets', 'e') else 0
+            axis = -1 if name in _LAST_AXIS else 0
             setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
 
 
-def _solve_block(plan, targets, seeds, given, rng, options):
-    """Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets."""
+def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
+    """
+    Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets.
+
+    Targets that every run failed get a last run from their best point (``_POLISH``), as
+    ``_solve_one`` does.
+    """
+    stall_gain, stall_steps = stall
     max_iterations, max_restarts, deadline = options[:3]
     count = targets.shape[1]
     runs = _Runs(plan, np.arange(count), targets, seeds.copy())
@@ -506,11 +733,11 @@ def _solve_block(plan, targets, seeds, given, rng, options):
     restarts = np.zeros(count, dtype=np.intp)
     best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
-    weights, identity, lower, upper = plan.weights, plan.identity, plan.lower, plan.upper
+    identity, lower, upper, n = plan.identity[:, :, None], plan.lower, plan.upper, plan.n
     tail = None
     while runs.index.size:
         ok = plan.converged(runs.e)
-        ended = ok | (runs.quiet >= _STALL_STEPS) | (runs.steps >= max_iterations)
+        ended = ok | (runs.quiet >= stall_steps) | (runs.steps >= max_iterations)
         timed_out = deadline is not None and time.perf_counter() > deadline
         if timed_out:
             ended[:] = True
@@ -536,28 +763,30 @@ def _solve_block(plan, targets, seeds, given, rng, options):
             tail = runs
             break
         damping = damping_of(runs.mu, runs.cost, runs.scale)
-        A, g = damped_system(runs.Jt, runs.e.T, weights, damping, identity)
-        h = solve(A, g)
-        blocked = blocked_joints(runs.q, h, lower, upper)
+        A = damped(runs.G[:n, :n], damping, identity)
+        g = runs.G[:n, n]
+        h = solve_rows(A, g)
+        blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
         if blocked.any():
-            A, g = freeze(A, g, blocked, identity)
-            h = solve(A, g)
+            A, g = freeze(A, g, blocked.astype(np.float64), identity)
+            h = solve_rows(A, g)
         runs.steps += 1
         iterations[runs.index] += 1
-        q_new = plan.wrap(runs.q + h)
-        end_new, Jt_new = _evaluate_rows(plan, q_new)
-        e_new = _error_rows(plan, runs.targets, end_new)
-        cost_new = plan.cost(e_new)
+        q_new = plan.wrap(runs.q + h.T)
+        G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
+        predicted = model_decrease(h, damping, g).sum(axis=0)
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
-                                          gain_ratio(runs.cost, cost_new, h, damping, g),
+                                          gain_ratio(runs.cost, cost_new, predicted),
                                           accepted.astype(np.float64))
-        runs.q[accepted], runs.Jt[accepted] = q_new[accepted], Jt_new[accepted]
-        runs.e[:, accepted], runs.cost[accepted] = e_new[:, accepted], cost_new[accepted]
-        gained = runs.cost < _STALL_GAIN * runs.window
-        runs.window[gained] = runs.cost[gained]
+        np.copyto(runs.q, q_new, where=accepted[:, None])
+        np.copyto(runs.G, G_new, where=accepted)
+        np.copyto(runs.e, e_new, where=accepted)
+        np.copyto(runs.cost, cost_new, where=accepted)
+        gained = runs.cost < stall_gain * runs.window
+        np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
-        runs.quiet[damping > _MAX_DAMPING * runs.scale] = _STALL_STEPS
+        runs.quiet[damping > _MAX_DAMPING * runs.scale] = stall_steps
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
@@ -575,6 +804,14 @@ def _solve_block(plan, targets, seeds, given, rng, options):
                 best_q[i], success[i] = result.q, result.success
                 position_error[i] = result.position_error
                 orientation_error[i] = result.orientation_error
+    failed = np.flatnonzero(~success)
+    if (stall is _STALL and failed.size
+            and not (deadline is not None and time.perf_counter() > deadline)):
+        out = _solve_block(plan, targets[:, failed], best_q[failed], given[failed], rng,
+                           (max_iterations, 0, deadline), _POLISH)
+        (best_q[failed], success[failed], position_error[failed],
+         orientation_error[failed]) = out[:4]
+        iterations[failed] += out[4]
     return best_q, success, position_error, orientation_error, iterations, restarts
 
 
@@ -643,7 +880,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     if all_solutions and not single:
         raise InputError('all_solutions', ': is for a single target (T_target of shape '
                          '(4, 4)); solve a batch without it')
-    plan = _Plan(chain, w, tol)
+    plan = _plan(chain, w, tol)
     seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
     if single:
         return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
@@ -655,7 +892,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     success = np.zeros(count, dtype=bool)
     position_error, orientation_error = np.empty(count), np.empty(count)
     iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
-    block_size = 16384
+    block_size = _BLOCK
     for begin in range(0, count, block_size):
         block = slice(begin, min(begin + block_size, count))
         with np.errstate(divide='ignore', invalid='ignore'):  # the log map's zero angles
