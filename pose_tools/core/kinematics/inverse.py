@@ -37,8 +37,9 @@ damping rule are expressions that serve floats, one configuration and rows alike
 
 Cost (issue #13): one target runs on Python floats except the normal matrix ``[J^T; e^T]
 W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
-gufunc behind ``np.linalg.solve``, without its wrapper); joints held on a limit come from
-the same solve with extra right-hand sides (``held``). A batch keeps its state as rows
+gufunc behind ``np.linalg.solve``, without its wrapper); joints on a limit that a step
+pushes out are held still by a second solve (``freeze``), as in a batch. A batch keeps its
+state as rows
 (configurations last), builds the normal matrices with one einsum and solves them with a
 Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
 
@@ -170,35 +171,11 @@ def freeze(A, g, blocked, identity):
     return A * (keep[:, None] * keep[None, :]) + blocked[:, None] * identity, g * keep
 
 
-def held(h, columns, joints):
-    """
-    Return the step h (list of floats) with the given joints held still, by elimination.
-
-    ``columns[k]`` is ``A^-1 e_j`` for ``j = joints[k]``: ``h - z (z_j)^-1 h_j`` joint after
-    joint, updating the remaining columns alike (the inverse of the reduced system). This is
-    the step of ``freeze`` for one configuration, from one solve with extra right-hand sides
-    instead of a second factorization.
-    """
-    columns = list(columns)
-    for k, j in enumerate(joints):
-        z = columns[k]
-        pivot = z[j]
-        t = h[j] / pivot
-        h = [a - t * b for a, b in zip(h, z)]
-        h[j] = 0.0
-        for m in range(k + 1, len(joints)):
-            t = columns[m][j] / pivot
-            columns[m] = [a - t * b for a, b in zip(columns[m], z)]
-    return h
-
-
-try:  # the gufuncs behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
-    from numpy.linalg._umath_linalg import solve as _solve, solve1 as _solve1
+try:  # the gufunc behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
+    from numpy.linalg._umath_linalg import solve1 as _solve1
 except ImportError:  # pragma: no cover - other numpy layouts
     def _solve1(A, g):
         return np.linalg.solve(A, g[..., None])[..., 0]
-
-    _solve = np.linalg.solve
 
 
 def solve(A, g):
@@ -537,24 +514,19 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
     A, g, g_list = _normal_one(plan, rows)
     scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
-    identity, joints = plan.identity, plan.joints
-    on_limit, rhs = plan.on_limit(q), None
-    if on_limit:
-        on_limit, rhs = _on_limit_rhs(plan, q, g, None)
+    identity = plan.identity
+    on_limit = plan.on_limit(q)
     while steps < budget:  # (e changes only with an accepted step, where it is checked)
         if deadline is not None and time.perf_counter() > deadline:
             break
         damping = damping_of(mu, cost, scale)
         A_damped = damped(A, damping, identity)
-        if on_limit:
-            # one solve for h and the inverse's columns of the joints on a limit
-            h, *columns = _solve(A_damped, rhs[1]).T.tolist()
-            blocked = [k for k, j in enumerate(on_limit)
-                       if blocked_joints(q[j], h[j], joints[j][0], joints[j][1])]
-            if blocked:
-                h = held(h, [columns[k] for k in blocked], [on_limit[k] for k in blocked])
-        else:
-            h = solve(A_damped, g).tolist()
+        h = solve(A_damped, g)
+        if on_limit:  # joints on a limit that h pushes out are held still, as in a batch
+            blocked = blocked_joints(np.array(q), h, plan.lower, plan.upper)
+            if blocked.any():
+                h = solve(*freeze(A_damped, g, blocked.astype(np.float64), identity))
+        h = h.tolist()
         steps += 1
         if not math.isfinite(sum(h)):
             break
@@ -569,10 +541,7 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
             if converged(e):
                 return q, e, cost, steps, True
             A, g, g_list = _normal_one(plan, rows_new)
-            if plan.on_limit(q):
-                on_limit, rhs = _on_limit_rhs(plan, q, g, rhs if on_limit else None)
-            else:
-                on_limit = []
+            on_limit = plan.on_limit(q)
         if cost < stall_gain * window:
             window, quiet = cost, 0
         else:
@@ -580,22 +549,6 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
             if quiet >= stall_steps or damping > _MAX_DAMPING * scale:
                 break
     return q, e, cost, steps, bool(converged(e))
-
-
-def _on_limit_rhs(plan, q, g, last):
-    """
-    Return the joints of q (list) on a limit and the right-hand sides ``[g, e_j...]``.
-
-    ``last`` is the previous (joints, right-hand sides) or None; the same joints reuse it.
-    """
-    joints = [j for j, (v, lo, up) in enumerate(zip(q, plan.lower_list, plan.upper_list))
-              if v <= lo or v >= up]
-    if last is not None and last[0] == joints:
-        rhs = last[1]
-    else:
-        rhs = np.concatenate((g[:, None], plan.identity[:, joints]), axis=1)
-    rhs[:, 0] = g
-    return joints, (joints, rhs)
 
 
 def _errors(e):
