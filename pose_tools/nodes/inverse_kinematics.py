@@ -159,29 +159,6 @@ def reach(chain):
     return float(np.hypot(chain.a, chain.d).sum() + np.linalg.norm(chain.tool_transform[:3, 3]))
 
 
-def distinct_solutions(chain, solutions):
-    """
-    Return ``solutions`` without repeats, in their order (the nearest to the seed first).
-
-    Two solutions are one when every joint differs by at most ``core.SOLUTION_TOLERANCE``, a
-    revolute joint's difference taken modulo a whole turn (so -pi and pi are one angle).
-    """
-    revolute = np.array([chain.joint_types[k] == 'revolute' for k in chain.joint_link_indices],
-                        dtype=bool)
-
-    def apart(q, other):
-        d = q - other
-        d = np.where(revolute, np.remainder(d + math.pi, 2.0 * math.pi) - math.pi, d)
-        return np.abs(d).max() > core.SOLUTION_TOLERANCE
-
-    kept = []
-    for q in solutions:
-        q = np.asarray(q, dtype=np.float64)
-        if all(apart(q, other) for other in kept):
-            kept.append(q)
-    return kept
-
-
 def joint_state(header, names, q):
     """Return a JointState of one configuration (floats in the configured order)."""
     return JointState(header=header, name=list(names),
@@ -232,7 +209,7 @@ def solve(config, request, response, joints, stamp):
                          'report it)')
     header = Header(stamp=stamp, frame_id=values['base_frame'])
     response.solution = joint_state(header, config.joint_names, q)
-    solutions = distinct_solutions(chain, result.solutions) if request.all_solutions else []
+    solutions = list(result.solutions) if request.all_solutions else []
     if request.all_solutions:
         response.solutions = [joint_state(header, config.joint_names, s) for s in solutions]
     response.position_error = float(result.position_error)

@@ -313,6 +313,21 @@ def test_all_solutions_are_distinct_sorted_and_solve_the_target():
     assert result.restarts == 60
 
 
+def test_all_solutions_count_angles_a_whole_turn_apart_once():
+    """The README's UR5e pose has wrist joints at +-pi: each solution once, modulo 2 pi."""
+    chain = core.chain_from_preset('ur5e')
+    T = np.array([[0.0, 1.0, 0.0, -0.4919], [1.0, 0.0, 0.0, -0.1333],
+                  [0.0, 0.0, -1.0, 0.4879], [0.0, 0.0, 0.0, 1.0]])
+    seed = np.array([0.0, -1.5, 1.5, -1.5, -1.5, 0.0])
+    result = inverse_kinematics(chain, T, seed, all_solutions=True, max_restarts=100)
+    sols = result.solutions
+    assert 2 <= len(sols) <= 8, sols
+    for i, q in enumerate(sols):
+        for other in sols[:i]:
+            difference = np.abs((q - other + PI) % (2 * PI) - PI)
+            assert difference.max() > core.SOLUTION_TOLERANCE, (q, other)
+
+
 def test_all_solutions_of_a_batch_is_refused():
     chain = core.chain_from_preset('ur5e')
     T = chain.forward_kinematics(np.zeros((2, 6)))

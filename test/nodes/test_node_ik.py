@@ -27,7 +27,6 @@ import time
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 import numpy as np
 from pose_tools import core
-from pose_tools.nodes.inverse_kinematics import distinct_solutions
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ComputeInverseKinematics
 import pytest
 from rcl_interfaces.srv import SetParameters
@@ -276,7 +275,7 @@ def test_empty_seed_uses_the_latest_joint_state(ros):
     target = pose_of(T)
     every = core.inverse_kinematics(chain, T, np.array(Q_UR5E), all_solutions=True,
                                     max_restarts=200, timeout=20.0)
-    branches = distinct_solutions(chain, every.solutions)  # as the node dedupes them
+    branches = every.solutions
     assert len(branches) >= 4
     states = JointStates(ros, 'ur5e')
     try:

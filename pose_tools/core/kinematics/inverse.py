@@ -557,8 +557,17 @@ def _errors(e):
             math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
 
 
-def _distinct(found, q, tolerance):
-    return all(np.abs(q - other).max() > tolerance for other in found)
+def _distinct(plan, found, q):
+    """
+    Tell whether q differs from every found solution by more than SOLUTION_TOLERANCE.
+
+    Revolute differences are taken modulo a whole turn (so -pi and pi are one angle).
+    """
+    for other in found:
+        d = q - other
+        if np.abs(d - plan.turn * np.round(d * plan.per_turn)).max() <= SOLUTION_TOLERANCE:
+            return False
+    return True
 
 
 def _generator(seed):
@@ -590,7 +599,7 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
                 q = plan.nearest_turn(q, given_seed)
             if all_solutions:
                 key = plan.wrap(q)
-                if _distinct([k for k, _ in found], key, SOLUTION_TOLERANCE):
+                if _distinct(plan, [k for k, _ in found], key):
                     found.append((key, q))
         if best is None or (ok and not best[3]) or (ok == best[3] and cost < best[2]):
             best = (q, e, cost, ok)
