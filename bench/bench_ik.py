@@ -290,8 +290,8 @@ def main(argv=None):
         '## Presets', '', *sections, '',
         '## Scaling with the number of joints', '',
         f'Random revolute standard-DH chains, {sizes["scaling_targets"]:,} targets each, '
-        'single solves. Below 6 joints the targets are positions (ours `position_only`, '
-        'ik_LM `mask=[1, 1, 1, 0, 0, 0]`). Plot: `ik_scaling.png`.', '',
+        'single solves, ik_LM on an ETS built once. Below 6 joints the targets are positions '
+        '(ours `position_only`, ik_LM `mask=[1, 1, 1, 0, 0, 0]`). Plot: `ik_scaling.png`.', '',
         scaling_markdown(results), ''])
     (results_dir / 'ik.md').write_text(text)
     print(text)
