@@ -614,17 +614,26 @@ def optional(name):
         return None
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+def arguments(description, written, argv=None):
+    """Parse ``--quick`` and ``--out`` of a benchmark script that writes ``written``."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument('--quick', action='store_true', help='a short smoke run (small sizes)')
     parser.add_argument('--out', type=pathlib.Path, default=None,
-                        help='directory of core.md and the plots (default: bench/results '
-                             'and bench/)')
-    args = parser.parse_args(argv)
-    sizes = SIZES['quick' if args.quick else 'full']
+                        help=f'directory of {written} (default: bench/results and bench/)')
+    return parser.parse_args(argv)
+
+
+def source_core():
+    """Import pose_tools.core of the source tree this bench/ belongs to."""
     if str(ROOT) not in sys.path:
-        sys.path.insert(0, str(ROOT))  # the source tree's pose_tools
-    core = importlib.import_module('pose_tools.core')
+        sys.path.insert(0, str(ROOT))
+    return importlib.import_module('pose_tools.core')
+
+
+def main(argv=None):
+    args = arguments(__doc__.splitlines()[1], 'core.md and the plots', argv)
+    sizes = SIZES['quick' if args.quick else 'full']
+    core = source_core()
     import cv2
     import roboticstoolbox as rtb
     import scipy

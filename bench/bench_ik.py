@@ -24,19 +24,16 @@ whether the joint values lie inside the limits. Writes bench/results/ik.md and
 bench/ik_scaling.png (time and success against the number of joints).
 """
 
-import argparse
-import importlib
 import math
 import pathlib
 import sys
 import time
 
-from bench_core import random_chain, rtb_robot, table
+from bench_core import arguments, random_chain, rtb_robot, source_core, table
 
 import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parent
 
 SIZES = {
     'full': {'targets': 10_000, 'per_call': 1000, 'ikine': 300, 'scaling_targets': 1000,
@@ -247,16 +244,9 @@ def scaling_plot(results, out_dir):
 
 def main(argv=None):
     """Run every section and write ik.md and ik_scaling.png."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    parser.add_argument('--quick', action='store_true', help='a short smoke run (small sizes)')
-    parser.add_argument('--out', type=pathlib.Path, default=None,
-                        help='directory of ik.md and ik_scaling.png (default: bench/results '
-                             'and bench/)')
-    args = parser.parse_args(argv)
+    args = arguments(__doc__.splitlines()[1], 'ik.md and ik_scaling.png', argv)
     sizes = SIZES['quick' if args.quick else 'full']
-    if str(ROOT) not in sys.path:
-        sys.path.insert(0, str(ROOT))  # the source tree's pose_tools
-    core = importlib.import_module('pose_tools.core')
+    core = source_core()
     import roboticstoolbox as rtb
     started = time.perf_counter()
     rng = np.random.default_rng(13)

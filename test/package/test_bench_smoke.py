@@ -30,11 +30,17 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 TIME_BUDGET = 60.0  # seconds; the quick run takes ~10 s, the rest is slack for a busy machine
 
 
-def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
-    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_core.py'), '--quick',
-                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
-                            timeout=TIME_BUDGET)
+def quick_run(script, out, timeout=TIME_BUDGET, env=None):
+    """Run bench/<script> --quick --out <out>; return its finished process (exit 0 checked)."""
+    result = subprocess.run([sys.executable, str(ROOT / 'bench' / script), '--quick',
+                             '--out', str(out)], cwd=ROOT, capture_output=True, text=True,
+                            timeout=timeout, env=env)
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    return result
+
+
+def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
+    result = quick_run('bench_core.py', tmp_path)
     report = (tmp_path / 'core.md').read_text()
     for heading in ('## Machine', '## Targets', '## Rotations, batch',
                     '## Rotations, one per call', '## Forward kinematics', '## FK scaling',
@@ -57,20 +63,19 @@ def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
 
 
 def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
-    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_ik.py'), '--quick',
-                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
-                            timeout=TIME_BUDGET)
-    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    result = quick_run('bench_ik.py', tmp_path)
     report = (tmp_path / 'ik.md').read_text()
     for heading in ('# Inverse kinematics', '## Targets', '### ur5e', '### panda',
                     '## Scaling with the number of joints'):
         assert heading in report, heading
     for preset in ('ur5e', 'panda'):
-        # Our rows and rtb's, each with a success rate and a median time.
+        # Our rows and rtb's in the preset's own table, each with success rates.
+        section = report.split(f'### {preset} ')[1].split('\n#')[0]
         for solver in ('pose_tools, one target per call', 'pose_tools, one batch of 30',
-                       'rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)'):
-            assert re.search(rf'^\| {re.escape(solver)} \| 30 \| [\d.]+% \| [\d.]+% \|',
-                             report, re.MULTILINE), (preset, solver)
+                       'rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)',
+                       'rtb robot.ets().ik_LM (ETS built each call, 10 targets)'):
+            assert re.search(rf'^\| {re.escape(solver)} \| \d+ \| [\d.]+% \| [\d.]+% \|',
+                             section, re.MULTILINE), (preset, solver)
     targets = re.findall(r'^\| IK (ur5e|panda) .* \| (yes|\*\*no\*\*) \|$', report,
                          re.MULTILINE)
     assert len(targets) == 6, report
@@ -82,10 +87,7 @@ def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
 
 def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
     """Real node processes and peers on this module's domain; only the structure is checked."""
-    result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'bench_nodes.py'), '--quick',
-                             '--out', str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
-                            timeout=240, env=ros_env(domain_id))
-    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-4000:]
+    result = quick_run('bench_nodes.py', tmp_path, timeout=240, env=ros_env(domain_id))
     report = (tmp_path / 'nodes.md').read_text()
     for heading in ('## Nodes (real processes on loopback)',
                     '## Service call scaling with the batch size'):
