@@ -729,9 +729,13 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         g = runs.G[:n, n]
         h = solve_rows(A, g)
         blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
-        if blocked.any():
-            A, g = freeze(A, g, blocked.astype(np.float64), identity)
-            h = solve_rows(A, g)
+        held = np.flatnonzero(blocked.any(axis=0))
+        if held.size:  # solved again: only the configurations with a joint held
+            A_held, g_held = freeze(A[:, :, held], g[:, held],
+                                    blocked[:, held].astype(np.float64), identity)
+            h[:, held] = solve_rows(A_held, g_held)
+            g = g.copy()
+            g[:, held] = g_held
         runs.steps += 1
         iterations[runs.index] += 1
         q_new = plan.wrap(runs.q + h.T)
