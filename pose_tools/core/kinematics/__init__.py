@@ -25,6 +25,11 @@ Modules
     link frames, geometric Jacobian and limit flags.
 ``inverse``
     Numerical inverse kinematics (damped least squares with random restarts).
+``damped_steps``
+    The formulas of one damped least-squares step, for floats and batches (used by
+    ``inverse``).
+``ik_plan``
+    The per-chain constants of ``inverse``: limits, wrap windows, random ranges.
 ``presets``
     YAML presets and ROS-style parameter dicts.
 ``joint_states``

@@ -33,15 +33,15 @@ an unreachable target gets its closest pose to ~1e-9 m, not where a run stalled.
 One formula each: the pose and Jacobian come from the chain walker (floats for one target,
 numpy rows for a batch), the orientation error from the rotation log map of
 ``rotations.axis_angle``; the normal matrix, the damping, the wrap, the limit rule and the
-damping rule are expressions that serve floats, one configuration and rows alike.
+damping rule are the expressions of ``damped_steps``, which serve floats, one configuration
+and rows alike; ``ik_plan`` holds the per-chain constants (limits, wrap windows).
 
 Cost (issue #13): one target runs on Python floats except the normal matrix ``[J^T; e^T]
 W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
 gufunc behind ``np.linalg.solve``, without its wrapper); joints on a limit that a step
 pushes out are held still by a second solve (``freeze``), as in a batch. A batch keeps its
-state as rows
-(configurations last), builds the normal matrices with one einsum and solves them with a
-Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
+state as rows (configurations last), builds the normal matrices with one einsum and solves
+them with a Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
 
 References
 ----------
@@ -57,12 +57,15 @@ import numbers
 import operator
 import time
 import typing
-import weakref
 
 import numpy as np
 
 from .chain import DHChain
+from .damped_steps import (blocked_joints, damped, damping_of, damping_start, damping_update,
+                           freeze, gain_ratio, model_decrease, normal_matrix, solve,
+                           solve_rows, twist_error)
 from .evaluation import pose_and_jacobian_columns
+from .ik_plan import plan_of
 from .._arrays import InputError
 from ..rotations.axis_angle import log_map_floats, log_map_rows
 from ..transforms import check_transform
@@ -72,19 +75,13 @@ __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 #: Two solutions closer than this in every joint (rad or m, after wrapping) are the same.
 SOLUTION_TOLERANCE = 1e-6
 
-_TWO_PI = 2.0 * math.pi
-_TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
 _STALL_STEPS = 4         # steps without a 10% decrease of the cost end a run (measured)
 _STALL_GAIN = 0.9
 _STALL = (_STALL_GAIN, _STALL_STEPS)
 _POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best point of a failure
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
-_MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
-_DELTA = 1
-_FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
-_UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 
 
 class IKResult(typing.NamedTuple):
@@ -120,284 +117,6 @@ class IKResult(typing.NamedTuple):
     iterations: typing.Any
     restarts: typing.Any
     solutions: typing.Any = None
-
-
-# -- formulas (floats for one configuration, numpy rows or stacks for a batch) ----------------
-
-def twist_error(target, current, log_map):
-    """
-    Return the 6 entries ``[p_t - p; log(R_t R^T)]`` of two frames given as 12-tuples.
-
-    Entries are floats or rows (a batch); ``log_map`` is ``log_map_floats`` or
-    ``log_map_rows`` of the rotation-vector module. Position in metres, rotation in radians,
-    both in the base frame (the frame of the Jacobian's rows).
-    """
-    a0, a1, a2, ap, a3, a4, a5, aq, a6, a7, a8, ar_ = target
-    b0, b1, b2, bp, b3, b4, b5, bq, b6, b7, b8, br = current
-    wx, wy, wz = log_map((a0 * b0 + a1 * b1 + a2 * b2, a0 * b3 + a1 * b4 + a2 * b5,
-                          a0 * b6 + a1 * b7 + a2 * b8, a3 * b0 + a4 * b1 + a5 * b2,
-                          a3 * b3 + a4 * b4 + a5 * b5, a3 * b6 + a4 * b7 + a5 * b8,
-                          a6 * b0 + a7 * b1 + a8 * b2, a6 * b3 + a7 * b4 + a8 * b5,
-                          a6 * b6 + a7 * b7 + a8 * b8))
-    return (ap - bp, aq - bq, ar_ - br, wx, wy, wz)
-
-
-def normal_matrix(X, weights, unit_weights):
-    """
-    Return ``G = X W X^T`` of ``X = [J^T; e^T]``, shape (n + 1, 6) or rows (n + 1, 6, M).
-
-    One product gives the normal equations: ``G[:n, :n] = J^T W J``, ``G[:n, n] = J^T W e``
-    (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``. G is
-    (n + 1, n + 1), or (n + 1, n + 1, M) for rows (the batch keeps the configurations last).
-    """
-    if X.ndim == 2:
-        return (X if unit_weights else X * weights).dot(X.T)
-    return np.einsum('irm,jrm->ijm', X if unit_weights else X * weights[:, None], X)
-
-
-def damped(A, damping, identity):
-    """Return ``A + damping I``: A (n, n) with identity (n, n), or (n, n, M) with (n, n, 1)."""
-    return A + identity * damping
-
-
-def freeze(A, g, blocked, identity):
-    """
-    Return A and g with the joints where ``blocked`` (0/1 floats) is 1 held still.
-
-    One configuration: A (n, n), g and blocked (n,), identity (n, n); rows: A (n, n, M),
-    g and blocked (n, M), identity (n, n, 1).
-    """
-    keep = 1.0 - blocked
-    return A * (keep[:, None] * keep[None, :]) + blocked[:, None] * identity, g * keep
-
-
-try:  # the gufunc behind np.linalg.solve, without its per-call checks (~5 us on 6x6)
-    from numpy.linalg._umath_linalg import solve1 as _solve1
-except ImportError:  # pragma: no cover - other numpy layouts
-    def _solve1(A, g):
-        return np.linalg.solve(A, g[..., None])[..., 0]
-
-
-def solve(A, g):
-    """Return h with ``A h = g`` of one configuration: A (n, n) positive definite, g (n,)."""
-    return _solve1(A, g)
-
-
-def solve_rows(A, g):
-    """
-    Return h (n, M) with ``A h = g`` for rows: A (n, n, M) positive definite, g (n, M).
-
-    Cholesky ``A = L L^T`` entry by entry on rows of M systems, then the two triangular
-    solves; some 250 numpy operations on M values each instead of M LAPACK calls (about 6
-    times faster for 7 x 7 systems). Below ``_FEW_ROWS`` systems the LAPACK calls are faster.
-    """
-    n, count = g.shape
-    if count < _FEW_ROWS:
-        return _solve1(A.transpose(2, 0, 1), g.T).T
-    L = [[None] * n for _ in range(n)]
-    inverse_diagonal = [None] * n
-    for j in range(n):
-        Lj = L[j]
-        s = A[j, j]
-        for k in range(j):
-            s = s - Lj[k] * Lj[k]
-        inverse_diagonal[j] = 1.0 / np.sqrt(s)
-        for i in range(j + 1, n):
-            Li = L[i]
-            s = A[i, j]
-            for k in range(j):
-                s = s - Li[k] * Lj[k]
-            Li[j] = s * inverse_diagonal[j]
-    y = [None] * n
-    for i in range(n):
-        s = g[i]
-        for k in range(i):
-            s = s - L[i][k] * y[k]
-        y[i] = s * inverse_diagonal[i]
-    h = np.empty(g.shape)
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, n):
-            s = s - L[k][i] * h[k]
-        h[i] = s * inverse_diagonal[i]
-    return h
-
-
-def blocked_joints(q, h, lower, upper):
-    """Tell the joints on a limit that the step h would push out of it (floats or arrays)."""
-    return ((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))
-
-
-def wrapped(q, lower, upper, start, turn, per_turn, floor, larger, smaller):
-    """
-    Return q moved by whole turns into ``[start, start + turn)``, then clipped into the limits.
-
-    Floats (math.floor, max, min: one joint) or arrays (numpy's: broadcast over joints and
-    configurations); ``turn`` and ``per_turn`` are 0 for prismatic joints.
-    """
-    return smaller(larger(q - turn * floor((q - start) * per_turn), lower), upper)
-
-
-def model_decrease(h, damping, g):
-    """
-    Return the terms of ``h^T (damping h + g)``, the decrease the linear model predicts.
-
-    The decrease of ``e^T W e`` for the step h (Madsen et al., eq. 3.14, for twice their F);
-    floats (one joint) or arrays.
-    """
-    return h * (damping * h + g)
-
-
-def damping_update(mu, nu, gain, accepted):
-    """
-    Return the next (mu, nu) of Nielsen's rule from the gain ratio of the last step.
-
-    Accepted (``accepted`` 1.0): ``mu * max(1/3, 1 - (2 gain - 1)^3)`` and nu = 2; rejected
-    (0.0): ``mu * nu`` and nu doubled. Floats or arrays alike (no branches).
-    """
-    factor = _larger(1.0 - (2.0 * gain - 1.0) ** 3, 1.0 / 3.0)
-    return (mu * (accepted * factor + (1.0 - accepted) * nu),
-            2.0 * (accepted + (1.0 - accepted) * nu))
-
-
-def _larger(a, b):
-    """Return max(a, b) of floats or arrays: ``(a + b + |a - b|) / 2``."""
-    return 0.5 * (a + b + abs(a - b))
-
-
-def damping_start(largest_diagonal, cost):
-    """
-    Return (scale, mu) of a new run from the largest diagonal entry of ``J^T W J``.
-
-    The damping of a step is ``mu |e|_W^_DELTA`` (at least ``_MIN_DAMPING scale``), so it
-    vanishes with the error and the last steps converge quadratically (Fan and Yuan); mu
-    starts at ``_TAU scale / |e|_W^_DELTA`` and follows Nielsen's rule.
-    """
-    scale = _larger(largest_diagonal, 1e-12)
-    return scale, _TAU * scale / (cost + 1e-300) ** (0.5 * _DELTA)
-
-
-def damping_of(mu, cost, scale):
-    """Return the damping ``max(mu |e|_W^_DELTA, _MIN_DAMPING scale)`` of a step."""
-    return _larger(mu * cost ** (0.5 * _DELTA), _MIN_DAMPING * scale)
-
-
-def gain_ratio(cost, cost_new, predicted):
-    """Return the actual over the predicted decrease of the cost, for Nielsen's rule."""
-    return (cost - cost_new) / (predicted + 1e-300)
-
-
-class _Limits:
-    """Constants of a chain's limits: wrap windows and the random range (cached per chain)."""
-
-    def __init__(self, chain):
-        lower, upper = chain.lower_limits, chain.upper_limits
-        revolute = ~chain._const.prismatic
-        low, high = np.isfinite(lower), np.isfinite(upper)
-        middle = 0.5 * (np.where(low, lower, 0.0) + np.where(high, upper, 0.0))
-        centre = np.where(low & high, middle, np.where(low, lower + math.pi,
-                                                       np.where(high, upper - math.pi, 0.0)))
-        self.n = chain.n_joints
-        self.lower, self.upper = lower, upper
-        self.window_start = np.where(revolute, centre - math.pi, 0.0)
-        self.turn = np.where(revolute, _TWO_PI, 0.0)
-        self.per_turn = np.where(revolute, 1.0 / _TWO_PI, 0.0)
-        half = np.where(revolute, math.pi, _UNLIMITED_PRISMATIC)
-        middle = np.where(revolute, centre, 0.0)
-        self.random_low = np.where(np.isfinite(lower), lower, middle - half)
-        self.random_high = np.where(np.isfinite(upper), upper, middle + half)
-        self.identity = np.eye(self.n)
-        self.plans = {}   # (weights, tolerance) -> _Plan
-        zero = np.minimum(np.maximum(np.zeros(self.n), lower), upper)
-        self.default_seed = np.where((zero == 0.0) | ~(low & high), zero, middle)
-        # per joint, as floats for one configuration: the arguments of ``wrapped``, and a
-        # range inside the limits and the window (1e-9 rad from its ends) that it leaves alone
-        self.joints = list(zip(lower.tolist(), upper.tolist(), self.window_start.tolist(),
-                               self.turn.tolist(), self.per_turn.tolist()))
-        window_end = np.where(revolute, self.window_start + _TWO_PI - 1e-9, np.inf)
-        self.untouched_low = np.maximum(lower, np.where(
-            revolute, self.window_start + 1e-9, -np.inf)).tolist()
-        self.untouched_high = np.minimum(upper, window_end).tolist()
-        self.lower_list, self.upper_list = lower.tolist(), upper.tolist()
-
-
-_LIMITS = weakref.WeakKeyDictionary()   # DHChain -> _Limits (chains are immutable)
-
-
-def _plan(chain, weights, tolerance):
-    """Return the _Plan of a chain, weights and tolerance (cached with the chain's limits)."""
-    limits = _LIMITS.get(chain)
-    if limits is None:
-        limits = _LIMITS.setdefault(chain, _Limits(chain))
-    key = (tuple(weights.tolist()), tolerance)
-    plan = limits.plans.get(key)
-    if plan is None:
-        if len(limits.plans) > 16:
-            limits.plans.clear()
-        plan = limits.plans[key] = _Plan(chain, limits, weights, tolerance)
-    return plan
-
-
-class _Plan:
-    """The per-call constants: the chain, its limits, the weights and the tolerance."""
-
-    def __init__(self, chain, limits, weights, tolerance):
-        self._chain = weakref.ref(chain)  # cached with the chain's limits: no strong reference
-        self.__dict__.update(limits.__dict__)
-        del self.plans
-        self.weights = weights
-        self.weight_list = weights.tolist()
-        self.unit_weights = all(w == 1.0 for w in self.weight_list)
-        self.check_mask = [1.0 if w > 0.0 else 0.0 for w in self.weight_list]
-        self.tolerance = tolerance
-        self.tolerance_squared = tolerance * tolerance
-
-    @property
-    def chain(self):
-        """Return the DHChain (held weakly: plans are cached with the chain)."""
-        return self._chain()
-
-    def wrap(self, q):
-        """Wrap revolute angles into their window by whole turns, then clip into the limits."""
-        return wrapped(q, self.lower, self.upper, self.window_start, self.turn, self.per_turn,
-                       np.floor, np.maximum, np.minimum)
-
-    def wrap_floats(self, q):
-        """Return ``wrap`` of one configuration given as a list of floats, as a list."""
-        if all(map(operator.le, self.untouched_low, q)) and all(
-                map(operator.lt, q, self.untouched_high)):
-            return q  # what wrapped gives, without its calls
-        floor = math.floor
-        return [v if low <= v < high else wrapped(v, *joint, floor, max, min)
-                for v, low, high, joint in zip(q, self.untouched_low, self.untouched_high,
-                                               self.joints)]
-
-    def on_limit(self, q):
-        """Tell whether a joint of one configuration (list of floats) is on a limit."""
-        return any(map(operator.le, q, self.lower_list)) or any(
-            map(operator.ge, q, self.upper_list))
-
-    def random(self, rng, count=None):
-        """Return configurations drawn uniformly inside the limits (windows where unlimited)."""
-        size = self.n if count is None else (count, self.n)
-        return self.wrap(rng.uniform(self.random_low, self.random_high, size))
-
-    def cost(self, e):
-        """Return ``e^T W e`` of a twist error (6 floats, or rows)."""
-        w = self.weight_list
-        return (w[0] * e[0] * e[0] + w[1] * e[1] * e[1] + w[2] * e[2] * e[2]
-                + w[3] * e[3] * e[3] + w[4] * e[4] * e[4] + w[5] * e[5] * e[5])
-
-    def converged(self, e):
-        """Tell whether the checked position and rotation parts are within the tolerance."""
-        m, tol2 = self.check_mask, self.tolerance_squared
-        return ((m[0] * e[0] * e[0] + m[1] * e[1] * e[1] + m[2] * e[2] * e[2] <= tol2)
-                & (m[3] * e[3] * e[3] + m[4] * e[4] * e[4] + m[5] * e[5] * e[5] <= tol2))
-
-    def nearest_turn(self, q, reference):
-        """Shift revolute angles by whole turns towards reference where the limits allow."""
-        moved = q + self.turn * np.round((reference - q) * self.per_turn)
-        return np.where((moved >= self.lower) & (moved <= self.upper), moved, q)
 
 
 # -- input --------------------------------------------------------------------------------------
@@ -846,7 +565,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     if all_solutions and not single:
         raise InputError('all_solutions', ': is for a single target (T_target of shape '
                          '(4, 4)); solve a batch without it')
-    plan = _plan(chain, w, tol)
+    plan = plan_of(chain, w, tol)
     seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
     if single:
         return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
