@@ -140,11 +140,7 @@ def request_seed(chain, seed, joints):
     if unknown:
         raise core.InputError('seed.name', f': unknown joint(s) {brief_list(unknown, 300)} (the '
                               f'configured joints are {brief_list(names, 300)})')
-    try:
-        chain.forward_kinematics(q)  # the chain's range checks of joint values
-    except core.InputError as err:
-        raise err.renamed('seed.position') if err.field == 'q' else err from None
-    return q, 'seed: from the request'
+    return q, 'seed: from the request'  # its values are checked by the solver (q_seed)
 
 
 def reach(chain):
@@ -198,10 +194,14 @@ def solve(config, request, response, joints, stamp):
     margin = min(_ANSWER_MARGIN[0] * timeout, _ANSWER_MARGIN[1])
     solving = time.perf_counter()
     budget = max(timeout - margin - (solving - begin), 0.0)
-    with np.errstate(over='ignore', invalid='ignore'):
-        result = core.inverse_kinematics(
-            chain, target, q_seed, position_only=request.position_only, tolerance=tolerance,
-            max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions)
+    try:
+        with np.errstate(over='ignore', invalid='ignore'):
+            result = core.inverse_kinematics(
+                chain, target, q_seed, position_only=request.position_only,
+                tolerance=tolerance, max_restarts=restarts, timeout=budget,
+                all_solutions=request.all_solutions)
+    except core.InputError as err:  # the seed's joint values (the rest is checked above)
+        raise err.renamed('seed.position') if err.field == 'q_seed' else err from None
     timed_out = time.perf_counter() - solving >= budget
     q = np.asarray(result.q, dtype=np.float64)
     if not np.isfinite(q).all():
@@ -209,9 +209,8 @@ def solve(config, request, response, joints, stamp):
                          'report it)')
     header = Header(stamp=stamp, frame_id=values['base_frame'])
     response.solution = joint_state(header, config.joint_names, q)
-    solutions = list(result.solutions) if request.all_solutions else []
-    if request.all_solutions:
-        response.solutions = [joint_state(header, config.joint_names, s) for s in solutions]
+    solutions = result.solutions if request.all_solutions else []
+    response.solutions = [joint_state(header, config.joint_names, s) for s in solutions]
     response.position_error = float(result.position_error)
     response.orientation_error = float(result.orientation_error)
     response.iterations = min(int(result.iterations), _UINT32_MAX)
