@@ -181,9 +181,8 @@ def set_bool_sequence(msg, name, values):
 
 #: numpy formats of the PointField datatypes a coordinate may have (without byte order).
 _CLOUD_FORMATS = {PointField.FLOAT32: 'f4', PointField.FLOAT64: 'f8'}
-_DATATYPE_NAMES = {value: name for name, value in (
-    ('INT8', 1), ('UINT8', 2), ('INT16', 3), ('UINT16', 4), ('INT32', 5), ('UINT32', 6),
-    ('FLOAT32', 7), ('FLOAT64', 8))}
+_DATATYPE_NAMES = {getattr(PointField, name): name for name in (
+    'INT8', 'UINT8', 'INT16', 'UINT16', 'INT32', 'UINT32', 'FLOAT32', 'FLOAT64')}
 
 
 def _coordinate_fields(fields):
