@@ -269,6 +269,37 @@ def test_batch_matches_singles(name):
     assert batch.position_error[40] == pytest.approx(singles[40].position_error, abs=1e-2)
 
 
+def test_batch_restarts_run_side_by_side_within_max_restarts():
+    """
+    A small batch has spare rows: failed and long runs restart several at once.
+
+    Every target still makes at most max_restarts restarts (an unreachable one exactly that
+    many), and each reachable one ends with a success, its other runs stopped.
+    """
+    chain = core.chain_from_preset('panda')
+    rng = np.random.default_rng(5)
+    T = chain.forward_kinematics(random_inside(rng, chain, 30))
+    far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    T = np.concatenate([T, np.stack([far] * 3)])
+    for max_restarts in (0, 1, 7):
+        result = inverse_kinematics(chain, T, random_inside(rng, chain, len(T)),
+                                    max_restarts=max_restarts)
+        assert result.restarts.max() <= max_restarts
+        np.testing.assert_array_equal(result.restarts[30:], max_restarts)
+        assert not result.success[30:].any()
+        assert np.all(result.iterations >= result.restarts + 1)
+        if max_restarts == 7:
+            assert result.success[:30].all()
+            assert result.position_error[:30].max() <= TOL
+            assert result.orientation_error[:30].max() <= TOL
+    reached = chain.forward_kinematics(result.q[30:])
+    # the closest poses of the far target: the arm stretched towards it
+    np.testing.assert_allclose(result.position_error[30:],
+                               np.linalg.norm(reached[:, :3, 3] - far[:3, 3], axis=1),
+                               atol=1e-12)
+
+
 def test_batch_with_one_seed_and_without_seed():
     chain = core.chain_from_preset('ur5e')
     Q = random_inside(np.random.default_rng(2), chain, 10)

@@ -42,6 +42,11 @@ gufunc behind ``np.linalg.solve``, without its wrapper); joints on a limit that 
 pushes out are held still by a second solve (``freeze``), as in a batch. A batch keeps its
 state as rows (configurations last), builds the normal matrices with one einsum and solves
 them with a Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
+A step costs about the same for any number of rows below ``_SPARE_ROWS``, so while a batch
+has fewer runs than that, a failed run restarts several times at once and a run that has
+gone on for ``_HEDGE_STEPS`` steps gets restarts beside it; a target's first success ends
+its other runs. The hardest targets then take a few runs' time, not a chain of runs one after
+another, and ``restarts`` still counts every run started (at most ``max_restarts``).
 
 References
 ----------
@@ -82,6 +87,9 @@ _POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best poin
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
+_SPARE_ROWS = 128        # below this many runs a batch step costs about the same (measured)
+_MAX_COPIES = 8          # most runs one restarting target starts at once
+_HEDGE_STEPS = 16        # a run this long starts restarts beside it when rows are spare
 
 
 class IKResult(typing.NamedTuple):
@@ -399,10 +407,24 @@ class _Runs:
             setattr(self, name, np.concatenate([value, getattr(other, name)], axis=axis))
 
 
+def _restart_copies(restarting, active, left):
+    """
+    Return how many runs each restarting target starts at once (at least 1, at most left).
+
+    A step costs about the same for any number of rows below ``_SPARE_ROWS``: spare rows go
+    to the restarts, so that a hard target tries several random starts in one run's time
+    rather than one after another (its first success ends the others).
+    """
+    spare = (_SPARE_ROWS - active) // max(restarting, 1)
+    return np.clip(np.minimum(spare, _MAX_COPIES), 1, left)
+
+
 def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     """
     Solve a block of targets (12, M) from seeds (M, n), vectorized over the targets.
 
+    A target whose run fails restarts from random configurations, several at once while the
+    batch has few runs left (``_restart_copies``); the first success ends its other runs.
     Targets that every run failed get a last run from their best point (``_POLISH``), as
     ``_solve_one`` does.
     """
@@ -423,23 +445,37 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         if timed_out:
             ended[:] = True
         if ended.any():
-            # Finished runs report their point when it beats the target's best so far.
-            done = runs.index[ended]
-            better = ok[ended] | (~success[done] & (runs.cost[ended] < best_cost[done]))
-            take = done[better]
-            best_q[take] = runs.q[ended][better]
-            best_e[:, take] = runs.e[:, ended][:, better]
-            best_cost[take] = runs.cost[ended][better]
-            success[done[ok[ended]]] = True
-            again = ended & ~ok & (restarts[runs.index] < max_restarts) & (not timed_out)
+            # Each target's best finished run (successes first, then the lowest cost)
+            # reports its point when it beats the target's best so far.
+            where = np.flatnonzero(ended)
+            where = where[np.lexsort((runs.cost[where], ~ok[where], runs.index[where]))]
+            done, first = np.unique(runs.index[where], return_index=True)
+            where = where[first]
+            better = ok[where] | (~success[done] & (runs.cost[where] < best_cost[done]))
+            take = where[better]
+            best_q[done[better]] = runs.q[take]
+            best_e[:, done[better]] = runs.e[:, take]
+            best_cost[done[better]] = runs.cost[take]
+            success[done[ok[where]]] = True
+            again = ended & ~ok & ~success[runs.index] & (restarts[runs.index] < max_restarts)
+            again &= not timed_out
             fresh = runs.index[again]
-            fresh_targets = runs.targets[:, again]
-            runs.keep(~ended)
-            if fresh.size:
-                restarts[fresh] += 1
-                runs.join(_Runs(plan, fresh, fresh_targets, plan.random(rng, fresh.size)))
-            if not runs.index.size:
-                break
+            runs.keep(~ended & ~success[runs.index])   # a success ends the target's other runs
+        else:
+            fresh = runs.index[:0]
+        if runs.index.size < _SPARE_ROWS and not timed_out:
+            # Spare rows: a run that has gone on for _HEDGE_STEPS steps gets company.
+            long = (runs.steps == _HEDGE_STEPS) & (restarts[runs.index] < max_restarts)
+            fresh = np.concatenate([fresh, runs.index[long]])
+        if fresh.size:
+            fresh = np.unique(fresh)
+            copies = _restart_copies(fresh.size, runs.index.size,
+                                     max_restarts - restarts[fresh])
+            restarts[fresh] += copies
+            fresh = np.repeat(fresh, copies)
+            runs.join(_Runs(plan, fresh, targets[:, fresh], plan.random(rng, fresh.size)))
+        if not runs.index.size:
+            break
         if runs.index.size <= _SMALL_TAIL:
             tail = runs
             break
@@ -456,7 +492,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             g = g.copy()
             g[:, held] = g_held
         runs.steps += 1
-        iterations[runs.index] += 1
+        np.add.at(iterations, runs.index, 1)
         q_new = plan.wrap(runs.q + h.T)
         G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
@@ -477,11 +513,14 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
     if tail is not None:
         # The last few runs go on one by one on the float path (the same runs and formulas,
-        # without the fixed cost of a numpy step for a handful of rows).
+        # without the fixed cost of a numpy step for a handful of rows); of a target's
+        # several runs, the first to succeed ends the others.
         for k, i in enumerate(tail.index.tolist()):
+            if success[i]:
+                continue
             result, cost = _solve_one(
                 plan, tuple(tail.targets[:, k].tolist()), tail.q[k], given[i], rng,
-                (max_iterations, max_restarts - int(restarts[i]), deadline, False),
+                (max_iterations, max(max_restarts - int(restarts[i]), 0), deadline, False),
                 first_budget=max(max_iterations - int(tail.steps[k]), 1))
             iterations[i] += result.iterations
             restarts[i] += result.restarts
