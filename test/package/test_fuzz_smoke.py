@@ -27,7 +27,6 @@ import sys
 from ros_harness import ros_env
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FUZZ_DOMAIN = 84  # the smoke run's own ROS domain (make fuzz uses 64)
 COUNT = 20
 TIME_BUDGET = 300.0  # seconds; the run takes ~30 s, the rest is slack for a busy machine
 ROW = re.compile(r'^\| (.+?) \| (service|topic|parameter) \| ([\d,]+) \| ([\d,]+) \| ([\d,]+) \| '
@@ -44,8 +43,8 @@ def number(text):
     return int(text.replace(',', ''))
 
 
-def test_fuzz_tiny_run_lists_every_target_and_the_counts_add_up(tmp_path):
-    env = dict(ros_env(FUZZ_DOMAIN), FUZZ_COUNT=str(COUNT), FUZZ_SEED='11')
+def test_fuzz_tiny_run_lists_every_target_and_the_counts_add_up(tmp_path, domain_id):
+    env = dict(ros_env(domain_id), FUZZ_COUNT=str(COUNT), FUZZ_SEED='11')
     result = subprocess.run([sys.executable, str(ROOT / 'bench' / 'fuzz.py'), '--out',
                              str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
                             timeout=TIME_BUDGET, env=env)
