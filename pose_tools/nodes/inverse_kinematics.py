@@ -124,7 +124,7 @@ def request_seed(chain, seed, joints):
 
     An empty seed (no names, no positions) is the merged joint state of ``joints`` (a
     ``core.JointStateMerger``; 0 for joints it has not seen). Otherwise the seed is read as
-    compute_fk reads its joint_state, but an unknown name is refused.
+    compute_fk reads its joint_state: unknown names (a gripper's, say) are ignored and noted.
     """
     names = chain.joint_names
     if not len(seed.name) and not len(seed.position):
@@ -137,10 +137,8 @@ def request_seed(chain, seed, joints):
         q, unknown = core.configuration_from_joint_state(names, seed.name, seed.position)
     except core.InputError as err:
         raise err.renamed(f'seed.{err.field}') from None
-    if unknown:
-        raise core.InputError('seed.name', f': unknown joint(s) {brief_list(unknown, 300)} (the '
-                              f'configured joints are {brief_list(names, 300)})')
-    return q, 'seed: from the request'  # its values are checked by the solver (q_seed)
+    note = f'; ignored unknown joint(s): {brief_list(unknown, 300)}' if unknown else ''
+    return q, f'seed: from the request{note}'  # its values are checked by the solver (q_seed)
 
 
 def reach(chain):

@@ -203,6 +203,12 @@ def test_seed_names_in_any_order(ros):
     np.testing.assert_allclose(wrapped(solved, Q_UR5E), 0.0, atol=1e-6)
     unnamed = compute_ik(ros, 'ur5e', target, seed=np.add(Q_UR5E, 0.1), seed_names=[])
     np.testing.assert_allclose(unnamed.solution.position, solved, atol=1e-12)
+    # a whole robot's joint state (a gripper joint too) seeds as well, as compute_fk reads it
+    with_gripper = compute_ik(ros, 'ur5e', target, seed=[*np.add(Q_UR5E, 0.1)[order], 0.04],
+                              seed_names=[*(UR5E[i] for i in order), 'gripper_joint'])
+    np.testing.assert_array_equal(with_gripper.solution.position, solved)
+    assert 'seed: from the request; ignored unknown joint(s): gripper_joint' in \
+        with_gripper.message, with_gripper.message
 
 
 def test_all_solutions_are_distinct_and_each_satisfies_fk(ros):
@@ -347,9 +353,6 @@ NAN, INF = math.nan, math.inf
     ({'tolerance': 2.0}, r'^tolerance: must be in \[0, 1\]'),
     ({'timeout': -0.5}, r'^timeout: must be >= 0 s .*-0\.5$'),
     ({'timeout': NAN}, r'^timeout: must be >= 0 s .*nan$'),
-    ({'seed': ([0.0] * 7, UR5E + ['gripper_joint'])},
-     r'^seed\.name: unknown joint\(s\) gripper_joint \(the configured joints are '
-     r'shoulder_pan_joint, .*wrist_3_joint\)$'),
     ({'seed': ([0.0] * 5, UR5E[:5])}, r'^seed\.name: missing joint\(s\) wrist_3_joint$'),
     ({'seed': ([0.0] * 5, [])}, r'^seed\.position has 5 values; expected 6'),
     ({'seed': ([0.0, NAN, 0.0, 0.0, 0.0, 0.0], UR5E)},
