@@ -193,11 +193,9 @@ def solve(config, request, response, joints, stamp):
     solving = time.perf_counter()
     budget = max(timeout - margin - (solving - begin), 0.0)
     try:
-        with np.errstate(over='ignore', invalid='ignore'):
-            result = core.inverse_kinematics(
-                chain, target, q_seed, position_only=request.position_only,
-                tolerance=tolerance, max_restarts=restarts, timeout=budget,
-                all_solutions=request.all_solutions)
+        result = core.inverse_kinematics(  # (it raises no floating-point warnings)
+            chain, target, q_seed, position_only=request.position_only, tolerance=tolerance,
+            max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions)
     except core.InputError as err:  # the seed's joint values (the rest is checked above)
         raise err.renamed('seed.position') if err.field == 'q_seed' else err from None
     timed_out = time.perf_counter() - solving >= budget

@@ -22,6 +22,7 @@ written here (distance of translations, angle of the relative rotation).
 
 import math
 import time
+import warnings
 
 from hypothesis import given, settings, strategies as st
 from kinematics_samples import L1, L2, L3, PI, random_rigid
@@ -236,6 +237,29 @@ def test_unreachable_orientation_reports_its_error():
     assert result.position_error == pytest.approx(position, abs=1e-12)
     assert result.orientation_error == pytest.approx(angle, abs=1e-12)
     assert angle > 0.1
+
+
+@pytest.mark.parametrize('name', ['three_link', 'ur5e', 'panda'])
+def test_hostile_valid_input_raises_no_floating_point_warning(name):
+    """Targets from 1e-12 m to 1e4 m or at the seed, far seeds, zero weights: no warning."""
+    chain = core.chain_from_preset(name)
+    rng = np.random.default_rng(17)
+    T = np.stack([np.eye(4)] * 12)
+    T[:, :3, :3] = Rotation.random(12, random_state=17).as_matrix()
+    T[:, :3, 3] = rng.normal(size=(12, 3)) * np.logspace(-12, 4, 12)[:, None]
+    weights = [None, (1.0, 1.0, 1.0, 0.0, 0.0, 0.0), (1e3, 0.0, 1e-6, 1.0, 0.0, 1.0)]
+    with warnings.catch_warnings(), np.errstate(all='raise'):
+        warnings.simplefilter('error')
+        for k, w in enumerate(weights):
+            seeds = rng.uniform(-1e3, 1e3, (12, chain.n_joints))
+            seeds[1] = 0.0
+            T[1] = chain.forward_kinematics(seeds[1])   # reached at the seed: zero error
+            options = dict(weights=w, max_restarts=2, max_iterations=30,
+                           tolerance=10.0 ** -(5 + 5 * k))
+            batch = inverse_kinematics(chain, T, seeds, **options)
+            single = inverse_kinematics(chain, T[k], seeds[k], **options)
+            assert np.isfinite(batch.q).all() and np.isfinite(single.q).all()
+            assert np.isfinite(batch.position_error).all()
 
 
 # -- batches -----------------------------------------------------------------------------------
