@@ -254,8 +254,8 @@ def test_hostile_valid_input_raises_no_floating_point_warning(name):
             seeds = rng.uniform(-1e3, 1e3, (12, chain.n_joints))
             seeds[1] = 0.0
             T[1] = chain.forward_kinematics(seeds[1])   # reached at the seed: zero error
-            options = dict(weights=w, max_restarts=2, max_iterations=30,
-                           tolerance=10.0 ** -(5 + 5 * k))
+            options = {'weights': w, 'max_restarts': 2, 'max_iterations': 30,
+                       'tolerance': 10.0 ** -(5 + 5 * k)}
             batch = inverse_kinematics(chain, T, seeds, **options)
             single = inverse_kinematics(chain, T[k], seeds[k], **options)
             assert np.isfinite(batch.q).all() and np.isfinite(single.q).all()
