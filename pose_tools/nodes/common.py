@@ -16,7 +16,9 @@
 
 import collections
 import functools
+import queue
 import sys
+import threading
 import time
 import traceback
 
@@ -24,10 +26,12 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from pose_tools.nodes.limits import limit_values
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.task import Future
 from std_msgs.msg import Header
 
 #: Event callbacks for high-rate publishers: none. rclpy's defaults add two QoS-event
@@ -89,12 +93,14 @@ class Health:
         self.counts = collections.Counter()
         self.last = {}
         self._logged = set()
+        self._lock = threading.Lock()   # a Worker's thread counts too
 
     def count(self, key, reason=None):
         """Count one event ``key``; keep ``reason`` (shortened) as its last one."""
-        self.counts[key] += 1
-        if reason is not None:
-            self.last[key] = brief(reason)
+        with self._lock:
+            self.counts[key] += 1
+            if reason is not None:
+                self.last[key] = brief(reason)
 
     def failed(self, where, err):
         """Record an exception raised in callback ``where`` (logged once per type)."""
@@ -246,6 +252,58 @@ def create_service(node, srv_type, name, handler, health, size_check=None):
     """Create service ``name`` of ``node`` on SERVICE_QOS, answered through :func:`serve`."""
     return node.create_service(srv_type, name, serve(node, srv_type, handler, health, size_check),
                                qos_profile=SERVICE_QOS)
+
+
+class Worker:
+    """
+    One daemon thread that runs long service work while the executor serves everything else.
+
+    :meth:`submit` queues a call and returns an rclpy ``Future`` of its result; completing it
+    wakes the executor. Calls run one at a time, in order. The thread is a daemon: Ctrl-C
+    does not wait for a call in progress.
+    """
+
+    def __init__(self, name):
+        self._jobs = queue.SimpleQueue()
+        threading.Thread(target=self._run, name=name, daemon=True).start()
+
+    def _run(self):
+        while True:
+            self._jobs.get()()
+
+    def submit(self, executor, function, *args):
+        """Queue ``function(*args)``; return the Future of its result (or exception)."""
+        future = Future(executor=executor)
+        future.add_done_callback(lambda _: None)  # scheduled on completion: wakes the executor
+
+        def job():
+            try:
+                future.set_result(function(*args))
+            except BaseException as err:  # noqa: B902 - handed to the awaiting callback
+                future.set_exception(err)
+        self._jobs.put(job)
+        return future
+
+
+def create_worker_service(node, srv_type, name, bind, health, worker, size_check=None):
+    """
+    Create service ``name`` whose requests are answered on ``worker``'s thread.
+
+    ``bind(request)`` runs on the executor's thread (where it can take consistent copies of
+    the node's state) and returns the handler ``(request, response)`` of :func:`serve`, which
+    runs on the worker. The service has a callback group of its own, so joint states, timers
+    and other services go on meanwhile; its own requests wait in their queue, one at a time.
+    """
+    async def callback(request, response):
+        try:
+            handler = bind(request)
+        except Exception as err:  # noqa: B902 - a bug: answered as one by serve
+            def handler(request, response, err=err):
+                raise err
+        answer = serve(node, srv_type, handler, health, size_check)
+        return await worker.submit(node.executor, answer, request, response)
+    return node.create_service(srv_type, name, callback, qos_profile=SERVICE_QOS,
+                               callback_group=MutuallyExclusiveCallbackGroup())
 
 
 def _context_shut_down(within):

@@ -18,11 +18,13 @@ Node ``dh_pose_publisher``: Denavit-Hartenberg forward kinematics from joint sta
 Subscribes ``joint_states`` and publishes ``end_effector_pose``, ``link_poses``,
 ``robot_markers``, ``/diagnostics`` and (when tf2_msgs is installed) the moving hops of the
 TF chain on ``/tf``, the fixed links and the tool on ``/tf_static``; serves ``compute_fk``
-and ``compute_ik`` (module ``inverse_kinematics``).
+and ``compute_ik`` (module ``inverse_kinematics``, solved on a worker thread).
 The DH table comes from a preset (``robot_model``) whose values fill the table parameters, or
 from the parameters themselves.
 """
 
+import copy
+import functools
 import math
 import time
 
@@ -31,8 +33,9 @@ from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TransformStam
 import numpy as np
 from pose_tools import core
 from pose_tools.nodes import inverse_kinematics as ik
-from pose_tools.nodes.common import (brief, brief_list, create_service, DiagnosticsTimer,
-                                     Health, PUBLISHER_EVENTS, refused, run_node, SequenceGaps)
+from pose_tools.nodes.common import (brief, brief_list, create_service, create_worker_service,
+                                     DiagnosticsTimer, Health, PUBLISHER_EVENTS, refused,
+                                     run_node, SequenceGaps, Worker)
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, LIMIT_RANGE,
                                      limit_values, SizeCheck)
@@ -330,8 +333,10 @@ class DHPosePublisher(rclpy.node.Node):
                 'message lost event', self._on_message_lost)))
         create_service(self, ComputeForwardKinematics, 'compute_fk', self._compute_fk,
                        self.health, SizeCheck(ComputeForwardKinematics.Request))
-        create_service(self, ComputeInverseKinematics, 'compute_ik', self._compute_ik,
-                       self.health, SizeCheck(ComputeInverseKinematics.Request))
+        self._ik_worker = Worker('compute_ik')
+        create_worker_service(self, ComputeInverseKinematics, 'compute_ik', self._bind_ik,
+                              self.health, self._ik_worker,
+                              SizeCheck(ComputeInverseKinematics.Request))
         self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'dh_pose_publisher ready: {self.config.values["robot_model"] or "custom"} '
@@ -552,9 +557,10 @@ class DHPosePublisher(rclpy.node.Node):
             notes.append('ignored unknown joint(s): ' + brief_list(unknown))
         response.message = '; '.join(notes) if notes else 'ok'
 
-    def _compute_ik(self, request, response):
-        return ik.solve(self.config, request, response, self._joints,
-                        self.get_clock().now().to_msg())
+    def _bind_ik(self, request):
+        """Return the compute_ik handler of a request, on copies of the node's state now."""
+        return functools.partial(ik.solve, self.config, joints=copy.deepcopy(self._joints),
+                                 stamp=self.get_clock().now().to_msg())
 
     # -- diagnostics --------------------------------------------------------------------
 

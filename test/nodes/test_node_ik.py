@@ -417,6 +417,30 @@ def set_parameters(ros, key, **values):
                            request).results
 
 
+def test_a_search_holds_neither_the_poses_nor_the_other_services(ros):
+    """compute_ik runs on a worker thread: joint states and compute_fk are served meanwhile."""
+    request = ComputeInverseKinematics.Request(max_restarts=1_000_000, timeout=4.0)
+    request.target = PoseStamped(pose=Pose(position=Point(x=5.0, y=1.0)))
+    request.target.header.frame_id = BASE['ur5e']
+    search = ros.client.client(ComputeInverseKinematics,
+                               ros.nodes['ur5e'].name('compute_ik')).call_async(request)
+    states = JointStates(ros, 'ur5e')
+    try:
+        begin = time.monotonic()
+        for sec in range(900, 905):   # each waits for the node's pose of it
+            states.publish(np.add(Q_UR5E, 0.01 * (sec - 900)), sec)
+        fk = compute_fk(ros, 'ur5e', Q_UR5E)
+        assert fk.success, fk.message
+        served = time.monotonic() - begin
+        assert not search.done(), f'the search ended first (served in {served:.2f} s)'
+        assert ros.client.spin_until(search.done, CALL_TIMEOUT)
+        response = search.result()
+        assert not response.success
+        assert 'the timeout ended the search' in response.message, response.message
+    finally:
+        states.close()
+
+
 def test_timeout_is_honoured_and_capped(ros):
     far = Pose(position=Point(x=5.0, y=1.0))
     begin = time.monotonic()
