@@ -130,10 +130,12 @@ class Health:
     def key_values(self, *pairs):
         """Return KeyValues of ``pairs`` then of the counts and last reasons, all shortened."""
         values = [KeyValue(key=k, value=brief(v, DIAGNOSTIC_VALUE_LIMIT)) for k, v in pairs]
-        for key in sorted(set(self.counts) | {'callback_failures'}):
-            values.append(KeyValue(key=key, value=str(self.counts[key])))
-        for key in sorted(self.last):
-            values.append(KeyValue(key=f'last_{key}_reason', value=self.last[key]))
+        with self._lock:  # copies: a Worker's thread may count meanwhile
+            counts, last = dict(self.counts), dict(self.last)
+        for key in sorted(set(counts) | {'callback_failures'}):
+            values.append(KeyValue(key=key, value=str(counts.get(key, 0))))
+        for key in sorted(last):
+            values.append(KeyValue(key=f'last_{key}_reason', value=last[key]))
         return values
 
     def status(self, name, message, *pairs, level=None):
