@@ -31,8 +31,14 @@ from sensor_msgs.msg import PointField
 
 
 def quaternions_from_msgs(msgs):
-    """Return an (N, 4) xyzw array from a sequence of ``geometry_msgs/Quaternion``."""
-    return np.array([(m.x, m.y, m.z, m.w) for m in msgs], dtype=np.float64).reshape(-1, 4)
+    """
+    Return the (x, y, z, w) of each ``geometry_msgs/Quaternion`` as a list of float tuples.
+
+    An (N, 4) array-like for the core, whose small-batch paths read such a list without
+    converting it to an array first; no messages give an empty (0, 4) array (an empty list
+    has no item shape).
+    """
+    return [(m.x, m.y, m.z, m.w) for m in msgs] or np.empty((0, 4))
 
 
 def msgs_from_quaternions(q_xyzw):

@@ -54,9 +54,10 @@ from .rotations import (axis_angle_from_matrix, axis_angle_from_quaternion, chec
                         quaternion_from_axis_angle, quaternion_from_euler, quaternion_from_matrix,
                         quaternion_from_rotation_vector, quaternion_from_rpy, quaternion_inverse,
                         quaternion_multiply, quaternion_norm, quaternion_normalize,
-                        quaternion_wxyz_from_xyzw, quaternion_xyzw_from_wxyz, rotate_vectors,
-                        rotation_vector_from_matrix, rotation_vector_from_quaternion,
-                        rpy_from_quaternion)
+                        quaternion_wxyz_from_xyzw, quaternion_xyzw_from_wxyz, Representations,
+                        representations_from_matrix, representations_from_quaternion,
+                        rotate_vectors, rotation_vector_from_matrix,
+                        rotation_vector_from_quaternion, rpy_from_quaternion)
 from .transforms import (apply_transform, check_transform, compose_transforms, invert_transform,
                          orthonormalize_transform, quaternion_translation_from_transform,
                          rotation_translation_from_transform, transform_from,
@@ -87,7 +88,8 @@ __all__ = [
     'quaternion_conjugate', 'quaternion_from_axis_angle', 'quaternion_from_euler',
     'quaternion_from_matrix', 'quaternion_from_rotation_vector', 'quaternion_from_rpy',
     'quaternion_inverse', 'quaternion_multiply', 'quaternion_norm', 'quaternion_normalize',
-    'quaternion_wxyz_from_xyzw', 'quaternion_xyzw_from_wxyz', 'rotate_vectors',
+    'quaternion_wxyz_from_xyzw', 'quaternion_xyzw_from_wxyz', 'Representations',
+    'representations_from_matrix', 'representations_from_quaternion', 'rotate_vectors',
     'rotation_vector_from_matrix', 'rotation_vector_from_quaternion', 'rpy_from_quaternion',
     'apply_transform', 'check_transform', 'compose_transforms', 'invert_transform',
     'orthonormalize_transform', 'quaternion_translation_from_transform',

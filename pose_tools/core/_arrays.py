@@ -313,6 +313,20 @@ def small_batch(value, item_shape):
     return None
 
 
+def small_items(value, item_shape):
+    """
+    Return the items of a batch of 1 to SMALL_BATCH items as a list, else None.
+
+    A float64 (N,) + item_shape ndarray gives its rows as nested lists of floats; a list of
+    1 to SMALL_BATCH items is returned as it is, for the caller's float reader (``floats4``
+    ...) to accept or refuse each item (no numpy call: a list of message values stays a list).
+    """
+    if type(value) is list:
+        return value if 1 <= len(value) <= SMALL_BATCH else None
+    small = small_batch(value, item_shape)
+    return None if small is None else small.tolist()
+
+
 def blocks(count):
     """Yield the slices of consecutive blocks of at most BLOCK items covering range(count)."""
     for start in range(0, count, BLOCK):

@@ -14,6 +14,8 @@
 
 """Node ``rotation_converter``: the ``convert_rotation`` and ``compose_transforms`` services."""
 
+import functools
+
 import numpy as np
 
 from pose_tools import core
@@ -21,10 +23,10 @@ from pose_tools.core import InputError
 from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
                                      run_node)
 from pose_tools.nodes.limits import check_parameter_sizes, declare_limits, SizeCheck
-from pose_tools.ros_conversions import (matrix_from_transform_msg, msgs_from_quaternions,
-                                        quaternions_from_msgs, row_major,
-                                        transform_msg_from_matrix, vector3_msgs_from_array,
-                                        vectors_from_msgs)
+from pose_tools.ros_conversions import (float64_array, matrix_from_transform_msg,
+                                        msgs_from_quaternions, quaternions_from_msgs, row_major,
+                                        set_bool_sequence, transform_msg_from_matrix,
+                                        vector3_msgs_from_array, vectors_from_msgs)
 from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -41,7 +43,7 @@ INPUT_TYPES = (ConvertRotation.Request.QUATERNION, ConvertRotation.Request.MATRI
 #: Request fields of the core's argument names, by input type (errors are renamed to them).
 _REQUEST_FIELDS = {
     ConvertRotation.Request.QUATERNION: {'q_xyzw': 'quaternions'},
-    ConvertRotation.Request.MATRIX: {'matrix': 'matrices', 'M': 'matrices'},
+    ConvertRotation.Request.MATRIX: {'R': 'matrices', 'M': 'matrices'},
     ConvertRotation.Request.EULER: {'angles': 'euler_angles'},
     ConvertRotation.Request.AXIS_ANGLE: {'axis': 'axes', 'angle': 'angles'},
     ConvertRotation.Request.ROTATION_VECTOR: {'rotvec': 'rotation_vectors'},
@@ -73,20 +75,33 @@ def each(conversion, values, *args, **kwargs):
     return np.asarray(result)[np.newaxis]
 
 
+def representations_of_request(request, sequence):
+    """
+    Return the core's ``Representations`` of the rotations of a ``ConvertRotation`` request.
+
+    Quaternions go to the core in one call; every other input becomes (N, 3, 3) matrices
+    first. Raises ``ValueError`` naming the field (and item) of invalid input.
+    """
+    if request.input_type == ConvertRotation.Request.QUATERNION:
+        return core.representations_from_quaternion(quaternions_from_msgs(request.quaternions),
+                                                    sequence, degrees=request.degrees)
+    return core.representations_from_matrix(matrices_from_request(request, sequence), sequence,
+                                            degrees=request.degrees)
+
+
 def matrices_from_request(request, sequence):
     """
-    Return the (N, 3, 3) rotation matrices described by a ``ConvertRotation`` request.
+    Return the (N, 3, 3) matrices of a ``ConvertRotation`` request of any input but quaternions.
 
-    Raises ``ValueError`` naming the field (and item) of invalid input.
+    Matrices given as input are returned as they are: ``representations_from_matrix``
+    validates them. Raises ``ValueError`` naming the field (and item) of invalid input.
     """
     kind = request.input_type
-    if kind == ConvertRotation.Request.QUATERNION:
-        return each(core.matrix_from_quaternion, quaternions_from_msgs(request.quaternions))
     if kind == ConvertRotation.Request.MATRIX:
         matrices = _per_item(request.matrices, 9, 'matrices').reshape(-1, 3, 3)
         if request.orthonormalize:
             return core.nearest_rotation_matrix(matrices)
-        return core.check_rotation_matrix(matrices, name='matrix')
+        return matrices
     if kind == ConvertRotation.Request.EULER:
         angles = _per_item(request.euler_angles, 3, 'euler_angles')
         return each(core.matrix_from_euler, angles, sequence, degrees=request.degrees)
@@ -106,32 +121,25 @@ def matrices_from_request(request, sequence):
     raise ValueError(f'unknown input_type {kind!r}; expected one of {", ".join(INPUT_TYPES)}')
 
 
-def fill_conversion(response, matrices, sequence, degrees):
+def fill_conversion(response, result):
     """
-    Write every representation of the (N, 3, 3) rotation ``matrices`` into ``response``.
+    Write the core's ``Representations`` of a batch into a ``ConvertRotation`` response.
 
-    The matrices are validated once, by the quaternion conversion; every other representation
-    comes from the unit quaternion.
+    Float arrays are set as ``array('d')`` and the flags as bytes, which rclpy copies whole.
     """
-    response.matrices = row_major(matrices)
-    if matrices.shape[0] == 0:
-        return
-    quaternions = each(core.quaternion_from_matrix, matrices)
-    response.quaternions = msgs_from_quaternions(quaternions)
-    angles, alternative, lock = each(core.euler_from_quaternion, quaternions, sequence,
-                                     degrees=degrees)
-    response.euler_angles = row_major(angles)
-    response.euler_angles_alternative = row_major(alternative)
-    response.gimbal_lock = np.atleast_1d(lock).tolist()
-    axes, axis_angles = each(core.axis_angle_from_quaternion, quaternions, degrees=degrees)
-    response.axes = vector3_msgs_from_array(axes)
-    response.angles = row_major(axis_angles)
-    response.rotation_vectors = vector3_msgs_from_array(
-        each(core.rotation_vector_from_quaternion, quaternions))
+    response.matrices = float64_array(result.matrices)
+    response.quaternions = msgs_from_quaternions(result.q_xyzw)
+    response.euler_angles = float64_array(result.euler_angles)
+    response.euler_angles_alternative = float64_array(result.euler_alternative)
+    set_bool_sequence(response, 'gimbal_lock', result.gimbal_lock)
+    response.axes = vector3_msgs_from_array(result.axes)
+    response.angles = float64_array(result.angles)
+    response.rotation_vectors = vector3_msgs_from_array(result.rotation_vectors)
 
 
+@functools.lru_cache(maxsize=256)
 def conventions_text(sequence, degrees):
-    """Describe the conventions of a conversion answer."""
+    """Describe the conventions of a conversion answer (cached: 48 valid spellings, 2 units)."""
     unit = 'degrees' if degrees else 'radians'
     return (f'euler_sequence {core.describe_euler_sequence(sequence)}; Euler and axis angles in '
             f'{unit}, rotation vectors in radians; quaternions (x, y, z, w), unit, w >= 0; '
@@ -171,10 +179,15 @@ class RotationConverter(rclpy.node.Node):
         self.health = Health(self)
         self.add_on_set_parameters_callback(self.health.guard(
             'parameter check', self._check_parameters, refused))
+        # Read on every request: kept here by a post-set callback (after a successful update
+        # only), as a get_parameter call costs more than the rest of a small conversion.
+        self.default_sequence = 'xyz'
+        self.add_post_set_parameters_callback(self._remember_sequence)
         self.declare_parameter(
             'default_euler_sequence', 'xyz', ParameterDescriptor(
                 description='Euler sequence used when a request leaves euler_sequence empty '
                             '(scipy spelling "xyz"/"ZYZ" or tf spelling "sxyz"/"rzyz").'))
+        self.default_sequence = self.get_parameter('default_euler_sequence').value
         declare_limits(self, DEFAULT_MAX_ITEMS)
         create_service(self, ConvertRotation, 'convert_rotation', self._convert, self.health,
                        SizeCheck(ConvertRotation.Request, {'matrices': 9, 'euler_angles': 3}))
@@ -198,17 +211,22 @@ class RotationConverter(rclpy.node.Node):
                         err.renamed('default_euler_sequence'), 1000))
         return SetParametersResult(successful=True)
 
+    def _remember_sequence(self, parameters):
+        for parameter in parameters:
+            if parameter.name == 'default_euler_sequence':
+                self.default_sequence = parameter.value
+
     def _convert(self, request, response):
-        sequence = request.euler_sequence or self.get_parameter('default_euler_sequence').value
+        sequence = request.euler_sequence or self.default_sequence
         try:
             core.parse_euler_sequence(sequence)
-            matrices = matrices_from_request(request, sequence)
+            result = representations_of_request(request, sequence)
         except InputError as err:
             fields = dict(_REQUEST_FIELDS.get(request.input_type, {}), seq='euler_sequence')
             raise err.renamed(fields.get(err.field, err.field)) from None
-        fill_conversion(response, matrices, sequence, request.degrees)
+        fill_conversion(response, result)
         response.conventions = conventions_text(sequence, request.degrees)
-        response.message = f'converted {matrices.shape[0]} rotation(s)'
+        response.message = f'converted {len(result.matrices)} rotation(s)'
 
     def _compose(self, request, response):
         with np.errstate(over='ignore', invalid='ignore'):

@@ -30,16 +30,17 @@ import numpy as np
 from pose_tools.core import _arrays as ar
 from pose_tools.core import rotations
 from pose_tools.core import transforms
-from pose_tools.core.rotations import axis_angle, euler, matrices, quaternions
+from pose_tools.core.rotations import axis_angle, euler, matrices, quaternions, representations
 import pytest
 from rotation_samples import rng
 from scipy.spatial.transform import Rotation
 
 N = 40  # more than ar.SMALL_BATCH: the whole batch runs the block loop
 BAD_INDEX = 5
-# Not one item or a batch of items: a whole chain composes into one transform, and the
-# sequence helpers take strings.
-NOT_ITEMWISE = {'compose_transforms', 'parse_euler_sequence', 'describe_euler_sequence'}
+# Not one item or a batch of items: a whole chain composes into one transform, the
+# sequence helpers take strings and Representations is the result type.
+NOT_ITEMWISE = {'compose_transforms', 'parse_euler_sequence', 'describe_euler_sequence',
+                'Representations'}
 
 
 def _rotation_batches(generator):
@@ -189,6 +190,10 @@ CASES = [
            ['rotvec']),
     *pairs(transforms, 'transform_from', ['R', 't']),
     *pairs(transforms, 'transform_from_quaternion', ['q', 't']),
+    case(representations, 'representations_from_matrix', ['R'], seq='xyz'),
+    case(representations, 'representations_from_matrix', ['R'], seq='rzxz', degrees=True),
+    case(representations, 'representations_from_quaternion', ['q'], seq='XZY'),
+    case(representations, 'representations_from_quaternion', ['q'], seq='zyz', degrees=True),
     *cases(transforms, 'rotation_translation_from_transform '
            'quaternion_translation_from_transform check_transform invert_transform', ['T']),
     case(transforms, 'orthonormalize_transform', ['noisy T']),

@@ -27,6 +27,8 @@ Modules
     Euler angles of every sequence, roll-pitch-yaw.
 ``axis_angle``
     Axis-angle and rotation vectors.
+``representations``
+    Every representation of matrices or quaternions in one call.
 ``_kernels``
     The formulas, written once for Python floats and numpy rows alike.
 """
@@ -46,6 +48,8 @@ from .quaternions import (matrix_from_quaternion, quaternion_angular_distance,
                           quaternion_inverse, quaternion_multiply, quaternion_norm,
                           quaternion_normalize, quaternion_wxyz_from_xyzw,
                           quaternion_xyzw_from_wxyz, rotate_vectors)
+from .representations import (Representations, representations_from_matrix,
+                              representations_from_quaternion)
 
 __all__ = [
     'axis_angle_from_matrix', 'axis_angle_from_quaternion', 'matrix_from_axis_angle',
@@ -58,5 +62,6 @@ __all__ = [
     'matrix_from_quaternion', 'quaternion_angular_distance', 'quaternion_canonical',
     'quaternion_conjugate', 'quaternion_from_matrix', 'quaternion_inverse', 'quaternion_multiply',
     'quaternion_norm', 'quaternion_normalize', 'quaternion_wxyz_from_xyzw',
-    'quaternion_xyzw_from_wxyz', 'rotate_vectors',
+    'quaternion_xyzw_from_wxyz', 'rotate_vectors', 'Representations',
+    'representations_from_matrix', 'representations_from_quaternion',
 ]

@@ -74,20 +74,34 @@ def _axis_angle_floats(axis, angle, degrees):
     return rb.canonical_floats(x / norm * sin, y / norm * sin, z / norm * sin, math.cos(half))
 
 
-def _axis_angle_floats_of_unit(unit, degrees):
-    """Return the (3,) axis and the angle of a unit quaternion of 4 floats, as the rows do."""
-    x, y, z, w = rb.canonical_floats(*unit)  # the float path of _axis_angle_from_unit
+def _axis_angle_parts(unit):
+    """
+    Return (x, y, z, w, norm) of a unit quaternion of 4 floats: canonical, norm = |(x, y, z)|.
+
+    The float path of _axis_angle_from_unit up to its arctan2: the angle is
+    ``2 atan2(norm, w)``, the axis ``_axis_of(x, y, z, norm)``.
+    """
+    x, y, z, w = rb.canonical_floats(*unit)
     squared = x * x + y * y + z * z
     if squared > rb.SAFE_LOW:
-        norm = math.sqrt(squared)
-    else:  # as the rows rescale a tiny vector
-        scale = max(abs(x), abs(y), abs(z))
-        safe = scale if scale > 0.0 else 1.0
-        norm = math.sqrt((x / safe) * (x / safe) + (y / safe) * (y / safe)
-                         + (z / safe) * (z / safe)) * scale
+        return x, y, z, w, math.sqrt(squared)
+    scale = max(abs(x), abs(y), abs(z))  # as the rows rescale a tiny vector
+    safe = scale if scale > 0.0 else 1.0
+    return x, y, z, w, math.sqrt((x / safe) * (x / safe) + (y / safe) * (y / safe)
+                                 + (z / safe) * (z / safe)) * scale
+
+
+def _axis_of(x, y, z, norm):
+    """Return the unit axis (3 floats) of _axis_angle_parts: (0, 0, 1) at angle 0."""
+    return (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
+
+
+def _axis_angle_floats_of_unit(unit, degrees):
+    """Return the (3,) axis and the angle of a unit quaternion of 4 floats, as the rows do."""
+    x, y, z, w, norm = _axis_angle_parts(unit)
     angle = 2.0 * float(np.arctan2(norm, w))
-    axis = (x / norm, y / norm, z / norm) if norm != 0.0 else (0.0, 0.0, 1.0)
-    return ar.vector3(axis), np.float64(np.rad2deg(angle) if degrees else angle)
+    angle = np.rad2deg(angle) if degrees else angle
+    return ar.vector3(_axis_of(x, y, z, norm)), np.float64(angle)
 
 
 def _axis_angle_from_unit(q):
@@ -276,12 +290,26 @@ def _quaternions_from_rotvecs(rotvec):
     return out, single
 
 
+def _rotvec_parts(q):
+    """
+    Return (x, y, z, w, length) of one quaternion of 4 floats: canonical, |(x, y, z)|.
+
+    The float path of _rotvec_rows up to its arctan2; ``_rotvec_scaled`` finishes it.
+    """
+    x, y, z, w = rb.canonical_floats(*q)
+    return x, y, z, w, math.sqrt(x * x + y * y + z * z)
+
+
+def _rotvec_scaled(x, y, z, w, length, atan):
+    """Return the rotation vector (3 floats) of _rotvec_parts and ``atan = atan2(length, w)``."""
+    scale = 2.0 * atan / length if length != 0.0 else 2.0 / w
+    return x * scale, y * scale, z * scale
+
+
 def _rotvec_entries(q):
     """Return the 3 floats of the rotation vector of one quaternion of 4 floats (as the rows)."""
-    x, y, z, w = rb.canonical_floats(*q)
-    length = math.sqrt(x * x + y * y + z * z)
-    scale = 2.0 * float(np.arctan2(length, w)) / length if length != 0.0 else 2.0 / w
-    return x * scale, y * scale, z * scale
+    x, y, z, w, length = _rotvec_parts(q)
+    return _rotvec_scaled(x, y, z, w, length, float(np.arctan2(length, w)))
 
 
 def _rotvec_of_floats(q):

@@ -301,25 +301,38 @@ class _EulerOutput:
         return self.angles, self.alternative, self.lock
 
 
-def _euler_floats(m, plan, degrees):
+def _euler_solution(values, plan, degrees):
     """
-    Return the Euler solution of 9 floats as the batch rows give it, or None (rare cases).
+    Return the principal and the alternative angles (two 3-tuples) of one item, or None.
 
-    One numpy arctan2 call on the six pairs (as in the batch), then the same fix-ups; gimbal
-    lock and angles that round to -pi are left to the batch path.
+    values are the six arctan2 results of the item's ``_arguments`` (floats); the fix-ups
+    are those of ``_EulerOutput.write``. None at gimbal lock and when an angle rounded to
+    -pi: the batch path decides those.
     """
-    y_args, x_args = _arguments(m, plan, _sqrt)
-    res = _arctan2(_array(y_args), _array(x_args))
-    first, middle, third, alt_first, alt_middle, alt_third = res.tolist()
+    first, middle, third, alt_first, alt_middle, alt_third = values
     tait_bryan = plan[0]
     if _locked(middle, tait_bryan) or first <= -math.pi or third <= -math.pi \
             or alt_first <= -math.pi or alt_middle <= -math.pi or alt_third <= -math.pi:
         return None
     if not tait_bryan:
-        res[4] = 0.0 - middle
+        alt_middle = 0.0 - middle
     if degrees:
-        res *= _DEGREES
-    return res[:3], res[3:], False
+        return ((first * _DEGREES, middle * _DEGREES, third * _DEGREES),
+                (alt_first * _DEGREES, alt_middle * _DEGREES, alt_third * _DEGREES))
+    return (first, middle, third), (alt_first, alt_middle, alt_third)
+
+
+def _euler_floats(m, plan, degrees):
+    """
+    Return the Euler solution of 9 floats as the batch rows give it, or None (rare cases).
+
+    One numpy arctan2 call on the six pairs (as in the batch), then ``_euler_solution``.
+    """
+    y_args, x_args = _arguments(m, plan, _sqrt)
+    solution = _euler_solution(_arctan2(_array(y_args), _array(x_args)).tolist(), plan, degrees)
+    if solution is None:
+        return None
+    return ar.vector3(solution[0]), ar.vector3(solution[1]), False
 
 
 def _quaternion_rows(a1, a2, a3, plan, sin, cos):

@@ -1,0 +1,192 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Every representation of rotations at once, from matrices or quaternions (``convert_rotation``).
+
+Conventions: those of ``pose_tools.core.rotations`` (docs/CONVENTIONS.md). The result is,
+bit for bit, the canonical quaternion ``q = quaternion_from_matrix(R)`` and
+``euler_from_quaternion(q)``, ``axis_angle_from_quaternion(q)`` and
+``rotation_vector_from_quaternion(q)``; from quaternions, R is ``matrix_from_quaternion``'s.
+One item and batches of up to ``SMALL_BATCH`` run the float kernels of those functions item
+by item in one pass, with a single numpy arctan2 call for every angle of the batch (numpy's
+arctan2 gives the same bits on any array length, unlike the math module's); larger batches
+call the functions themselves.
+"""
+
+import collections
+import math
+import struct
+
+import numpy as np
+
+from . import _kernels as rb
+from .axis_angle import (_axis_angle_parts, _axis_of, _rotvec_parts, _rotvec_scaled,
+                         axis_angle_from_quaternion, rotation_vector_from_quaternion)
+from .euler import _arguments, _euler_plan, _euler_solution, euler_from_quaternion
+from .quaternions import matrix_from_quaternion, quaternion_from_matrix
+from .. import _arrays as ar
+
+__all__ = ['Representations', 'representations_from_matrix', 'representations_from_quaternion']
+
+Representations = collections.namedtuple('Representations', (
+    'matrices', 'q_xyzw', 'euler_angles', 'euler_alternative', 'gimbal_lock', 'axes', 'angles',
+    'rotation_vectors'))
+Representations.__doc__ = """\
+The representations of rotations, each (N, ...) for a batch or one item's for one.
+
+``matrices`` (N, 3, 3); ``q_xyzw`` (N, 4) canonical unit quaternions; ``euler_angles`` and
+``euler_alternative`` (N, 3) and ``gimbal_lock`` (N,) as ``euler_from_quaternion`` gives
+them; ``axes`` (N, 3) and ``angles`` (N,) as ``axis_angle_from_quaternion``;
+``rotation_vectors`` (N, 3), radians.
+"""
+
+#: Values of one item in the rows of the float path: the matrix (9, row-major), q (4), the
+#: Euler angles and the alternative (3 + 3), the axis (3), the angle, the rotation vector (3).
+_ROW = struct.Struct('26d')
+_COLUMNS = (slice(0, 9), slice(9, 13), slice(13, 16), slice(16, 19), None, slice(19, 22), 22,
+            slice(23, 26))
+_ANGLE = 22
+#: arctan2 arguments per item: six of the Euler solutions, the axis angle, the rotation vector.
+_ATAN_PER_ITEM = 8
+
+
+def _rows(matrices, plan, seq, degrees):
+    """
+    Return the (N, 26) rows and the (N,) gimbal flags of rotation matrices of 9 floats.
+
+    The matrices are rotations (checked, or made from quaternions). An item at gimbal lock
+    (or with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
+    ``euler_from_quaternion`` (with all the items' quaternions).
+    """
+    parts, ys, xs = [], [], []
+    for m in matrices:
+        q = rb.shepperd_floats(m)  # quaternion_from_matrix's float path
+        # euler_from_quaternion's float path: the six arctan2 pairs of q's matrix.
+        euler_y, euler_x = _arguments(rb.quaternion_matrix_entries(q), plan, math.sqrt)
+        axis_parts = _axis_angle_parts(rb.unit_floats(q))  # axis_angle_from_quaternion's
+        rotvec_parts = _rotvec_parts(q)  # rotation_vector_from_quaternion's (q not rescaled)
+        ys += euler_y
+        xs += euler_x
+        ys += (axis_parts[4], rotvec_parts[4])
+        xs += (axis_parts[3], rotvec_parts[3])
+        parts.append((m, q, axis_parts, rotvec_parts))
+    atan = np.arctan2(np.array(ys), np.array(xs)).tolist()
+    out = np.empty((len(parts), _ROW.size // 8))
+    locked = False
+    for index, (m, q, (x, y, z, _, norm), rotvec_parts) in enumerate(parts):
+        start = _ATAN_PER_ITEM * index
+        solution = _euler_solution(atan[start:start + 6], plan, degrees)
+        if solution is None:
+            locked = True
+            solution = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))  # replaced below
+        _ROW.pack_into(out, _ROW.size * index, *m, *q, *solution[0], *solution[1],
+                       *_axis_of(x, y, z, norm), 2.0 * atan[start + 6],
+                       *_rotvec_scaled(*rotvec_parts, atan[start + 7]))
+    if degrees:
+        np.rad2deg(out[:, _ANGLE], out=out[:, _ANGLE])
+    if locked:
+        angles, alternative, lock = euler_from_quaternion(out[:, _COLUMNS[1]], seq, degrees)
+        out[:, _COLUMNS[2]], out[:, _COLUMNS[3]] = angles, alternative
+    else:
+        lock = np.zeros(len(parts), dtype=bool)
+    return out, lock
+
+
+def _result(rows, lock, single):
+    """Return the Representations of _rows' rows and flags (views), or one item's."""
+    parts = [lock if column is None else rows[:, column] for column in _COLUMNS]
+    parts[0] = parts[0].reshape(-1, 3, 3)
+    if single:
+        parts = [part[0] for part in parts]
+        parts[4] = bool(parts[4])  # a flag, as euler_from_quaternion gives it
+    return Representations(*parts)
+
+
+def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLERANCE):
+    """
+    Return every representation of rotation matrices: quaternion, Euler, axis-angle, vector.
+
+    Parameters
+    ----------
+    R : array-like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices, validated as ``check_rotation_matrix`` does with tolerance.
+    seq : str
+        Euler sequence of the Euler angles (see ``matrix_from_euler``).
+    degrees : bool
+        Whether the Euler angles and the axis angles are in degrees (rotation vectors are
+        always radians).
+    tolerance : float
+        Largest accepted ``max|R^T R - I|``.
+
+    Returns
+    -------
+    representations : Representations
+        ``matrices`` (a copy of R), then ``q_xyzw = quaternion_from_matrix(R)`` and
+        ``euler_from_quaternion``, ``axis_angle_from_quaternion`` and
+        ``rotation_vector_from_quaternion`` of it (``euler_angles``, ``euler_alternative``,
+        ``gimbal_lock``, ``axes``, ``angles``, ``rotation_vectors``), bit for bit.
+
+    Raises
+    ------
+    InputError
+        For an unknown seq (field ``seq``) or a matrix that is no rotation (field ``R``, as
+        ``quaternion_from_matrix`` names it).
+
+    """
+    plan = _euler_plan(seq)
+    tol = ar.fast_tolerance(tolerance)
+    if tol is not None:
+        small = ar.small_batch(R, (3, 3))
+        if small is not None:
+            matrices = [a + b + c for a, b, c in small.tolist()]
+            for m in matrices:
+                if not rb.is_rotation_floats(m, tol):
+                    break  # the batch path below raises for the first bad matrix
+            else:
+                return _result(*_rows(matrices, plan, seq, degrees), False)
+        else:
+            m = rb.rotation_floats(R, tolerance)
+            if m is not None:
+                return _result(*_rows([m], plan, seq, degrees), True)
+    q = quaternion_from_matrix(R, tolerance)
+    angles, alternative, lock = euler_from_quaternion(q, seq, degrees)
+    axes, axis_angles = axis_angle_from_quaternion(q, degrees)
+    matrices, single = ar.as_batch(R, 'R', (3, 3))
+    return Representations(ar.unbatch(matrices, single), q, angles, alternative, lock, axes,
+                           axis_angles, rotation_vector_from_quaternion(q))
+
+
+def representations_from_quaternion(q_xyzw, seq, degrees=False):
+    """
+    Return every representation of the rotations of quaternions, through their matrices.
+
+    q_xyzw, (4,) or (N, 4) (a list of up to ``SMALL_BATCH`` 4-float tuples runs without a
+    numpy call on the input), need not be unit (tiny and huge ones are rescaled exactly; a
+    zero or non-finite one raises ``InputError`` naming ``q_xyzw``). The result is
+    ``representations_from_matrix(matrix_from_quaternion(q_xyzw), seq, degrees)``, bit for
+    bit: its quaternions are the canonical ones of the matrices, equal to
+    ``+-q / |q|`` within rounding.
+
+    """
+    plan = _euler_plan(seq)
+    m = rb.matrix_floats(q_xyzw)
+    if m is not None:
+        return _result(*_rows([m], plan, seq, degrees), True)
+    items = ar.small_items(q_xyzw, (4,))
+    if items is not None:
+        matrices = [rb.matrix_floats(q) for q in items]
+        if None not in matrices:
+            return _result(*_rows(matrices, plan, seq, degrees), False)
+    return representations_from_matrix(matrix_from_quaternion(q_xyzw), seq, degrees)

@@ -1,0 +1,133 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Every representation in one call (``representations``) gives the bits of the four functions.
+
+The one-pass float path (one item, small batches) and the batch path (longer batches) must
+both equal ``quaternion_from_matrix`` followed by ``euler_from_quaternion``,
+``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of its quaternion, bit
+for bit, including half turns, tiny angles, gimbal lock and rescaled quaternions.
+"""
+
+import math
+
+import numpy as np
+from pose_tools import core
+from pose_tools.core import _arrays as ar
+import pytest
+from scipy.spatial.transform import Rotation
+
+SEQUENCES = ('xyz', 'ZYX', 'rzxz', 'yxy', 'sxzy')
+SIZES = (1, 2, 10, ar.SMALL_BATCH, ar.SMALL_BATCH + 1, 40)
+
+
+def quaternions(count, seed):
+    """Return an (N, 4) batch with the cases the float paths branch on, not unit."""
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(count, 4)) * rng.uniform(0.5, 2.0, size=(count, 1))
+    specials = [(0.0, 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0), (0.0, -1.0, 0.0, 0.0),
+                (0.0, 0.0, 0.0, -3.0), (1e-9, 0.0, 0.0, 1.0), (0.5, 0.5, 0.5, 0.5),
+                (0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)), (-0.0, 0.0, -0.0, 1.0)]
+    for index in range(0, count, 3):
+        q[index] = specials[(index // 3) % len(specials)]
+    return q
+
+
+def reference(R, seq, degrees):
+    """Return the four functions' answer, as representations_from_matrix gives it."""
+    q = core.quaternion_from_matrix(R)
+    angles, alternative, lock = core.euler_from_quaternion(q, seq, degrees)
+    axes, axis_angles = core.axis_angle_from_quaternion(q, degrees)
+    return (np.array(R, dtype=np.float64), q, angles, alternative, lock, axes, axis_angles,
+            core.rotation_vector_from_quaternion(q))
+
+
+def assert_same_bits(got, expected):
+    assert len(got) == len(expected)
+    for name, mine, theirs in zip(core.Representations._fields, got, expected):
+        mine, theirs = np.asarray(mine), np.asarray(theirs)
+        assert (mine.dtype, mine.shape) == (theirs.dtype, theirs.shape), name
+        assert mine.tobytes() == theirs.tobytes(), f'{name}: {mine!r} != {theirs!r}'
+
+
+@pytest.mark.parametrize('count', SIZES)
+@pytest.mark.parametrize('seq', SEQUENCES)
+@pytest.mark.parametrize('degrees', (False, True))
+def test_matrices_give_the_bits_of_the_four_conversions(count, seq, degrees):
+    R = Rotation.from_quat(quaternions(count, count)).as_matrix()
+    assert_same_bits(core.representations_from_matrix(R, seq, degrees), reference(R, seq, degrees))
+    assert_same_bits(core.representations_from_matrix(R[0], seq, degrees),
+                     reference(R[0], seq, degrees))
+
+
+@pytest.mark.parametrize('count', SIZES)
+@pytest.mark.parametrize('seq', ('xyz', 'rzyz'))
+def test_quaternions_give_the_representations_of_their_matrices(count, seq):
+    q = quaternions(count, 7 * count)
+    q[count // 2] *= 1e-200  # rescaled before use (the batch path)
+    R = core.matrix_from_quaternion(q)
+    expected = core.representations_from_matrix(R, seq, True)
+    assert_same_bits(core.representations_from_quaternion(q, seq, True), expected)
+    # A list of float tuples (as the node reads messages) takes the same path.
+    as_tuples = [tuple(item) for item in q.tolist()]
+    assert_same_bits(core.representations_from_quaternion(as_tuples, seq, True), expected)
+    single = core.representations_from_quaternion(tuple(q[0].tolist()), seq, True)
+    assert_same_bits(single, core.representations_from_matrix(R[0], seq, True))
+
+
+def test_gimbal_lock_in_a_small_batch_takes_the_batch_euler_angles():
+    angles = np.array([[0.3, math.pi / 2, 0.2], [0.1, 0.2, 0.3], [0.4, -math.pi / 2, -0.2]])
+    q = core.quaternion_from_euler(angles, 'xyz')
+    result = core.representations_from_quaternion(q, 'xyz')
+    assert result.gimbal_lock.tolist() == [True, False, True]
+    assert result.euler_angles[0, 2] == 0.0 and result.euler_angles[2, 2] == 0.0
+    assert_same_bits(result, core.representations_from_matrix(core.matrix_from_quaternion(q),
+                                                              'xyz'))
+    assert_same_bits(result, reference(core.matrix_from_quaternion(q), 'xyz', False))
+
+
+@pytest.mark.parametrize('count', (3, ar.SMALL_BATCH + 4))
+def test_errors_name_the_field_and_item(count):
+    q = quaternions(count, 3)
+    q[2] = 0.0
+    with pytest.raises(core.InputError) as info:
+        core.matrix_from_quaternion(q)
+    for given in (q, [tuple(item) for item in q.tolist()]):
+        with pytest.raises(core.InputError) as mine:
+            core.representations_from_quaternion(given, 'xyz')
+        assert str(mine.value) == str(info.value)
+        assert (mine.value.field, mine.value.index) == ('q_xyzw', 2)
+    R = Rotation.from_quat(quaternions(count, 4)).as_matrix()
+    R[1] *= 1.01
+    with pytest.raises(core.InputError) as info:
+        core.quaternion_from_matrix(R)
+    with pytest.raises(core.InputError) as mine:
+        core.representations_from_matrix(R, 'xyz')
+    assert str(mine.value) == str(info.value) and mine.value.field == 'R'
+    with pytest.raises(core.InputError) as mine:
+        core.representations_from_quaternion(quaternions(2, 5), 'xxy')
+    assert mine.value.field == 'seq'
+
+
+def test_empty_batches_and_fresh_outputs():
+    for result in (core.representations_from_quaternion(np.empty((0, 4)), 'xyz'),
+                   core.representations_from_matrix(np.empty((0, 3, 3)), 'ZYZ')):
+        assert [len(part) for part in result] == [0] * len(result)
+    q = quaternions(5, 9)
+    before = q.copy()
+    result = core.representations_from_quaternion(q, 'xyz')
+    np.testing.assert_array_equal(q, before)
+    for part in result:
+        assert part.flags.writeable and not np.shares_memory(part, q)
