@@ -75,15 +75,22 @@ def _xyz_msgs(msg_type, values):
     return out
 
 
-def matrix_from_transform_msg(msg):
+def rotations_translations_from_transform_msgs(msgs):
     """
-    Return the 4x4 homogeneous matrix of a ``geometry_msgs/Transform``.
+    Return the rotations and translations of ``geometry_msgs/Transform`` messages.
 
-    The rotation quaternion is normalized; a zero or non-finite one raises ``ValueError``.
+    Two lists of float tuples, (x, y, z, w) and (x, y, z): (N, 4) and (N, 3) array-likes for
+    the core (``transform_from_quaternion``), whose small-batch paths read them without
+    converting them to arrays first; no messages give empty (0, 4) and (0, 3) arrays.
     """
-    t = msg.translation
-    r = msg.rotation
-    return transform_from(matrix_from_quaternion([r.x, r.y, r.z, r.w]), [t.x, t.y, t.z])
+    if not msgs:
+        return np.empty((0, 4)), np.empty((0, 3))
+    rotations, translations = [], []
+    for msg in msgs:
+        r, t = msg.rotation, msg.translation
+        rotations.append((r.x, r.y, r.z, r.w))
+        translations.append((t.x, t.y, t.z))
+    return rotations, translations
 
 
 def matrix_from_pose_msg(msg):
@@ -122,8 +129,18 @@ def pose_msgs_from_matrices(matrices):
 
 
 def transform_msg_from_matrix(T):
-    """Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix."""
-    return transform_msgs_from_matrices(T)[0]
+    """
+    Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix.
+
+    The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
+    one). The Transform's own default rotation and translation are filled, not replaced.
+    """
+    T = np.asarray(T, dtype=np.float64)
+    msg = Transform()
+    rotation, translation = msg.rotation, msg.translation
+    rotation.x, rotation.y, rotation.z, rotation.w = quaternion_from_matrix(T[:3, :3]).tolist()
+    translation.x, translation.y, translation.z = T[:3, 3].tolist()
+    return msg
 
 
 def pose_msg_from_matrix(T):

@@ -126,11 +126,16 @@ def _rotation_block(c):
     return [c[row] for row in _ROTATION_ROWS]
 
 
+def _pack_transform(out, offset, m, t):
+    """Write the transform of 9 rotation floats and 3 translation floats at byte offset of out."""
+    ar.PACK16(out, offset, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8],
+              t[2], 0.0, 0.0, 0.0, 1.0)
+
+
 def _transform_floats(m, t):
     """Return a new (4, 4) array from 9 rotation floats and 3 translation floats."""
     T = np.empty((4, 4))
-    ar.PACK16(T, 0, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8], t[2],
-              0.0, 0.0, 0.0, 1.0)
+    _pack_transform(T, 0, m, t)
     return T
 
 
@@ -174,6 +179,17 @@ def transform_from_quaternion(q_xyzw, t):
     m, vector = rb.matrix_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
     if m is not None and vector is not None:
         return _transform_floats(m, vector)
+    quaternions, translations = ar.small_items(q_xyzw, (4,)), ar.small_items(t, (3,))
+    if quaternions is not None and translations is not None \
+            and len(quaternions) == len(translations):  # item by item, on floats
+        out = np.empty((len(quaternions), 4, 4))
+        for index, (q, vector) in enumerate(zip(quaternions, translations)):
+            m, vector = rb.matrix_floats(q), ar.finite_floats(vector, ar.floats3)
+            if m is None or vector is None:
+                break  # the batch path below rescales or raises
+            _pack_transform(out, 128 * index, m, vector)
+        else:
+            return out
     R = matrix_from_quaternion(q_xyzw)  # the one quaternion -> matrix path, rescaling included
     single_q = R.ndim == 2
     translations, single_t = as_batch(t, 't', (3,))
@@ -269,7 +285,7 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
     return unbatch(ar.rm(inverse, (4, 4)), single)
 
 
-def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE):
+def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE, check=True):
     """
     Compose a chain of transforms into one (4, 4) transform.
 
@@ -285,6 +301,10 @@ def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERAN
         fixed-frame, pre-multiplied, ``An ... A2 A1`` (each relative to the fixed frame).
     tolerance : float
         The tolerance of the check.
+    check : bool
+        False skips the check, for float64 transforms valid by construction (those of
+        ``transform_from_quaternion`` and their inverses): the same result without the
+        check, which costs more than the product of a short chain. Only the shape is read.
 
     """
     try:
@@ -293,7 +313,10 @@ def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERAN
         empty = False
     if empty:
         return np.eye(4)
-    batch, _, _ = _transform_cm(transforms, tolerance, 'transforms')
+    if check:
+        batch, _, _ = _transform_cm(transforms, tolerance, 'transforms')
+    else:
+        batch, _ = ar.read_items(transforms, 'transforms', (4, 4))
     if fixed_frame:
         batch = batch[::-1]
     # Pairwise (tree) reduction keeps the order and needs only log2(N) vectorized products.

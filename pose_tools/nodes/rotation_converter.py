@@ -23,8 +23,9 @@ from pose_tools.core import InputError
 from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
                                      run_node)
 from pose_tools.nodes.limits import check_parameter_sizes, declare_limits, SizeCheck
-from pose_tools.ros_conversions import (float64_array, matrix_from_transform_msg,
-                                        msgs_from_quaternions, quaternions_from_msgs, row_major,
+from pose_tools.ros_conversions import (float64_array, msgs_from_quaternions,
+                                        quaternions_from_msgs,
+                                        rotations_translations_from_transform_msgs,
                                         set_bool_sequence, transform_msg_from_matrix,
                                         vector3_msgs_from_array, vectors_from_msgs)
 from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
@@ -153,14 +154,14 @@ def compose_request(request):
     if invert and len(invert) != count:
         raise ValueError(f'invert has {len(invert)} flags for {count} transforms; give none '
                          'or one per transform')
-    matrices = np.empty((count, 4, 4))
-    for index, msg in enumerate(request.transforms):
-        try:
-            matrix = matrix_from_transform_msg(msg)
-        except InputError as err:
-            field = _TRANSFORM_FIELDS.get(err.field, err.field)
-            raise InputError(f'transforms[{index}].{field}', err.problem, index) from None
-        matrices[index] = core.invert_transform(matrix) if invert and invert[index] else matrix
+    rotations, translations = rotations_translations_from_transform_msgs(request.transforms)
+    try:
+        matrices = core.transform_from_quaternion(rotations, translations)
+    except InputError:
+        raise _first_bad_transform(rotations, translations) from None
+    for index, flag in enumerate(invert):
+        if flag:
+            matrices[index] = core.invert_transform(matrices[index])
     # Up front: a translation beyond MAX_COORDINATE could overflow the composition.
     bound = core.MAX_COORDINATE
     try:
@@ -168,7 +169,19 @@ def compose_request(request):
     except InputError as err:
         field = f'transforms[{err.index or 0}].{err.field}'
         raise InputError(field, err.problem) from None
-    return core.compose_transforms(matrices, fixed_frame=request.fixed_frame)
+    # Made from quaternions (and inverted): rotations by construction, not checked again.
+    return core.compose_transforms(matrices, fixed_frame=request.fixed_frame, check=False)
+
+
+def _first_bad_transform(rotations, translations):
+    """Return the InputError of the first invalid transform (its rotation, then translation)."""
+    for index, (rotation, translation) in enumerate(zip(rotations, translations)):
+        try:
+            core.transform_from_quaternion(rotation, translation)
+        except InputError as err:
+            field = _TRANSFORM_FIELDS.get(err.field, err.field)
+            return InputError(f'transforms[{index}].{field}', err.problem, index)
+    return InputError('transforms', ': invalid')  # not reached: the batch raised for one
 
 
 class RotationConverter(rclpy.node.Node):
@@ -235,7 +248,7 @@ class RotationConverter(rclpy.node.Node):
             raise InputError('transforms', ': the composed transform is not finite (the '
                              'translations are too large)')
         response.transform = transform_msg_from_matrix(matrix)
-        response.matrix = row_major(matrix)
+        response.matrix = matrix.reshape(16)  # float64[16] takes the array (copied whole)
         response.message = f'composed {len(request.transforms)} transform(s)'
 
 

@@ -162,6 +162,42 @@ def test_compose_empty_single_and_frames():
         tf.apply_transform(T_a_b, tf.apply_transform(T_b_c, p_c)), atol=1e-12)
 
 
+@pytest.mark.parametrize('length', (1, 2, 7, 16, 17, 40))
+def test_compose_unchecked_gives_the_bits_of_the_checked(length):
+    """check=False (transforms valid by construction) skips only the check."""
+    generator = rng()
+    q = generator.normal(size=(length, 4))
+    chain = tf.transform_from_quaternion(q, generator.normal(size=(length, 3)))
+    chain[::3] = tf.invert_transform(chain[::3])
+    for fixed_frame in (False, True):
+        checked = tf.compose_transforms(chain, fixed_frame=fixed_frame)
+        unchecked = tf.compose_transforms(chain, fixed_frame=fixed_frame, check=False)
+        assert unchecked.tobytes() == checked.tobytes()
+    with pytest.raises(ValueError, match='shape'):
+        tf.compose_transforms(np.zeros((2, 3, 3)), check=False)
+
+
+@pytest.mark.parametrize('length', (1, 5, 16, 17))
+def test_transform_from_quaternion_reads_lists_of_float_tuples(length):
+    """Lists of float tuples (as messages are read) give the bits of arrays, and its errors."""
+    generator = rng()
+    q, t = generator.normal(size=(length, 4)), generator.normal(size=(length, 3))
+    q[0] *= 1e-200  # rescaled by the batch path
+    as_lists = ([tuple(v) for v in q.tolist()], [tuple(v) for v in t.tolist()])
+    assert tf.transform_from_quaternion(*as_lists).tobytes() == \
+        tf.transform_from_quaternion(q, t).tobytes()
+    for spoil, name in ((lambda: q.__setitem__(length - 1, 0.0), 'q_xyzw'),
+                        (lambda: t.__setitem__((length - 1, 1), math.inf), 't')):
+        spoil()
+        with pytest.raises(ValueError) as expected:
+            tf.transform_from_quaternion(q, t)
+        with pytest.raises(ValueError) as got:
+            tf.transform_from_quaternion([tuple(v) for v in q.tolist()],
+                                         [tuple(v) for v in t.tolist()])
+        assert str(got.value) == str(expected.value) and got.value.field == name
+        q, t = generator.normal(size=(length, 4)), generator.normal(size=(length, 3))
+
+
 def test_compose_current_frame_example():
     """Translate 1 along x, then turn 90 deg about the new z, then translate 1 along new x."""
     move = tf.transform_from(np.eye(3), [1, 0, 0])
