@@ -521,31 +521,37 @@ class DHPosePublisher(rclpy.node.Node):
 
     def _compute_fk(self, request, response):
         config = self.config
+        chain = config.chain
         q, unknown = self._joint_vector(request.joint_state)
-        stamp = request.joint_state.header.stamp
-        if stamp_is_zero(stamp):
-            stamp = self.get_clock().now().to_msg()
-        header = Header(stamp=stamp, frame_id=config.values['base_frame'])
         try:
             with np.errstate(over='ignore', invalid='ignore'):
-                frames = config.chain.link_transforms(q) if request.include_link_poses else \
-                    config.chain.forward_kinematics(q)[np.newaxis]
+                frames = chain.link_transforms(q) if request.include_link_poses else \
+                    chain.forward_kinematics(q)[np.newaxis]
         except core.InputError as err:  # the core's q is the request's positions
             raise err.renamed('joint_state.position') if err.field == 'q' else err from None
-        if not np.isfinite(frames).all():
+        matrix = frames[-1].ravel().tolist()
+        # The frames are bounded (checked joint values and table): a sum is finite iff all are.
+        if not math.isfinite(sum(matrix) if len(frames) == 1 else float(frames.sum())):
             raise ValueError('joint_state: the poses are not finite (positions too large)')
-        poses = pose_msgs_from_matrices(frames)
-        response.end_effector_pose = PoseStamped(header=header, pose=poses[-1])
-        response.matrix = row_major(frames[-1])
+        # The response's own messages are filled (by name): no message built for one pose.
+        header, pose = response.end_effector_pose.header, response.end_effector_pose.pose
+        stamp = request.joint_state.header.stamp
+        header.stamp = self.get_clock().now().to_msg() if stamp_is_zero(stamp) else stamp
+        header.frame_id = config.values['base_frame']
+        pose.position.x, pose.position.y, pose.position.z = matrix[3:12:4]
+        orientation = pose.orientation
+        orientation.x, orientation.y, orientation.z, orientation.w = core.quaternion_from_matrix(
+            frames[-1, :3, :3]).tolist()
+        response.matrix = matrix
         if request.include_link_poses:
-            response.link_poses = [PoseStamped(header=header, pose=pose) for pose in poses]
+            response.link_poses = [PoseStamped(header=header, pose=link)
+                                   for link in pose_msgs_from_matrices(frames)]
         if request.include_jacobian:
-            response.jacobian = row_major(config.chain.jacobian(q))
+            response.jacobian = row_major(chain.jacobian(q))
         response.joint_names = config.joint_names
-        limits = config.chain.out_of_limits(q)
-        response.out_of_limits = [bool(v) for v in limits]
+        response.out_of_limits = limits = chain.out_of_limits(q).tolist()
         notes = []
-        if limits.any():
+        if any(limits):
             notes.append('out of limits: ' + ', '.join(
                 name for name, bad in zip(config.joint_names, limits) if bad))
         if unknown:
