@@ -60,6 +60,16 @@ def point_msgs_from_array(values):
     return _xyz_msgs(Point, values)
 
 
+def point_msgs_from_floats(points):
+    """Return a list of ``geometry_msgs/Point`` from (x, y, z) float triples (no numpy)."""
+    out = []
+    for x, y, z in points:
+        msg = Point()  # then set: a third faster than keyword arguments
+        msg.x, msg.y, msg.z = x, y, z
+        out.append(msg)
+    return out
+
+
 def _xyz_msgs(msg_type, values):
     out = []
     for x, y, z in np.asarray(values, dtype=np.float64).reshape(-1, 3).tolist():

@@ -23,8 +23,9 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, evaluation, inverse, presets, joint_states) and ``camera`` (model, pose, projection); the
-module ``ranges`` holds the physical range of every input and the one range checker.
+(chain, evaluation, inverse, presets, joint_states) and ``camera`` (model, pose, projection,
+backprojection); the module ``ranges`` holds the physical range of every input and the one
+range checker.
 """
 
 from ._arrays import InputError
@@ -32,8 +33,9 @@ from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_
                      camera_pose_from_extrinsics, camera_pose_from_translation_quat, CameraModel,
                      DISTORTION_COEFFICIENTS, extrinsics_from_camera_pose,
                      extrinsics_from_rotation_translation, field_of_view, field_of_view_from_mm,
-                     focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
-                     ifov_approximate, project_points, R_BODY_OPTICAL,
+                     FLOAT_ITEMS, focal_length_mm_from_pixels, focal_length_pixels_from_mm,
+                     ifov, ifov_approximate, PixelBackprojection, PointProjection,
+                     project_points, R_BODY_OPTICAL,
                      rotation_translation_from_extrinsics, unconverged_message,
                      UNDISTORT_TOLERANCE)
 from .kinematics import (chain_from_parameters, chain_from_preset, configuration_from_joint_state,
@@ -68,7 +70,8 @@ __all__ = [
     'DISTORTION_COEFFICIENTS', 'extrinsics_from_camera_pose',
     'extrinsics_from_rotation_translation', 'field_of_view', 'field_of_view_from_mm',
     'focal_length_mm_from_pixels', 'focal_length_pixels_from_mm', 'ifov', 'ifov_approximate',
-    'project_points', 'R_BODY_OPTICAL', 'rotation_translation_from_extrinsics',
+    'FLOAT_ITEMS', 'PixelBackprojection', 'PointProjection', 'project_points', 'R_BODY_OPTICAL',
+    'rotation_translation_from_extrinsics',
     'unconverged_message', 'UNDISTORT_TOLERANCE', 'chain_from_parameters', 'chain_from_preset',
     'configuration_from_joint_state', 'DEFAULT_DH_PRESET', 'DH_CONVENTIONS', 'DH_JOINT_TYPES',
     'DHChain', 'forward_kinematics', 'IKResult', 'inverse_kinematics', 'jacobian',

@@ -35,8 +35,8 @@ from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
 from pose_tools.nodes.static_tf import StaticBroadcaster
 from pose_tools.ros_conversions import (camera_from_camera_info, float64_array,
                                         matrix_from_pose_msg, point_msgs_from_array,
-                                        points_from_cloud, row_major, set_bool_sequence,
-                                        vectors_from_msgs)
+                                        point_msgs_from_floats, points_from_cloud, row_major,
+                                        set_bool_sequence, vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -140,6 +140,7 @@ class Settings:
         self.values = dict(values)
         self.camera = camera_from_parameters(values)
         self.T_world_camera = camera_pose_from_parameter(values['camera_pose'])
+        self.T_camera_world = core.extrinsics_from_camera_pose(self.T_world_camera)
         for name in ('camera_frame', 'world_frame'):
             check_frame_name(values[name], name)
         check_distinct_frames([(name, values[name]) for name in ('world_frame', 'camera_frame')])
@@ -176,8 +177,7 @@ class CameraProjector(rclpy.node.Node):
         self.settings = Settings(self._values())
         self.static_tf = StaticBroadcaster(self)
         self._publish_static_tf()
-        self.camera = self.settings.camera
-        self.camera_source = 'parameters'
+        self._use_camera(self.settings.camera, 'parameters')
         self._info_check = SizeCheck(CameraInfo)
         self.create_subscription(CameraInfo, 'camera_info',
                                  self.health.guard('camera_info', self._on_camera_info),
@@ -217,9 +217,9 @@ class CameraProjector(rclpy.node.Node):
         if self._starting:
             return
         self.settings = Settings(self._values())
+        self._projections = {}
         if any(p.name in _INTRINSICS for p in parameters):
-            self.camera = self.settings.camera
-            self.camera_source = 'parameters'
+            self._use_camera(self.settings.camera, 'parameters')
         if any(p.name in _STATIC_TF for p in parameters):
             self._publish_static_tf()
 
@@ -244,8 +244,13 @@ class CameraProjector(rclpy.node.Node):
             self.get_logger().warning(f'dropped camera_info: {brief(err)}',
                                       throttle_duration_sec=2.0)
             return
+        self._use_camera(camera, 'camera_info')
+
+    def _use_camera(self, camera, source):
+        """Make camera (from ``source``) the current one; its projections are built anew."""
         self.camera = camera
-        self.camera_source = 'camera_info'
+        self.camera_source = source
+        self._projections = {}
 
     # -- services -----------------------------------------------------------------------
 
@@ -267,24 +272,50 @@ class CameraProjector(rclpy.node.Node):
         except InputError as err:
             raise _pose_error(err) from None
 
+    def _projection(self, request, camera, frame):
+        """
+        Return the core.PointProjection of a project_points request.
+
+        The node's camera and pose give one projection per frame and mode, kept until
+        either changes; a request's camera_info or camera_pose override gets its own.
+        """
+        key = (frame, request.rectified)
+        world = frame == ProjectPoints.Request.WORLD
+        override = request.use_camera_info or (world and request.use_camera_pose)
+        projection = None if override else self._projections.get(key)
+        if projection is None:
+            extrinsics = None
+            if world:
+                extrinsics = core.extrinsics_from_camera_pose(self._pose_for(request)) \
+                    if request.use_camera_pose else self.settings.T_camera_world
+            projection = core.PointProjection(camera, extrinsics, request.rectified)
+            if not override:
+                self._projections[key] = projection
+        return projection
+
     def _project(self, request, response):
         camera = self._camera_for(request)
         points, frame, source = self._request_points(request)
-        extrinsics = None
-        if frame == ProjectPoints.Request.WORLD:
-            extrinsics = core.extrinsics_from_camera_pose(self._pose_for(request))
-        # InputErrors name the request field 'points' (and the item) as the core does, or
-        # 'cloud' and the cloud's point index.
-        uv, depth, in_front, in_image, missing = _project_measured(
-            camera, points, extrinsics, request.rectified, source == 'points')
-        response.u = float64_array(uv[:, 0])
-        response.v = float64_array(uv[:, 1])
-        response.depth = float64_array(depth)
-        set_bool_sequence(response, 'in_front', in_front)
-        set_bool_sequence(response, 'in_image', in_image)
-        count = points.shape[0]
-        behind = int(count - missing - np.count_nonzero(in_front))
-        if source == 'points':
+        projection = self._projection(request, camera, frame)
+        if source == 'floats':  # a few points: the core's float path, lists in and out
+            u, v, depth, in_front, in_image = projection.project_floats(points)
+            count, missing, visible, ahead = len(u), 0, sum(in_image), sum(in_front)
+            response.u, response.v, response.depth = u, v, depth
+            response.in_front, response.in_image = in_front, in_image
+        else:
+            # InputErrors name the request field 'points' (and the item) as the core does, or
+            # 'cloud' and the cloud's point index.
+            uv, depth, in_front, in_image, missing = _project_measured(
+                projection, points, source == 'points')
+            response.u = float64_array(uv[:, 0])
+            response.v = float64_array(uv[:, 1])
+            response.depth = float64_array(depth)
+            set_bool_sequence(response, 'in_front', in_front)
+            set_bool_sequence(response, 'in_image', in_image)
+            count = points.shape[0]
+            visible, ahead = int(np.count_nonzero(in_image)), int(np.count_nonzero(in_front))
+        behind = count - missing - ahead
+        if source != 'cloud':
             what = f'{count} point(s)'
             ignored = '; the cloud was ignored (points given)' if _cloud_size(
                 request.cloud) else ''
@@ -293,15 +324,16 @@ class CameraProjector(rclpy.node.Node):
             what = (f'{count} cloud point(s) ({cloud.width} x {cloud.height}, frame_id '
                     f'{brief(repr(cloud.header.frame_id), 300)})')
             ignored = f', {missing} without a finite position (NaN answers)'
-        response.message = (f'projected {what} from the {frame} frame; '
-                            f'{int(np.count_nonzero(in_image))} in the image, {behind} behind '
-                            f'the camera{ignored}')
+        response.message = (f'projected {what} from the {frame} frame; {visible} in the image, '
+                            f'{behind} behind the camera{ignored}')
 
     def _request_points(self, request):
         """
-        Return (points (N, 3), frame, source) of a project_points request.
+        Return (points, frame, source) of a project_points request.
 
-        ``points`` when it has any, else the cloud when it has points (``source`` 'cloud'):
+        ``points`` when it has any (``source`` 'floats': up to core.FLOAT_ITEMS (x, y, z)
+        float triples, else 'points': an (N, 3) array), else the cloud when it has points
+        (``source`` 'cloud', an (N, 3) array):
         its header's frame_id names the frame (the node's camera_frame or world_frame, empty
         means world) and at most max_items points are read.
         """
@@ -311,6 +343,8 @@ class CameraProjector(rclpy.node.Node):
             frame = _choice(request.points_frame, ProjectPoints.Request.WORLD,
                             (ProjectPoints.Request.WORLD, ProjectPoints.Request.CAMERA),
                             'points_frame')
+            if len(request.points) <= core.FLOAT_ITEMS:
+                return [(p.x, p.y, p.z) for p in request.points], frame, 'floats'
             return vectors_from_msgs(request.points), frame, 'points'
         max_items = limit_values(self)[0]
         if count > max_items:
@@ -333,6 +367,19 @@ class CameraProjector(rclpy.node.Node):
             raise err.renamed(f'cloud.{err.field}') from None
         return points, frames[frame_id], 'cloud'
 
+    def _backprojection(self, request, camera, frame):
+        """Return the core.PixelBackprojection of a request (kept as _projection keeps)."""
+        key = ('backproject', frame, request.rectified)
+        world = frame == BackprojectPixels.Request.WORLD
+        override = request.use_camera_info or (world and request.use_camera_pose)
+        backprojection = None if override else self._projections.get(key)
+        if backprojection is None:
+            backprojection = core.PixelBackprojection(
+                camera, self._pose_for(request) if world else None, request.rectified)
+            if not override:
+                self._projections[key] = backprojection
+        return backprojection
+
     def _backproject(self, request, response):
         camera = self._camera_for(request)
         count = len(request.u)
@@ -347,19 +394,25 @@ class CameraProjector(rclpy.node.Node):
         frame = _choice(request.output_frame, BackprojectPixels.Request.CAMERA,
                         (BackprojectPixels.Request.CAMERA, BackprojectPixels.Request.WORLD),
                         'output_frame')
-        pose = self._pose_for(request) if frame == BackprojectPixels.Request.WORLD else None
-        uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
-        depth = np.asarray(request.depth, float) if len(request.depth) else None
+        backprojection = self._backprojection(request, camera, frame)
+        depth = request.depth if len(request.depth) else None
         try:
-            points, converged = core.backproject_pixels(
-                camera, uv.reshape(-1, 2), depth=depth, depth_type=depth_type,
-                T_world_camera=pose, rectified=request.rectified)
+            if count <= core.FLOAT_ITEMS:  # a few pixels: the core's float path, lists
+                points, converged = backprojection.backproject_floats(
+                    request.u, request.v, depth=depth, depth_type=depth_type)
+                response.points = point_msgs_from_floats(points)
+            else:
+                uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
+                points, converged = backprojection.backproject(
+                    uv.reshape(-1, 2), depth=None if depth is None else np.asarray(depth, float),
+                    depth_type=depth_type)
+                response.points = point_msgs_from_array(points)
+                converged = converged.tolist()
         except InputError as err:  # the core's uv is the request's u and v
             raise err.renamed('(u, v)') if err.field == 'uv' else err from None
-        response.points = point_msgs_from_array(points)
-        response.converged = np.atleast_1d(converged).tolist()
+        response.converged = converged
         kind = 'unit rays' if depth is None else 'points'
-        note = core.unconverged_message(converged)
+        note = '' if all(converged) else core.unconverged_message(converged)
         response.message = f'{count} {kind} in the {frame} frame' + (f'; {note}' if note else '')
 
     def _camera_model(self, request, response):
@@ -379,8 +432,7 @@ class CameraProjector(rclpy.node.Node):
         response.focal_length_mm_x, response.focal_length_mm_y = (
             float(core.focal_length_mm_from_pixels(f, pitch)) if pitch > 0 else 0.0
             for f, pitch in zip(focal, pitches))
-        response.world_to_camera = row_major(
-            core.extrinsics_from_camera_pose(self.settings.T_world_camera))
+        response.world_to_camera = row_major(self.settings.T_camera_world)
         response.distortion_model = camera.distortion_model
         response.d = row_major(camera.D)
         source = 'the request camera_info' if request.use_camera_info else self.camera_source
@@ -394,9 +446,9 @@ def _cloud_size(cloud):
     return cloud.width * cloud.height
 
 
-def _project_measured(camera, points, extrinsics, rectified, strict):
+def _project_measured(projection, points, strict):
     """
-    Return core.project_points' (uv, depth, in_front, in_image) and the unmeasured count.
+    Return projection.project's (uv, depth, in_front, in_image) and the unmeasured count.
 
     With ``strict`` every point must be finite (the core names the bad ``points`` item).
     Otherwise (a cloud) points with a NaN or infinite coordinate, no measurement as depth
@@ -409,8 +461,7 @@ def _project_measured(camera, points, extrinsics, rectified, strict):
         if not measured.all():
             rows = np.flatnonzero(measured)
     try:
-        result = core.project_points(camera, points if rows is None else points[rows],
-                                     T_camera_world=extrinsics, rectified=rectified)
+        result = projection.project(points if rows is None else points[rows])
     except InputError as err:
         if strict or err.field != 'points':
             raise

@@ -295,3 +295,52 @@ def test_bad_parameter_file_fails_start_up(domain_id, tmp_path):
     node.stop()
     assert code not in (None, 0), log
     assert 'fisheye_v9' in log and 'Traceback' not in log, log
+
+
+def test_parameter_changes_reach_the_kept_projections(ros):
+    """The node keeps a projection per frame and mode; a parameter change must replace it."""
+    node, client = ros
+    set_name = node.name('camera_projector/set_parameters')
+    client.wait_for_service(SetParameters, set_name)
+    world_point = [[0.0, 0.1, 0.6]]
+
+    def answers():
+        projected = call(ros, ProjectPoints, 'project_points', points=points_msg(world_point))
+        back = call(ros, BackprojectPixels, 'backproject_pixels', u=[300.0], v=[200.0],
+                    depth=[1.5], output_frame='world')
+        assert projected.success and back.success, (projected.message, back.message)
+        return [projected.u[0], projected.v[0]], [back.points[0].x, back.points[0].y,
+                                                  back.points[0].z]
+
+    def expected(K, T_world_camera):
+        camera_point = np.linalg.inv(T_world_camera) @ np.append(world_point[0], 1.0)
+        pixel = K @ (camera_point[:3] / camera_point[2])
+        ray = np.linalg.inv(K) @ [300.0, 200.0, 1.0]
+        back = T_world_camera @ np.append(ray * 1.5, 1.0)
+        return pixel[:2], back[:3]
+
+    pixel, back = answers()
+    want_pixel, want_back = expected(K_DEFAULT, T_WORLD_CAMERA)
+    np.testing.assert_allclose(pixel, want_pixel, atol=1e-9)
+    np.testing.assert_allclose(back, want_back, atol=1e-9)
+    moved = T_WORLD_CAMERA.copy()
+    moved[:3, 3] = [2.5, 0.2, 0.4]
+    K = K_DEFAULT.copy()
+    K[0, 0] = 600.0
+    try:
+        results = client.call(SetParameters, set_name, SetParameters.Request(parameters=[
+            _double_array('camera_pose', [2.5, 0.2, 0.4, -0.5, -0.5, 0.5, 0.5]),
+            Parameter(name='fx', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                      double_value=600.0))])).results
+        assert all(result.successful for result in results), results
+        pixel, back = answers()
+        want_pixel, want_back = expected(K, moved)
+        np.testing.assert_allclose(pixel, want_pixel, atol=1e-9)
+        np.testing.assert_allclose(back, want_back, atol=1e-9)
+    finally:
+        client.call(SetParameters, set_name, SetParameters.Request(parameters=[
+            _double_array('camera_pose', [2.0, 0.0, 0.5, -0.5, -0.5, 0.5, 0.5]),
+            Parameter(name='fx', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                      double_value=525.0))]))
+    pixel, _ = answers()
+    np.testing.assert_allclose(pixel, expected(K_DEFAULT, T_WORLD_CAMERA)[0], atol=1e-9)

@@ -54,11 +54,12 @@ Modules
 -------
 ``model`` (``CameraModel``, its constructors, field of view), ``pose`` (extrinsics and
 camera poses, built on ``pose_tools.core.transforms``), ``projection`` (``project_points``,
-``backproject_pixels``) and the private ``_distortion`` (lens maps and their Newton
-inverses); this package re-exports the public names of all of them, so its ``__all__`` is
-the whole camera API.
+``PointProjection``), ``backprojection`` (``backproject_pixels``, ``PixelBackprojection``)
+and the private ``_distortion`` (lens maps and their Newton inverses); this package
+re-exports the public names of all of them, so its ``__all__`` is the whole camera API.
 """
 
+from .backprojection import backproject_pixels, PixelBackprojection, unconverged_message
 from .model import (camera_from_camera_info_fields, camera_from_intrinsics, CameraModel,
                     DISTORTION_COEFFICIENTS, field_of_view, field_of_view_from_mm,
                     focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
@@ -66,7 +67,7 @@ from .model import (camera_from_camera_info_fields, camera_from_intrinsics, Came
 from .pose import (camera_pose_from_extrinsics, camera_pose_from_translation_quat,
                    extrinsics_from_camera_pose, extrinsics_from_rotation_translation,
                    rotation_translation_from_extrinsics)
-from .projection import (backproject_pixels, project_points, unconverged_message)
+from .projection import FLOAT_ITEMS, PointProjection, project_points
 
 __all__ = [
     'camera_from_camera_info_fields', 'camera_from_intrinsics', 'CameraModel',
@@ -75,6 +76,7 @@ __all__ = [
     'R_BODY_OPTICAL', 'UNDISTORT_TOLERANCE',
     'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat',
     'extrinsics_from_camera_pose', 'extrinsics_from_rotation_translation',
-    'rotation_translation_from_extrinsics', 'backproject_pixels', 'project_points',
+    'rotation_translation_from_extrinsics', 'backproject_pixels', 'FLOAT_ITEMS',
+    'PixelBackprojection', 'PointProjection', 'project_points',
     'unconverged_message',
 ]

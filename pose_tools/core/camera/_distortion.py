@@ -17,7 +17,7 @@ Lens distortion of the camera model: OpenCV's lens maps and their Newton inverse
 
 ``plumb_bob`` / ``rational_polynomial`` (radial-tangential, ``cv2.projectPoints``) and
 ``equidistant`` (``cv2.fisheye``) act on normalized coordinates. The functions work on rows
-of a block (temporaries stay in cache) and never on single Python floats.
+of a block (temporaries stay in cache); the radial-tangential map also on Python floats.
 """
 
 import numpy as np
@@ -59,26 +59,32 @@ def _distort_equidistant(camera, x, y, z):
     return x * scale, np.multiply(y, scale, out=scale)
 
 
-def _distort_radial_tangential(camera, x, y):
-    """Return the plumb_bob / rational_polynomial distortion of normalized x, y (OpenCV)."""
-    k1, k2, p1, p2, k3, k4, k5, k6 = _coefficients(camera)
+def _distort_radial_tangential(coefficients, x, y):
+    """
+    Return the plumb_bob / rational_polynomial distortion of normalized x, y (OpenCV).
+
+    ``coefficients`` are the 8 of ``_coefficients``. x and y are Python floats or numpy rows
+    (never written): the formula uses ``+ - * /`` only, so both give the same bits. With
+    floats a zero rational denominator raises ZeroDivisionError (rows give inf or NaN).
+    """
+    k1, k2, p1, p2, k3, k4, k5, k6 = coefficients
     r2 = x * x
     r2 += y * y
     radial = _horner(r2, (1.0, k1, k2, k3))
     if k4 != 0.0 or k5 != 0.0 or k6 != 0.0:
         radial /= _horner(r2, (1.0, k4, k5, k6))
     x_d = x * radial
-    y_d = np.multiply(y, radial, out=radial)
+    y_d = y * radial
     if p1 != 0.0 or p2 != 0.0:
         term = x * y
         term *= 2.0
         x_d += p1 * term
         y_d += p2 * term
-        np.multiply(x, x, out=term)
+        term = x * x
         term *= 2.0 * p2
         term += p2 * r2
         x_d += term  # p2 (r2 + 2 x^2)
-        np.multiply(y, y, out=term)
+        term = y * y
         term *= 2.0 * p1
         term += p1 * r2
         y_d += term  # p1 (r2 + 2 y^2)

@@ -17,9 +17,9 @@ The pinhole camera model: intrinsics, distortion coefficients, rectification, fi
 
 Conventions: see the ``pose_tools.core.camera`` package docstring and docs/CONVENTIONS.md.
 ``CameraModel`` is immutable and validated on construction; projection lives in
-``camera.projection``, the lens maps in ``camera._distortion`` and the extrinsics helpers in
-``camera.pose``. Invalid input raises ``InputError`` (a ``ValueError``) whose ``field`` is the
-argument or CameraModel field it names.
+``camera.projection`` and ``camera.backprojection``, the lens maps in ``camera._distortion``
+and the extrinsics helpers in ``camera.pose``. Invalid input raises ``InputError`` (a
+``ValueError``) whose ``field`` is the argument or CameraModel field it names.
 """
 
 from dataclasses import dataclass

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Projection of 3-D points to pixels and back-projection of pixels (conventions: ``camera``).
+Projection of 3-D points to pixels (conventions: ``camera``).
 
 Batches run in blocks of ``_BLOCK`` points: each block is read from the caller's (N, 3)
 array, taken through the extrinsics, the lens map and the intrinsics with its temporaries in
@@ -22,121 +22,210 @@ cache, and written straight into the (3, N) output buffer whose rows are u, v an
 
 import numpy as np
 
-from ._distortion import _distort_equidistant, _distort_radial_tangential, _undistort
-from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLERANCE
+from ._distortion import _coefficients, _distort_equidistant, _distort_radial_tangential
+from .model import _check_camera
 from .pose import _rotation_translation
-from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, read_items
-from .._arrays import unbatch
-from ..ranges import check_magnitude, MAX_COORDINATE, MAX_PIXEL_COORDINATE
+from .._arrays import check_finite, read_items
+from ..ranges import check_magnitude, MAX_COORDINATE
 
-__all__ = ['backproject_pixels', 'project_points', 'unconverged_message']
+__all__ = ['FLOAT_ITEMS', 'PointProjection', 'project_points']
 
 _BLOCK = 16384  # points per block (a few (BLOCK,) float64 rows fit in L2)
-_MAX_ITERATIONS = 100  # the default max_iterations of backproject_pixels
+#: Most points (pixels) a call computes on Python floats: for a few, a handful of float
+#: operations each cost less than the fixed cost of the numpy calls on rows.
+FLOAT_ITEMS = 16
+_NAN = float('nan')
 
 
-class _Projector:
-    """The per-call constants of project_points and the scratch rows of its blocks."""
+class PointProjection:
+    """
+    Projection of points by one camera, extrinsics and mode, each checked once.
 
-    def __init__(self, camera, rotation, translation, rectified, size):
+    ``PointProjection(camera, T_camera_world, rectified).project(points)`` is
+    ``project_points(camera, points, T_camera_world, rectified)`` (see there for the
+    arguments and errors); keep one to project request after request with the same camera
+    and pose. ``project_floats`` answers a few points on Python floats. Each formula is
+    written once, with ``+ - * /`` on Python floats or numpy rows (the same bits both ways).
+    """
+
+    def __init__(self, camera, T_camera_world=None, rectified=False):
+        _check_camera(camera)
+        if T_camera_world is None:
+            rotation, translation = None, None
+        else:
+            rotation, translation = _rotation_translation(T_camera_world, 'T_camera_world')
+        if rectified:  # rotate into the rectified frame first
+            rotation = camera.R if rotation is None else camera.R @ rotation
+            translation = None if translation is None else camera.R @ translation
         self.camera = camera
         self.rotation = None if rotation is None else rotation.tolist()
-        self.translation = None if translation is None else translation.tolist()
+        self.translation = (0.0, 0.0, 0.0) if translation is None else translation.tolist()
         matrix = camera.P if rectified else camera.K
-        self.fx, self.skew, self.cx = (float(v) for v in matrix[0, :3])
-        self.fy, self.cy = float(matrix[1, 1]), float(matrix[1, 2])
-        self.tx = float(camera.P[0, 3]) if rectified else 0.0
-        self.ty = float(camera.P[1, 3]) if rectified else 0.0
+        (self.fx, self.skew, self.cx), (_, self.fy, self.cy) = matrix[:2, :3].tolist()
+        self.tx, self.ty = camera.P[:2, 3].tolist() if rectified else (0.0, 0.0)
         self.model = 'none' if rectified or not camera.has_distortion else \
             camera.distortion_model
+        self.coefficients = _coefficients(camera) if self.model != 'none' else None
         self.width, self.height = float(camera.width), float(camera.height)
         self.plain = self.model == 'none' and self.skew == 0.0 and self.tx == 0.0 \
             and self.ty == 0.0
-        self.xy = np.empty((2, size))
-        self.inverse = np.empty(size)
-        self.flags = np.empty(size, dtype=bool)
 
-    def camera_frame(self, rows, depth, count):
-        """Return the camera-frame x, y of a (3, b) block; write its z into depth."""
-        x, y, z = rows
+    def project(self, points):
+        """Return project_points' (uv, depth, in_front, in_image) of points (see there)."""
+        pts, single = read_items(points, 'points', (3,))
+        count = pts.shape[0]
+        if count <= FLOAT_ITEMS and self.model != 'equidistant':
+            rows = self._float_rows(pts.tolist())
+            if rows is not None:
+                u, v, depth, in_front, in_image = rows
+                if single:
+                    return np.array((u[0], v[0])), depth[0], in_front[0], in_image[0]
+                out = np.array((u, v, depth)).reshape(3, count)
+                return out[:2].T, out[2], np.array(in_front, dtype=bool), \
+                    np.array(in_image, dtype=bool)
+        out = np.empty((3, count))
+        in_front = np.empty(count, dtype=bool)
+        in_image = np.empty(count, dtype=bool)
+        with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+            for start in range(0, count, _BLOCK):
+                block = slice(start, start + _BLOCK)
+                rows = pts[block]
+                # NaN propagates through max: one pass each for the finite and range checks.
+                if not (np.maximum.reduce(rows, axis=None) <= MAX_COORDINATE
+                        and np.minimum.reduce(rows, axis=None) >= -MAX_COORDINATE):
+                    check_finite(pts, 'points')  # raises for the first bad item
+                    check_magnitude(pts, MAX_COORDINATE, 'points', 'm', batch=True)
+                self._block(rows.T, out[:, block], in_front[block], in_image[block])
+        uv = out[:2].T
+        if single:
+            return uv[0], float(out[2, 0]), bool(in_front[0]), bool(in_image[0])
+        return uv, out[2], in_front, in_image
+
+    def project_floats(self, points):
+        """
+        Project a few points given as (x, y, z) float triples on Python floats.
+
+        Returns lists ``(u, v, depth, in_front, in_image)``, the values of ``project``'s
+        rows bit for bit, with its errors (naming ``points`` and the item). Any number of
+        points works; past ``FLOAT_ITEMS`` or so, ``project`` on an array is faster.
+        """
+        if self.model != 'equidistant':
+            try:
+                rows = self._float_rows(points)
+            except (TypeError, ValueError):  # not float triples: the array path says why
+                rows = None
+            if rows is not None:
+                return rows
+        uv, depth, in_front, in_image = self.project(points)
+        return (uv[:, 0].tolist(), uv[:, 1].tolist(), depth.tolist(), in_front.tolist(),
+                in_image.tolist())
+
+    def _float_rows(self, points):
+        """Return the lists of project_floats, or None (a bad point, a zero denominator)."""
+        u_out, v_out, depth_out, front_out, image_out = [], [], [], [], []
+        try:
+            for x, y, z in points:
+                if not (-MAX_COORDINATE <= x <= MAX_COORDINATE
+                        and -MAX_COORDINATE <= y <= MAX_COORDINATE
+                        and -MAX_COORDINATE <= z <= MAX_COORDINATE):
+                    return None  # NaN too: the array path raises the reference message
+                x, y, depth = self._camera_frame(x, y, z)
+                if depth > 0.0:
+                    u, v = self._pixels(x, y, depth, _divide)
+                    inside = self._inside(u, v)
+                else:  # points with depth <= 0 are never divided: NaN pixels
+                    u = v = _NAN
+                    inside = False
+                u_out.append(u)
+                v_out.append(v)
+                depth_out.append(depth)
+                front_out.append(depth > 0.0)
+                image_out.append(inside)
+        except ZeroDivisionError:  # a rational denominator of zero: rows give inf or NaN
+            return None
+        return u_out, v_out, depth_out, front_out, image_out
+
+    def _block(self, rows, out, in_front, in_image):
+        """Project a (3, b) block of points into out (rows u, v, depth) and the flags."""
+        x, y, depth = self._camera_frame(*rows)
+        out[2] = depth
+        np.greater(depth, 0.0, out=in_front)
+        everywhere = bool(in_front.all())
+
+        def divide(numerator, denominator):  # never divided where depth <= 0: NaN
+            if everywhere:
+                return numerator / denominator
+            quotient = np.full(denominator.shape, np.nan)
+            np.divide(numerator, denominator, out=quotient, where=in_front)
+            return quotient
+
+        u, v = self._pixels(x, y, out[2], divide)
+        out[0] = u
+        out[1] = v
+        in_image[...] = self._inside(out[0], out[1])
+
+    def _camera_frame(self, x, y, z):
+        """Return camera-frame (x, y, z) of x, y, z (floats or rows, never written)."""
         if self.rotation is None:
-            np.copyto(depth, z)
-            return x, y
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self.rotation
-        t = self.translation or (0.0, 0.0, 0.0)
-        out = self.xy[:, :count]
-        for row, (a, b, c), target in ((0, (r00, r01, r02), out[0]),
-                                       (1, (r10, r11, r12), out[1]),
-                                       (2, (r20, r21, r22), depth)):
-            np.multiply(x, a, out=target)
+            return x, y, z
+        frame = []
+        for (a, b, c), t in zip(self.rotation, self.translation):
+            target = x * a
             target += y * b
             target += z * c
-            if t[row]:
-                target += t[row]
-        return out[0], out[1]
+            if t:
+                target += t
+            frame.append(target)
+        return frame
 
-    def project(self, rows, out, in_front, in_image):
-        """Project a (3, b) block of points into out (rows u, v, depth) and the flags."""
-        count = rows.shape[1]
-        u, v, depth = out
-        x, y = self.camera_frame(rows, depth, count)
-        np.greater(depth, 0.0, out=in_front)
-        inverse = self.inverse[:count]
-        everywhere = in_front.all()
+    def _pixels(self, x, y, depth, divide):
+        """
+        Return (u, v) of camera-frame x, y, depth (floats with depth > 0, or rows).
+
+        ``divide(a, depth)`` is ``a / depth``, NaN where depth <= 0 for rows.
+        """
         if self.plain:  # pinhole without skew or Tx, Ty: u = x (fx / z) + cx, v = y (fy / z) + cy
-            self._pinhole(x, y, depth, u, v, inverse, everywhere, in_front)
-            self._in_image(u, v, in_image, count)
-            return
-        if everywhere:
-            np.divide(1.0, depth, out=inverse)
-        else:  # points with depth <= 0 are never divided: NaN pixels
-            inverse.fill(np.nan)
-            np.divide(1.0, depth, out=inverse, where=in_front)
-        if self.model == 'equidistant':
+            scale = divide(self.fx, depth)
+            u = x * scale
+            u += self.cx
+            if self.fy != self.fx:  # fy == fx reuses fx / z
+                scale = divide(self.fy, depth)
+            v = y * scale
+            v += self.cy
+            return u, v
+        inverse = divide(1.0, depth)
+        if self.model == 'equidistant':  # rows only
             x_d, y_d = _distort_equidistant(self.camera, x, y, depth)
-            if not everywhere:
-                behind = ~in_front
+            behind = ~(depth > 0.0)
+            if behind.any():
                 x_d[behind] = np.nan
                 y_d[behind] = np.nan
         else:
-            x_d = np.multiply(x, inverse, out=u)
-            y_d = np.multiply(y, inverse, out=v)
+            x_d = x * inverse
+            y_d = y * inverse
             if self.model != 'none':
-                x_d, y_d = _distort_radial_tangential(self.camera, x_d, y_d)
-        # u = fx x' + skew y' + cx (+ Tx / z), v = fy y' + cy (+ Ty / z); y_d may be v.
-        skewed = y_d * self.skew if self.skew != 0.0 else None
-        np.multiply(x_d, self.fx, out=u)
-        if skewed is not None:
-            u += skewed
+                x_d, y_d = _distort_radial_tangential(self.coefficients, x_d, y_d)
+        # u = fx x' + skew y' + cx (+ Tx / z), v = fy y' + cy (+ Ty / z).
+        u = x_d * self.fx
+        if self.skew != 0.0:
+            u += y_d * self.skew
         u += self.cx
         if self.tx != 0.0:
             u += self.tx * inverse
-        np.multiply(y_d, self.fy, out=v)
+        v = y_d * self.fy
         v += self.cy
         if self.ty != 0.0:
             v += self.ty * inverse
-        self._in_image(u, v, in_image, count)
+        return u, v
 
-    def _pinhole(self, x, y, depth, u, v, scale, everywhere, in_front):
-        """Write u and v of the plain pinhole, one division per focal length."""
-        for focal, centre, coordinate, pixel in ((self.fx, self.cx, x, u),
-                                                 (self.fy, self.cy, y, v)):
-            if focal != self.fx or pixel is u:  # fy == fx reuses fx / z
-                if everywhere:
-                    np.divide(focal, depth, out=scale)
-                else:  # points with depth <= 0 are never divided: NaN pixels
-                    scale.fill(np.nan)
-                    np.divide(focal, depth, out=scale, where=in_front)
-            np.multiply(coordinate, scale, out=pixel)
-            pixel += centre
+    def _inside(self, u, v):
+        """Return 0 <= u < width and 0 <= v < height (False for NaN; floats or rows)."""
+        return (u >= 0.0) & (u < self.width) & (v >= 0.0) & (v < self.height)
 
-    def _in_image(self, u, v, in_image, count):
-        """Write 0 <= u < width and 0 <= v < height (False for NaN)."""
-        flags = self.flags[:count]
-        np.greater_equal(u, 0.0, out=in_image)
-        in_image &= np.less(u, self.width, out=flags)
-        in_image &= np.greater_equal(v, 0.0, out=flags)
-        in_image &= np.less(v, self.height, out=flags)
+
+def _divide(numerator, denominator):
+    """Return numerator / denominator of Python floats (the float path divides by depth > 0)."""
+    return numerator / denominator
 
 
 def project_points(camera, points, T_camera_world=None, rectified=False):
@@ -186,183 +275,5 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
 
     """
     _check_camera(camera)
-    pts, single = read_items(points, 'points', (3,))
-    if T_camera_world is None:
-        rotation, translation = None, None
-    else:
-        rotation, translation = _rotation_translation(T_camera_world, 'T_camera_world')
-    if rectified:  # rotate into the rectified frame first
-        rotation = camera.R if rotation is None else camera.R @ rotation
-        translation = None if translation is None else camera.R @ translation
-    count = pts.shape[0]
-    projector = _Projector(camera, rotation, translation, rectified, min(count, _BLOCK))
-    out = np.empty((3, count))
-    in_front = np.empty(count, dtype=bool)
-    in_image = np.empty(count, dtype=bool)
-    with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
-        for start in range(0, count, _BLOCK):
-            block = slice(start, start + _BLOCK)
-            rows = pts[block]
-            # NaN propagates through max: one pass each for the finite and range checks.
-            if not (np.maximum.reduce(rows, axis=None) <= MAX_COORDINATE
-                    and np.minimum.reduce(rows, axis=None) >= -MAX_COORDINATE):
-                check_finite(pts, 'points')  # raises for the first bad item
-                check_magnitude(pts, MAX_COORDINATE, 'points', 'm', batch=True)
-            projector.project(rows.T, out[:, block], in_front[block], in_image[block])
-    uv = out[:2].T
-    if single:
-        return uv[0], float(out[2, 0]), bool(in_front[0]), bool(in_image[0])
-    return uv, out[2], in_front, in_image
-
-
-def _depth_values(depth, count, single):
-    """Return depth as a positive finite float64 array of length count."""
-    values, depth_single = as_batch(depth, 'depth', ())
-    if depth_single:
-        values = np.full(count, values[0])
-    elif single or values.shape[0] != count:
-        raise InputError('depth', f': expected one value or {count}, got {values.shape[0]}')
-    bad = first_bad(values <= 0.0)
-    if bad is not None:
-        raise batch_error('depth', f' must be positive, got {values[bad]:.6g}', bad, count)
-    check_magnitude(values, MAX_COORDINATE, 'depth', 'm', batch=True)
-    return values
-
-
-def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=None,
-                       rectified=False, tolerance=UNDISTORT_TOLERANCE,
-                       max_iterations=_MAX_ITERATIONS):
-    """
-    Back-project pixels to 3-D points (with depth) or unit rays (without).
-
-    Parameters
-    ----------
-    camera : CameraModel
-        The camera.
-    uv : array-like, shape (2,) or (N, 2)
-        Pixel coordinates (finite, within MAX_PIXEL_COORDINATE = 1e7).
-    depth : float or array-like, shape (N,), optional
-        Positive finite depth per pixel (a scalar applies to all). NaN, inf or ``<= 0`` raise
-        ValueError naming the item: mask invalid depth-image values before calling.
-    depth_type : {'z', 'range'}, optional
-        ``'z'``: camera-frame Z (rectified Z when rectified); ``'range'``: distance from the
-        projection centre along the ray. ``''`` means ``'z'``.
-    T_world_camera : array-like, shape (4, 4) or (3, 4), or an (R, t) pair, optional
-        Camera pose in the world: points are rotated and translated into the world, rays only
-        rotated.
-    rectified : bool, optional
-        Invert the rectified projection: P (including Tx, Ty), then R^-1; no distortion.
-    tolerance : float, optional
-        Undistortion stops when the Newton update of the normalized coordinates (equidistant:
-        of the angle theta) is smaller than this (> 0, default 1e-12).
-    max_iterations : int, optional
-        Newton iterations at most before a pixel counts as unconverged (> 0, default 100).
-
-    Returns
-    -------
-    result : ndarray, shape (N, 3) or (3,)
-        Points, or unit direction vectors when depth is None (camera frame, or world frame).
-        NaN where undistortion did not converge.
-    converged : ndarray of bool, shape (N,) or bool
-        False where undistortion failed: no update below tolerance within max_iterations,
-        or the root lies where the lens map folds over (Jacobian not positive definite), or
-        (equidistant) the ray is 90 degrees or more off axis. ``unconverged_message`` words it.
-
-    Raises
-    ------
-    InputError
-        A ValueError whose ``field`` is ``uv`` or ``depth`` (with the item ``index``),
-        ``depth_type``, ``T_world_camera``, ``tolerance`` or ``max_iterations``.
-
-    """
-    _check_camera(camera)
-    pixels, single = read_items(uv, 'uv', (2,))
-    if not np.isfinite(pixels).all():
-        check_finite(pixels, 'uv')
-    check_magnitude(pixels, MAX_PIXEL_COORDINATE, 'uv', 'pixels', batch=True)
-    count = pixels.shape[0]
-    tolerance = _positive_float(tolerance, 'tolerance')
-    max_iterations = _positive_int(max_iterations, 'max_iterations')
-    if depth_type == '':
-        depth_type = 'z'
-    if depth_type not in ('z', 'range'):
-        raise InputError('depth_type', f" must be 'z' or 'range', got {depth_type!r}")
-    values = None if depth is None else _depth_values(depth, count, single)
-    if T_world_camera is None:
-        rotation, translation = np.eye(3), np.zeros(3)
-    else:
-        rotation, translation = _rotation_translation(T_world_camera, 'T_world_camera')
-
-    if rectified:
-        matrix = camera.P
-        rotation = rotation @ np.linalg.inv(camera.R)
-    else:
-        matrix = np.hstack([camera.K, np.zeros((3, 1))])
-    f_x, s, c_x, t_x = matrix[0]
-    f_y, c_y, t_y = matrix[1, 1:]
-    centre_y = -t_y / f_y
-    centre = np.array([-(t_x + s * centre_y) / f_x, centre_y, 0.0])  # projection centre
-
-    buf = np.empty((3, count))
-    with np.errstate(all='ignore'):
-        # Direction of the pixel's ray from the projection centre, z = 1 (P[:, :3]^-1 uv1).
-        np.subtract(pixels[:, 1], c_y, out=buf[1])
-        buf[1] /= f_y
-        np.subtract(pixels[:, 0], c_x, out=buf[0])
-        if s != 0.0:
-            buf[0] -= s * buf[1]
-        buf[0] /= f_x
-        if rectified:
-            converged = np.ones(count, dtype=bool)
-        else:
-            buf[0], buf[1], converged = _undistort(camera, buf[0], buf[1], tolerance,
-                                                   max_iterations)
-        buf[2] = 1.0
-        if not converged.all():
-            buf[2, ~converged] = np.nan
-        if values is None or depth_type == 'range':
-            norm = np.sqrt(buf[0] * buf[0] + buf[1] * buf[1] + 1.0)
-            if values is not None:
-                norm /= values
-            buf /= norm
-        elif values is not None:
-            buf *= values
-        if values is not None and np.any(centre):
-            buf += centre.reshape(3, 1)
-        if not np.array_equal(rotation, np.eye(3)):
-            buf = rotation @ buf
-            if values is None:
-                buf /= np.sqrt(np.einsum('ij,ij->j', buf, buf))
-        if values is not None and np.any(translation):
-            buf += translation.reshape(3, 1)
-    result = buf.T
-    return unbatch(result, single), (bool(converged[0]) if single else converged)
-
-
-def unconverged_message(converged, tolerance=UNDISTORT_TOLERANCE,
-                        max_iterations=_MAX_ITERATIONS):
-    """
-    Describe the pixels whose undistortion failed, or return '' when all converged.
-
-    Parameters
-    ----------
-    converged : array-like of bool
-        The mask returned by ``backproject_pixels``.
-    tolerance, max_iterations : optional
-        The values given to ``backproject_pixels`` (quoted in the message).
-
-    Returns
-    -------
-    message : str
-        For example ``'2 of 10 pixels did not converge in undistortion (100 iterations,
-        tolerance 1e-12): items 3, 7'``.
-
-    """
-    mask = np.atleast_1d(np.asarray(converged, dtype=bool))
-    failed = np.flatnonzero(~mask)
-    if failed.size == 0:
-        return ''
-    listed = ', '.join(str(i) for i in failed[:10]) + (', ...' if failed.size > 10 else '')
-    return (f'{failed.size} of {mask.size} pixels did not converge in undistortion '
-            f'({max_iterations} iterations, tolerance {tolerance:g}): '
-            f'items {listed}')
+    read_items(points, 'points', (3,))  # a malformed batch is named before the extrinsics
+    return PointProjection(camera, T_camera_world, rectified).project(points)
