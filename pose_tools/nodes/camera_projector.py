@@ -40,6 +40,7 @@ from pose_tools.ros_conversions import (camera_from_camera_info, float64_array,
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
+from rclpy.event_handler import SubscriptionEventCallbacks
 import rclpy.node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo
@@ -179,17 +180,20 @@ class CameraProjector(rclpy.node.Node):
         self._publish_static_tf()
         self._use_camera(self.settings.camera, 'parameters')
         self._info_check = SizeCheck(CameraInfo)
-        self.create_subscription(CameraInfo, 'camera_info',
-                                 self.health.guard('camera_info', self._on_camera_info),
-                                 qos_profile_sensor_data)
+        # No QoS-event handlers: rclpy's executor polls each in Python on every wake-up, about
+        # 15 us per request each; the diagnostics check the publishers once a second instead.
+        self.camera_info_sub = self.create_subscription(
+            CameraInfo, 'camera_info', self.health.guard('camera_info', self._on_camera_info),
+            qos_profile_sensor_data,
+            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
+        self._unmatched = 0  # publishers on camera_info not matched, at the last check
         for srv_type, name, handler in (
                 (ProjectPoints, 'project_points', self._project),
                 (BackprojectPixels, 'backproject_pixels', self._backproject),
                 (GetCameraModel, 'get_camera_model', self._camera_model)):
             create_service(self, srv_type, name, handler, self.health,
                            SizeCheck(srv_type.Request, _SIZE_WIDTHS.get(name)))
-        self.diagnostics = DiagnosticsTimer(self, self.health, lambda: self.health.status(
-            'camera', 'ok', ('camera_source', self.camera_source)))
+        self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'camera_projector ready: {self.camera.width}x{self.camera.height}, '
             f'{self.camera.distortion_model}; project_points, backproject_pixels, '
@@ -251,6 +255,21 @@ class CameraProjector(rclpy.node.Node):
         self.camera = camera
         self.camera_source = source
         self._projections = {}
+
+    def _diagnostic_status(self):
+        """Return the node's status, with the camera_info publishers and those matched."""
+        on_topic = self.count_publishers(self.camera_info_sub.topic_name)
+        matched = self.camera_info_sub.get_publisher_count()
+        unmatched = max(on_topic - matched, 0)
+        if unmatched and self._unmatched:  # two checks in a row: not a discovery in progress
+            self.get_logger().warning(
+                f'{unmatched} publisher(s) on {self.camera_info_sub.topic_name} are not '
+                'matched: they offer an incompatible QoS or type, and no messages are received '
+                'from them', throttle_duration_sec=10.0)
+        self._unmatched = unmatched
+        return self.health.status('camera', 'ok', ('camera_source', self.camera_source),
+                                  ('camera_info_publishers', on_topic),
+                                  ('camera_info_matched', matched))
 
     # -- services -----------------------------------------------------------------------
 

@@ -25,6 +25,7 @@ import re
 
 from camera_node import call, camera_projector
 import cv2
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, Pose, Quaternion
 import numpy as np
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
@@ -34,6 +35,7 @@ from rcl_interfaces.srv import SetParameters
 from ros_harness import NodeProcess, ScriptProcess
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo
+from std_msgs.msg import String
 
 K_DEFAULT = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])
 # Optical frame in the world: columns x = +y_world, y = -z_world, z = -x_world.
@@ -344,3 +346,39 @@ def test_parameter_changes_reach_the_kept_projections(ros):
                                                       double_value=525.0))]))
     pixel, _ = answers()
     np.testing.assert_allclose(pixel, expected(K_DEFAULT, T_WORLD_CAMERA)[0], atol=1e-9)
+
+
+def _camera_diagnostics(ros, timeout=5.0):
+    """Return the next /diagnostics status of the camera node as a dict."""
+    node, client = ros
+    seen = []
+    sub = client.node.create_subscription(DiagnosticArray, '/diagnostics', seen.append, 10)
+    try:
+        mine = lambda: [s for m in seen for s in m.status  # noqa: E731
+                        if s.name.startswith(node.name('camera_projector:'))]
+        assert client.spin_until(lambda: mine(), timeout), 'no diagnostics'
+        return {kv.key: kv.value for kv in mine()[-1].values}
+    finally:
+        client.node.destroy_subscription(sub)
+
+
+def test_camera_info_publisher_of_another_type_is_reported(ros):
+    """The subscription has no QoS-event handlers: the diagnostics find unmatched publishers."""
+    node, client = ros
+    pub = client.node.create_publisher(String, node.name('camera_info'), 10)
+    try:
+        def reported():
+            values = _camera_diagnostics(ros)
+            return values['camera_info_publishers'] == '1' and \
+                values['camera_info_matched'] == '0'
+        assert client.spin_until(reported, 10.0)
+        assert client.spin_until(lambda: 'are not matched: they offer an incompatible QoS or '
+                                 'type' in node.log(), 10.0), node.log()
+    finally:
+        client.node.destroy_publisher(pub)
+    good = client.node.create_publisher(CameraInfo, node.name('camera_info'), 10)
+    try:
+        assert client.spin_until(lambda: _camera_diagnostics(ros)['camera_info_matched'] == '1',
+                                 10.0)
+    finally:
+        client.node.destroy_publisher(good)
