@@ -25,6 +25,7 @@ import re
 
 from camera_node import call, camera_projector
 import cv2
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, Pose, Quaternion
 import numpy as np
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
@@ -34,6 +35,7 @@ from rcl_interfaces.srv import SetParameters
 from ros_harness import NodeProcess, ScriptProcess
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo
+from std_msgs.msg import String
 
 K_DEFAULT = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])
 # Optical frame in the world: columns x = +y_world, y = -z_world, z = -x_world.
@@ -295,3 +297,88 @@ def test_bad_parameter_file_fails_start_up(domain_id, tmp_path):
     node.stop()
     assert code not in (None, 0), log
     assert 'fisheye_v9' in log and 'Traceback' not in log, log
+
+
+def test_parameter_changes_reach_the_kept_projections(ros):
+    """The node keeps a projection per frame and mode; a parameter change must replace it."""
+    node, client = ros
+    set_name = node.name('camera_projector/set_parameters')
+    client.wait_for_service(SetParameters, set_name)
+    world_point = [[0.0, 0.1, 0.6]]
+
+    def answers():
+        projected = call(ros, ProjectPoints, 'project_points', points=points_msg(world_point))
+        back = call(ros, BackprojectPixels, 'backproject_pixels', u=[300.0], v=[200.0],
+                    depth=[1.5], output_frame='world')
+        assert projected.success and back.success, (projected.message, back.message)
+        return [projected.u[0], projected.v[0]], [back.points[0].x, back.points[0].y,
+                                                  back.points[0].z]
+
+    def expected(K, T_world_camera):
+        camera_point = np.linalg.inv(T_world_camera) @ np.append(world_point[0], 1.0)
+        pixel = K @ (camera_point[:3] / camera_point[2])
+        ray = np.linalg.inv(K) @ [300.0, 200.0, 1.0]
+        back = T_world_camera @ np.append(ray * 1.5, 1.0)
+        return pixel[:2], back[:3]
+
+    pixel, back = answers()
+    want_pixel, want_back = expected(K_DEFAULT, T_WORLD_CAMERA)
+    np.testing.assert_allclose(pixel, want_pixel, atol=1e-9)
+    np.testing.assert_allclose(back, want_back, atol=1e-9)
+    moved = T_WORLD_CAMERA.copy()
+    moved[:3, 3] = [2.5, 0.2, 0.4]
+    K = K_DEFAULT.copy()
+    K[0, 0] = 600.0
+    try:
+        results = client.call(SetParameters, set_name, SetParameters.Request(parameters=[
+            _double_array('camera_pose', [2.5, 0.2, 0.4, -0.5, -0.5, 0.5, 0.5]),
+            Parameter(name='fx', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                      double_value=600.0))])).results
+        assert all(result.successful for result in results), results
+        pixel, back = answers()
+        want_pixel, want_back = expected(K, moved)
+        np.testing.assert_allclose(pixel, want_pixel, atol=1e-9)
+        np.testing.assert_allclose(back, want_back, atol=1e-9)
+    finally:
+        client.call(SetParameters, set_name, SetParameters.Request(parameters=[
+            _double_array('camera_pose', [2.0, 0.0, 0.5, -0.5, -0.5, 0.5, 0.5]),
+            Parameter(name='fx', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                      double_value=525.0))]))
+    pixel, _ = answers()
+    np.testing.assert_allclose(pixel, expected(K_DEFAULT, T_WORLD_CAMERA)[0], atol=1e-9)
+
+
+def _camera_diagnostics(ros, timeout=5.0):
+    """Return the next /diagnostics status of the camera node as a dict."""
+    node, client = ros
+    seen = []
+    sub = client.node.create_subscription(DiagnosticArray, '/diagnostics', seen.append, 10)
+    try:
+        mine = lambda: [s for m in seen for s in m.status  # noqa: E731
+                        if s.name.startswith(node.name('camera_projector:'))]
+        assert client.spin_until(lambda: mine(), timeout), 'no diagnostics'
+        return {kv.key: kv.value for kv in mine()[-1].values}
+    finally:
+        client.node.destroy_subscription(sub)
+
+
+def test_camera_info_publisher_of_another_type_is_reported(ros):
+    """The subscription has no QoS-event handlers: the diagnostics find unmatched publishers."""
+    node, client = ros
+    pub = client.node.create_publisher(String, node.name('camera_info'), 10)
+    try:
+        def reported():
+            values = _camera_diagnostics(ros)
+            return values['camera_info_publishers'] == '1' and \
+                values['camera_info_matched'] == '0'
+        assert client.spin_until(reported, 10.0)
+        assert client.spin_until(lambda: 'are not matched: they offer an incompatible QoS or '
+                                 'type' in node.log(), 10.0), node.log()
+    finally:
+        client.node.destroy_publisher(pub)
+    good = client.node.create_publisher(CameraInfo, node.name('camera_info'), 10)
+    try:
+        assert client.spin_until(lambda: _camera_diagnostics(ros)['camera_info_matched'] == '1',
+                                 10.0)
+    finally:
+        client.node.destroy_publisher(good)
