@@ -23,8 +23,6 @@ The DH table comes from a preset (``robot_model``) whose values fill the table p
 from the parameters themselves.
 """
 
-import copy
-import functools
 import math
 import time
 
@@ -333,10 +331,9 @@ class DHPosePublisher(rclpy.node.Node):
                 'message lost event', self._on_message_lost)))
         create_service(self, ComputeForwardKinematics, 'compute_fk', self._compute_fk,
                        self.health, SizeCheck(ComputeForwardKinematics.Request))
-        self._ik_worker = Worker('compute_ik')
-        create_worker_service(self, ComputeInverseKinematics, 'compute_ik', self._bind_ik,
-                              self.health, self._ik_worker,
-                              SizeCheck(ComputeInverseKinematics.Request))
+        create_worker_service(self, ComputeInverseKinematics, 'compute_ik', lambda _: ik.bound(
+            self.config, self._joints, self.get_clock().now().to_msg()), self.health,
+            Worker('compute_ik'), SizeCheck(ComputeInverseKinematics.Request))
         self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'dh_pose_publisher ready: {self.config.values["robot_model"] or "custom"} '
@@ -562,11 +559,6 @@ class DHPosePublisher(rclpy.node.Node):
         if unknown:
             notes.append('ignored unknown joint(s): ' + brief_list(unknown))
         response.message = '; '.join(notes) if notes else 'ok'
-
-    def _bind_ik(self, request):
-        """Return the compute_ik handler of a request, on copies of the node's state now."""
-        return functools.partial(ik.solve, self.config, joints=copy.deepcopy(self._joints),
-                                 stamp=self.get_clock().now().to_msg())
 
     # -- diagnostics --------------------------------------------------------------------
 

@@ -23,6 +23,8 @@ a valid request whose target is not met returns ``False`` (``serve`` answers it 
 ``success: false`` and the closest configuration found).
 """
 
+import copy
+import functools
 import math
 import time
 
@@ -172,6 +174,16 @@ def unmet_notes(chain, target, position_only):
                      'where the arm can take that orientation; position_only reaches positions '
                      'alone')
     return notes
+
+
+def bound(config, joints, stamp):
+    """
+    Return the handler ``(request, response)`` of one request: :func:`solve` on a copy.
+
+    The copy of ``joints`` (the JointStateMerger) is taken now, on the executor's thread,
+    so the worker thread solving the request never reads it while a joint state updates it.
+    """
+    return functools.partial(solve, config, joints=copy.deepcopy(joints), stamp=stamp)
 
 
 def solve(config, request, response, joints, stamp):
