@@ -86,6 +86,7 @@ class PointProjection:
         out = np.empty((3, count))
         in_front = np.empty(count, dtype=bool)
         in_image = np.empty(count, dtype=bool)
+        scratch = np.empty(min(count, _BLOCK))   # the row of a block's quotients
         with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
             for start in range(0, count, _BLOCK):
                 block = slice(start, start + _BLOCK)
@@ -95,7 +96,7 @@ class PointProjection:
                         and np.minimum.reduce(rows, axis=None) >= -MAX_COORDINATE):
                     check_finite(pts, 'points')  # raises for the first bad item
                     check_magnitude(pts, MAX_COORDINATE, 'points', 'm', batch=True)
-                self._block(rows.T, out[:, block], in_front[block], in_image[block])
+                self._block(rows.T, out[:, block], in_front[block], in_image[block], scratch)
         uv = out[:2].T
         if single:
             return uv[0], float(out[2, 0]), bool(in_front[0]), bool(in_image[0])
@@ -145,24 +146,22 @@ class PointProjection:
             return None
         return u_out, v_out, depth_out, front_out, image_out
 
-    def _block(self, rows, out, in_front, in_image):
+    def _block(self, rows, out, in_front, in_image, scratch):
         """Project a (3, b) block of points into out (rows u, v, depth) and the flags."""
-        x, y, depth = self._camera_frame(*rows)
-        out[2] = depth
+        x, y, out[2] = self._camera_frame(*rows)
+        depth = out[2]
         np.greater(depth, 0.0, out=in_front)
         everywhere = bool(in_front.all())
 
         def divide(numerator, denominator):  # never divided where depth <= 0: NaN
-            if everywhere:
-                return numerator / denominator
-            quotient = np.full(denominator.shape, np.nan)
-            np.divide(numerator, denominator, out=quotient, where=in_front)
-            return quotient
+            quotient = scratch[:denominator.shape[0]]   # (each quotient is used up before
+            if everywhere:                                # the next division)
+                return np.divide(numerator, denominator, out=quotient)
+            quotient.fill(np.nan)
+            return np.divide(numerator, denominator, out=quotient, where=in_front)
 
-        u, v = self._pixels(x, y, out[2], divide)
-        out[0] = u
-        out[1] = v
-        in_image[...] = self._inside(out[0], out[1])
+        self._pixels(x, y, depth, divide, out[:2])   # u and v straight into out
+        self._inside(out[0], out[1], in_image)
 
     def _camera_frame(self, x, y, z):
         """Return camera-frame (x, y, z) of x, y, z (floats or rows, never written)."""
@@ -178,19 +177,20 @@ class PointProjection:
             frame.append(target)
         return frame
 
-    def _pixels(self, x, y, depth, divide):
+    def _pixels(self, x, y, depth, divide, out=(None, None)):
         """
         Return (u, v) of camera-frame x, y, depth (floats with depth > 0, or rows).
 
-        ``divide(a, depth)`` is ``a / depth``, NaN where depth <= 0 for rows.
+        ``divide(a, depth)`` is ``a / depth``, NaN where depth <= 0 for rows; rows may give
+        ``out``, two rows that receive u and v (no temporaries for them).
         """
         if self.plain:  # pinhole without skew or Tx, Ty: u = x (fx / z) + cx, v = y (fy / z) + cy
             scale = divide(self.fx, depth)
-            u = x * scale
+            u = _product(x, scale, out[0])
             u += self.cx
             if self.fy != self.fx:  # fy == fx reuses fx / z
                 scale = divide(self.fy, depth)
-            v = y * scale
+            v = _product(y, scale, out[1])
             v += self.cy
             return u, v
         inverse = divide(1.0, depth)
@@ -206,21 +206,34 @@ class PointProjection:
             if self.model != 'none':
                 x_d, y_d = _distort_radial_tangential(self.coefficients, x_d, y_d)
         # u = fx x' + skew y' + cx (+ Tx / z), v = fy y' + cy (+ Ty / z).
-        u = x_d * self.fx
+        u = _product(x_d, self.fx, out[0])
         if self.skew != 0.0:
             u += y_d * self.skew
         u += self.cx
         if self.tx != 0.0:
             u += self.tx * inverse
-        v = y_d * self.fy
+        v = _product(y_d, self.fy, out[1])
         v += self.cy
         if self.ty != 0.0:
             v += self.ty * inverse
         return u, v
 
-    def _inside(self, u, v):
-        """Return 0 <= u < width and 0 <= v < height (False for NaN; floats or rows)."""
-        return (u >= 0.0) & (u < self.width) & (v >= 0.0) & (v < self.height)
+    def _inside(self, u, v, out=None):
+        """
+        Return 0 <= u < width and 0 <= v < height (False for NaN; floats or rows).
+
+        Rows may give ``out``, the bool row that receives the flags.
+        """
+        inside = u >= 0.0 if out is None else np.greater_equal(u, 0.0, out=out)
+        inside &= u < self.width
+        inside &= v >= 0.0
+        inside &= v < self.height
+        return inside
+
+
+def _product(a, b, out):
+    """Return ``a * b``: Python floats (out None), or rows written into ``out`` if given."""
+    return a * b if out is None else np.multiply(a, b, out=out)
 
 
 def _divide(numerator, denominator):
