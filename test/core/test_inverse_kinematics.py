@@ -368,6 +368,23 @@ def test_all_solutions_are_distinct_sorted_and_solve_the_target():
     assert result.restarts == 60
 
 
+def test_all_solutions_include_a_solution_only_the_last_run_found():
+    """
+    When every run fails and the polishing run from the best point succeeds, its solution
+    is the answer's one solution (found by make fuzz: success with no solutions).
+    """
+    chain = core.chain_from_preset('three_link')
+    target = np.eye(4)
+    target[:3, 3] = (0.2961672497384696, 0.14479191578039316, 0.7611717859869739)
+    for tolerance in (1e-300, 1e-15, 1e-10):
+        result = inverse_kinematics(chain, target, position_only=True, tolerance=tolerance,
+                                    max_restarts=2, all_solutions=True)
+        assert result.success
+        assert len(result.solutions) >= 1
+        np.testing.assert_array_equal(result.q, result.solutions[0])
+        assert result.position_error <= tolerance
+
+
 def test_all_solutions_count_angles_a_whole_turn_apart_once():
     """The README's UR5e pose has wrist joints at +-pi: each solution once, modulo 2 pi."""
     chain = core.chain_from_preset('ur5e')

@@ -345,6 +345,8 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
         q = np.array(q_list)
         if ok:
             q = plan.nearest_turn(q, given_seed)
+            if all_solutions:  # the one solution found (every run before it failed)
+                found.append((plan.wrap(q), q))
         best = (q, e, cost, ok)
     position_error, orientation_error = _errors(e)
     solutions = None
