@@ -370,8 +370,10 @@ def test_all_solutions_are_distinct_sorted_and_solve_the_target():
 
 def test_all_solutions_include_a_solution_only_the_last_run_found():
     """
-    When every run fails and the polishing run from the best point succeeds, its solution
-    is the answer's one solution (found by make fuzz: success with no solutions).
+    A success of the polishing run alone is the answer's one solution.
+
+    Every run failed and the last one from the best point met the tolerance (make fuzz
+    found such an answer with success and no solutions).
     """
     chain = core.chain_from_preset('three_link')
     target = np.eye(4)
