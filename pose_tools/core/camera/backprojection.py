@@ -270,15 +270,8 @@ def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=No
         ``depth_type``, ``T_world_camera``, ``tolerance`` or ``max_iterations``.
 
     """
-    _check_camera(camera)
-    pixels, single = _read_pixels(uv)
-    count = pixels.shape[0]
-    tolerance = _positive_float(tolerance, 'tolerance')
-    max_iterations = _positive_int(max_iterations, 'max_iterations')
-    depth_type = _depth_type(depth_type)
-    values = None if depth is None else _depth_values(depth, count, single)
-    return PixelBackprojection(camera, T_world_camera, rectified)._backproject(
-        pixels, single, values, depth_type, tolerance, max_iterations)
+    return PixelBackprojection(camera, T_world_camera, rectified).backproject(
+        uv, depth, depth_type, tolerance, max_iterations)
 
 
 def unconverged_message(converged, tolerance=UNDISTORT_TOLERANCE,
