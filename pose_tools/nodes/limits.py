@@ -52,13 +52,25 @@ def declare_limits(node, max_items):
         description='Most characters of any string in a request or message (frame ids, '
                     'joint names, euler_sequence, ...); longer ones are refused.',
         integer_range=[LIMIT_RANGE]))
-    _LIMITS[node] = [node.get_parameter(name).value for name in _LIMIT_NAMES]
+    _LIMITS[node] = remembered(node, _LIMIT_NAMES)
 
-    def remember(parameters):  # after a successful update only: the last good values
+
+def remembered(node, names):
+    """
+    Return a dict of the declared parameters ``names`` of node, kept current.
+
+    A post-set callback updates it after a successful update only (the last good values), so
+    code that reads a parameter on every request or message reads the dict, not
+    ``get_parameter`` (which costs more than a small request's work).
+    """
+    values = {name: node.get_parameter(name).value for name in names}
+
+    def remember(parameters):
         for parameter in parameters:
-            if parameter.name in _LIMIT_NAMES:
-                _LIMITS[node][_LIMIT_NAMES.index(parameter.name)] = parameter.value
+            if parameter.name in values:
+                values[parameter.name] = parameter.value
     node.add_post_set_parameters_callback(remember)
+    return values
 
 
 def limit_values(node):
@@ -71,7 +83,7 @@ def limit_values(node):
     limits = _LIMITS.get(node)
     if limits is None:
         return tuple(node.get_parameter(name).value for name in _LIMIT_NAMES)
-    return limits[0], limits[1]
+    return limits['max_items'], limits['max_string_length']
 
 
 def check_parameter_sizes(node, parameters):

@@ -22,7 +22,8 @@ from pose_tools import core
 from pose_tools.core import InputError
 from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
                                      run_node)
-from pose_tools.nodes.limits import check_parameter_sizes, declare_limits, SizeCheck
+from pose_tools.nodes.limits import (check_parameter_sizes, declare_limits, remembered,
+                                     SizeCheck)
 from pose_tools.ros_conversions import (float64_array, msgs_from_quaternions,
                                         quaternions_from_msgs,
                                         rotations_translations_from_transform_msgs,
@@ -157,8 +158,8 @@ def compose_request(request):
     rotations, translations = rotations_translations_from_transform_msgs(request.transforms)
     try:
         matrices = core.transform_from_quaternion(rotations, translations)
-    except InputError:
-        raise _first_bad_transform(rotations, translations) from None
+    except InputError as err:
+        raise _first_bad_transform(rotations, translations) or err from None
     for index, flag in enumerate(invert):
         if flag:
             matrices[index] = core.invert_transform(matrices[index])
@@ -174,14 +175,14 @@ def compose_request(request):
 
 
 def _first_bad_transform(rotations, translations):
-    """Return the InputError of the first invalid transform (its rotation, then translation)."""
+    """Return the InputError of the first invalid transform (rotation, then translation)."""
     for index, (rotation, translation) in enumerate(zip(rotations, translations)):
         try:
             core.transform_from_quaternion(rotation, translation)
         except InputError as err:
             field = _TRANSFORM_FIELDS.get(err.field, err.field)
             return InputError(f'transforms[{index}].{field}', err.problem, index)
-    return InputError('transforms', ': invalid')  # not reached: the batch raised for one
+    return None
 
 
 class RotationConverter(rclpy.node.Node):
@@ -192,15 +193,11 @@ class RotationConverter(rclpy.node.Node):
         self.health = Health(self)
         self.add_on_set_parameters_callback(self.health.guard(
             'parameter check', self._check_parameters, refused))
-        # Read on every request: kept here by a post-set callback (after a successful update
-        # only), as a get_parameter call costs more than the rest of a small conversion.
-        self.default_sequence = 'xyz'
-        self.add_post_set_parameters_callback(self._remember_sequence)
         self.declare_parameter(
             'default_euler_sequence', 'xyz', ParameterDescriptor(
                 description='Euler sequence used when a request leaves euler_sequence empty '
                             '(scipy spelling "xyz"/"ZYZ" or tf spelling "sxyz"/"rzyz").'))
-        self.default_sequence = self.get_parameter('default_euler_sequence').value
+        self._remembered = remembered(self, ('default_euler_sequence',))  # read per request
         declare_limits(self, DEFAULT_MAX_ITEMS)
         create_service(self, ConvertRotation, 'convert_rotation', self._convert, self.health,
                        SizeCheck(ConvertRotation.Request, {'matrices': 9, 'euler_angles': 3}))
@@ -224,13 +221,8 @@ class RotationConverter(rclpy.node.Node):
                         err.renamed('default_euler_sequence'), 1000))
         return SetParametersResult(successful=True)
 
-    def _remember_sequence(self, parameters):
-        for parameter in parameters:
-            if parameter.name == 'default_euler_sequence':
-                self.default_sequence = parameter.value
-
     def _convert(self, request, response):
-        sequence = request.euler_sequence or self.default_sequence
+        sequence = request.euler_sequence or self._remembered['default_euler_sequence']
         try:
             core.parse_euler_sequence(sequence)
             result = representations_of_request(request, sequence)
