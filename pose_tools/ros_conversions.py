@@ -153,9 +153,24 @@ def transform_msg_from_matrix(T):
     return msg
 
 
+def fill_pose_msg(pose, T):
+    """
+    Write a 4x4 homogeneous matrix into a ``geometry_msgs/Pose``'s own position and orientation.
+
+    The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
+    one); filling the messages a response already holds builds no new ones.
+    """
+    T = np.asarray(T, dtype=np.float64)
+    position, orientation = pose.position, pose.orientation
+    orientation.x, orientation.y, orientation.z, orientation.w = quaternion_from_matrix(
+        T[:3, :3]).tolist()
+    position.x, position.y, position.z = T[:3, 3].tolist()
+    return pose
+
+
 def pose_msg_from_matrix(T):
     """Return a ``geometry_msgs/Pose`` from a 4x4 homogeneous matrix."""
-    return pose_msgs_from_matrices(T)[0]
+    return fill_pose_msg(Pose(), T)
 
 
 def row_major(values):

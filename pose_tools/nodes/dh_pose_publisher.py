@@ -39,8 +39,9 @@ from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      limit_values, SizeCheck)
 from pose_tools.nodes.serialized import SerializedMessage
 from pose_tools.nodes.static_tf import StaticBroadcaster, TFMessage
-from pose_tools.ros_conversions import (pose_msgs_from_matrices, quaternions_translations,
-                                        row_major, transform_msgs_from_matrices)
+from pose_tools.ros_conversions import (fill_pose_msg, pose_msgs_from_matrices,
+                                        quaternions_translations, row_major,
+                                        transform_msgs_from_matrices)
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ComputeInverseKinematics
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -536,14 +537,11 @@ class DHPosePublisher(rclpy.node.Node):
         if not math.isfinite(sum(matrix) if len(frames) == 1 else float(frames.sum())):
             raise ValueError('joint_state: the poses are not finite (positions too large)')
         # The response's own messages are filled (by name): no message built for one pose.
-        header, pose = response.end_effector_pose.header, response.end_effector_pose.pose
+        header = response.end_effector_pose.header
         stamp = request.joint_state.header.stamp
         header.stamp = self.get_clock().now().to_msg() if stamp_is_zero(stamp) else stamp
         header.frame_id = config.values['base_frame']
-        pose.position.x, pose.position.y, pose.position.z = matrix[3:12:4]
-        orientation = pose.orientation
-        orientation.x, orientation.y, orientation.z, orientation.w = core.quaternion_from_matrix(
-            frames[-1, :3, :3]).tolist()
+        fill_pose_msg(response.end_effector_pose.pose, frames[-1])
         response.matrix = matrix
         if request.include_link_poses:
             response.link_poses = [PoseStamped(header=header, pose=link)

@@ -27,7 +27,7 @@ import numpy as np
 
 from ._distortion import _undistort
 from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLERANCE
-from .pose import _rotation_translation
+from .pose import _rotation_translation, _row_dot
 from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, read_items
 from .._arrays import unbatch
 from ..ranges import check_magnitude, MAX_COORDINATE, MAX_PIXEL_COORDINATE
@@ -201,7 +201,7 @@ class PixelBackprojection:
             y += c_1
             z += c_2
         if self.rotation is not None:
-            x, y, z = [_dot(row, x, y, z) for row in self.rotation]
+            x, y, z = [_row_dot(row, x, y, z) for row in self.rotation]
             if depth is None:
                 norm = sqrt(x * x + y * y + z * z)
                 x /= norm
@@ -213,15 +213,6 @@ class PixelBackprojection:
             y += t_1
             z += t_2
         return x, y, z
-
-
-def _dot(row, x, y, z):
-    """Return row . (x, y, z) of a 3-float row and floats or numpy rows (fixed order)."""
-    a, b, c = row
-    out = x * a
-    out += y * b
-    out += z * c
-    return out
 
 
 def backproject_pixels(camera, uv, depth=None, depth_type='z', T_world_camera=None,

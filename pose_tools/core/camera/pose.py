@@ -100,6 +100,15 @@ def _rotation_translation(transform, name):
     return matrix[:3, :3].copy(), matrix[:3, 3].copy()
 
 
+def _row_dot(row, x, y, z):
+    """Return row . (x, y, z) of a 3-float rotation row and floats or numpy rows (fixed order)."""
+    a, b, c = row
+    out = x * a
+    out += y * b
+    out += z * c
+    return out
+
+
 def extrinsics_from_rotation_translation(R_camera_world, t_camera_world):
     """
     Build the 4 x 4 extrinsic matrix ``T_camera_world = [R | t]``.

@@ -24,7 +24,7 @@ import numpy as np
 
 from ._distortion import _coefficients, _distort_equidistant, _distort_radial_tangential
 from .model import _check_camera
-from .pose import _rotation_translation
+from .pose import _rotation_translation, _row_dot
 from .._arrays import check_finite, read_items
 from ..ranges import check_magnitude, MAX_COORDINATE
 
@@ -168,10 +168,8 @@ class PointProjection:
         if self.rotation is None:
             return x, y, z
         frame = []
-        for (a, b, c), t in zip(self.rotation, self.translation):
-            target = x * a
-            target += y * b
-            target += z * c
+        for row, t in zip(self.rotation, self.translation):
+            target = _row_dot(row, x, y, z)
             if t:
                 target += t
             frame.append(target)
