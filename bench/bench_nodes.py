@@ -23,6 +23,10 @@ with the CPU time each server process spends per call. The DH topic path is time
 bare echo node, and dh_pose_publisher is driven at fixed rates to find the highest it
 sustains. The service scaling section times one request of N items (1 to 100,000) against the
 same-type peer.
+Every process of the run (this client, our nodes, the peers) uses pose_tools' Fast DDS profile
+(config/fastdds.xml: a 16 MiB shared-memory segment, see pose_tools/nodes/dds_profile.py), as
+the README recommends for large messages; the cloud section is also run with Fast DDS'
+defaults in every process (a child run) and shows both.
 Writes bench/results/nodes.md and bench/service_scaling.png (or into --out) and prints the
 tables; ``--quick`` runs tiny sizes so a test can check the code (its numbers mean nothing).
 """
@@ -34,12 +38,14 @@ import pathlib
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 from ament_index_python.packages import get_package_prefix
 from geometry_msgs.msg import Point, PoseStamped, Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools import core
+from pose_tools.nodes import dds_profile
 from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
                                        ComputeForwardKinematics, ConvertRotation, GetCameraModel,
                                        ProjectPoints)
@@ -570,28 +576,78 @@ def cloud_benchmarks(bench, quick):
                    for label, *_ in runs], equal, 1 if quick else CLOUD_ROUNDS
 
 
-def cloud_markdown(count, rows, equal, rounds):
-    cloud, points, bare = (median for _, _, median in rows[:3])
+#: The middleware configurations of the cloud section: every process with pose_tools' Fast DDS
+#: profile (the goals are judged on it), and every process with Fast DDS' defaults.
+DDS_CONFIGS = {'profile': "pose_tools' Fast DDS profile", 'default': "Fast DDS' defaults"}
+
+
+def use_dds_config(config, environ=os.environ):
+    """Set ``environ`` so that this process and the ones it starts run on ``config``."""
+    for name in ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE'):
+        environ.pop(name, None)
+    environ.pop(dds_profile.OPT_OUT, None)
+    if config == 'default':
+        environ[dds_profile.OPT_OUT] = 'none'
+        return
+    if dds_profile.bundled_profile() is None:
+        raise SystemExit('bench: config/fastdds.xml is not installed (make build)')
+    dds_profile.use_bundled_profile(environ)
+
+
+def cloud_child(config, quick):
+    """Run the cloud section in a child process on ``config``; return its cloud results."""
+    with tempfile.TemporaryDirectory() as scratch:
+        path = pathlib.Path(scratch) / 'cloud.json'
+        command = [sys.executable, str(pathlib.Path(__file__).resolve()), '--cloud-config',
+                   config, '--cloud-json', str(path)] + (['--quick'] if quick else [])
+        subprocess.run(command, check=True, timeout=1800)
+        return json.loads(path.read_text())
+
+
+def cloud_sections(bench, quick):
+    """Return {config: cloud results}: this process's config and the defaults in a child."""
+    results = {'profile': cloud_benchmarks(bench, quick)}
+    results['default'] = cloud_child('default', quick)
+    return results
+
+
+def cloud_markdown(results):
+    """Return the cloud section of {config: (count, rows, equal, rounds)} (see DDS_CONFIGS)."""
+    count, _, _, rounds = results['profile']
     lines = ['## Point clouds in project_points', '',
              f'One request of {count:,} camera-frame points: a `sensor_msgs/PointCloud2` '
              "(PCL's PointXYZ layout, FLOAT32 x, y, z and 4 bytes of padding, 16 bytes a "
              'point) or the same points as `geometry_msgs/Point[]`, and the bare '
              '`ProjectPoints` server of bench/peers/bare_same_type.py answering the same cloud '
              f'with zeros of the same sizes; {rounds} interleaved round(s), median round '
-             'trip of all calls. The cloud and Point[] answers are '
-             f'{"bitwise equal" if equal else "NOT equal"}. The last two rows split the bare '
-             'round trip into moving the request and moving the answer.', '',
-             '| request | calls | median round trip (ms) | points/s |',
-             '| --- | ---: | ---: | ---: |']
-    for label, calls, median in rows:
-        lines.append(f'| {label} | {calls} | {median * 1e3:,.1f} | {count / median:,.0f} |')
-    speedup, overhead = points / cloud, cloud / bare
+             'trip of all calls. The last two rows of a configuration split the bare round '
+             'trip into moving the request and moving the answer. Two middleware '
+             "configurations, every process of the section on the same one: pose_tools' Fast "
+             'DDS profile (config/fastdds.xml, 16 MiB shared-memory segment; what the nodes use '
+             'by default and the README recommends to clients of large messages) and Fast '
+             "DDS' defaults (512 KiB segment: a message larger than its free part goes out in "
+             'pieces, 15-20 ms late). The goals are judged on the profile.', '',
+             '| middleware | request | calls | median round trip (ms) | points/s |',
+             '| --- | --- | ---: | ---: | ---: |']
+    for config, (count, rows, _, _) in results.items():
+        for label, calls, median in rows:
+            lines.append(f'| {DDS_CONFIGS[config]} | {label} | {calls} | {median * 1e3:,.1f} | '
+                         f'{count / median:,.0f} |')
     met = {True: 'met', False: 'not met'}
-    lines += ['',
-              f'- cloud / Point[] points per second: {speedup:.1f}x (goal >= '
-              f'{CLOUD_GOAL_VS_POINTS:g}x: {met[speedup >= CLOUD_GOAL_VS_POINTS]}).',
-              f'- cloud / bare server round trip: {overhead:.2f}x (goal <= '
-              f'{CLOUD_GOAL_VS_BARE:g}x: {met[overhead <= CLOUD_GOAL_VS_BARE]}).', '']
+    lines.append('')
+    for config, (_, rows, equal, _) in results.items():
+        cloud, points, bare = (median for _, _, median in rows[:3])
+        speedup, overhead = points / cloud, cloud / bare
+        goals = config == 'profile'
+        lines += [f'- {DDS_CONFIGS[config]}: cloud / Point[] points per second {speedup:.1f}x'
+                  + (f' (goal >= {CLOUD_GOAL_VS_POINTS:g}x: '
+                     f'{met[speedup >= CLOUD_GOAL_VS_POINTS]})' if goals else '')
+                  + f'; cloud / bare server round trip {overhead:.2f}x'
+                  + (f' (goal <= {CLOUD_GOAL_VS_BARE:g}x: {met[overhead <= CLOUD_GOAL_VS_BARE]})'
+                     if goals else '')
+                  + f'; the cloud and Point[] answers are '
+                  f'{"bitwise equal" if equal else "NOT equal"}.']
+    lines.append('')
     return '\n'.join(lines)
 
 
@@ -660,6 +716,9 @@ def main():
     parser.add_argument('--cloud-only', action='store_true',
                         help='only the point-cloud section; prints it and writes '
                              'nodes_cloud.md into --out if given (never bench/results)')
+    parser.add_argument('--cloud-config', choices=sorted(DDS_CONFIGS), default=None,
+                        help=argparse.SUPPRESS)  # with --cloud-json: a child of cloud_child
+    parser.add_argument('--cloud-json', type=pathlib.Path, default=None, help=argparse.SUPPRESS)
     parser.add_argument('--services-only', action='store_true',
                         help='only the service table; prints it and writes nodes_services.md '
                              'into --out if given (never bench/results)')
@@ -671,10 +730,17 @@ def main():
     rounds = SERVICE_ROUNDS_QUICK if args.quick else SERVICE_ROUNDS
     results_dir, plot_dir = (args.out, args.out) if args.out else (HERE / 'results', HERE)
     results_dir.mkdir(parents=True, exist_ok=True)
+    use_dds_config(args.cloud_config or 'profile')  # before rclpy.init; inherited
     bench = Bench()
+    if args.cloud_json:  # a child run of cloud_child
+        try:
+            args.cloud_json.write_text(json.dumps(cloud_benchmarks(bench, args.quick)))
+        finally:
+            bench.close()
+        return
     if args.cloud_only:
         try:
-            text = cloud_markdown(*cloud_benchmarks(bench, args.quick))
+            text = cloud_markdown(cloud_sections(bench, args.quick))
         finally:
             bench.close()
         print(text)
@@ -695,12 +761,12 @@ def main():
         services = services_markdown(service_benchmarks(bench, calls, rounds), calls, rounds)
         scaling_rows = service_scaling(bench, args.quick)
         latency, sustained = topic_benchmarks(bench, seconds, rates, repeats)
-        clouds = cloud_benchmarks(bench, args.quick)
+        clouds = cloud_sections(bench, args.quick)
     finally:
         bench.close()
     text = markdown(services, latency, sustained, seconds, repeats) + '\n' + \
         scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir)) + '\n' + \
-        cloud_markdown(*clouds) + '\n' + lost_text(bench)
+        cloud_markdown(clouds) + '\n' + lost_text(bench)
     (results_dir / 'nodes.md').write_text(text)
     print(text)
     print(f'wrote {results_dir / "nodes.md"}')

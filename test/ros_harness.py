@@ -89,9 +89,18 @@ def executable_path(name):
     return path
 
 
-def ros_env(domain_id):
-    """Return the environment for a ROS process on ``domain_id``, discovery on loopback only."""
+def ros_env(domain_id, extra=None):
+    """
+    Return the environment for a ROS process on ``domain_id``, discovery on loopback only.
+
+    ``extra`` sets variables, or removes those whose value is None.
+    """
     env = dict(os.environ)
+    for name, value in (extra or {}).items():
+        if value is None:
+            env.pop(name, None)
+        else:
+            env[name] = value
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['PYTHONUNBUFFERED'] = '1'
@@ -107,11 +116,11 @@ def unique_namespace(prefix='t'):
 class _LoggedProcess:
     """A process in its own session whose output goes to a file in LOG_DIR."""
 
-    def __init__(self, command, domain_id, log_name):
+    def __init__(self, command, domain_id, log_name, env=None):
         LOG_DIR.mkdir(parents=True, exist_ok=True)
         self.log_path = LOG_DIR / log_name
         self._log = open(self.log_path, 'w')
-        self.process = subprocess.Popen(command, env=ros_env(domain_id), stdout=self._log,
+        self.process = subprocess.Popen(command, env=ros_env(domain_id, env), stdout=self._log,
                                         stderr=subprocess.STDOUT, start_new_session=True)
 
     def log(self):
@@ -124,13 +133,14 @@ class _LoggedProcess:
 class NodeProcess(_LoggedProcess):
     """A pose_tools executable running as its own process."""
 
-    def __init__(self, executable, domain_id, namespace=None, ros_args=(), args=()):
+    def __init__(self, executable, domain_id, namespace=None, ros_args=(), args=(), env=None):
+        """Start ``executable``; ``env`` changes the environment as ``ros_env``'s extra does."""
         self.executable = executable
         self.namespace = namespace or unique_namespace()
         command = [str(executable_path(executable)), *args, '--ros-args',
                    '-r', f'__ns:={self.namespace}', *ros_args]
         super().__init__(command, domain_id,
-                         f'{executable}{self.namespace.replace("/", "_")}.log')
+                         f'{executable}{self.namespace.replace("/", "_")}.log', env)
 
     def name(self, relative):
         """Return the absolute name of a topic or service of this node."""

@@ -23,6 +23,7 @@ import time
 import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from pose_tools.nodes.dds_profile import use_bundled_profile
 from pose_tools.nodes.limits import limit_values
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
@@ -358,6 +359,7 @@ def run_nodes(node_classes, args=None, default_args=()):
     the parameter it names and the process exits with status 2; Ctrl-C exits with 0.
     """
     argv = list(sys.argv if args is None else args)
+    profile = use_bundled_profile()  # read when rclpy.init creates the DDS participant
     rclpy.init(args=argv[:1] + list(default_args) + argv[1:])
     executor = SingleThreadedExecutor()
     nodes = []
@@ -367,6 +369,7 @@ def run_nodes(node_classes, args=None, default_args=()):
             for node_class in node_classes:
                 nodes.append(node_class())
                 executor.add_node(nodes[-1])
+            nodes[0].get_logger().info(profile)
         except (ValueError, ParameterException) as err:
             # Only while constructing: an error raised by a callback while spinning is a bug,
             # not an invalid configuration, and must not be reported as one.
