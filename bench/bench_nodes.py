@@ -25,8 +25,8 @@ sustains. The service scaling section times one request of N items (1 to 100,000
 same-type peer.
 Every process of the run (this client, our nodes, the peers) uses pose_tools' Fast DDS profile
 (config/fastdds.xml: a 16 MiB shared-memory segment, see pose_tools/nodes/dds_profile.py), as
-the README recommends for large messages; the cloud section is also run with Fast DDS'
-defaults in every process (a child run) and shows both.
+the README recommends for large messages; the cloud section is also run (in child runs) with
+the profile in the node only and with Fast DDS' defaults in every process, and shows all three.
 Writes bench/results/nodes.md and bench/service_scaling.png (or into --out) and prints the
 tables; ``--quick`` runs tiny sizes so a test can check the code (its numbers mean nothing).
 """
@@ -577,8 +577,11 @@ def cloud_benchmarks(bench, quick):
 
 
 #: The middleware configurations of the cloud section: every process with pose_tools' Fast DDS
-#: profile (the goals are judged on it), and every process with Fast DDS' defaults.
-DDS_CONFIGS = {'profile': "pose_tools' Fast DDS profile", 'default': "Fast DDS' defaults"}
+#: profile (the goals are judged on it); the node alone with it (as it starts by itself: this
+#: client and the bare peer on Fast DDS' defaults); every process with Fast DDS' defaults.
+DDS_CONFIGS = {'profile': "pose_tools' Fast DDS profile",
+               'nodes': 'the profile in the node only',
+               'default': "Fast DDS' defaults"}
 
 
 def use_dds_config(config, environ=os.environ):
@@ -588,6 +591,8 @@ def use_dds_config(config, environ=os.environ):
     environ.pop(dds_profile.OPT_OUT, None)
     if config == 'default':
         environ[dds_profile.OPT_OUT] = 'none'
+        return
+    if config == 'nodes':  # pose_tools' executables take the bundled profile by themselves
         return
     if dds_profile.bundled_profile() is None:
         raise SystemExit('bench: config/fastdds.xml is not installed (make build)')
@@ -607,7 +612,8 @@ def cloud_child(config, quick):
 def cloud_sections(bench, quick):
     """Return {config: cloud results}: this process's config and the defaults in a child."""
     results = {'profile': cloud_benchmarks(bench, quick)}
-    results['default'] = cloud_child('default', quick)
+    for config in ('nodes', 'default'):
+        results[config] = cloud_child(config, quick)
     return results
 
 
@@ -621,12 +627,14 @@ def cloud_markdown(results):
              '`ProjectPoints` server of bench/peers/bare_same_type.py answering the same cloud '
              f'with zeros of the same sizes; {rounds} interleaved round(s), median round '
              'trip of all calls. The last two rows of a configuration split the bare round '
-             'trip into moving the request and moving the answer. Two middleware '
-             "configurations, every process of the section on the same one: pose_tools' Fast "
-             'DDS profile (config/fastdds.xml, 16 MiB shared-memory segment; what the nodes use '
-             'by default and the README recommends to clients of large messages) and Fast '
-             "DDS' defaults (512 KiB segment: a message larger than its free part goes out in "
-             'pieces, 15-20 ms late). The goals are judged on the profile.', '',
+             'trip into moving the request and moving the answer. Three middleware '
+             "configurations: every process on pose_tools' Fast DDS profile (config/fastdds.xml, "
+             'a 16 MiB shared-memory segment; what the nodes use by themselves and the README '
+             'recommends to clients of large messages); the profile in the node only (this '
+             "client and the bare peer on Fast DDS' defaults, as a client that has not set it); "
+             "and every process on Fast DDS' defaults (a 512 KiB segment: a message larger "
+             'than its free part goes out in pieces, 15-20 ms late). The goals are judged on '
+             'the first.', '',
              '| middleware | request | calls | median round trip (ms) | points/s |',
              '| --- | --- | ---: | ---: | ---: |']
     for config, (count, rows, _, _) in results.items():

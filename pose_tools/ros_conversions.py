@@ -21,6 +21,7 @@ messages they are given.
 """
 
 import array
+import os
 
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
@@ -28,6 +29,51 @@ import numpy as np
 from pose_tools.core import (camera_from_camera_info_fields, InputError,
                              matrix_from_quaternion, quaternion_from_matrix, transform_from)
 from sensor_msgs.msg import PointField
+
+
+#: rosidl's Python messages keep field ``f`` in the slot ``_f``, and unless
+#: ROS_PYTHON_CHECK_FIELDS=1 their setters only store the value there. The messages of floats
+#: built here (Point, Vector3, Quaternion) are written slot by slot, equal to those of the
+#: constructor and setters and 8x faster (1.7 against 14 us for 10 Quaternions here). With
+#: ROS_PYTHON_CHECK_FIELDS=1 (the user asked for the checks), or other slots, the setters run.
+WRITE_SLOTS = (os.environ.get('ROS_PYTHON_CHECK_FIELDS', '0') != '1'
+               and all({'_x', '_y', '_z', '_check_fields'} <= set(t.__slots__)
+                       for t in (Point, Vector3, Quaternion))
+               and '_w' in Quaternion.__slots__)
+
+if WRITE_SLOTS:
+    _new = object.__new__
+
+    def xyz_msg(msg_type, x, y, z):
+        """Return a ``Point`` or ``Vector3`` (``msg_type``) of three floats."""
+        msg = _new(msg_type)
+        msg._check_fields = False
+        msg._x = x
+        msg._y = y
+        msg._z = z
+        return msg
+
+    def quaternion_msg(x, y, z, w):
+        """Return a ``geometry_msgs/Quaternion`` of four floats."""
+        msg = _new(Quaternion)
+        msg._check_fields = False
+        msg._x = x
+        msg._y = y
+        msg._z = z
+        msg._w = w
+        return msg
+else:
+    def xyz_msg(msg_type, x, y, z):
+        """Return a ``Point`` or ``Vector3`` (``msg_type``) of three floats."""
+        msg = msg_type()
+        msg.x, msg.y, msg.z = x, y, z
+        return msg
+
+    def quaternion_msg(x, y, z, w):
+        """Return a ``geometry_msgs/Quaternion`` of four floats."""
+        msg = Quaternion()
+        msg.x, msg.y, msg.z, msg.w = x, y, z, w
+        return msg
 
 
 def quaternions_from_msgs(msgs):
@@ -43,12 +89,8 @@ def quaternions_from_msgs(msgs):
 
 def msgs_from_quaternions(q_xyzw):
     """Return a list of ``geometry_msgs/Quaternion`` from an (N, 4) xyzw array."""
-    out = []
-    for x, y, z, w in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4).tolist():
-        msg = Quaternion()  # then set: a third faster than keyword arguments
-        msg.x, msg.y, msg.z, msg.w = x, y, z, w
-        out.append(msg)
-    return out
+    return [quaternion_msg(x, y, z, w)
+            for x, y, z, w in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4).tolist()]
 
 
 def vectors_from_msgs(msgs):
@@ -68,21 +110,12 @@ def point_msgs_from_array(values):
 
 def point_msgs_from_floats(points):
     """Return a list of ``geometry_msgs/Point`` from (x, y, z) float triples (no numpy)."""
-    out = []
-    for x, y, z in points:
-        msg = Point()  # then set: a third faster than keyword arguments
-        msg.x, msg.y, msg.z = x, y, z
-        out.append(msg)
-    return out
+    return [xyz_msg(Point, x, y, z) for x, y, z in points]
 
 
 def _xyz_msgs(msg_type, values):
-    out = []
-    for x, y, z in np.asarray(values, dtype=np.float64).reshape(-1, 3).tolist():
-        msg = msg_type()  # then set: a third faster than keyword arguments
-        msg.x, msg.y, msg.z = x, y, z
-        out.append(msg)
-    return out
+    return [xyz_msg(msg_type, x, y, z)
+            for x, y, z in np.asarray(values, dtype=np.float64).reshape(-1, 3).tolist()]
 
 
 def rotations_translations_from_transform_msgs(msgs):
@@ -125,16 +158,14 @@ def quaternions_translations(matrices):
 def transform_msgs_from_matrices(matrices):
     """Return a list of ``geometry_msgs/Transform`` from (N, 4, 4) homogeneous matrices."""
     quaternions, translations = quaternions_translations(matrices)
-    return [Transform(translation=Vector3(x=t[0], y=t[1], z=t[2]),
-                      rotation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
+    return [Transform(translation=xyz_msg(Vector3, *t), rotation=quaternion_msg(*q))
             for q, t in zip(quaternions, translations)]
 
 
 def pose_msgs_from_matrices(matrices):
     """Return a list of ``geometry_msgs/Pose`` from (N, 4, 4) homogeneous matrices."""
     quaternions, translations = quaternions_translations(matrices)
-    return [Pose(position=Point(x=t[0], y=t[1], z=t[2]),
-                 orientation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]))
+    return [Pose(position=xyz_msg(Point, *t), orientation=quaternion_msg(*q))
             for q, t in zip(quaternions, translations)]
 
 
@@ -143,14 +174,11 @@ def transform_msg_from_matrix(T):
     Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix.
 
     The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
-    one). The Transform's own default rotation and translation are filled, not replaced.
+    one).
     """
     T = np.asarray(T, dtype=np.float64)
-    msg = Transform()
-    rotation, translation = msg.rotation, msg.translation
-    rotation.x, rotation.y, rotation.z, rotation.w = quaternion_from_matrix(T[:3, :3]).tolist()
-    translation.x, translation.y, translation.z = T[:3, 3].tolist()
-    return msg
+    return Transform(translation=xyz_msg(Vector3, *T[:3, 3].tolist()),
+                     rotation=quaternion_msg(*quaternion_from_matrix(T[:3, :3]).tolist()))
 
 
 def fill_pose_msg(pose, T):

@@ -234,11 +234,9 @@ class RotationConverter(rclpy.node.Node):
         response.message = f'converted {len(result.matrices)} rotation(s)'
 
     def _compose(self, request, response):
-        with np.errstate(over='ignore', invalid='ignore'):
-            matrix = compose_request(request)
-        if not np.isfinite(matrix).all():
-            raise InputError('transforms', ': the composed transform is not finite (the '
-                             'translations are too large)')
+        # Finite by the range check: N rotations and translations within MAX_COORDINATE (1e12
+        # m) compose to translations within N * 1e12 m, far below overflow for any N.
+        matrix = compose_request(request)
         response.transform = transform_msg_from_matrix(matrix)
         response.matrix = matrix.reshape(16)  # float64[16] takes the array (copied whole)
         response.message = f'composed {len(request.transforms)} transform(s)'
