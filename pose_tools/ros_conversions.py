@@ -45,7 +45,7 @@ if WRITE_SLOTS:
     _new = object.__new__
 
     def xyz_msg(msg_type, x, y, z):
-        """Return a ``Point`` or ``Vector3`` (``msg_type``) of three floats."""
+        """Return a ``Point``, ``Vector3`` or ``Quaternion`` (``msg_type``) with x, y, z set."""
         msg = _new(msg_type)
         msg._check_fields = False
         msg._x = x
@@ -55,24 +55,20 @@ if WRITE_SLOTS:
 
     def quaternion_msg(x, y, z, w):
         """Return a ``geometry_msgs/Quaternion`` of four floats."""
-        msg = _new(Quaternion)
-        msg._check_fields = False
-        msg._x = x
-        msg._y = y
-        msg._z = z
+        msg = xyz_msg(Quaternion, x, y, z)
         msg._w = w
         return msg
 else:
     def xyz_msg(msg_type, x, y, z):
-        """Return a ``Point`` or ``Vector3`` (``msg_type``) of three floats."""
+        """Return a ``Point``, ``Vector3`` or ``Quaternion`` (``msg_type``) with x, y, z set."""
         msg = msg_type()
         msg.x, msg.y, msg.z = x, y, z
         return msg
 
     def quaternion_msg(x, y, z, w):
         """Return a ``geometry_msgs/Quaternion`` of four floats."""
-        msg = Quaternion()
-        msg.x, msg.y, msg.z, msg.w = x, y, z, w
+        msg = xyz_msg(Quaternion, x, y, z)
+        msg.w = w
         return msg
 
 
