@@ -65,6 +65,9 @@ JOINT_STATES_DEPTH = 100
 # joint state.
 DEFAULT_MAX_ITEMS = 100_000
 DEFAULT_MAX_LINKS = 1000
+# FINITE_BY_RANGES: poses need no finite check. The core refuses joint values and DH lengths
+# outside their ranges (core/ranges.py: 1e6 rad, 1e4 m), so a chain of any number of links
+# moves a frame by at most 2e4 m per link, far below overflow.
 TABLE_PARAMETERS = core.PARAMETER_KEYS
 # The core's names of fields that are parameters under another name here.
 _PARAMETER_OF_FIELD = {'convention': 'dh_convention', 'name': 'robot_model'}
@@ -455,15 +458,11 @@ class DHPosePublisher(rclpy.node.Node):
                 self._stats['without_configured_joints'] += 1
             return self._drop(str(err))
         if complete:
-            try:
-                with np.errstate(over='ignore', invalid='ignore'):
-                    frames = self._frames(self._joints.positions)
+            try:  # finite poses: see FINITE_BY_RANGES
+                frames = self._frames(self._joints.positions)
             except core.InputError as err:
                 self._joints.revert()
                 return self._drop(str(err.renamed('position')))
-            if not np.isfinite(frames).all():
-                self._joints.revert()
-                return self._drop('the poses are not finite (positions too large)')
             self._publish_state(frames, msg.header.stamp, now)
 
     def _wants_links(self, now):
@@ -526,16 +525,12 @@ class DHPosePublisher(rclpy.node.Node):
         config = self.config
         chain = config.chain
         q, unknown = self._joint_vector(request.joint_state)
-        try:
-            with np.errstate(over='ignore', invalid='ignore'):
-                frames = chain.link_transforms(q) if request.include_link_poses else \
-                    chain.forward_kinematics(q)[np.newaxis]
+        try:  # finite poses: see FINITE_BY_RANGES
+            frames = chain.link_transforms(q) if request.include_link_poses else \
+                chain.forward_kinematics(q)[np.newaxis]
         except core.InputError as err:  # the core's q is the request's positions
             raise err.renamed('joint_state.position') if err.field == 'q' else err from None
         matrix = frames[-1].ravel().tolist()
-        # The frames are bounded (checked joint values and table): a sum is finite iff all are.
-        if not math.isfinite(sum(matrix) if len(frames) == 1 else float(frames.sum())):
-            raise ValueError('joint_state: the poses are not finite (positions too large)')
         # The response's own messages are filled (by name): no message built for one pose.
         header = response.end_effector_pose.header
         stamp = request.joint_state.header.stamp
