@@ -27,8 +27,8 @@ from geometry_msgs.msg import Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
-                                     run_node)
+from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, guard_parameters,
+                                     Health, run_node)
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, limit_values,
                                      SizeCheck)
@@ -161,10 +161,7 @@ class CameraProjector(rclpy.node.Node):
     def __init__(self):
         super().__init__('camera_projector')
         self.health = Health(self)
-        self.add_on_set_parameters_callback(self.health.guard(
-            'parameter check', self._check_parameters, refused))
-        self.add_post_set_parameters_callback(self.health.guard(
-            'parameter update', self._apply_parameters))
+        guard_parameters(self, self.health, self._check_parameters, self._apply_parameters)
         self._starting = True
         for name, (default, description) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(

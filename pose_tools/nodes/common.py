@@ -206,6 +206,18 @@ def refused(err):
                                f'parameters (a bug): {type(err).__name__}: {brief(err)}')
 
 
+def guard_parameters(node, health, check, apply=None):
+    """
+    Register ``check`` (a set-parameters callback) and ``apply`` (post-set), both guarded.
+
+    A check that raises refuses the update as an internal error (``refused``); an ``apply``
+    that raises is counted and logged by ``health``.
+    """
+    node.add_on_set_parameters_callback(health.guard('parameter check', check, refused))
+    if apply is not None:
+        node.add_post_set_parameters_callback(health.guard('parameter update', apply))
+
+
 def serve(node, srv_type, handler, health, size_check=None):
     """
     Wrap ``handler(request, response)`` as a service callback that always answers.

@@ -32,7 +32,7 @@ import numpy as np
 from pose_tools import core
 from pose_tools.nodes import inverse_kinematics as ik
 from pose_tools.nodes.common import (brief, brief_list, create_service, create_worker_service,
-                                     DiagnosticsTimer, Health, PUBLISHER_EVENTS, refused,
+                                     DiagnosticsTimer, guard_parameters, Health, PUBLISHER_EVENTS,
                                      run_node, SequenceGaps, Worker)
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, LIMIT_RANGE,
@@ -297,10 +297,7 @@ class DHPosePublisher(rclpy.node.Node):
         self.health = Health(self)
         self._starting = True
         self._candidate = None
-        self.add_on_set_parameters_callback(self.health.guard(
-            'parameter check', self._check_parameters, refused))
-        self.add_post_set_parameters_callback(self.health.guard(
-            'parameter update', self._apply_parameters))
+        guard_parameters(self, self.health, self._check_parameters, self._apply_parameters)
         self._declare_parameters()
         self.config = Config(self._parameter_values())
         self._starting = False

@@ -20,8 +20,8 @@ import numpy as np
 
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, Health, refused,
-                                     run_node)
+from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, guard_parameters,
+                                     Health, run_node)
 from pose_tools.nodes.limits import (check_parameter_sizes, declare_limits, remembered,
                                      SizeCheck)
 from pose_tools.ros_conversions import (float64_array, msgs_from_quaternions,
@@ -191,8 +191,7 @@ class RotationConverter(rclpy.node.Node):
     def __init__(self):
         super().__init__('rotation_converter')
         self.health = Health(self)
-        self.add_on_set_parameters_callback(self.health.guard(
-            'parameter check', self._check_parameters, refused))
+        guard_parameters(self, self.health, self._check_parameters)
         self.declare_parameter(
             'default_euler_sequence', 'xyz', ParameterDescriptor(
                 description='Euler sequence used when a request leaves euler_sequence empty '
