@@ -120,6 +120,26 @@ def _run(chain, q, frames=None, axes=None):
                 math.sin if single else np.sin, frames, axes, cst.modified)
 
 
+def pose_and_axes(chain, q):
+    """
+    Return the end-effector 12-tuple and the joint axes of one walk (see :func:`walk`).
+
+    ``q`` is a list of floats (one configuration) or its rows (a batch block, one entry per
+    configuration). :func:`jacobian_columns` makes the Jacobian of the two.
+    """
+    cst = chain._const
+    axes = []
+    end = _run(chain, q, None, axes)
+    if cst.tool_rows is not None:
+        end = apply_tool(end, cst.tool_rows)
+    return end, axes
+
+
+def jacobian_columns(chain, end, axes):
+    """Return the Jacobian columns of :func:`jacobian`, one 6-tuple per joint, of a walk."""
+    return _jacobian_columns(axes, end, chain._const.prismatic_flags)
+
+
 def pose_and_jacobian_columns(chain, q):
     """
     Return the end-effector 12-tuple and the Jacobian columns of one walk.
@@ -127,12 +147,8 @@ def pose_and_jacobian_columns(chain, q):
     ``q`` is a list of floats (one configuration) or its rows (a batch block, one entry per
     configuration). The columns are those of :func:`jacobian`, one 6-tuple per joint.
     """
-    cst = chain._const
-    axes = []
-    end = _run(chain, q, None, axes)
-    if cst.tool_rows is not None:
-        end = apply_tool(end, cst.tool_rows)
-    return end, _jacobian_columns(axes, end, cst.prismatic_flags)
+    end, axes = pose_and_axes(chain, q)
+    return end, _jacobian_columns(axes, end, chain._const.prismatic_flags)
 
 
 def _batch_result(chain, q, rows_of, items_per_config):

@@ -109,14 +109,20 @@ class Plan:
                        np.floor, np.maximum, np.minimum)
 
     def wrap_floats(self, q):
-        """Return ``wrap`` of one configuration given as a list of floats, as a list."""
-        if all(map(operator.le, self.untouched_low, q)) and all(
+        """
+        Return ``wrap`` of one configuration (a list of floats) as a list, and ``on_limit``.
+
+        A configuration strictly inside the untouched ranges (which lie inside the limits)
+        is returned as it is, and is on no limit.
+        """
+        if all(map(operator.lt, self.untouched_low, q)) and all(
                 map(operator.lt, q, self.untouched_high)):
-            return q  # what wrapped gives, without its calls
+            return q, False  # what wrapped gives, without its calls
         floor = math.floor
-        return [v if low <= v < high else wrapped(v, *joint, floor, max, min)
-                for v, low, high, joint in zip(q, self.untouched_low, self.untouched_high,
-                                               self.joints)]
+        q = [v if low <= v < high else wrapped(v, *joint, floor, max, min)
+             for v, low, high, joint in zip(q, self.untouched_low, self.untouched_high,
+                                            self.joints)]
+        return q, self.on_limit(q)
 
     def on_limit(self, q):
         """Tell whether a joint of one configuration (list of floats) is on a limit."""

@@ -69,7 +69,7 @@ from .chain import DHChain
 from .damped_steps import (blocked_joints, damped, damping_of, damping_start, damping_update,
                            freeze, gain_ratio, model_decrease, normal_matrix, solve,
                            solve_rows, twist_error)
-from .evaluation import pose_and_jacobian_columns
+from .evaluation import jacobian_columns, pose_and_axes, pose_and_jacobian_columns
 from .ik_plan import plan_of
 from .._arrays import InputError
 from ..rotations.axis_angle import log_map_floats, log_map_rows
@@ -202,24 +202,35 @@ def _seeds(plan, q_seed, count, single):
             raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
                              f'(one seed for every target), got {given.shape}')
     if single:
-        return np.array([plan.wrap_floats(given.tolist())]), given[None]
+        return [plan.wrap_floats(given.tolist())[0]], given[None]
     given = np.broadcast_to(given, (count, plan.n))
     return plan.wrap(given), given
 
 
 # -- the solvers --------------------------------------------------------------------------------
 
+def _log_map_floats(m):
+    """Return ``log_map_floats`` with math.atan2 (the solver needs no bitwise match)."""
+    return log_map_floats(m, math.atan2)
+
+
 def _evaluate_one(plan, target, q):
-    """Return (Jacobian columns + [e], e, cost) at one configuration q (a list of floats)."""
-    end, columns = pose_and_jacobian_columns(plan.chain, q)
-    e = twist_error(target, end, log_map_floats)
-    columns.append(e)
-    return columns, e, plan.cost(e)
+    """Return ((end frame, joint axes), e, cost) at one configuration q (a list of floats)."""
+    walk = pose_and_axes(plan.chain, q)
+    e = twist_error(target, walk[0], _log_map_floats)
+    return walk, e, plan.cost(e)
 
 
-def _normal_one(plan, rows):
-    """Return (A = J^T W J, g = J^T W e, g as a list) of the rows ``[J^T; e^T]``."""
+def _normal_one(plan, walk, e):
+    """
+    Return (A = J^T W J, g = J^T W e, g as a list) of the rows ``[J^T; e^T]``.
+
+    ``walk`` is the (end frame, joint axes) of ``_evaluate_one``: the Jacobian is made only
+    at the accepted points that need it (not at rejected or converged ones).
+    """
     n = plan.n
+    rows = jacobian_columns(plan.chain, *walk)
+    rows.append(e)
     X = np.fromiter(itertools.chain.from_iterable(rows), np.float64, 6 * n + 6).reshape(n + 1, 6)
     G = normal_matrix(X, plan.weights, plan.unit_weights)
     g = G[:n, n]
@@ -235,10 +246,10 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
     """
     stall_gain, stall_steps = stall
     converged = plan.converged
-    rows, e, cost = _evaluate_one(plan, target, q)
+    walk, e, cost = _evaluate_one(plan, target, q)
     if converged(e):
         return q, e, cost, 0, True
-    A, g, g_list = _normal_one(plan, rows)
+    A, g, g_list = _normal_one(plan, walk, e)
     scale, mu = damping_start(float(A.diagonal().max()), cost)
     nu, window, quiet, steps = 2.0, cost, 0, 0
     identity = plan.identity
@@ -257,18 +268,17 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
         steps += 1
         if not math.isfinite(sum(h)):
             break
-        q_new = plan.wrap_floats(list(map(operator.add, q, h)))
-        rows_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
+        q_new, on_limit_new = plan.wrap_floats(list(map(operator.add, q, h)))
+        walk_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
         predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
         mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, predicted),
                                 1.0 if accepted else 0.0)
         if accepted:
-            q, e, cost = q_new, e_new, cost_new
+            q, e, cost, on_limit = q_new, e_new, cost_new, on_limit_new
             if converged(e):
                 return q, e, cost, steps, True
-            A, g, g_list = _normal_one(plan, rows_new)
-            on_limit = plan.on_limit(q)
+            A, g, g_list = _normal_one(plan, walk_new, e)
         if cost < stall_gain * window:
             window, quiet = cost, 0
         else:
@@ -303,7 +313,9 @@ def _generator(seed):
 
 def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=None):
     """
-    Solve one target (12 floats): the seed's run, then restarts; return (IKResult, cost).
+    Solve one target (12 floats) from seed_q (a list); return (IKResult, cost).
+
+    The seed's run, then restarts.
 
     When every run failed, a last run from the best point polishes it (``_POLISH``):
     the closest pose of an unreachable target, not just where a run stalled.
@@ -312,7 +324,7 @@ def _solve_one(plan, target, seed_q, given_seed, seed, options, first_budget=Non
     best = None
     iterations, restarts = 0, 0
     found = []
-    q0, rng = seed_q.tolist(), None
+    q0, rng = seed_q, None
     reference = given_seed.tolist()
     budget = max_iterations if first_budget is None else first_budget
     while True:
@@ -521,7 +533,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             if success[i]:
                 continue
             result, cost = _solve_one(
-                plan, tuple(tail.targets[:, k].tolist()), tail.q[k], given[i], rng,
+                plan, tuple(tail.targets[:, k].tolist()), tail.q[k].tolist(), given[i], rng,
                 (max_iterations, max(max_restarts - int(restarts[i]), 0), deadline, False),
                 first_budget=max(max_iterations - int(tail.steps[k]), 1))
             iterations[i] += result.iterations

@@ -306,10 +306,15 @@ def _rotvec_scaled(x, y, z, w, length, atan):
     return x * scale, y * scale, z * scale
 
 
-def _rotvec_entries(q):
-    """Return the 3 floats of the rotation vector of one quaternion of 4 floats (as the rows)."""
+def _rotvec_entries(q, atan2=None):
+    """
+    Return the 3 floats of the rotation vector of one quaternion of 4 floats (as the rows).
+
+    ``atan2``: None for numpy's arctan2 (the bits of the rows), or e.g. ``math.atan2``.
+    """
     x, y, z, w, length = _rotvec_parts(q)
-    return _rotvec_scaled(x, y, z, w, length, float(np.arctan2(length, w)))
+    atan = float(np.arctan2(length, w)) if atan2 is None else atan2(length, w)
+    return _rotvec_scaled(x, y, z, w, length, atan)
 
 
 def _rotvec_of_floats(q):
@@ -334,14 +339,16 @@ def _rotvec_rows(q):
     return q[:3] * scale
 
 
-def log_map_floats(m):
+def log_map_floats(m, atan2=None):
     """
     Return the rotation vector (3 floats, angle in [0, pi]) of a valid rotation's 9 floats.
 
     The log map of SO(3), unchecked: the float path of :func:`rotation_vector_from_matrix`
     (Shepperd's quaternion, then ``2 atan2(|v|, w)``), for callers that made the matrix.
+    numpy's arctan2 when ``atan2`` is None (the bits of the rows); a caller that needs no
+    bitwise match with the rows may pass ``math.atan2`` (within 1 ulp, ~1 us faster).
     """
-    return _rotvec_entries(rb.shepperd_floats(m))
+    return _rotvec_entries(rb.shepperd_floats(m), atan2)
 
 
 def log_map_rows(m):
