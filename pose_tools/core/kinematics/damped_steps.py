@@ -31,6 +31,7 @@ __all__ = ['blocked_joints', 'damped', 'damping_of', 'damping_start', 'damping_u
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
+_SLOWEST_FALL = 0.6      # the damping falls at most to this fraction a step (Nielsen: 1/3)
 _FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
 
 
@@ -162,10 +163,12 @@ def damping_update(mu, nu, gain, accepted):
     """
     Return the next (mu, nu) of Nielsen's rule from the gain ratio of the last step.
 
-    Accepted (``accepted`` 1.0): ``mu * max(1/3, 1 - (2 gain - 1)^3)`` and nu = 2; rejected
-    (0.0): ``mu * nu`` and nu doubled. Floats or arrays alike (no branches).
+    Accepted (``accepted`` 1.0): ``mu * max(_SLOWEST_FALL, 1 - (2 gain - 1)^3)`` and nu = 2;
+    rejected (0.0): ``mu * nu`` and nu doubled. Floats or arrays alike (no branches). Nielsen
+    bounds the factor by 1/3; 0.6 takes fewer steps from random seeds (measured, 3000
+    targets: median 10 instead of 11 (UR5e), 13 instead of 14 (Panda)).
     """
-    factor = _larger(1.0 - (2.0 * gain - 1.0) ** 3, 1.0 / 3.0)
+    factor = _larger(1.0 - (2.0 * gain - 1.0) ** 3, _SLOWEST_FALL)
     return (mu * (accepted * factor + (1.0 - accepted) * nu),
             2.0 * (accepted + (1.0 - accepted) * nu))
 
