@@ -25,10 +25,11 @@ and doubled again after one that does not), so it falls to nothing near a soluti
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
 After every step revolute angles are wrapped by whole turns into the window of width 2 pi
 centred on their range, then every joint is clipped into ``[lower_limits, upper_limits]``.
-A run that stalls (the cost not 10% lower within 4 steps) or reaches ``max_iterations``
-restarts from a configuration drawn uniformly inside the limits. When every run failed, a
-last run from the best point stalls only when the cost stops falling (relative 1e-12), so
-an unreachable target gets its closest pose to ~1e-9 m, not where a run stalled.
+A run that stalls (the cost not 10% lower within 4 steps, or a next step that the linear
+model expects to lower it by less than 5%: a local minimum, or joints held on a limit) or
+reaches ``max_iterations`` restarts from a configuration drawn uniformly inside the limits.
+When every run failed, a last run from the best point stalls only when the cost stops
+falling (relative 1e-12), so an unreachable target gets its closest pose to ~1e-9 m.
 
 One formula each: the pose and Jacobian come from the chain walker (floats for one target,
 numpy rows for a batch), the orientation error from the rotation log map of
@@ -82,8 +83,9 @@ SOLUTION_TOLERANCE = 1e-6
 
 _STALL_STEPS = 4         # steps without a 10% decrease of the cost end a run (measured)
 _STALL_GAIN = 0.9
-_STALL = (_STALL_GAIN, _STALL_STEPS)
-_POLISH = (1.0 - 1e-12, 8)   # the stall rule of the last run from the best point of a failure
+_FLAT_MODEL = 0.05       # a step predicted to lower the cost by less than this share ends a run
+_STALL = (_STALL_GAIN, _STALL_STEPS, _FLAT_MODEL)
+_POLISH = (1.0 - 1e-12, 8, 0.0)   # the stall rule of the last run from a failure's best point
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
@@ -242,9 +244,10 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
     Run LM from q (list); return (q, e, cost, steps, converged) of the best point of the run.
 
     The run stalls when the cost has not fallen below ``stall[0]`` times its value of
-    ``stall[1]`` steps before.
+    ``stall[1]`` steps before, or when the next step is predicted to lower the cost by less
+    than ``stall[2]`` times the cost (a local minimum, or joints held on a limit).
     """
-    stall_gain, stall_steps = stall
+    stall_gain, stall_steps, flat_share = stall
     converged = plan.converged
     walk, e, cost = _evaluate_one(plan, target, q)
     if converged(e):
@@ -265,13 +268,15 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
             if blocked.any():
                 h = solve(*freeze(A_damped, g, blocked.astype(np.float64), identity))
         h = h.tolist()
+        predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
+        if predicted < flat_share * cost:
+            break  # (NaN goes on to the finite check)
         steps += 1
         if not math.isfinite(sum(h)):
             break
         q_new, on_limit_new = plan.wrap_floats(list(map(operator.add, q, h)))
         walk_new, e_new, cost_new = _evaluate_one(plan, target, q_new)
         accepted = cost_new < cost
-        predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
         mu, nu = damping_update(mu, nu, gain_ratio(cost, cost_new, predicted),
                                 1.0 if accepted else 0.0)
         if accepted:
@@ -442,7 +447,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     Targets that every run failed get a last run from their best point (``_POLISH``), as
     ``_solve_one`` does.
     """
-    stall_gain, stall_steps = stall
+    stall_gain, stall_steps, flat_share = stall
     max_iterations, max_restarts, deadline = options[:3]
     count = targets.shape[1]
     runs = _Runs(plan, np.arange(count), targets, seeds.copy())
@@ -505,12 +510,13 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             h[:, held] = solve_rows(A_held, g_held)
             g = g.copy()
             g[:, held] = g_held
+        predicted = model_decrease(h, damping, g).sum(axis=0)
+        flat = predicted < flat_share * runs.cost
         runs.steps += 1
         np.add.at(iterations, runs.index, 1)
         q_new = plan.wrap(runs.q + h.T)
         G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
-        predicted = model_decrease(h, damping, g).sum(axis=0)
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
                                           gain_ratio(runs.cost, cost_new, predicted),
                                           accepted.astype(np.float64))
@@ -521,7 +527,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         gained = runs.cost < stall_gain * runs.window
         np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
-        runs.quiet[damping > _MAX_DAMPING * runs.scale] = stall_steps
+        runs.quiet[flat | (damping > _MAX_DAMPING * runs.scale)] = stall_steps  # (step taken)
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
