@@ -107,6 +107,16 @@ def _valid_floats(T, tolerance):
 _TRANSFORMS = ar.CheckMemo()  # the last single transform that passed _valid_floats
 
 
+def transform_floats(T, tolerance=_DEFAULT_TOLERANCE):
+    """
+    Return the 16 row-major floats of one float64 (4, 4) transform that passes the check.
+
+    The float path of ``check_transform`` for callers that work on floats; None for every
+    other input (a batch, a list, an invalid transform), which ``check_transform`` decides.
+    """
+    return _valid_floats(T, tolerance)
+
+
 def _inverse_entries(c):
     """Return the top 12 row-major entries of the inverse of a transform (floats or rows)."""
     r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z = c[:12]

@@ -54,7 +54,6 @@ References
 K. Levenberg (1944), D. W. Marquardt (1963); H. B. Nielsen, "Damping parameter in
 Marquardt's method", IMM-REP-1999-05 (the damping update). K. Madsen, H. B. Nielsen,
 O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2.
-
 """
 
 import itertools
@@ -74,7 +73,7 @@ from .evaluation import jacobian_columns, pose_and_axes, pose_and_jacobian_colum
 from .ik_plan import plan_of
 from .._arrays import InputError
 from ..rotations.axis_angle import log_map_floats, log_map_rows
-from ..transforms import check_transform
+from ..transforms import check_transform, transform_floats
 
 __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 
@@ -90,6 +89,7 @@ _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stall
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _SPARE_ROWS = 128        # below this many runs a batch step costs about the same (measured)
+_UNIT_WEIGHTS = np.broadcast_to(1.0, 6)   # the default weights (a read-only view)
 _MAX_COPIES = 8          # most runs one restarting target starts at once
 _HEDGE_STEPS = 16        # a run this long starts restarts beside it when rows are spare
 
@@ -148,7 +148,7 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
     if not (math.isfinite(tol) and tol > 0.0) or isinstance(tolerance, bool):
         raise InputError('tolerance', f' must be a finite number > 0, got {tolerance!r}')
     if weights is None:
-        w = np.ones(6)
+        w = np.ones(6) if position_only else _UNIT_WEIGHTS
     else:
         try:
             w = np.array(weights, dtype=np.float64)
@@ -181,30 +181,33 @@ def _check_options(tolerance, weights, position_only, max_iterations, max_restar
 
 
 def _targets(T_target):
-    """Return the validated targets as (N, 12) top rows and the single flag."""
-    try:
-        T = check_transform(T_target)
-    except InputError as err:
-        raise err.renamed('T_target') from None
-    single = T.ndim == 2
-    T = T.reshape(-1, 4, 4)
-    return T[:, :3, :].reshape(-1, 12), single
+    """Return the validated targets: 12 floats (one target), or (N, 12) top rows; single."""
+    floats = transform_floats(T_target)
+    if floats is None:
+        try:
+            T = check_transform(T_target)
+        except InputError as err:
+            raise err.renamed('T_target') from None
+        if T.ndim == 3:
+            return T[:, :3, :].reshape(-1, 12), False
+        floats = T.ravel().tolist()
+    return tuple(floats[:12]), True
 
 
 def _seeds(plan, q_seed, count, single):
-    """Return the (count, n) seeds moved into the limits, and the seeds as given."""
+    """Return the seeds moved into the limits (one target: a list), and the seeds as given."""
     if q_seed is None:
-        given = plan.default_seed
+        given, values = plan.default_seed, None
     else:
         try:
-            given = plan.chain._joint_values(q_seed)[0]
+            given, values = plan.chain._joint_values(q_seed)
         except InputError as err:
             raise err.renamed('q_seed') from None
         if given.ndim == 2 and (single or given.shape[0] != count):
             raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
                              f'(one seed for every target), got {given.shape}')
     if single:
-        return [plan.wrap_floats(given.tolist())[0]], given[None]
+        return plan.wrap_floats(given.tolist() if values is None else values)[0], given
     given = np.broadcast_to(given, (count, plan.n))
     return plan.wrap(given), given
 
@@ -625,9 +628,9 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
         raise InputError('all_solutions', ': is for a single target (T_target of shape '
                          '(4, 4)); solve a batch without it')
     plan = plan_of(chain, w, tol)
-    seeds, given = _seeds(plan, q_seed, targets.shape[0], single)
+    seeds, given = _seeds(plan, q_seed, 1 if single else targets.shape[0], single)
     if single:
-        return _solve_one(plan, tuple(targets[0].tolist()), seeds[0], given[0], seed,
+        return _solve_one(plan, targets, seeds, given, seed,
                           (max_iterations, max_restarts, deadline, bool(all_solutions)))[0]
     rng = _generator(seed)
     count = targets.shape[0]
