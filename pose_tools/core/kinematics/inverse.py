@@ -239,7 +239,7 @@ def _normal_one(plan, walk, e):
     X = np.fromiter(itertools.chain.from_iterable(rows), np.float64, 6 * n + 6).reshape(n + 1, 6)
     G = normal_matrix(X, plan.weights, plan.unit_weights)
     g = G[:n, n]
-    return G[:n, :n], g, g.tolist()
+    return G[:n, :n].copy(), g, g.tolist()  # (contiguous, A + damping I is ~1 us faster)
 
 
 def _run_one(plan, target, q, budget, deadline, stall=_STALL):
