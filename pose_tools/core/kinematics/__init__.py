@@ -30,6 +30,8 @@ Modules
     ``inverse``).
 ``ik_plan``
     The per-chain constants of ``inverse``: limits, wrap windows, random ranges.
+``ik_input``
+    The input checks of ``inverse``: options, targets and seeds.
 ``presets``
     YAML presets and ROS-style parameter dicts.
 ``joint_states``

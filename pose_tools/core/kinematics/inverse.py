@@ -35,7 +35,8 @@ One formula each: the pose and Jacobian come from the chain walker (floats for o
 numpy rows for a batch), the orientation error from the rotation log map of
 ``rotations.axis_angle``; the normal matrix, the damping, the wrap, the limit rule and the
 damping rule are the expressions of ``damped_steps``, which serve floats, one configuration
-and rows alike; ``ik_plan`` holds the per-chain constants (limits, wrap windows).
+and rows alike; ``ik_plan`` holds the per-chain constants (limits, wrap windows) and
+``ik_input`` the input checks.
 
 Cost (issue #13): one target runs on Python floats except the normal matrix ``[J^T; e^T]
 W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
@@ -54,11 +55,11 @@ References
 K. Levenberg (1944), D. W. Marquardt (1963); H. B. Nielsen, "Damping parameter in
 Marquardt's method", IMM-REP-1999-05 (the damping update). K. Madsen, H. B. Nielsen,
 O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2.
+
 """
 
 import itertools
 import math
-import numbers
 import operator
 import time
 import typing
@@ -70,10 +71,10 @@ from .damped_steps import (blocked_joints, damped, damping_of, damping_start, da
                            freeze, gain_ratio, model_decrease, normal_matrix, solve,
                            solve_rows, twist_error)
 from .evaluation import jacobian_columns, pose_and_axes, pose_and_jacobian_columns
+from .ik_input import check_options, seeds_of, targets_of
 from .ik_plan import plan_of
 from .._arrays import InputError
 from ..rotations.axis_angle import log_map_floats, log_map_rows
-from ..transforms import check_transform, transform_floats
 
 __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 
@@ -89,7 +90,6 @@ _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stall
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
 _SPARE_ROWS = 128        # below this many runs a batch step costs about the same (measured)
-_UNIT_WEIGHTS = np.broadcast_to(1.0, 6)   # the default weights (a read-only view)
 _MAX_COPIES = 8          # most runs one restarting target starts at once
 _HEDGE_STEPS = 16        # a run this long starts restarts beside it when rows are spare
 
@@ -127,89 +127,6 @@ class IKResult(typing.NamedTuple):
     iterations: typing.Any
     restarts: typing.Any
     solutions: typing.Any = None
-
-
-# -- input --------------------------------------------------------------------------------------
-
-def _positive_int(value, name, minimum):
-    if type(value) is int and value >= minimum:  # the common case, without the ABC checks
-        return value
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise InputError(name, f' must be an integer >= {minimum}, got {value!r}')
-    return int(value)
-
-
-def _check_options(tolerance, weights, position_only, max_iterations, max_restarts, timeout,
-                   seed):
-    try:
-        tol = float(tolerance)
-    except (TypeError, ValueError):
-        tol = math.nan
-    if not (math.isfinite(tol) and tol > 0.0) or isinstance(tolerance, bool):
-        raise InputError('tolerance', f' must be a finite number > 0, got {tolerance!r}')
-    if weights is None:
-        w = np.ones(6) if position_only else _UNIT_WEIGHTS
-    else:
-        try:
-            w = np.array(weights, dtype=np.float64)
-        except (TypeError, ValueError) as err:
-            raise InputError('weights', f': cannot be read as numbers ({err})') from None
-        if w.shape != (6,):
-            raise InputError('weights', f': expected 6 values [vx, vy, vz, wx, wy, wz], got '
-                             f'shape {w.shape}')
-        if not np.isfinite(w).all() or (w < 0.0).any():
-            raise InputError('weights', f': every weight must be finite and >= 0, got {w}')
-    if position_only:
-        w[3:] = 0.0
-    if weights is not None and not (w[:3] > 0.0).any() and not (w[3:] > 0.0).any():
-        raise InputError('weights', ': at least one weight must be > 0')
-    _positive_int(max_iterations, 'max_iterations', 1)
-    _positive_int(max_restarts, 'max_restarts', 0)
-    if timeout is not None:
-        try:
-            limit = float(timeout)
-        except (TypeError, ValueError):
-            limit = math.nan
-        if not limit >= 0.0 or isinstance(timeout, bool):
-            raise InputError('timeout', f' must be None or a number of seconds >= 0, got '
-                             f'{timeout!r}')
-    fast_seed = type(seed) is int and seed >= 0
-    if not fast_seed and not isinstance(seed, np.random.Generator) and (
-            isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0):
-        raise InputError('seed', f' must be an integer >= 0 or a numpy Generator, got {seed!r}')
-    return tol, w
-
-
-def _targets(T_target):
-    """Return the validated targets: 12 floats (one target), or (N, 12) top rows; single."""
-    floats = transform_floats(T_target)
-    if floats is None:
-        try:
-            T = check_transform(T_target)
-        except InputError as err:
-            raise err.renamed('T_target') from None
-        if T.ndim == 3:
-            return T[:, :3, :].reshape(-1, 12), False
-        floats = T.ravel().tolist()
-    return tuple(floats[:12]), True
-
-
-def _seeds(plan, q_seed, count, single):
-    """Return the seeds moved into the limits (one target: a list), and the seeds as given."""
-    if q_seed is None:
-        given, values = plan.default_seed, None
-    else:
-        try:
-            given, values = plan.chain._joint_values(q_seed)
-        except InputError as err:
-            raise err.renamed('q_seed') from None
-        if given.ndim == 2 and (single or given.shape[0] != count):
-            raise InputError('q_seed', f': expected shape ({plan.n},) or ({count}, {plan.n}) '
-                             f'(one seed for every target), got {given.shape}')
-    if single:
-        return plan.wrap_floats(given.tolist() if values is None else values)[0], given
-    given = np.broadcast_to(given, (count, plan.n))
-    return plan.wrap(given), given
 
 
 # -- the solvers --------------------------------------------------------------------------------
@@ -619,16 +536,16 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     """
     if not isinstance(chain, DHChain):
         raise InputError('chain', f': expected a DHChain, got {type(chain).__name__}')
-    tol, w = _check_options(tolerance, weights, position_only, max_iterations, max_restarts,
-                            timeout, seed)
+    tol, w = check_options(tolerance, weights, position_only, max_iterations, max_restarts,
+                           timeout, seed)
     start = time.perf_counter()
     deadline = None if timeout is None else start + float(timeout)
-    targets, single = _targets(T_target)
+    targets, single = targets_of(T_target)
     if all_solutions and not single:
         raise InputError('all_solutions', ': is for a single target (T_target of shape '
                          '(4, 4)); solve a batch without it')
     plan = plan_of(chain, w, tol)
-    seeds, given = _seeds(plan, q_seed, 1 if single else targets.shape[0], single)
+    seeds, given = seeds_of(plan, q_seed, 1 if single else targets.shape[0], single)
     if single:
         return _solve_one(plan, targets, seeds, given, seed,
                           (max_iterations, max_restarts, deadline, bool(all_solutions)))[0]
