@@ -325,9 +325,10 @@ _LAST_AXIS = ('targets', 'e', 'G')   # the run state kept as rows (configuration
 class _Runs:
     """The state of the unfinished runs of a batch, compacted as runs finish."""
 
-    def __init__(self, plan, index, targets, q):
+    def __init__(self, plan, index, targets, q, evaluated=None):
+        """Start runs from q (M, n); ``evaluated``: their (G, e, cost) if already made."""
         self.index, self.targets, self.q = index, targets, q
-        self.G, self.e, self.cost = _evaluate_rows(plan, targets, q)
+        self.G, self.e, self.cost = evaluated or _evaluate_rows(plan, targets, q)
         n = plan.n
         self.scale, self.mu = damping_start(
             self.G[::n + 2][:n].max(axis=0), self.cost)  # (the diagonal of J^T W J)
@@ -415,12 +416,16 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
                                      max_restarts - restarts[fresh])
             restarts[fresh] += copies
             fresh = np.repeat(fresh, copies)
-            runs.join(_Runs(plan, fresh, targets[:, fresh], plan.random(rng, fresh.size)))
-        if not runs.index.size:
+            fresh_q = plan.random(rng, fresh.size)
+        m = runs.index.size   # the runs that step now; the fresh ones join after the step
+        if m + fresh.size <= _SMALL_TAIL:
+            if fresh.size:
+                runs.join(_Runs(plan, fresh, targets[:, fresh], fresh_q))
+            tail = runs if runs.index.size else None
             break
-        if runs.index.size <= _SMALL_TAIL:
-            tail = runs
-            break
+        if not m:  # (every run ended: only restarts)
+            runs = _Runs(plan, fresh, targets[:, fresh], fresh_q)
+            continue
         damping = damping_of(runs.mu, runs.cost, runs.scale)
         G = runs.G.reshape(n + 1, n + 1, -1)
         A = damped(G[:n, :n], damping, identity)
@@ -439,7 +444,15 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         runs.steps += 1
         np.add.at(iterations, runs.index, 1)
         q_new = plan.wrap(runs.q + h.T)
-        G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
+        if fresh.size:  # one evaluation for the step and the restarts (one fixed cost)
+            G_new, e_new, cost_new = _evaluate_rows(
+                plan, np.concatenate([runs.targets, targets[:, fresh]], axis=1),
+                np.concatenate([q_new, fresh_q]))
+            new = _Runs(plan, fresh, targets[:, fresh], fresh_q,
+                        (G_new[:, m:], e_new[:, m:], cost_new[m:]))
+            G_new, e_new, cost_new = G_new[:, :m], e_new[:, :m], cost_new[:m]
+        else:
+            G_new, e_new, cost_new = _evaluate_rows(plan, runs.targets, q_new)
         accepted = cost_new < runs.cost
         runs.mu, runs.nu = damping_update(runs.mu, runs.nu,
                                           gain_ratio(runs.cost, cost_new, predicted),
@@ -452,6 +465,8 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         np.copyto(runs.window, runs.cost, where=gained)
         runs.quiet = np.where(gained, 0, runs.quiet + 1)
         runs.quiet[flat | (damping > _MAX_DAMPING * runs.scale)] = stall_steps  # (step taken)
+        if fresh.size:
+            runs.join(new)
     best_q = plan.nearest_turn(best_q, given)
     position_error = np.sqrt(best_e[0] ** 2 + best_e[1] ** 2 + best_e[2] ** 2)
     orientation_error = np.sqrt(best_e[3] ** 2 + best_e[4] ** 2 + best_e[5] ** 2)
