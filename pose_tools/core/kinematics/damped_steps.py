@@ -135,7 +135,7 @@ def solve_rows(A, g):
 
 
 def blocked_joints(q, h, lower, upper):
-    """Tell the joints on a limit that the step h would push out of it (floats or arrays)."""
+    """Tell the joints on a limit that the step h would push out of it (one joint, or arrays)."""
     return ((q <= lower) & (h < 0.0)) | ((q >= upper) & (h > 0.0))
 
 

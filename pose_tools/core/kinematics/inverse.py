@@ -182,12 +182,12 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
             break
         damping = damping_of(mu, cost, scale)
         A_damped = damped(A, damping, identity)
-        h = solve(A_damped, g)
+        h = solve(A_damped, g).tolist()
         if on_limit:  # joints on a limit that h pushes out are held still, as in a batch
-            blocked = blocked_joints(np.array(q), h, plan.lower, plan.upper)
-            if blocked.any():
-                h = solve(*freeze(A_damped, g, blocked.astype(np.float64), identity))
-        h = h.tolist()
+            blocked = list(map(blocked_joints, q, h, plan.lower_list, plan.upper_list))
+            if any(blocked):
+                h = solve(*freeze(A_damped, g, np.array(blocked, dtype=np.float64),
+                                  identity)).tolist()
         predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
         if predicted < flat_share * cost:
             break  # (NaN goes on to the finite check)
