@@ -42,8 +42,10 @@ Cost (issue #13): one target runs on Python floats except the normal matrix ``[J
 W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
 gufunc behind ``np.linalg.solve``, without its wrapper); joints on a limit that a step
 pushes out are held still by a second solve (``freeze``), as in a batch. A batch keeps its
-state as rows (configurations last), builds the normal matrices with one einsum and solves
-them with a Cholesky on rows (``solve_rows``), and hands its last few runs to the float path.
+state as rows (configurations last; the normal matrices as ((n + 1)^2, M), which np.take
+and copyto handle 2-3x faster than 3-D), builds the normal matrices with one einsum, solves
+them with a Cholesky on rows (``solve_rows``), evaluates the starts of restarts in the same
+walk as the step, and hands its last few runs to the float path.
 A step costs about the same for any number of rows below ``_SPARE_ROWS``, so while a batch
 has fewer runs than that, a failed run restarts several times at once and a run that has
 gone on for ``_HEDGE_STEPS`` steps gets restarts beside it; a target's first success ends
