@@ -46,9 +46,9 @@ state as rows (configurations last; the normal matrices as ((n + 1)^2, M), which
 and copyto handle 2-3x faster than 3-D), builds the normal matrices with one einsum, solves
 them with a Cholesky on rows (``solve_rows``), evaluates the starts of restarts in the same
 walk as the step, and hands its last few runs to the float path.
-A step costs about the same for any number of rows below ``_SPARE_ROWS``, so while a batch
-has fewer runs than that, a failed run restarts several times at once and a run that has
-gone on for ``_HEDGE_STEPS`` steps gets restarts beside it; a target's first success ends
+A step of a few hundred rows costs mostly its fixed part (~1 ms), so while a batch has
+fewer than ``_SPARE_ROWS`` runs, a failed run restarts several times at once and a run that
+has gone on for ``_HEDGE_STEPS`` steps gets restarts beside it; a target's first success ends
 its other runs. The hardest targets then take a few runs' time, not a chain of runs one after
 another, and ``restarts`` still counts every run started (at most ``max_restarts``).
 
@@ -91,7 +91,7 @@ _POLISH = (1.0 - 1e-12, 8, 0.0)   # the stall rule of the last run from a failur
 _MAX_DAMPING = 1e12      # a run whose damping exceeds this (relative) has stalled too
 _BLOCK = 16384           # targets solved together (the rows of one batch pass)
 _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path (measured)
-_SPARE_ROWS = 128        # below this many runs a batch step costs about the same (measured)
+_SPARE_ROWS = 256        # below this many runs spare rows go to restarts (128: 5% slower)
 _MAX_COPIES = 8          # most runs one restarting target starts at once
 _HEDGE_STEPS = 16        # a run this long starts restarts beside it when rows are spare
 
@@ -356,9 +356,9 @@ def _restart_copies(restarting, active, left):
     """
     Return how many runs each restarting target starts at once (at least 1, at most left).
 
-    A step costs about the same for any number of rows below ``_SPARE_ROWS``: spare rows go
-    to the restarts, so that a hard target tries several random starts in one run's time
-    rather than one after another (its first success ends the others).
+    A step of a few hundred rows costs mostly its fixed part: spare rows go to the
+    restarts, so that a hard target tries several random starts in one run's time rather
+    than one after another (its first success ends the others).
     """
     spare = (_SPARE_ROWS - active) // max(restarting, 1)
     return np.clip(np.minimum(spare, _MAX_COPIES), 1, left)
