@@ -188,8 +188,7 @@ def _run_one(plan, target, q, budget, deadline, stall=_STALL):
         if on_limit:  # joints on a limit that h pushes out are held still, as in a batch
             blocked = list(map(blocked_joints, q, h, plan.lower_list, plan.upper_list))
             if any(blocked):
-                h = solve(*freeze(A_damped, g, np.array(blocked, dtype=np.float64),
-                                  identity)).tolist()
+                h = solve(*freeze(A_damped, g, np.array(blocked, dtype=np.float64))).tolist()
         predicted = sum(map(model_decrease, h, [damping] * len(h), g_list))  # h_j = 0 held
         if predicted < flat_share * cost:
             break  # (NaN goes on to the finite check)
@@ -437,7 +436,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         held = np.flatnonzero(blocked.any(axis=0))
         if held.size:  # solved again: only the configurations with a joint held
             A_held, g_held = freeze(A[:, :, held], g[:, held],
-                                    blocked[:, held].astype(np.float64), identity)
+                                    blocked[:, held].astype(np.float64))
             h[:, held] = solve_rows(A_held, g_held)
             g = g.copy()
             g[:, held] = g_held
