@@ -45,7 +45,8 @@ pushes out are held still by a second solve (``freeze``), as in a batch. A batch
 state as rows (configurations last; the normal matrices as ((n + 1)^2, M), which np.take
 and copyto handle 2-3x faster than 3-D), builds the normal matrices with one einsum, solves
 them with a Cholesky on rows (``solve_rows``), evaluates the starts of restarts in the same
-walk as the step, and hands its last few runs to the float path.
+walk as the step (in a big batch, once they are 1/16 of its runs: every join copies all
+the runs' state), and hands its last few runs to the float path.
 A step of a few hundred rows costs mostly its fixed part (~1 ms), so while a batch has
 fewer than ``_SPARE_ROWS`` runs, a failed run restarts several times at once and a run that
 has gone on for ``_HEDGE_STEPS`` steps gets restarts beside it; a target's first success ends
@@ -94,6 +95,8 @@ _SMALL_TAIL = 16         # a batch hands its last runs to the single-target path
 _SPARE_ROWS = 256        # below this many runs spare rows go to restarts (128: 5% slower)
 _MAX_COPIES = 8          # most runs one restarting target starts at once
 _HEDGE_STEPS = 16        # a run this long starts restarts beside it when rows are spare
+_JOIN_SHARE = 16         # restarts join a batch of more than _WAIT_ROWS runs when they are
+_WAIT_ROWS = 2048        # 1/_JOIN_SHARE of its runs (each join copies every run's state)
 
 
 class IKResult(typing.NamedTuple):
@@ -382,7 +385,8 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     success = np.zeros(count, dtype=bool)
     identity, lower, upper, n = plan.identity[:, :, None], plan.lower, plan.upper, plan.n
     tail = None
-    while runs.index.size:
+    waiting = runs.index[:0]   # targets whose restarts wait to join (see _JOIN_SHARE)
+    while runs.index.size or waiting.size:
         ok = plan.converged(runs.e)
         ended = ok | (runs.quiet >= stall_steps) | (runs.steps >= max_iterations)
         timed_out = deadline is not None and time.perf_counter() > deadline
@@ -411,6 +415,11 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             # Spare rows: a run that has gone on for _HEDGE_STEPS steps gets company.
             long = (runs.steps == _HEDGE_STEPS) & (restarts[runs.index] < max_restarts)
             fresh = np.concatenate([fresh, runs.index[long]])
+        if waiting.size and not timed_out:
+            fresh = np.concatenate([waiting[~success[waiting]], fresh])
+        waiting = fresh[:0]
+        if fresh.size * _JOIN_SHARE < runs.index.size and runs.index.size > _WAIT_ROWS:
+            waiting, fresh = fresh, waiting   # restarts wait to join many at once
         if fresh.size:
             fresh = np.unique(fresh)
             copies = _restart_copies(fresh.size, runs.index.size,
