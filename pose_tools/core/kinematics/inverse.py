@@ -444,8 +444,9 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
         held = np.flatnonzero(blocked.any(axis=0))
         if held.size:  # solved again: only the configurations with a joint held
-            A_held, g_held = freeze(A[:, :, held], g[:, held],
-                                    blocked[:, held].astype(np.float64))
+            A_held, g_held = freeze(  # (np.take: C-contiguous rows, unlike A[:, :, held])
+                np.take(A, held, axis=2), np.take(g, held, axis=1),
+                np.take(blocked, held, axis=1).astype(np.float64))
             h[:, held] = solve_rows(A_held, g_held)
             g = g.copy()
             g[:, held] = g_held
