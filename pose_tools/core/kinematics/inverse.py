@@ -427,14 +427,15 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             restarts[fresh] += copies
             fresh = np.repeat(fresh, copies)
             fresh_q = plan.random(rng, fresh.size)
+            fresh_targets = np.take(targets, fresh, axis=1)   # (C-contiguous rows)
         m = runs.index.size   # the runs that step now; the fresh ones join after the step
         if m + fresh.size <= _SMALL_TAIL:
             if fresh.size:
-                runs.join(_Runs(plan, fresh, targets[:, fresh], fresh_q))
+                runs.join(_Runs(plan, fresh, fresh_targets, fresh_q))
             tail = runs if runs.index.size else None
             break
         if not m:  # (every run ended: only restarts)
-            runs = _Runs(plan, fresh, targets[:, fresh], fresh_q)
+            runs = _Runs(plan, fresh, fresh_targets, fresh_q)
             continue
         damping = damping_of(runs.mu, runs.cost, runs.scale)
         G = runs.G.reshape(n + 1, n + 1, -1)
@@ -457,9 +458,9 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
         q_new = plan.wrap(runs.q + h.T)
         if fresh.size:  # one evaluation for the step and the restarts (one fixed cost)
             G_new, e_new, cost_new = _evaluate_rows(
-                plan, np.concatenate([runs.targets, targets[:, fresh]], axis=1),
+                plan, np.concatenate([runs.targets, fresh_targets], axis=1),
                 np.concatenate([q_new, fresh_q]))
-            new = _Runs(plan, fresh, targets[:, fresh], fresh_q,
+            new = _Runs(plan, fresh, fresh_targets, fresh_q,
                         (G_new[:, m:], e_new[:, m:], cost_new[m:]))
             G_new, e_new, cost_new = G_new[:, :m], e_new[:, :m], cost_new[:m]
         else:
