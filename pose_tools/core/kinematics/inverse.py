@@ -449,9 +449,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
                 np.take(A, held, axis=2), np.take(g, held, axis=1),
                 np.take(blocked, held, axis=1).astype(np.float64))
             h[:, held] = solve_rows(A_held, g_held)
-            g = g.copy()
-            g[:, held] = g_held
-        predicted = model_decrease(h, damping, g).sum(axis=0)
+        predicted = model_decrease(h, damping, g).sum(axis=0)   # (h_j = 0 where held)
         flat = predicted < flat_share * runs.cost
         runs.steps += 1
         np.add.at(iterations, runs.index, 1)
