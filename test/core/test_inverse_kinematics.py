@@ -324,6 +324,35 @@ def test_batch_restarts_run_side_by_side_within_max_restarts():
                                atol=1e-12)
 
 
+def test_big_batch_restarts_that_wait_to_join_all_run():
+    """
+    In a batch of more than _WAIT_ROWS runs, restarts wait to join until they are many.
+
+    None is lost while it waits: every target ends solved or with all max_restarts restarts
+    made, an unreachable one with its closest pose.
+    """
+    chain = core.chain_from_preset('ur5e')
+    rng = np.random.default_rng(8)
+    count = 3000  # > _WAIT_ROWS (2048) runs at the start
+    T = chain.forward_kinematics(random_inside(rng, chain, count))
+    far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    T = np.concatenate([T, np.stack([far] * 5)])
+    result = inverse_kinematics(chain, T, random_inside(rng, chain, len(T)))
+    assert (result.success | (result.restarts == 20)).all()  # 20: the default max_restarts
+    assert result.restarts.max() <= 20 and (result.restarts[:count] > 0).any()
+    assert result.success[:count].mean() >= 0.999
+    solved = result.success
+    assert result.position_error[solved].max() <= TOL
+    assert result.orientation_error[solved].max() <= TOL
+    assert (result.q >= chain.lower_limits).all() and (result.q <= chain.upper_limits).all()
+    assert not result.success[count:].any()
+    reached = chain.forward_kinematics(result.q[count:])
+    np.testing.assert_allclose(result.position_error[count:],
+                               np.linalg.norm(reached[:, :3, 3] - far[:3, 3], axis=1),
+                               atol=1e-12)
+
+
 def test_batch_with_one_seed_and_without_seed():
     chain = core.chain_from_preset('ur5e')
     Q = random_inside(np.random.default_rng(2), chain, 10)
