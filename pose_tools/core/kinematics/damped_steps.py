@@ -81,12 +81,13 @@ def _diagonal(A):
     return A.reshape((n * n,) + A.shape[2:])[::n + 1]
 
 
-def damped(A, damping, identity):
+def damped(A, damping, identity=None):
     """
-    Return ``A + damping I``: A (n, n) with identity (n, n), or (n, n, M) and damping (M,).
+    Return ``A + damping I``: A (n, n) with ``identity`` (n, n), or (n, n, M) and damping (M,).
 
     Rows: a copy of A with damping added to its diagonal (2x faster than adding
-    ``identity * damping``, identity then unused).
+    ``identity * damping``; no identity needed). One configuration adds ``identity * damping``
+    (0.5 us faster on 6 x 6 than the copy and the strided add).
     """
     if A.ndim == 2:
         return A + identity * damping

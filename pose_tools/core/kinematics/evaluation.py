@@ -148,7 +148,7 @@ def pose_and_jacobian_columns(chain, q):
     configuration). The columns are those of :func:`jacobian`, one 6-tuple per joint.
     """
     end, axes = pose_and_axes(chain, q)
-    return end, _jacobian_columns(axes, end, chain._const.prismatic_flags)
+    return end, jacobian_columns(chain, end, axes)
 
 
 def _batch_result(chain, q, rows_of, items_per_config):

@@ -383,7 +383,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
     restarts = np.zeros(count, dtype=np.intp)
     best_q, best_e, best_cost = runs.q.copy(), runs.e.copy(), runs.cost.copy()
     success = np.zeros(count, dtype=bool)
-    identity, lower, upper, n = plan.identity[:, :, None], plan.lower, plan.upper, plan.n
+    lower, upper, n = plan.lower, plan.upper, plan.n
     tail = None
     waiting = runs.index[:0]   # targets whose restarts wait to join (see _JOIN_SHARE)
     while runs.index.size or waiting.size:
@@ -439,7 +439,7 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             continue
         damping = damping_of(runs.mu, runs.cost, runs.scale)
         G = runs.G.reshape(n + 1, n + 1, -1)
-        A = damped(G[:n, :n], damping, identity)
+        A = damped(G[:n, :n], damping)
         g = G[:n, n]
         h = solve_rows(A, g)
         blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
