@@ -107,8 +107,12 @@ class Bench:
         return np.array(times)
 
     def _call(self, client, request, name):
+        """Return the round-trip time of one answered call (see ``_send``)."""
+        return self._send(client, request, name)[0]
+
+    def _send(self, client, request, name):
         """
-        Return the round-trip time of one answered call.
+        Return (round-trip time, response) of one answered call.
 
         A new client can see the service before the server's response writer has matched it
         (a DDS discovery race), and that first response is lost: such a call is sent again,
@@ -119,7 +123,7 @@ class Bench:
             future = client.call_async(request)
             self.executor.spin_until_future_complete(future, timeout_sec=10.0)
             if future.done():
-                return time.perf_counter() - begin
+                return time.perf_counter() - begin, future.result()
             client.remove_pending_request(future)
             self.lost += 1
             print(f'bench: {name} lost a response; sending again', file=sys.stderr)
@@ -130,12 +134,9 @@ class Bench:
         client = self.node.create_client(srv_type, name)
         if not self.spin_until(client.service_is_ready, 30.0):
             raise SystemExit(f'bench: {name} did not appear')
-        future = client.call_async(request)
-        self.spin_until(future.done, 30.0)
+        response = self._send(client, request, name)[1]
         self.node.destroy_client(client)
-        if not future.done():
-            raise SystemExit(f'bench: {name} did not answer')
-        return future.result()
+        return response
 
     def close(self):
         self.executor.shutdown()
