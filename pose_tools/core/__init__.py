@@ -40,8 +40,8 @@ from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_
                      UNDISTORT_TOLERANCE)
 from .kinematics import (chain_from_parameters, chain_from_preset, configuration_from_joint_state,
                          DEFAULT_DH_PRESET, DH_CONVENTIONS, DH_JOINT_TYPES, DHChain,
-                         forward_kinematics, IKResult, inverse_kinematics, jacobian,
-                         JointStateMerger, link_transforms, load_preset, out_of_limits,
+                         forward_kinematics, IK_DEFAULT_WEIGHTS, IKResult, inverse_kinematics,
+                         jacobian, JointStateMerger, link_transforms, load_preset, out_of_limits,
                          PARAMETER_KEYS, preset_names, SOLUTION_TOLERANCE)
 from .ranges import (check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE, MAX_BASELINE_TERM,
                      MAX_COORDINATE, MAX_DH_ANGLE, MAX_DISTORTION, MAX_JOINT_ANGLE, MAX_LENGTH,
@@ -75,7 +75,8 @@ __all__ = [
     'rotation_translation_from_extrinsics',
     'unconverged_message', 'UNDISTORT_TOLERANCE', 'chain_from_parameters', 'chain_from_preset',
     'configuration_from_joint_state', 'DEFAULT_DH_PRESET', 'DH_CONVENTIONS', 'DH_JOINT_TYPES',
-    'DHChain', 'forward_kinematics', 'IKResult', 'inverse_kinematics', 'jacobian',
+    'DHChain', 'forward_kinematics', 'IK_DEFAULT_WEIGHTS', 'IKResult', 'inverse_kinematics',
+    'jacobian',
     'JointStateMerger', 'link_transforms', 'load_preset', 'out_of_limits', 'PARAMETER_KEYS',
     'preset_names', 'SOLUTION_TOLERANCE', 'check_range',
     'FOCAL_LENGTH_RANGE', 'IMAGE_SIZE_RANGE', 'MAX_BASELINE_TERM', 'MAX_COORDINATE',

@@ -120,6 +120,30 @@ def test_weights_select_the_checked_axes():
         assert_solution(chain, heavy, T, position_only=True)
 
 
+def test_default_weights_are_orientation_light_and_success_ignores_them():
+    """Default (1, 1, 1, 0.1, 0.1, 0.1): the same runs as given; success is judged unweighted."""
+    np.testing.assert_array_equal(core.IK_DEFAULT_WEIGHTS, [1, 1, 1, 0.1, 0.1, 0.1])
+    with pytest.raises(ValueError):
+        core.IK_DEFAULT_WEIGHTS[3] = 1.0   # read-only: no caller can change the default
+    chain = core.chain_from_preset('ur5e')
+    rng = np.random.default_rng(21)
+    lower, upper = np.maximum(chain.lower_limits, -PI), np.minimum(chain.upper_limits, PI)
+    differ = 0
+    for _ in range(20):
+        T = chain.forward_kinematics(rng.uniform(lower, upper))
+        seed = rng.uniform(lower, upper)
+        default = inverse_kinematics(chain, T, seed, seed=3)
+        given_weights = inverse_kinematics(chain, T, seed, seed=3,
+                                           weights=[1, 1, 1, 0.1, 0.1, 0.1])
+        unit = inverse_kinematics(chain, T, seed, seed=3, weights=np.ones(6))
+        np.testing.assert_array_equal(default.q, given_weights.q)
+        assert default.iterations == given_weights.iterations
+        for result in (default, unit):   # both parts within 1e-10 whatever the weights
+            assert_solution(chain, result, T)
+        differ += default.iterations != unit.iterations
+    assert differ >= 10   # the weights shape the search: other steps than unit weights
+
+
 def test_solutions_of_limited_joints_stay_inside_and_unlimited_ones_wrap():
     chain = core.chain_from_preset('ur5e')
     rng = np.random.default_rng(8)

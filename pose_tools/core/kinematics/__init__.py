@@ -40,6 +40,7 @@ Modules
 
 from .chain import (DH_CONVENTIONS, DH_JOINT_TYPES, DHChain)
 from .evaluation import (forward_kinematics, jacobian, link_transforms, out_of_limits)
+from .ik_input import IK_DEFAULT_WEIGHTS
 from .inverse import (IKResult, inverse_kinematics, SOLUTION_TOLERANCE)
 from .joint_states import (configuration_from_joint_state, JointStateMerger)
 from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
@@ -47,7 +48,8 @@ from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESE
 
 __all__ = [
     'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian',
-    'link_transforms', 'out_of_limits', 'IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE',
+    'link_transforms', 'out_of_limits', 'IK_DEFAULT_WEIGHTS', 'IKResult', 'inverse_kinematics',
+    'SOLUTION_TOLERANCE',
     'configuration_from_joint_state', 'JointStateMerger',
     'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
     'PARAMETER_KEYS', 'preset_names',

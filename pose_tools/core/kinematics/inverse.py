@@ -19,7 +19,9 @@ Method
 ------
 Levenberg-Marquardt on the twist error ``e = [p_t - p; log(R_t R^T)]`` (metres, and the
 rotation vector in radians, both in the base frame), with the geometric Jacobian of
-``evaluation``: the step ``h`` solves ``(J^T W J + lambda I) h = J^T W e``. The damping
+``evaluation``: the step ``h`` solves ``(J^T W J + lambda I) h = J^T W e``.
+``W`` holds the row weights (default ``IK_DEFAULT_WEIGHTS``: a radian of orientation error
+costs as much as 0.32 m of position error, which ends fewer runs in local minima). The damping
 ``lambda`` follows Nielsen's rule (lowered after a step that reduces ``e^T W e``, doubled
 and doubled again after one that does not), so it falls to nothing near a solution and the
 last steps are Gauss-Newton steps, which converge quadratically down to 1e-10 and below.
@@ -527,7 +529,10 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
         Solve the position rows only (sets the orientation weights to 0).
     weights : array-like, shape (6,), optional
         Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame); axes of
-        weight 0 are neither solved nor checked. Default all 1.
+        weight 0 are neither solved nor checked. Default ``IK_DEFAULT_WEIGHTS``,
+        ``(1, 1, 1, 0.1, 0.1, 0.1)``: a radian of orientation error costs as much as 0.32 m
+        of position error. The weights shape the search and the closest pose of an
+        unreachable target; ``success`` does not depend on them.
     tolerance : float
         Success threshold, > 0, for the position error [m] and the orientation error [rad]
         of the weighted axes.
