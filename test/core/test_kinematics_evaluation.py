@@ -307,6 +307,17 @@ def test_batch_equals_loop_of_singles(params, data):
         np.testing.assert_array_equal(chain.out_of_limits(Q)[i], chain.out_of_limits(q))
 
 
+def test_many_rows_match_single_configurations():
+    """A batch of many rows (cos and sin from the half-angle tangent) matches the float path."""
+    chain = kin.chain_from_preset('panda')
+    Q = np.random.default_rng(7).uniform(-7.0, 7.0, (600, chain.n_joints))
+    Q[:8] = [[0.0], [PI], [-PI], [HALF_PI], [-HALF_PI], [2 * PI], [1e-9], [PI - 1e-9]]
+    T, J = chain.forward_kinematics(Q), chain.jacobian(Q)
+    for i in list(range(20)) + list(range(20, 600, 29)):
+        np.testing.assert_allclose(T[i], chain.forward_kinematics(Q[i]), rtol=0, atol=1e-14)
+        np.testing.assert_allclose(J[i], chain.jacobian(Q[i]), rtol=0, atol=1e-14)
+
+
 def test_module_functions_equal_methods():
     chain = kin.chain_from_preset('ur5e')
     q = np.random.default_rng(1).uniform(-PI, PI, 6)
