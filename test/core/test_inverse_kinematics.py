@@ -286,6 +286,28 @@ def test_hostile_valid_input_raises_no_floating_point_warning(name):
             assert np.isfinite(batch.position_error).all()
 
 
+@pytest.mark.parametrize('count', [5, 400])
+def test_packed_normal_rows_match_one_configuration(count):
+    """Rows of normal_matrix (few and many) hold the lower triangle of each configuration's G."""
+    from pose_tools.core.kinematics import damped_steps as ds
+    n = 7
+    generator = np.random.default_rng(3)
+    X = generator.normal(size=(n + 1, 6, count))
+    weights = generator.uniform(0.5, 2.0, 6)
+    damping = generator.uniform(0.1, 1.0, count)
+    for unit in (True, False):
+        A, g = ds.normal_rows(ds.normal_matrix(X, weights, unit), n)
+        A_damped = ds.damped(A, damping)
+        diagonal = ds.packed_diagonal(A, n)
+        for k in (0, count // 2, count - 1):
+            G = ds.normal_matrix(X[:, :, k], weights, unit)
+            np.testing.assert_allclose(g[:, k], G[:n, n], rtol=1e-13, atol=1e-13)
+            np.testing.assert_allclose(diagonal[:, k], G[:n, :n].diagonal(), rtol=1e-13)
+            np.testing.assert_allclose(A_damped[:, :, k],
+                                       ds.damped(G[:n, :n], damping[k], np.eye(n)),
+                                       rtol=1e-13, atol=1e-13)
+
+
 # -- batches -----------------------------------------------------------------------------------
 
 @pytest.mark.parametrize('name', ['ur5e', 'panda'])

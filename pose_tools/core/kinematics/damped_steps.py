@@ -22,18 +22,20 @@ e^T]^T``, the damping and its rule (Nielsen; Madsen, Nielsen and Tingleff 2004, 
 equations. ``inverse`` runs them.
 """
 
+import functools
+
 import numpy as np
 
 __all__ = ['blocked_joints', 'damped', 'damping_of', 'damping_start', 'damping_update',
-           'freeze', 'gain_ratio', 'model_decrease', 'normal_matrix', 'solve', 'solve_rows',
-           'twist_error', 'wrapped']
+           'freeze', 'gain_ratio', 'model_decrease', 'normal_matrix', 'normal_rows',
+           'packed_diagonal', 'solve', 'solve_rows', 'twist_error', 'wrapped']
 
 _TAU = 1e-1              # initial damping, relative to the largest diagonal of J^T W J
 _MIN_DAMPING = 1e-12     # the damping never falls below this (relative)
 _DELTA = 1
 _SLOWEST_FALL = 0.6      # the damping falls at most to this fraction a step (Nielsen: 1/3)
 _FEW_ROWS = 256          # fewer systems than this: solve_rows calls LAPACK (measured)
-_MANY_ROWS = 1000        # from this many rows normal_matrix skips the lower triangle (measured)
+_MANY_ROWS = 300         # from this many rows normal_matrix makes the lower triangle alone
 
 
 def twist_error(target, current, log_map):
@@ -60,19 +62,50 @@ def normal_matrix(X, weights, unit_weights):
 
     One product gives the normal equations: ``G[:n, :n] = J^T W J``, ``G[:n, n] = J^T W e``
     (and ``G[n, n] = e^T W e``); ``weights`` (6,), skipped when ``unit_weights``. G is
-    (n + 1, n + 1), or (n + 1, n + 1, M) for rows (the batch keeps the configurations last).
+    (n + 1, n + 1); rows give its lower triangle packed row by row, ((n + 2)(n + 1) / 2, M)
+    (the batch keeps the configurations last and no entry twice; see :func:`normal_rows`).
     """
     if X.ndim == 2:
         return (X if unit_weights else X * weights).dot(X.T)
     XW = X if unit_weights else X * weights[:, None]
-    if X.shape[2] < _MANY_ROWS:
-        return np.einsum('irm,jrm->ijm', XW, X)
-    size = X.shape[0]  # many rows: the upper triangle, row by row, then mirrored (1.6x faster)
-    G = np.empty((size, size, X.shape[2]))
+    size, count = X.shape[0], X.shape[2]
+    if count < _MANY_ROWS:
+        return np.take(np.einsum('irm,jrm->ijm', XW, X).reshape(size * size, count),
+                       _packed(size)[1], axis=0)
+    G = np.empty((size * (size + 1) // 2, count))
+    start = 0   # many rows: row i of the lower triangle at once (2x faster than the whole G)
     for i in range(size):
-        G[i, i:] = np.einsum('rm,jrm->jm', XW[i], X[i:])
-        G[i + 1:, i] = G[i, i + 1:]
+        np.einsum('rm,jrm->jm', XW[i], X[:i + 1], out=G[start:start + i + 1])
+        start += i + 1
     return G
+
+
+@functools.lru_cache(maxsize=None)
+def _packed(size):
+    """
+    Return the indices of a symmetric (size, size) matrix's lower triangle packed row by row.
+
+    (The packed row of every entry, flat (size^2,); the flat index of every packed entry.)
+    """
+    row = np.array([[max(i, j) * (max(i, j) + 1) // 2 + min(i, j) for j in range(size)]
+                    for i in range(size)])
+    return row.ravel(), np.array([i * size + j for i in range(size) for j in range(i + 1)])
+
+
+def normal_rows(G, n):
+    """
+    Return (A, g), views of packed rows G of :func:`normal_matrix` (n joints).
+
+    A: the lower triangle of ``J^T W J`` packed row by row ((n + 1) n / 2, M); g: ``J^T W e``
+    (n, M).
+    """
+    size = n * (n + 1) // 2
+    return G[:size], G[size:size + n]
+
+
+def packed_diagonal(A, n):
+    """Return the diagonal (n, M) of a packed lower triangle A of :func:`normal_rows`."""
+    return np.take(A, [i * (i + 3) // 2 for i in range(n)], axis=0)
 
 
 def _diagonal(A):
@@ -83,15 +116,17 @@ def _diagonal(A):
 
 def damped(A, damping, identity=None):
     """
-    Return ``A + damping I``: A (n, n) with ``identity`` (n, n), or (n, n, M) and damping (M,).
+    Return ``A + damping I``: A (n, n) with ``identity`` (n, n), or rows and damping (M,).
 
-    Rows: a copy of A with damping added to its diagonal (2x faster than adding
-    ``identity * damping``; no identity needed). One configuration adds ``identity * damping``
-    (0.5 us faster on 6 x 6 than the copy and the strided add).
+    Rows: A is the packed lower triangle of :func:`normal_rows`; the result is (n, n, M), a
+    copy with damping added to its diagonal (2x faster than adding ``identity * damping``;
+    no identity needed). One configuration adds ``identity * damping`` (0.5 us faster on
+    6 x 6 than the copy and the strided add).
     """
-    if A.ndim == 2:
+    if identity is not None:
         return A + identity * damping
-    A = A.copy()
+    n = int(round((8 * A.shape[0] + 1) ** 0.5 - 1)) // 2
+    A = np.take(A, _packed(n)[0], axis=0).reshape(n, n, -1)
     _diagonal(A)[...] += damping
     return A
 

@@ -44,8 +44,8 @@ Cost (issue #13): one target runs on Python floats except the normal matrix ``[J
 W [J^T; e^T]^T`` (one product, built only at accepted points) and the solve (LAPACK's
 gufunc behind ``np.linalg.solve``, without its wrapper); joints on a limit that a step
 pushes out are held still by a second solve (``freeze``), as in a batch. A batch keeps its
-state as rows (configurations last; the normal matrices as ((n + 1)^2, M), which np.take
-and copyto handle 2-3x faster than 3-D), builds the normal matrices with one einsum, solves
+state as rows (configurations last; the normal matrices as their packed lower triangles,
+2-D, which np.take and copyto handle 2-3x faster than 3-D), builds them with einsum, solves
 them with a Cholesky on rows (``solve_rows``), evaluates the starts of restarts in the same
 walk as the step (in a big batch, once they are 1/16 of its runs: every join copies all
 the runs' state), and hands its last few runs to the float path.
@@ -73,8 +73,8 @@ import numpy as np
 
 from .chain import DHChain
 from .damped_steps import (blocked_joints, damped, damping_of, damping_start, damping_update,
-                           freeze, gain_ratio, model_decrease, normal_matrix, solve,
-                           solve_rows, twist_error)
+                           freeze, gain_ratio, model_decrease, normal_matrix, normal_rows,
+                           packed_diagonal, solve, solve_rows, twist_error)
 from .evaluation import jacobian_columns, pose_and_axes, pose_and_jacobian_columns
 from .ik_input import check_options, seeds_of, targets_of
 from .ik_plan import plan_of
@@ -309,9 +309,9 @@ def _evaluate_rows(plan, targets, Q):
     """
     Return (G, e, cost) at configurations Q (M, n) for targets (12, M).
 
-    G: the normal matrices of ``normal_matrix`` as ((n + 1)^2, M) rows (2-D, so that runs
-    are taken and merged ~2x faster than in 3-D); e: the twist errors (6, M); cost:
-    ``e^T W e`` (M,).
+    G: the normal matrices of ``normal_matrix`` as packed rows ((n + 2)(n + 1) / 2, M) (2-D
+    and each entry once, so that runs are taken and merged fast); e: the twist errors (6, M);
+    cost: ``e^T W e`` (M,).
     """
     n, count = plan.n, Q.shape[0]
     end, columns = pose_and_jacobian_columns(plan.chain, np.ascontiguousarray(Q.T))
@@ -321,8 +321,7 @@ def _evaluate_rows(plan, targets, Q):
         for r in range(6):
             X[j, r] = column[r]
     e = X[n]
-    G = normal_matrix(X, plan.weights, plan.unit_weights)
-    return G.reshape(-1, count), e, plan.cost(e)
+    return normal_matrix(X, plan.weights, plan.unit_weights), e, plan.cost(e)
 
 
 _LAST_AXIS = ('targets', 'e', 'G')   # the run state kept as rows (configurations last)
@@ -337,7 +336,7 @@ class _Runs:
         self.G, self.e, self.cost = evaluated or _evaluate_rows(plan, targets, q)
         n = plan.n
         self.scale, self.mu = damping_start(
-            self.G[::n + 2][:n].max(axis=0), self.cost)  # (the diagonal of J^T W J)
+            packed_diagonal(normal_rows(self.G, n)[0], n).max(axis=0), self.cost)
         self.nu = np.full(index.size, 2.0)
         self.window = self.cost.copy()
         self.quiet = np.zeros(index.size, dtype=np.intp)
@@ -440,9 +439,8 @@ def _solve_block(plan, targets, seeds, given, rng, options, stall=_STALL):
             runs = _Runs(plan, fresh, fresh_targets, fresh_q)
             continue
         damping = damping_of(runs.mu, runs.cost, runs.scale)
-        G = runs.G.reshape(n + 1, n + 1, -1)
-        A = damped(G[:n, :n], damping)
-        g = G[:n, n]
+        A, g = normal_rows(runs.G, n)
+        A = damped(A, damping)
         h = solve_rows(A, g)
         blocked = blocked_joints(runs.q.T, h, lower[:, None], upper[:, None])
         held = np.flatnonzero(blocked.any(axis=0))
