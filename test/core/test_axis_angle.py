@@ -128,6 +128,31 @@ def test_rotation_vectors_match_scipy(rotvecs):
                                expected[free], atol=1e-12)
 
 
+def test_rotation_vector_from_matrix_is_exact_on_both_sides_of_its_switch():
+    """
+    The antisymmetric part below 120 degrees, Shepperd's quaternion above: within 2e-15 rad.
+
+    Angles at the switch (2 pi / 3, cos = -1/2) and near pi, where the antisymmetric part
+    vanishes (taking the axis from it there is off by ~1e-16 / sin(angle): ~1e-9 at 1e-7 rad
+    from pi). Each matrix is ``Q Rz(angle) Q^T`` with Q a random rotation, rounded entry by
+    entry (the rotation vector is ``angle`` times Q's z axis); single and batch answers are
+    equal bit for bit.
+    """
+    switch = 2.0 * math.pi / 3.0
+    angles = np.array([0.3, 1.0, switch - 1e-9, switch, switch + 1e-9, 2.9,
+                       math.pi - 1e-5, math.pi - 1e-7, math.pi - 1e-9])
+    Q = Rotation.random(16, random_state=5).as_matrix()
+    c, s = np.cos(angles), np.sin(angles)
+    Rz = np.zeros((len(angles), 3, 3))
+    Rz[:, 0, 0], Rz[:, 0, 1], Rz[:, 1, 0], Rz[:, 1, 1], Rz[:, 2, 2] = c, -s, s, c, 1.0
+    R = np.einsum('qij,ajk,qlk->qail', Q, Rz, Q).reshape(-1, 3, 3)
+    rotvecs = (angles[None, :, None] * Q[:, None, :, 2]).reshape(-1, 3)
+    batch = rot.rotation_vector_from_matrix(R)
+    np.testing.assert_allclose(batch, rotvecs, rtol=0, atol=2e-15)
+    for k in range(len(R)):
+        np.testing.assert_array_equal(rot.rotation_vector_from_matrix(R[k]), batch[k])
+
+
 def test_rotation_vectors_tiny_angles_are_relatively_exact():
     """Series/atan2 forms keep full relative accuracy at 1e-12 and 1e-8 rad."""
     for rotvec in TINY_ROTVECS:

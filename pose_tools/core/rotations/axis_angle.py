@@ -339,21 +339,53 @@ def _rotvec_rows(q):
     return q[:3] * scale
 
 
+#: Below this ``c = (tr R - 1) / 2 = cos(angle)`` (angles above 120 degrees) the log map takes
+#: the axis from Shepperd's quaternion; above it from the antisymmetric part of R, whose length
+#: ``sin(angle)`` is then at least 0.87 (so within 2.5 ulp of the axis).
+_ANTISYMMETRIC_COS = -0.5
+
+
+def _antisymmetric_parts(m):
+    """Return (x, y, z, c) of 9 entries of R: ``vee(R - R^T) / 2`` and ``(tr R - 1) / 2``."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
+    return (0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01),
+            0.5 * (r00 + r11 + r22 - 1.0))
+
+
 def log_map_floats(m, atan2=None):
     """
     Return the rotation vector (3 floats, angle in [0, pi]) of a valid rotation's 9 floats.
 
-    The log map of SO(3), unchecked: the float path of :func:`rotation_vector_from_matrix`
-    (Shepperd's quaternion, then ``2 atan2(|v|, w)``), for callers that made the matrix.
-    numpy's arctan2 when ``atan2`` is None (the bits of the rows); a caller that needs no
-    bitwise match with the rows may pass ``math.atan2`` (within 1 ulp, ~1 us faster).
+    The log map of SO(3), unchecked: the float path of :func:`rotation_vector_from_matrix`.
+    ``v = vee(R - R^T) / 2`` has length ``sin(angle)`` and ``c = (tr R - 1) / 2`` is
+    ``cos(angle)``, so the vector is ``v atan2(|v|, c) / |v|``; from 120 degrees on
+    (``c < -1/2``), where ``|v|`` falls to 0 at 180, Shepperd's quaternion gives the axis
+    (``2 atan2(|u|, w) u / |u|``). numpy's arctan2 when ``atan2`` is None (the bits of the
+    rows); a caller that needs no bitwise match with the rows may pass ``math.atan2``
+    (within 1 ulp, ~1 us faster).
     """
-    return _rotvec_entries(rb.shepperd_floats(m), atan2)
+    x, y, z, c = _antisymmetric_parts(m)
+    if c < _ANTISYMMETRIC_COS:
+        return _rotvec_entries(rb.shepperd_floats(m), atan2)
+    sine = math.sqrt(x * x + y * y + z * z)
+    if sine == 0.0:
+        return x, y, z   # (the identity)
+    angle = float(np.arctan2(sine, c)) if atan2 is None else atan2(sine, c)
+    scale = angle / sine
+    return x * scale, y * scale, z * scale
 
 
 def log_map_rows(m):
     """Return the rotation vectors (3, b) of valid rotations given as 9 rows (unchecked)."""
-    return _rotvec_rows(rb.shepperd_rows(m))
+    x, y, z, c = _antisymmetric_parts(m)
+    sine = np.sqrt(x * x + y * y + z * z)
+    scale = np.arctan2(sine, c) / sine
+    scale[sine == 0.0] = 1.0   # (the identity)
+    out = np.stack([x * scale, y * scale, z * scale])
+    far = np.flatnonzero(c < _ANTISYMMETRIC_COS)
+    if far.size:
+        out[:, far] = _rotvec_rows(rb.shepperd_rows([row[far] for row in m]))
+    return out
 
 
 def quaternion_from_rotation_vector(rotvec):
