@@ -37,9 +37,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 SIZES = {
     'full': {'targets': 10_000, 'per_call': 1000, 'ikine': 300, 'scaling_targets': 1000,
-             'joints': (3, 4, 5, 6, 7, 8, 10)},
+             'joints': (3, 4, 5, 6, 7, 8, 10), 'batch_repeats': 3},
     'quick': {'targets': 30, 'per_call': 10, 'ikine': 5, 'scaling_targets': 10,
-              'joints': (3, 6)},
+              'joints': (3, 6), 'batch_repeats': 1},
 }
 #: Goals of issue #13.
 SUCCESS_GOAL = 0.999
@@ -102,12 +102,21 @@ def ours_single(core, chain, targets, seeds, position_only=False):
     return times, q, claimed
 
 
-def ours_batch(core, chain, targets, seeds, position_only=False):
-    """Solve the targets in one batch call; return (seconds, q, success claimed)."""
-    begin = time.perf_counter()
-    result = core.inverse_kinematics(chain, targets, seeds, position_only=position_only, seed=0)
-    elapsed = time.perf_counter() - begin
-    return elapsed, np.asarray(result.q), np.asarray(result.success, dtype=bool)
+def ours_batch(core, chain, targets, seeds, repeats, position_only=False):
+    """
+    Solve the targets in one batch call, ``repeats`` times; return (seconds, q, success).
+
+    The seconds are the median of the repeats (one call of ~0.5 s can meet a stall of the
+    machine); every repeat gives the same answer (``seed=0``).
+    """
+    elapsed = []
+    for _ in range(repeats):
+        begin = time.perf_counter()
+        result = core.inverse_kinematics(chain, targets, seeds, position_only=position_only,
+                                         seed=0)
+        elapsed.append(time.perf_counter() - begin)
+    return float(np.median(elapsed)), np.asarray(result.q), np.asarray(result.success,
+                                                                       dtype=bool)
 
 
 def solution(answer):
@@ -125,6 +134,35 @@ def rtb_single(solve, targets, seeds, n_joints):
     return times, q, claimed
 
 
+#: Targets a solver takes in a row before the other solver's turn in ``interleaved``.
+CHUNK = 50
+
+
+def interleaved(core, chain, solve, targets, seeds):
+    """
+    Time ours and solve(T, seed) -> (q, success) in turns of CHUNK targets, on the same ones.
+
+    Return (our times, its times, its q, its success). The machine's speed drifts (here up to
+    1.5x within a minute), and turns of ~20 ms make a drift move both alike, so their ratio
+    is the same moment's; which goes first alternates. Turns, not single calls: one call of
+    the other solver between two of ours leaves their caches cold (ours 10-15% slower).
+    """
+    ours, times, q = [], [], np.empty_like(seeds)
+    claimed = np.empty(len(seeds), dtype=bool)
+    for turn, begin in enumerate(range(0, len(seeds), CHUNK)):
+        chunk = range(begin, min(begin + CHUNK, len(seeds)))
+        for peer_turn in ((True, False) if turn % 2 else (False, True)):
+            for i in chunk:
+                start = time.perf_counter()
+                if peer_turn:
+                    q[i], claimed[i] = solve(targets[i], seeds[i])
+                    times.append(time.perf_counter() - start)
+                else:
+                    core.inverse_kinematics(chain, targets[i], seeds[i], seed=i)
+                    ours.append(time.perf_counter() - start)
+    return ours, times, q, claimed
+
+
 def preset_section(core, rtb, preset, sizes, rng, targets_out):
     """Time every solver on one preset; append its goal rows; return its markdown."""
     chain = core.chain_from_preset(preset)
@@ -135,7 +173,7 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
     rows = []
     times, q, claimed = ours_single(core, chain, targets, seeds)
     rows.append(summary('pose_tools, one target per call', times, q, claimed, chain, targets))
-    elapsed, q, claimed = ours_batch(core, chain, targets, seeds)
+    elapsed, q, claimed = ours_batch(core, chain, targets, seeds, sizes['batch_repeats'])
     batch = summary(f'pose_tools, one batch of {n:,}', [elapsed / n], q, claimed, chain,
                     targets)
     rows.append(batch)
@@ -148,11 +186,12 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
                                    seeds, chain.n_joints)
     rows.append(summary('rtb ets.ik_LM, ETS built once (tol 1e-20)', times, q, claimed, chain,
                         targets))
-    k = sizes['per_call']
-    times, q, claimed = rtb_single(lambda T, q0: solution(robot.ets().ik_LM(T, q0=q0)),
-                                   targets[:k], seeds[:k], chain.n_joints)
-    rows.append(summary(f'rtb robot.ets().ik_LM (ETS built each call, {k:,} targets)',
-                        times, q, claimed, chain, targets[:k]))
+    paired = sizes['per_call']
+    ours_paired, times, q, claimed = interleaved(
+        core, chain, lambda T, q0: solution(robot.ets().ik_LM(T, q0=q0)), targets[:paired],
+        seeds[:paired])
+    rows.append(summary(f'rtb robot.ets().ik_LM (ETS built each call, {paired:,} targets, '
+                        'interleaved with ours)', times, q, claimed, chain, targets[:paired]))
     per_call = rows[-1]
     k = sizes['ikine']
     times, q, claimed = rtb_single(lambda T, q0: solution(robot.ikine_LM(T, q0=q0)),
@@ -163,9 +202,13 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
     targets_out.append((f'IK {preset} success (errors <= 1e-10, inside limits)',
                         f'{ours["solved"]:.2%}', f'>= {SUCCESS_GOAL:.1%}',
                         ours['solved'] >= SUCCESS_GOAL))
+    ratio = float(np.median(ours_paired)) / per_call['median']
+    targets_out.append((f'IK {preset} single median vs robot.ets().ik_LM (interleaved, '
+                        f'{paired:,} targets)', f'{ratio:.2f}x', f'<= {RATIO_GOAL}x',
+                        ratio <= RATIO_GOAL))
     ratio = ours['median'] / per_call['median']
-    targets_out.append((f'IK {preset} single median vs robot.ets().ik_LM', f'{ratio:.2f}x',
-                        f'<= {RATIO_GOAL}x', ratio <= RATIO_GOAL))
+    targets_out.append((f'IK {preset} single median vs robot.ets().ik_LM ({n:,} of ours, '
+                        'timed apart)', f'{ratio:.2f}x', '(drifts)', None))
     ratio = ours['median'] / lm['median']
     targets_out.append((f'IK {preset} single median vs ets.ik_LM, ETS built once',
                         f'{ratio:.2f}x', '(reference)', None))
@@ -266,13 +309,18 @@ def main(argv=None):
         'limits; every solver gets the same targets and seeds. `solved` is judged here, the '
         'same way for every solver: position error <= 1e-10 m, orientation error (angle of '
         'R_target^T R) <= 1e-10 rad and every joint inside its limits. Times are per target '
-        '(the batch row: the whole batch over its size). Medians of the errors are over the '
-        'answers that claimed success. `ik_LM` is the C++ solver of an ETS built once '
+        f'(the batch row: the whole batch over its size, the median of '
+        f'{sizes["batch_repeats"]} call(s)). Medians of the errors are over the answers that '
+        'claimed success. `ik_LM` is the C++ solver of an ETS built once '
         '(`ets = robot.ets()`, then `ets.ik_LM(T, q0=seed)`); `robot.ets().ik_LM` builds the '
         'ETS in Python on every call: the call issue #13 names (`ets().ik_LM`, 0.6 ms UR5e, '
         '1.3 ms Panda there) and the one its goal is measured against. The prebuilt ETS is '
         'the C++ solver alone, about ten times faster, which a Python solver does not reach; '
-        'its ratio is shown for reference. Both get the same joint limits (`qlim`).', '',
+        'its ratio is shown for reference. Both get the same joint limits (`qlim`). The goal '
+        f'ratio times ours and `robot.ets().ik_LM` on the same targets in turns of {CHUNK}, '
+        "which goes first alternating: the machine's speed drifts (here up to 1.5x within "
+        'a minute) and would otherwise move one side alone; the ratio of our 10,000-target '
+        'median, timed apart, is shown beside it.', '',
         '## Targets', '',
         table(('target', 'measured', 'goal', 'met'),
               [(row, measured, goal, '' if met is None else 'yes' if met else '**no**')

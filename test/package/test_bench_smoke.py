@@ -73,13 +73,19 @@ def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
         section = report.split(f'### {preset} ')[1].split('\n#')[0]
         for solver in ('pose_tools, one target per call', 'pose_tools, one batch of 30',
                        'rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)',
-                       'rtb robot.ets().ik_LM (ETS built each call, 10 targets)'):
+                       'rtb robot.ets().ik_LM (ETS built each call, 10 targets, interleaved '
+                       'with ours)'):
             assert re.search(rf'^\| {re.escape(solver)} \| \d+ \| [\d.]+% \| [\d.]+% \|',
                              section, re.MULTILINE), (preset, solver)
     targets = re.findall(r'^\| IK (ur5e|panda) .* \| (yes|\*\*no\*\*) \|$', report,
                          re.MULTILINE)
     assert len(targets) == 6, report
     assert len(re.findall(r'^\| IK .* built once \| [\d.]+x \| \(reference\) \|  \|$',
+                          report, re.MULTILINE)) == 2, report
+    # the goal ratio is timed interleaved; the ratio of ours timed apart is shown beside it
+    assert len(re.findall(r'^\| IK .* \(interleaved, 10 targets\) \| [\d.]+x \| <= 0.5x \| ',
+                          report, re.MULTILINE)) == 2, report
+    assert len(re.findall(r'^\| IK .* timed apart\) \| [\d.]+x \| \(drifts\) \|  \|$',
                           report, re.MULTILINE)) == 2, report
     assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     assert str(tmp_path) in result.stdout
