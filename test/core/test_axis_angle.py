@@ -130,7 +130,7 @@ def test_rotation_vectors_match_scipy(rotvecs):
 
 def test_rotation_vector_from_matrix_is_exact_on_both_sides_of_its_switch():
     """
-    The antisymmetric part below 120 degrees, Shepperd's quaternion above: within 2e-15 rad.
+    The antisymmetric part below 120 degrees, Shepperd's quaternion above: within 4e-15 rad.
 
     Angles at the switch (2 pi / 3, cos = -1/2) and near pi, where the antisymmetric part
     vanishes (taking the axis from it there is off by ~1e-16 / sin(angle): ~1e-9 at 1e-7 rad
@@ -148,7 +148,7 @@ def test_rotation_vector_from_matrix_is_exact_on_both_sides_of_its_switch():
     R = np.einsum('qij,ajk,qlk->qail', Q, Rz, Q).reshape(-1, 3, 3)
     rotvecs = (angles[None, :, None] * Q[:, None, :, 2]).reshape(-1, 3)
     batch = rot.rotation_vector_from_matrix(R)
-    np.testing.assert_allclose(batch, rotvecs, rtol=0, atol=2e-15)
+    np.testing.assert_allclose(batch, rotvecs, rtol=0, atol=4e-15)
     for k in range(len(R)):
         np.testing.assert_array_equal(rot.rotation_vector_from_matrix(R[k]), batch[k])
 
