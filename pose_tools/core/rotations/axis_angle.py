@@ -306,6 +306,11 @@ def _rotvec_scaled(x, y, z, w, length, atan):
     return x * scale, y * scale, z * scale
 
 
+def _arctan2(y, x, atan2):
+    """Return arctan2(y, x) of floats: numpy's when ``atan2`` is None (the bits of the rows)."""
+    return float(np.arctan2(y, x)) if atan2 is None else atan2(y, x)
+
+
 def _rotvec_entries(q, atan2=None):
     """
     Return the 3 floats of the rotation vector of one quaternion of 4 floats (as the rows).
@@ -313,8 +318,7 @@ def _rotvec_entries(q, atan2=None):
     ``atan2``: None for numpy's arctan2 (the bits of the rows), or e.g. ``math.atan2``.
     """
     x, y, z, w, length = _rotvec_parts(q)
-    atan = float(np.arctan2(length, w)) if atan2 is None else atan2(length, w)
-    return _rotvec_scaled(x, y, z, w, length, atan)
+    return _rotvec_scaled(x, y, z, w, length, _arctan2(length, w, atan2))
 
 
 def _rotvec_of_floats(q):
@@ -370,8 +374,7 @@ def log_map_floats(m, atan2=None):
     sine = math.sqrt(x * x + y * y + z * z)
     if sine == 0.0:
         return x, y, z   # (the identity)
-    angle = float(np.arctan2(sine, c)) if atan2 is None else atan2(sine, c)
-    scale = angle / sine
+    scale = _arctan2(sine, c, atan2) / sine
     return x * scale, y * scale, z * scale
 
 
