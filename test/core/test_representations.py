@@ -16,9 +16,10 @@
 Every representation in one call (``representations``) gives the bits of the four functions.
 
 The one-pass float path (one item, small batches) and the batch path (longer batches) must
-both equal ``quaternion_from_matrix`` followed by ``euler_from_quaternion``,
-``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of its quaternion, bit
-for bit, including half turns, tiny angles, gimbal lock and rescaled quaternions.
+both equal, bit for bit, ``quaternion_from_matrix`` followed by ``euler_from_quaternion``,
+``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of its quaternion
+(matrices), or every conversion of the given quaternion itself (quaternions), including half
+turns, tiny angles, gimbal lock and rescaled quaternions.
 """
 
 import math
@@ -54,6 +55,15 @@ def reference(R, seq, degrees):
             core.rotation_vector_from_quaternion(q))
 
 
+def reference_of_quaternions(q, seq, degrees):
+    """Return the conversions of the quaternions themselves (representations_from_quaternion)."""
+    angles, alternative, lock = core.euler_from_quaternion(q, seq, degrees)
+    axes, axis_angles = core.axis_angle_from_quaternion(q, degrees)
+    unit = core.quaternion_canonical(core.quaternion_normalize(q))
+    return (core.matrix_from_quaternion(q), unit, angles, alternative, lock, axes, axis_angles,
+            core.rotation_vector_from_quaternion(q))
+
+
 def assert_same_bits(got, expected):
     assert len(got) == len(expected)
     for name, mine, theirs in zip(core.Representations._fields, got, expected):
@@ -74,17 +84,34 @@ def test_matrices_give_the_bits_of_the_four_conversions(count, seq, degrees):
 
 @pytest.mark.parametrize('count', SIZES)
 @pytest.mark.parametrize('seq', ('xyz', 'rzyz'))
-def test_quaternions_give_the_representations_of_their_matrices(count, seq):
+@pytest.mark.parametrize('degrees', (False, True))
+@pytest.mark.parametrize('rescaled', (False, True))
+def test_quaternions_give_the_conversions_of_themselves(count, seq, degrees, rescaled):
     q = quaternions(count, 7 * count)
-    q[count // 2] *= 1e-200  # rescaled before use (the batch path)
-    R = core.matrix_from_quaternion(q)
-    expected = core.representations_from_matrix(R, seq, True)
-    assert_same_bits(core.representations_from_quaternion(q, seq, True), expected)
+    if rescaled:
+        q[count // 2] *= 1e-200  # rescaled before use: the whole batch takes the batch path
+    expected = reference_of_quaternions(q, seq, degrees)
+    assert_same_bits(core.representations_from_quaternion(q, seq, degrees), expected)
     # A list of float tuples (as the node reads messages) takes the same path.
     as_tuples = [tuple(item) for item in q.tolist()]
-    assert_same_bits(core.representations_from_quaternion(as_tuples, seq, True), expected)
-    single = core.representations_from_quaternion(tuple(q[0].tolist()), seq, True)
-    assert_same_bits(single, core.representations_from_matrix(R[0], seq, True))
+    assert_same_bits(core.representations_from_quaternion(as_tuples, seq, degrees), expected)
+    for index in {0, count - 1}:
+        for given in (q[index], tuple(q[index].tolist())):
+            assert_same_bits(core.representations_from_quaternion(given, seq, degrees),
+                             reference_of_quaternions(q[index], seq, degrees))
+
+
+def test_quaternions_come_back_canonical_unit_and_equal_to_their_matrices_within_rounding():
+    q = quaternions(40, 2)
+    unit = q / np.linalg.norm(q, axis=1)[:, None]
+    first = [next((value for value in item if value != 0.0), 0.0) for item in unit.tolist()]
+    flip = (unit[:, 3] < 0.0) | ((unit[:, 3] == 0.0) & (np.array(first) < 0.0))
+    expected = unit * np.where(flip, -1.0, 1.0)[:, None]
+    for count in (1, 10, 40):
+        result = core.representations_from_quaternion(q[:count], 'ZYX')
+        np.testing.assert_allclose(result.q_xyzw, expected[:count], rtol=0.0, atol=4e-16)
+        np.testing.assert_allclose(result.q_xyzw, core.quaternion_from_matrix(result.matrices),
+                                   rtol=0.0, atol=1e-15)
 
 
 def test_gimbal_lock_in_a_small_batch_takes_the_batch_euler_angles():
@@ -93,9 +120,9 @@ def test_gimbal_lock_in_a_small_batch_takes_the_batch_euler_angles():
     result = core.representations_from_quaternion(q, 'xyz')
     assert result.gimbal_lock.tolist() == [True, False, True]
     assert result.euler_angles[0, 2] == 0.0 and result.euler_angles[2, 2] == 0.0
-    assert_same_bits(result, core.representations_from_matrix(core.matrix_from_quaternion(q),
-                                                              'xyz'))
-    assert_same_bits(result, reference(core.matrix_from_quaternion(q), 'xyz', False))
+    assert_same_bits(result, reference_of_quaternions(q, 'xyz', False))
+    R = core.matrix_from_quaternion(q)
+    assert_same_bits(core.representations_from_matrix(R, 'xyz'), reference(R, 'xyz', False))
 
 
 @pytest.mark.parametrize('count', (3, ar.SMALL_BATCH + 4))

@@ -15,14 +15,17 @@
 """
 Every representation of rotations at once, from matrices or quaternions (``convert_rotation``).
 
-Conventions: those of ``pose_tools.core.rotations`` (docs/CONVENTIONS.md). The result is,
-bit for bit, the canonical quaternion ``q = quaternion_from_matrix(R)`` and
+Conventions: those of ``pose_tools.core.rotations`` (docs/CONVENTIONS.md). From matrices the
+result is, bit for bit, the canonical quaternion ``q = quaternion_from_matrix(R)`` and
 ``euler_from_quaternion(q)``, ``axis_angle_from_quaternion(q)`` and
-``rotation_vector_from_quaternion(q)``; from quaternions, R is ``matrix_from_quaternion``'s.
-One item and batches of up to ``SMALL_BATCH`` run the float kernels of those functions item
-by item in one pass, with a single numpy arctan2 call for every angle of the batch (numpy's
-arctan2 gives the same bits on any array length, unlike the math module's); larger batches
-call the functions themselves.
+``rotation_vector_from_quaternion(q)``. From quaternions each representation is the
+conversion of the given quaternion itself, bit for bit: ``matrix_from_quaternion``,
+``quaternion_canonical(quaternion_normalize(q))``, ``euler_from_quaternion``,
+``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` (no round trip
+through the matrix). One item and batches of up to ``SMALL_BATCH`` run the float kernels of
+those functions item by item in one pass, with a single numpy arctan2 call for every angle of
+the batch (numpy's arctan2 gives the same bits on any array length, unlike the math
+module's); larger batches call the functions themselves.
 """
 
 import collections
@@ -35,7 +38,8 @@ from . import _kernels as rb
 from .axis_angle import (_axis_angle_parts, _axis_of, _rotvec_parts, _rotvec_scaled,
                          axis_angle_from_quaternion, rotation_vector_from_quaternion)
 from .euler import _arguments, _euler_plan, _euler_solution, euler_from_quaternion
-from .quaternions import matrix_from_quaternion, quaternion_from_matrix
+from .quaternions import (matrix_from_quaternion, quaternion_canonical, quaternion_from_matrix,
+                          quaternion_normalize)
 from .. import _arrays as ar
 
 __all__ = ['Representations', 'representations_from_matrix', 'representations_from_quaternion']
@@ -62,21 +66,43 @@ _ANGLE = 22
 _ATAN_PER_ITEM = 8
 
 
-def _rows(matrices, plan, seq, degrees):
+def _matrix_item(m):
     """
-    Return the (N, 26) rows and the (N,) gimbal flags of rotation matrices of 9 floats.
+    Return the parts _rows takes of one rotation matrix of 9 floats (a rotation, checked).
 
-    The matrices are rotations (checked, or made from quaternions). An item at gimbal lock
-    (or with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
-    ``euler_from_quaternion`` (with all the items' quaternions).
+    ``(m, q, Euler matrix, unit q of the axis angle, q of the rotation vector, Euler q)``:
+    q is ``quaternion_from_matrix``'s, and the other parts are those of its conversions.
+    """
+    q = rb.shepperd_floats(m)  # quaternion_from_matrix's float path
+    return m, q, rb.quaternion_matrix_entries(q), rb.unit_floats(q), q, q
+
+
+def _quaternion_item(q, m):
+    """
+    Return the parts _rows takes of one quaternion of 4 floats and its matrix ``m``.
+
+    m is ``matrix_floats(q)``, which is also the matrix ``euler_from_quaternion(q)`` solves;
+    the output quaternion is the canonical unit q, as quaternion_canonical(quaternion_normalize)
+    gives it, and the axis angle and rotation vector are those of q.
+    """
+    unit = rb.unit_floats(q)
+    return m, rb.canonical_floats(*unit), m, unit, q, q
+
+
+def _rows(items, plan, seq, degrees):
+    """
+    Return the (N, 26) rows and the (N,) gimbal flags of the parts of N rotations.
+
+    items are ``_matrix_item`` or ``_quaternion_item`` tuples. An item at gimbal lock (or
+    with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
+    ``euler_from_quaternion`` (with all the items' Euler quaternions).
     """
     parts, ys, xs = [], [], []
-    for m in matrices:
-        q = rb.shepperd_floats(m)  # quaternion_from_matrix's float path
-        # euler_from_quaternion's float path: the six arctan2 pairs of q's matrix.
-        euler_y, euler_x = _arguments(rb.quaternion_matrix_entries(q), plan, math.sqrt)
-        axis_parts = _axis_angle_parts(rb.unit_floats(q))  # axis_angle_from_quaternion's
-        rotvec_parts = _rotvec_parts(q)  # rotation_vector_from_quaternion's (q not rescaled)
+    for m, q, euler_m, unit, rotvec_q, _ in items:
+        # euler_from_quaternion's float path: the six arctan2 pairs of its matrix.
+        euler_y, euler_x = _arguments(euler_m, plan, math.sqrt)
+        axis_parts = _axis_angle_parts(unit)  # axis_angle_from_quaternion's
+        rotvec_parts = _rotvec_parts(rotvec_q)  # rotation_vector_from_quaternion's
         ys += euler_y
         xs += euler_x
         ys += (axis_parts[4], rotvec_parts[4])
@@ -97,7 +123,8 @@ def _rows(matrices, plan, seq, degrees):
     if degrees:
         np.rad2deg(out[:, _ANGLE], out=out[:, _ANGLE])
     if locked:
-        angles, alternative, lock = euler_from_quaternion(out[:, _COLUMNS[1]], seq, degrees)
+        angles, alternative, lock = euler_from_quaternion([item[5] for item in items], seq,
+                                                          degrees)
         out[:, _COLUMNS[2]], out[:, _COLUMNS[3]] = angles, alternative
     else:
         lock = np.zeros(len(parts), dtype=bool)
@@ -155,11 +182,12 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
                 if not rb.is_rotation_floats(m, tol):
                     break  # the batch path below raises for the first bad matrix
             else:
-                return _result(*_rows(matrices, plan, seq, degrees), False)
+                return _result(*_rows([_matrix_item(m) for m in matrices], plan, seq,
+                                      degrees), False)
         else:
             m = rb.rotation_floats(R, tolerance)
             if m is not None:
-                return _result(*_rows([m], plan, seq, degrees), True)
+                return _result(*_rows([_matrix_item(m)], plan, seq, degrees), True)
     q = quaternion_from_matrix(R, tolerance)
     angles, alternative, lock = euler_from_quaternion(q, seq, degrees)
     axes, axis_angles = axis_angle_from_quaternion(q, degrees)
@@ -170,23 +198,31 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
 
 def representations_from_quaternion(q_xyzw, seq, degrees=False):
     """
-    Return every representation of the rotations of quaternions, through their matrices.
+    Return every representation of the rotations of quaternions, each converted from them.
 
     q_xyzw, (4,) or (N, 4) (a list of up to ``SMALL_BATCH`` 4-float tuples runs without a
     numpy call on the input), need not be unit (tiny and huge ones are rescaled exactly; a
-    zero or non-finite one raises ``InputError`` naming ``q_xyzw``). The result is
-    ``representations_from_matrix(matrix_from_quaternion(q_xyzw), seq, degrees)``, bit for
-    bit: its quaternions are the canonical ones of the matrices, equal to
-    ``+-q / |q|`` within rounding.
+    zero or non-finite one raises ``InputError`` naming ``q_xyzw``). The result is, bit for
+    bit, ``matrix_from_quaternion(q_xyzw)``, the canonical unit quaternions
+    ``quaternion_canonical(quaternion_normalize(q_xyzw))``, then ``euler_from_quaternion``,
+    ``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of q_xyzw (its
+    quaternions equal the canonical ones of the matrices within rounding).
 
     """
     plan = _euler_plan(seq)
-    m = rb.matrix_floats(q_xyzw)
+    values = ar.floats4(q_xyzw)  # one quaternion as 4 floats, else None
+    m = rb.matrix_floats(values)
     if m is not None:
-        return _result(*_rows([m], plan, seq, degrees), True)
+        return _result(*_rows([_quaternion_item(values, m)], plan, seq, degrees), True)
     items = ar.small_items(q_xyzw, (4,))
     if items is not None:
         matrices = [rb.matrix_floats(q) for q in items]
         if None not in matrices:
-            return _result(*_rows(matrices, plan, seq, degrees), False)
-    return representations_from_matrix(matrix_from_quaternion(q_xyzw), seq, degrees)
+            return _result(*_rows([_quaternion_item(q, m) for q, m in zip(items, matrices)],
+                                  plan, seq, degrees), False)
+    matrices = matrix_from_quaternion(q_xyzw)  # raises for the first bad quaternion
+    angles, alternative, lock = euler_from_quaternion(q_xyzw, seq, degrees)
+    axes, axis_angles = axis_angle_from_quaternion(q_xyzw, degrees)
+    return Representations(matrices, quaternion_canonical(quaternion_normalize(q_xyzw)), angles,
+                           alternative, lock, axes, axis_angles,
+                           rotation_vector_from_quaternion(q_xyzw))
