@@ -83,10 +83,21 @@ def quaternions_from_msgs(msgs):
     return [(m.x, m.y, m.z, m.w) for m in msgs] or np.empty((0, 4))
 
 
+def _groups(values, size):
+    """
+    Return an iterator of size-tuples of floats from (N, size) values.
+
+    values: an array-like, or a flat list of N * size floats (taken as it is, no numpy call).
+    """
+    if type(values) is not list or (values and type(values[0]) is not float):
+        values = np.asarray(values, dtype=np.float64).reshape(-1, size).ravel().tolist()
+    items = iter(values)
+    return zip(*[items] * size)
+
+
 def msgs_from_quaternions(q_xyzw):
-    """Return a list of ``geometry_msgs/Quaternion`` from an (N, 4) xyzw array."""
-    return [quaternion_msg(x, y, z, w)
-            for x, y, z, w in np.asarray(q_xyzw, dtype=np.float64).reshape(-1, 4).tolist()]
+    """Return ``geometry_msgs/Quaternion``s of (N, 4) xyzw values (or a flat list of 4N)."""
+    return [quaternion_msg(x, y, z, w) for x, y, z, w in _groups(q_xyzw, 4)]
 
 
 def vectors_from_msgs(msgs):
@@ -95,7 +106,7 @@ def vectors_from_msgs(msgs):
 
 
 def vector3_msgs_from_array(values):
-    """Return a list of ``geometry_msgs/Vector3`` from an (N, 3) array."""
+    """Return a list of ``geometry_msgs/Vector3`` from an (N, 3) array (or a flat list of 3N)."""
     return _xyz_msgs(Vector3, values)
 
 
@@ -110,8 +121,7 @@ def point_msgs_from_floats(points):
 
 
 def _xyz_msgs(msg_type, values):
-    return [xyz_msg(msg_type, x, y, z)
-            for x, y, z in np.asarray(values, dtype=np.float64).reshape(-1, 3).tolist()]
+    return [xyz_msg(msg_type, x, y, z) for x, y, z in _groups(values, 3)]
 
 
 def rotations_translations_from_transform_msgs(msgs):
@@ -165,16 +175,24 @@ def pose_msgs_from_matrices(matrices):
             for q, t in zip(quaternions, translations)]
 
 
-def transform_msg_from_matrix(T):
+def _quaternion_translation(T):
+    """Return the (x, y, z, w) of a 4x4 matrix's validated rotation block and its (x, y, z)."""
+    T = np.asarray(T, dtype=np.float64)
+    return quaternion_from_matrix(T[:3, :3]).tolist(), T[:3, 3].tolist()
+
+
+def fill_transform_msg(transform, T):
     """
-    Return a ``geometry_msgs/Transform`` from a 4x4 homogeneous matrix.
+    Write a 4x4 homogeneous matrix into a ``geometry_msgs/Transform``'s own messages.
 
     The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
-    one).
+    one); filling the messages a response already holds builds no new ones.
     """
-    T = np.asarray(T, dtype=np.float64)
-    return Transform(translation=xyz_msg(Vector3, *T[:3, 3].tolist()),
-                     rotation=quaternion_msg(*quaternion_from_matrix(T[:3, :3]).tolist()))
+    (rotation, translation), (r, t) = _quaternion_translation(T), (transform.rotation,
+                                                                   transform.translation)
+    r.x, r.y, r.z, r.w = rotation
+    t.x, t.y, t.z = translation
+    return transform
 
 
 def fill_pose_msg(pose, T):
@@ -184,11 +202,10 @@ def fill_pose_msg(pose, T):
     The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
     one); filling the messages a response already holds builds no new ones.
     """
-    T = np.asarray(T, dtype=np.float64)
-    position, orientation = pose.position, pose.orientation
-    orientation.x, orientation.y, orientation.z, orientation.w = quaternion_from_matrix(
-        T[:3, :3]).tolist()
-    position.x, position.y, position.z = T[:3, 3].tolist()
+    (orientation, position), (o, p) = _quaternion_translation(T), (pose.orientation,
+                                                                   pose.position)
+    o.x, o.y, o.z, o.w = orientation
+    p.x, p.y, p.z = position
     return pose
 
 
@@ -238,17 +255,21 @@ def float64_array(values):
 
 def set_bool_sequence(msg, name, values):
     """
-    Set the ``bool[]`` field ``name`` of ``msg`` to a numpy bool array's values.
+    Set the ``bool[]`` field ``name`` of ``msg`` to the values of a bool array or list of bools.
 
     The values are given as bytes (0 or 1 each), which rclpy serializes in one copy where it
     walks a list item by item; a message that checks its fields (``ROS_PYTHON_CHECK_FIELDS``)
     refuses bytes and gets the list.
     """
-    flags = np.ascontiguousarray(values, dtype=bool).ravel()
+    if type(values) is list:
+        flags, listed = bytes(values), lambda: values
+    else:
+        values = np.ascontiguousarray(values, dtype=bool).ravel()
+        flags, listed = values.tobytes(), values.tolist
     try:
-        setattr(msg, name, flags.tobytes())
+        setattr(msg, name, flags)
     except AssertionError:
-        setattr(msg, name, flags.tolist())
+        setattr(msg, name, listed())
 
 
 #: numpy formats of the PointField datatypes a coordinate may have (without byte order).

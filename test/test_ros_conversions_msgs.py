@@ -84,6 +84,12 @@ def test_batch_builders_give_the_same_messages_either_way(conversions):
     q, t = rng.normal(size=(5, 4)), rng.normal(size=(5, 3))
     assert conversions.msgs_from_quaternions(q) == [reference(Quaternion, r) for r in q.tolist()]
     assert conversions.vector3_msgs_from_array(t) == [reference(Vector3, r) for r in t.tolist()]
+    # Flat lists of floats (the core's as_lists) and nested lists give the same messages.
+    for values in (q.ravel().tolist(), q.tolist()):
+        assert conversions.msgs_from_quaternions(values) == conversions.msgs_from_quaternions(q)
+    for values in (t.ravel().tolist(), t.tolist()):
+        assert conversions.vector3_msgs_from_array(values) == \
+            conversions.vector3_msgs_from_array(t)
     assert conversions.point_msgs_from_array(t) == [reference(Point, r) for r in t.tolist()]
     assert conversions.point_msgs_from_floats(t.tolist()) == [reference(Point, r)
                                                               for r in t.tolist()]
@@ -96,3 +102,15 @@ def test_batch_builders_give_the_same_messages_either_way(conversions):
     response = ConvertRotation.Response(quaternions=conversions.msgs_from_quaternions(q))
     assert deserialize_message(serialize_message(response), ConvertRotation.Response) == \
         ConvertRotation.Response(quaternions=[reference(Quaternion, r) for r in q.tolist()])
+
+
+@pytest.mark.parametrize('check_fields', (False, True))
+def test_bool_sequences_from_lists_and_arrays(check_fields):
+    for values in ([True, False, True], np.array([1, 0, 1], dtype=bool), []):
+        response = ConvertRotation.Response(check_fields=check_fields)
+        ros_conversions.set_bool_sequence(response, 'gimbal_lock', values)
+        # Bytes where the message takes them, else the list (a checking message refuses bytes).
+        if len(values):
+            assert type(response.gimbal_lock) is (list if check_fields else bytes)
+        back = deserialize_message(serialize_message(response), ConvertRotation.Response)
+        assert list(back.gimbal_lock) == list(np.asarray(values, dtype=bool).tolist())

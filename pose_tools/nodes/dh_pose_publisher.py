@@ -531,7 +531,10 @@ class DHPosePublisher(rclpy.node.Node):
         # The response's own messages are filled (by name): no message built for one pose.
         header = response.end_effector_pose.header
         stamp = request.joint_state.header.stamp
-        header.stamp = self.get_clock().now().to_msg() if stamp_is_zero(stamp) else stamp
+        if stamp_is_zero(stamp):  # now, written into the response's own stamp
+            header.stamp.sec, header.stamp.nanosec = self.get_clock().now().seconds_nanoseconds()
+        else:
+            header.stamp = stamp
         header.frame_id = config.values['base_frame']
         fill_pose_msg(response.end_effector_pose.pose, frames[-1])
         response.matrix = matrix

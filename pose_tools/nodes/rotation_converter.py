@@ -24,11 +24,11 @@ from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, gu
                                      Health, run_node)
 from pose_tools.nodes.limits import (check_parameter_sizes, declare_limits, remembered,
                                      SizeCheck)
-from pose_tools.ros_conversions import (float64_array, msgs_from_quaternions,
+from pose_tools.ros_conversions import (fill_transform_msg, msgs_from_quaternions,
                                         quaternions_from_msgs,
                                         rotations_translations_from_transform_msgs,
-                                        set_bool_sequence, transform_msg_from_matrix,
-                                        vector3_msgs_from_array, vectors_from_msgs)
+                                        set_bool_sequence, vector3_msgs_from_array,
+                                        vectors_from_msgs)
 from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -79,16 +79,16 @@ def each(conversion, values, *args, **kwargs):
 
 def representations_of_request(request, sequence):
     """
-    Return the core's ``Representations`` of the rotations of a ``ConvertRotation`` request.
+    Return the core's ``Representations`` (flat lists) of a ``ConvertRotation`` request.
 
     Quaternions go to the core in one call; every other input becomes (N, 3, 3) matrices
     first. Raises ``ValueError`` naming the field (and item) of invalid input.
     """
     if request.input_type == ConvertRotation.Request.QUATERNION:
         return core.representations_from_quaternion(quaternions_from_msgs(request.quaternions),
-                                                    sequence, degrees=request.degrees)
+                                                    sequence, request.degrees, as_lists=True)
     return core.representations_from_matrix(matrices_from_request(request, sequence), sequence,
-                                            degrees=request.degrees)
+                                            request.degrees, as_lists=True)
 
 
 def matrices_from_request(request, sequence):
@@ -125,17 +125,18 @@ def matrices_from_request(request, sequence):
 
 def fill_conversion(response, result):
     """
-    Write the core's ``Representations`` of a batch into a ``ConvertRotation`` response.
+    Write the core's ``Representations`` of a batch, as flat lists, into a ``ConvertRotation``.
 
-    Float arrays are set as ``array('d')`` and the flags as bytes, which rclpy copies whole.
+    The float64[] fields take the lists (the messages copy them into ``array('d')``), the
+    flags go as bytes, which rclpy copies whole.
     """
-    response.matrices = float64_array(result.matrices)
+    response.matrices = result.matrices
     response.quaternions = msgs_from_quaternions(result.q_xyzw)
-    response.euler_angles = float64_array(result.euler_angles)
-    response.euler_angles_alternative = float64_array(result.euler_alternative)
+    response.euler_angles = result.euler_angles
+    response.euler_angles_alternative = result.euler_alternative
     set_bool_sequence(response, 'gimbal_lock', result.gimbal_lock)
     response.axes = vector3_msgs_from_array(result.axes)
-    response.angles = float64_array(result.angles)
+    response.angles = result.angles
     response.rotation_vectors = vector3_msgs_from_array(result.rotation_vectors)
 
 
@@ -230,13 +231,13 @@ class RotationConverter(rclpy.node.Node):
             raise err.renamed(fields.get(err.field, err.field)) from None
         fill_conversion(response, result)
         response.conventions = conventions_text(sequence, request.degrees)
-        response.message = f'converted {len(result.matrices)} rotation(s)'
+        response.message = f'converted {len(result.angles)} rotation(s)'
 
     def _compose(self, request, response):
         # Finite by the range check: N rotations and translations within MAX_COORDINATE (1e12
         # m) compose to translations within N * 1e12 m, far below overflow for any N.
         matrix = compose_request(request)
-        response.transform = transform_msg_from_matrix(matrix)
+        fill_transform_msg(response.transform, matrix)  # the response's own messages
         response.matrix = matrix.reshape(16)  # float64[16] takes the array (copied whole)
         response.message = f'composed {len(request.transforms)} transform(s)'
 

@@ -119,6 +119,9 @@ def test_gimbal_lock_in_a_small_batch_takes_the_batch_euler_angles():
     q = core.quaternion_from_euler(angles, 'xyz')
     result = core.representations_from_quaternion(q, 'xyz')
     assert result.gimbal_lock.tolist() == [True, False, True]
+    lists = core.representations_from_quaternion(q, 'xyz', as_lists=True)
+    assert lists.gimbal_lock == [True, False, True]
+    assert lists.euler_angles == result.euler_angles.ravel().tolist()
     assert result.euler_angles[0, 2] == 0.0 and result.euler_angles[2, 2] == 0.0
     assert_same_bits(result, reference_of_quaternions(q, 'xyz', False))
     R = core.matrix_from_quaternion(q)
@@ -158,3 +161,24 @@ def test_empty_batches_and_fresh_outputs():
     np.testing.assert_array_equal(q, before)
     for part in result:
         assert part.flags.writeable and not np.shares_memory(part, q)
+
+
+@pytest.mark.parametrize('count', (1, 3, ar.SMALL_BATCH, ar.SMALL_BATCH + 1))
+@pytest.mark.parametrize('degrees', (False, True))
+def test_as_lists_gives_the_same_values_as_flat_lists(count, degrees):
+    q = quaternions(count, 13 * count)
+    R = core.matrix_from_quaternion(q)
+    calls = [(core.representations_from_quaternion, q), (core.representations_from_matrix, R),
+             (core.representations_from_quaternion, [tuple(item) for item in q.tolist()])]
+    if count == 1:  # one item (not a batch of one) gives lists of one item too
+        calls += [(core.representations_from_quaternion, q[0]),
+                  (core.representations_from_matrix, R[0])]
+    for function, given in calls:
+        arrays = function(given, 'ZXZ', degrees)
+        lists = function(given, 'ZXZ', degrees, as_lists=True)
+        assert type(lists) is core.Representations
+        for name, values, array in zip(core.Representations._fields, lists, arrays):
+            assert type(values) is list, name
+            flat = np.ravel(array)
+            assert [type(value) for value in values] == [type(value) for value in flat.tolist()]
+            assert np.array(values, dtype=flat.dtype).tobytes() == flat.tobytes(), name

@@ -30,7 +30,6 @@ module's); larger batches call the functions themselves.
 
 import collections
 import math
-import struct
 
 import numpy as np
 
@@ -53,15 +52,14 @@ The representations of rotations, each (N, ...) for a batch or one item's for on
 ``matrices`` (N, 3, 3); ``q_xyzw`` (N, 4) canonical unit quaternions; ``euler_angles`` and
 ``euler_alternative`` (N, 3) and ``gimbal_lock`` (N,) as ``euler_from_quaternion`` gives
 them; ``axes`` (N, 3) and ``angles`` (N,) as ``axis_angle_from_quaternion``;
-``rotation_vectors`` (N, 3), radians.
+``rotation_vectors`` (N, 3), radians. With ``as_lists=True`` every field is instead a flat
+Python list of the same values in row-major order (``gimbal_lock`` a list of bools), N items
+also for one: what a message adapter writes, without a numpy call per field.
 """
 
-#: Values of one item in the rows of the float path: the matrix (9, row-major), q (4), the
-#: Euler angles and the alternative (3 + 3), the axis (3), the angle, the rotation vector (3).
-_ROW = struct.Struct('26d')
-_COLUMNS = (slice(0, 9), slice(9, 13), slice(13, 16), slice(16, 19), None, slice(19, 22), 22,
-            slice(23, 26))
-_ANGLE = 22
+#: Item shapes of the fields of Representations (gimbal_lock, index 4, holds bools).
+_SHAPES = ((3, 3), (4,), (3,), (3,), (), (3,), (), (3,))
+_LOCK = 4
 #: arctan2 arguments per item: six of the Euler solutions, the axis angle, the rotation vector.
 _ATAN_PER_ITEM = 8
 
@@ -91,7 +89,7 @@ def _quaternion_item(q, m):
 
 def _rows(items, plan, seq, degrees):
     """
-    Return the (N, 26) rows and the (N,) gimbal flags of the parts of N rotations.
+    Return the Representations of N rotations' parts as flat lists (see ``as_lists``).
 
     items are ``_matrix_item`` or ``_quaternion_item`` tuples. An item at gimbal lock (or
     with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
@@ -109,7 +107,7 @@ def _rows(items, plan, seq, degrees):
         xs += (axis_parts[3], rotvec_parts[3])
         parts.append((m, q, axis_parts, rotvec_parts))
     atan = np.arctan2(np.array(ys), np.array(xs)).tolist()
-    out = np.empty((len(parts), _ROW.size // 8))
+    matrices, quaternions, euler, alternative, axes, angles, rotvecs = [], [], [], [], [], [], []
     locked = False
     for index, (m, q, (x, y, z, _, norm), rotvec_parts) in enumerate(parts):
         start = _ATAN_PER_ITEM * index
@@ -117,31 +115,45 @@ def _rows(items, plan, seq, degrees):
         if solution is None:
             locked = True
             solution = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))  # replaced below
-        _ROW.pack_into(out, _ROW.size * index, *m, *q, *solution[0], *solution[1],
-                       *_axis_of(x, y, z, norm), 2.0 * atan[start + 6],
-                       *_rotvec_scaled(*rotvec_parts, atan[start + 7]))
+        matrices += m
+        quaternions += q
+        euler += solution[0]
+        alternative += solution[1]
+        axes += _axis_of(x, y, z, norm)
+        angles.append(2.0 * atan[start + 6])
+        rotvecs += _rotvec_scaled(*rotvec_parts, atan[start + 7])
     if degrees:
-        np.rad2deg(out[:, _ANGLE], out=out[:, _ANGLE])
+        angles = np.rad2deg(angles).tolist()
+    lock = [False] * len(parts)
     if locked:
-        angles, alternative, lock = euler_from_quaternion([item[5] for item in items], seq,
-                                                          degrees)
-        out[:, _COLUMNS[2]], out[:, _COLUMNS[3]] = angles, alternative
-    else:
-        lock = np.zeros(len(parts), dtype=bool)
-    return out, lock
+        euler, alternative, lock = (np.ravel(part).tolist() for part in euler_from_quaternion(
+            [item[5] for item in items], seq, degrees))
+    return Representations(matrices, quaternions, euler, alternative, lock, axes, angles,
+                           rotvecs)
 
 
-def _result(rows, lock, single):
-    """Return the Representations of _rows' rows and flags (views), or one item's."""
-    parts = [lock if column is None else rows[:, column] for column in _COLUMNS]
-    parts[0] = parts[0].reshape(-1, 3, 3)
+def _finish(lists, single, as_lists):
+    """Return _rows' lists as they are (as_lists), or as arrays: (N, ...) or one item's."""
+    if as_lists:
+        return lists
+    count = len(lists.angles)
+    parts = [np.array(values, dtype=bool if index == _LOCK else np.float64).reshape(
+        (count,) + shape) for index, (values, shape) in enumerate(zip(lists, _SHAPES))]
     if single:
         parts = [part[0] for part in parts]
-        parts[4] = bool(parts[4])  # a flag, as euler_from_quaternion gives it
+        parts[_LOCK] = bool(parts[_LOCK])  # a flag, as euler_from_quaternion gives it
     return Representations(*parts)
 
 
-def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLERANCE):
+def _batch_result(parts, as_lists):
+    """Return the Representations of the batch path's arrays, as flat lists when as_lists."""
+    if as_lists:
+        return Representations(*(np.ravel(part).tolist() for part in parts))
+    return Representations(*parts)
+
+
+def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLERANCE,
+                                as_lists=False):
     """
     Return every representation of rotation matrices: quaternion, Euler, axis-angle, vector.
 
@@ -156,6 +168,8 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
         always radians).
     tolerance : float
         Largest accepted ``max|R^T R - I|``.
+    as_lists : bool
+        Return every field as a flat list of floats (see ``Representations``).
 
     Returns
     -------
@@ -182,21 +196,21 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
                 if not rb.is_rotation_floats(m, tol):
                     break  # the batch path below raises for the first bad matrix
             else:
-                return _result(*_rows([_matrix_item(m) for m in matrices], plan, seq,
-                                      degrees), False)
+                return _finish(_rows([_matrix_item(m) for m in matrices], plan, seq, degrees),
+                               False, as_lists)
         else:
             m = rb.rotation_floats(R, tolerance)
             if m is not None:
-                return _result(*_rows([_matrix_item(m)], plan, seq, degrees), True)
+                return _finish(_rows([_matrix_item(m)], plan, seq, degrees), True, as_lists)
     q = quaternion_from_matrix(R, tolerance)
     angles, alternative, lock = euler_from_quaternion(q, seq, degrees)
     axes, axis_angles = axis_angle_from_quaternion(q, degrees)
     matrices, single = ar.as_batch(R, 'R', (3, 3))
-    return Representations(ar.unbatch(matrices, single), q, angles, alternative, lock, axes,
-                           axis_angles, rotation_vector_from_quaternion(q))
+    return _batch_result((ar.unbatch(matrices, single), q, angles, alternative, lock, axes,
+                          axis_angles, rotation_vector_from_quaternion(q)), as_lists)
 
 
-def representations_from_quaternion(q_xyzw, seq, degrees=False):
+def representations_from_quaternion(q_xyzw, seq, degrees=False, as_lists=False):
     """
     Return every representation of the rotations of quaternions, each converted from them.
 
@@ -206,23 +220,24 @@ def representations_from_quaternion(q_xyzw, seq, degrees=False):
     bit, ``matrix_from_quaternion(q_xyzw)``, the canonical unit quaternions
     ``quaternion_canonical(quaternion_normalize(q_xyzw))``, then ``euler_from_quaternion``,
     ``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of q_xyzw (its
-    quaternions equal the canonical ones of the matrices within rounding).
+    quaternions equal the canonical ones of the matrices within rounding). ``as_lists``: every
+    field as a flat list of floats (see ``Representations``).
 
     """
     plan = _euler_plan(seq)
     values = ar.floats4(q_xyzw)  # one quaternion as 4 floats, else None
     m = rb.matrix_floats(values)
     if m is not None:
-        return _result(*_rows([_quaternion_item(values, m)], plan, seq, degrees), True)
+        return _finish(_rows([_quaternion_item(values, m)], plan, seq, degrees), True, as_lists)
     items = ar.small_items(q_xyzw, (4,))
     if items is not None:
         matrices = [rb.matrix_floats(q) for q in items]
         if None not in matrices:
-            return _result(*_rows([_quaternion_item(q, m) for q, m in zip(items, matrices)],
-                                  plan, seq, degrees), False)
+            return _finish(_rows([_quaternion_item(q, m) for q, m in zip(items, matrices)],
+                                 plan, seq, degrees), False, as_lists)
     matrices = matrix_from_quaternion(q_xyzw)  # raises for the first bad quaternion
     angles, alternative, lock = euler_from_quaternion(q_xyzw, seq, degrees)
     axes, axis_angles = axis_angle_from_quaternion(q_xyzw, degrees)
-    return Representations(matrices, quaternion_canonical(quaternion_normalize(q_xyzw)), angles,
-                           alternative, lock, axes, axis_angles,
-                           rotation_vector_from_quaternion(q_xyzw))
+    return _batch_result((matrices, quaternion_canonical(quaternion_normalize(q_xyzw)), angles,
+                          alternative, lock, axes, axis_angles,
+                          rotation_vector_from_quaternion(q_xyzw)), as_lists)
