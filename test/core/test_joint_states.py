@@ -15,6 +15,7 @@
 
 """Tests of pose_tools.core.kinematics.joint_states: merging partial joint states by name."""
 
+import array
 import math
 
 import numpy as np
@@ -174,3 +175,29 @@ def test_an_incomplete_or_bad_joint_state_names_the_field(names, positions, fiel
     with pytest.raises(InputError, match=message) as info:
         core.configuration_from_joint_state(NAMES, names, positions)
     assert info.value.field == field
+
+
+@pytest.mark.parametrize('kind', (list, tuple, lambda v: array.array('d', v), np.array))
+@pytest.mark.parametrize('values', ([1.0, -2.0, 3.5, 0.25], [1e308, 1e308, -0.0, 5e-324],
+                                    [0.0, math.nan, 0.0, 0.0], [0.0, 0.0, math.inf, 0.0],
+                                    [1, 2, 3, 4], [0.5, 0.5, 0.5]))
+def test_positions_of_any_sequence_give_the_same_answer(kind, values):
+    """A message's array('d') and lists take a float path; the answer is numpy's either way."""
+    names = ['j4', 'j2', 'j1', 'j3'][:len(values)]
+    try:
+        expected = np.asarray(values, dtype=np.float64)
+        if len(values) != 4 or not np.isfinite(expected).all():
+            raise ValueError('rejected')
+    except ValueError:
+        with pytest.raises(InputError) as mine:
+            core.configuration_from_joint_state(NAMES, names, kind(values))
+        with pytest.raises(InputError) as theirs:
+            core.configuration_from_joint_state(NAMES, names, np.array(values, dtype=float))
+        assert str(mine.value) == str(theirs.value)
+        return
+    q, unknown = core.configuration_from_joint_state(NAMES, names, kind(values))
+    assert q.dtype == np.float64 and unknown == []
+    assert q.tobytes() == expected[[2, 1, 3, 0]].tobytes()
+    merger = JointStateMerger(NAMES)
+    merger.update(names, kind(values), 0.0)
+    assert merger.positions.tobytes() == q.tobytes()

@@ -463,3 +463,19 @@ def test_results_are_independent_arrays():
     L = chain.link_transforms([0.5])
     L[0, 0, 0] = 7.0
     assert L[1, 0, 0] != 7.0
+
+
+def test_out_of_limits_of_one_configuration_equals_its_batch_row():
+    """A value equal to a limit is inside; one configuration (floats) answers as the batch."""
+    chain = kin.chain_from_preset('ur5e')
+    lower, upper = chain.lower_limits, chain.upper_limits
+    rows = np.array([lower, upper, np.nextafter(lower, -np.inf), np.nextafter(upper, np.inf),
+                     (lower + upper) / 2, np.where(np.arange(6) % 2, lower - 1.0, upper + 1.0)])
+    batch = chain.out_of_limits(rows)
+    assert batch.dtype == bool and batch[:2].sum() == 0 and batch[2:4].all()
+    assert not batch[4].any() and batch[5].all()
+    for row, flags in zip(rows, batch):
+        single = chain.out_of_limits(row)
+        assert single.dtype == bool and single.shape == (6,)
+        np.testing.assert_array_equal(single, flags)
+        np.testing.assert_array_equal(chain.out_of_limits(row.tolist()), flags)

@@ -183,6 +183,7 @@ class _Constants:
     joint_links: np.ndarray   # (n_joints,) link index of every movable joint
     prismatic: np.ndarray     # (n_joints,) True for prismatic joints
     prismatic_flags: tuple    # the same as Python bools
+    limits: tuple             # (lower, upper) floats of every joint
 
 
 def _compile(chain, types, joint_links):
@@ -213,7 +214,8 @@ def _compile(chain, types, joint_links):
         modified=modified,
         tool_rows=None if np.array_equal(tool, np.eye(4)) else tuple(tool[:3].ravel().tolist()),
         joint_links=_readonly(joint_links),
-        prismatic=_readonly(np.array(prismatic, dtype=bool)), prismatic_flags=tuple(prismatic))
+        prismatic=_readonly(np.array(prismatic, dtype=bool)), prismatic_flags=tuple(prismatic),
+        limits=tuple(zip(chain.lower_limits.tolist(), chain.upper_limits.tolist())))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -300,5 +300,8 @@ def out_of_limits(chain, q):
         True where ``q < lower`` or ``q > upper``; a value equal to a limit is inside.
 
     """
-    q = chain._joint_values(q)[0]
+    q, vals = chain._joint_values(q)
+    if vals is not None:  # one configuration, on floats
+        return np.array([not lower <= value <= upper
+                         for value, (lower, upper) in zip(vals, chain._const.limits)], dtype=bool)
     return (q < chain.lower_limits) | (q > chain.upper_limits)

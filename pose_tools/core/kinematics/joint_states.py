@@ -15,6 +15,7 @@
 
 """Merging joint states by name: several partial publishers, stale, unknown, missing joints."""
 
+import array
 import math
 
 import numpy as np
@@ -25,7 +26,15 @@ __all__ = ['JointStateMerger', 'configuration_from_joint_state']
 
 
 def _positions(names, positions):
-    """Return positions as floats, one finite value per name; InputError names the problem."""
+    """Return positions as a list of floats, one finite value per name; InputError names it."""
+    kind = type(positions)
+    if kind is array.array and positions.typecode == 'd' or kind is list or kind is tuple:
+        values = positions.tolist() if kind is array.array else list(positions)
+        # Floats whose sum is finite are finite: no numpy call (a message's float64[] is an
+        # array('d')); anything else takes the checks below, which name the entry.
+        if len(values) == len(names) and all(type(value) is float for value in values) \
+                and math.isfinite(sum(values)):
+            return values
     values = np.asarray(positions, dtype=np.float64)
     if values.shape != (len(names),):
         raise InputError('position', f': {len(names)} names but {values.size} positions')
@@ -33,7 +42,7 @@ def _positions(names, positions):
     if not finite.all():
         i = int(np.argmax(~finite))
         raise InputError('position', f'[{i}] (joint {names[i]}) is not finite ({values[i]})')
-    return values
+    return values.tolist()
 
 
 def configuration_from_joint_state(joint_names, names, positions):
@@ -71,8 +80,7 @@ def configuration_from_joint_state(joint_names, names, positions):
                              f'{len(joint_names)} (configured order: {", ".join(joint_names)})'
                              ' or give names')
         names = joint_names
-    values = _positions(names, positions)
-    given = dict(zip(names, values.tolist()))
+    given = dict(zip(names, _positions(names, positions)))
     missing = [name for name in joint_names if name not in given]
     if missing:
         raise InputError('name', f': missing joint(s) {", ".join(missing)}')
@@ -150,7 +158,7 @@ class JointStateMerger:
             raise InputError('name', ' is empty (no joint names)')
         values = _positions(names, positions)
         index = self._index
-        known = [(index[name], value) for name, value in zip(names, values.tolist())
+        known = [(index[name], value) for name, value in zip(names, values)
                  if name in index]
         for name in names:
             if len(self._unknown) >= self.max_unknown:
