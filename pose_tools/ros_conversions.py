@@ -85,14 +85,14 @@ def quaternions_from_msgs(msgs):
 
 def _groups(values, size):
     """
-    Return an iterator of size-tuples of floats from (N, size) values.
+    Return the size-sequences of floats of (N, size) values, to unpack one by one.
 
-    values: an array-like, or a flat list of N * size floats (taken as it is, no numpy call).
+    values: an array-like, or a flat list of N * size floats (grouped without a numpy call).
     """
-    if type(values) is not list or (values and type(values[0]) is not float):
-        values = np.asarray(values, dtype=np.float64).reshape(-1, size).ravel().tolist()
-    items = iter(values)
-    return zip(*[items] * size)
+    if type(values) is list and (not values or type(values[0]) is float):
+        items = iter(values)
+        return zip(*[items] * size)
+    return np.asarray(values, dtype=np.float64).reshape(-1, size).tolist()
 
 
 def msgs_from_quaternions(q_xyzw):
