@@ -150,7 +150,9 @@ def stats(times):
 
 #: Goal of issue #12: every service within 1.2x of a bare server of its own type (1, 10 items).
 SERVICE_GOAL_VS_SAME = 1.2
-SERVICE_ROUNDS, SERVICE_ROUNDS_QUICK = 10, 2
+#: 40 rounds of 50 calls: identical servers measured within 1.2% of each other (10 rounds of
+#: 200 calls: within 4.5%), since each round pairs the servers at the same machine state.
+SERVICE_ROUNDS, SERVICE_ROUNDS_QUICK = 40, 2
 #: The service rows: (service, srv_type, item counts (None: items do not apply)).
 SERVICE_SIZES = (('convert_rotation', ConvertRotation, (1, 10)),
                  ('compose_transforms', ComposeTransforms, (1, 10)),
@@ -713,7 +715,7 @@ def lost_text(bench):
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--calls', type=int, default=None,
-                        help='service calls per server and row (2000: 10 rounds of 200)')
+                        help='service calls per server and row (2000: 40 rounds of 50)')
     parser.add_argument('--seconds', type=float, default=None, help='per rate (10 s)')
     parser.add_argument('--rates', type=int, nargs='+', default=None,
                         help='joint-state rates in Hz (500 1000 1500 2000)')
