@@ -175,37 +175,27 @@ def pose_msgs_from_matrices(matrices):
             for q, t in zip(quaternions, translations)]
 
 
-def _quaternion_translation(T):
-    """Return the (x, y, z, w) of a 4x4 matrix's validated rotation block and its (x, y, z)."""
-    T = np.asarray(T, dtype=np.float64)
-    return quaternion_from_matrix(T[:3, :3]).tolist(), T[:3, 3].tolist()
-
-
-def fill_transform_msg(transform, T):
+def _fill_rotation_translation(rotation, translation, T):
     """
-    Write a 4x4 homogeneous matrix into a ``geometry_msgs/Transform``'s own messages.
+    Write a 4x4 homogeneous matrix into a Quaternion and a Point or Vector3 message.
 
     The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
     one); filling the messages a response already holds builds no new ones.
     """
-    (rotation, translation), (r, t) = _quaternion_translation(T), (transform.rotation,
-                                                                   transform.translation)
-    r.x, r.y, r.z, r.w = rotation
-    t.x, t.y, t.z = translation
+    T = np.asarray(T, dtype=np.float64)
+    rotation.x, rotation.y, rotation.z, rotation.w = quaternion_from_matrix(T[:3, :3]).tolist()
+    translation.x, translation.y, translation.z = T[:3, 3].tolist()
+
+
+def fill_transform_msg(transform, T):
+    """Write a 4x4 matrix into a ``geometry_msgs/Transform``'s own messages (validated)."""
+    _fill_rotation_translation(transform.rotation, transform.translation, T)
     return transform
 
 
 def fill_pose_msg(pose, T):
-    """
-    Write a 4x4 homogeneous matrix into a ``geometry_msgs/Pose``'s own position and orientation.
-
-    The rotation block is validated as ``quaternion_from_matrix`` does (it raises on a bad
-    one); filling the messages a response already holds builds no new ones.
-    """
-    (orientation, position), (o, p) = _quaternion_translation(T), (pose.orientation,
-                                                                   pose.position)
-    o.x, o.y, o.z, o.w = orientation
-    p.x, p.y, p.z = position
+    """Write a 4x4 matrix into a ``geometry_msgs/Pose``'s own messages (validated)."""
+    _fill_rotation_translation(pose.orientation, pose.position, T)
     return pose
 
 
