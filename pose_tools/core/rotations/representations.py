@@ -68,11 +68,11 @@ def _matrix_item(m):
     """
     Return the parts _rows takes of one rotation matrix of 9 floats (a rotation, checked).
 
-    ``(m, q, Euler matrix, unit q of the axis angle, q of the rotation vector, Euler q)``:
-    q is ``quaternion_from_matrix``'s, and the other parts are those of its conversions.
+    ``(m, q, Euler matrix, unit q of the axis angle, source q)``: q is
+    ``quaternion_from_matrix``'s and the source of its Euler angles and rotation vector.
     """
     q = rb.shepperd_floats(m)  # quaternion_from_matrix's float path
-    return m, q, rb.quaternion_matrix_entries(q), rb.unit_floats(q), q, q
+    return m, q, rb.quaternion_matrix_entries(q), rb.unit_floats(q), q
 
 
 def _quaternion_item(q, m):
@@ -84,7 +84,7 @@ def _quaternion_item(q, m):
     gives it, and the axis angle and rotation vector are those of q.
     """
     unit = rb.unit_floats(q)
-    return m, rb.canonical_floats(*unit), m, unit, q, q
+    return m, rb.canonical_floats(*unit), m, unit, q
 
 
 def _rows(items, plan, seq, degrees):
@@ -93,14 +93,14 @@ def _rows(items, plan, seq, degrees):
 
     items are ``_matrix_item`` or ``_quaternion_item`` tuples. An item at gimbal lock (or
     with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
-    ``euler_from_quaternion`` (with all the items' Euler quaternions).
+    ``euler_from_quaternion`` (with all the items' source quaternions).
     """
     parts, ys, xs = [], [], []
-    for m, q, euler_m, unit, rotvec_q, _ in items:
+    for m, q, euler_m, unit, source in items:
         # euler_from_quaternion's float path: the six arctan2 pairs of its matrix.
         euler_y, euler_x = _arguments(euler_m, plan, math.sqrt)
         axis_parts = _axis_angle_parts(unit)  # axis_angle_from_quaternion's
-        rotvec_parts = _rotvec_parts(rotvec_q)  # rotation_vector_from_quaternion's
+        rotvec_parts = _rotvec_parts(source)  # rotation_vector_from_quaternion's
         ys += euler_y
         xs += euler_x
         ys += (axis_parts[4], rotvec_parts[4])
@@ -127,7 +127,7 @@ def _rows(items, plan, seq, degrees):
     lock = [False] * len(parts)
     if locked:
         euler, alternative, lock = (np.ravel(part).tolist() for part in euler_from_quaternion(
-            [item[5] for item in items], seq, degrees))
+            [item[4] for item in items], seq, degrees))
     return Representations(matrices, quaternions, euler, alternative, lock, axes, angles,
                            rotvecs)
 
