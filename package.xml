@@ -39,6 +39,8 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-scipy</test_depend>
   <test_depend>std_srvs</test_depend>
+  <!-- pinocchio: the reference URDF kinematics of test/core/test_urdf*.py (pip: pin). -->
+  <test_depend>pinocchio</test_depend>
   <!-- Without a rosdep key, from pip (README: Launch and RViz): roboticstoolbox-python and
        spatialmath-python, the bench's reference libraries, which make test's smoke run uses. -->
 

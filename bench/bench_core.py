@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Core benchmarks: pose_tools.core against scipy, transforms3d, roboticstoolbox and OpenCV.
+Core benchmarks: pose_tools.core against scipy, transforms3d, roboticstoolbox, pinocchio, OpenCV.
 
 A report, never a pass/fail test. Every comparison runs ours and the peer in the same
 process, interleaved (ours, peer, ours, peer, ...), and reports the median of the repeats and
@@ -68,7 +68,7 @@ EXPLANATIONS = {
         'first touch of 26 MB of fresh output; ~9 ns/point in an isolated run, 10-11 in '
         'the full run after the other sections have churned memory (transparent huge '
         'pages with direct compaction). At 10,000-100,000 points it is ~5.5 ns/point.'),
-    'FK single': (
+    'FK single UR5e': (
         'One configuration runs the float path of the one walker (evaluation.walk: per link a '
         'cos, a sin and ~20 float operations, ~0.45 us a link in CPython) and builds the '
         '(4, 4) result (~0.7 us); ~4.3 us in a quiet run, ~5.3-5.6 us on a slower day (as on '
@@ -404,6 +404,146 @@ def kinematics(core, rtb, sizes, report):
                + table(('batch', 'ours (ns/config)', 'ets (ns/config)', 'ratio'), batch_rows))
 
 
+#: The URDF chains of the vendored robots (test/data/urdf): (label, file, base, tip).
+URDF_CHAINS = (('panda', 'panda.urdf', 'panda_link0', 'panda_hand'),
+               ('ur5', 'ur5_robot.urdf', 'base_link', 'tool0'),
+               ('xarm7', 'xarm7.urdf', 'link_base', 'link_eef'),
+               ('kinova', 'kinova.urdf', 'j2s6s200_link_base', 'j2s6s200_end_effector'))
+URDF_DIR = ROOT / 'test' / 'data' / 'urdf'
+#: Goals of the issue "URDF robots": ours / pinocchio at most these.
+URDF_GOAL_SINGLE, URDF_GOAL_BATCH = 2.0, 0.5
+
+
+def urdf_configurations(chain, rng, count):
+    """Return (count, n_joints) joint values within the limits (+-pi where unlimited)."""
+    low = np.where(np.isfinite(chain.lower_limits), chain.lower_limits, -math.pi)
+    high = np.where(np.isfinite(chain.upper_limits), chain.upper_limits, math.pi)
+    return rng.uniform(low, high, (count, chain.n_joints))
+
+
+class PinocchioChain:
+    """
+    pinocchio's model of a URDF file, fed the joint values of our chain of it.
+
+    pin.buildModelFromUrdf reads mimic joints as ordinary joints (its default mimic=False):
+    their values are set from the mimic formula. A continuous joint is (cos, sin) in q.
+    Joints that drive nothing on the chain keep pin.neutral's value.
+    """
+
+    def __init__(self, pin, path, model, chain):
+        self.pin, self.model = pin, pin.buildModelFromUrdf(str(path))
+        self.data = self.model.createData()
+        self.base, self.tip = (self.model.getFrameId(name, pin.BODY) for name in
+                               (chain.base_frame, chain.tip_frame))
+        variable = {name: k for k, name in enumerate(chain.joint_names)}
+        drivers = model.drivers
+        self.columns = []  # (idx_q, nq, chain variable, multiplier, offset)
+        for i in range(1, self.model.njoints):
+            joint = self.model.joints[i]
+            driver, mult, offset = drivers.get(self.model.names[i], (None, 1.0, 0.0))
+            if joint.nq and driver in variable:  # nq 0: a JointModelMimic (mimic=True)
+                self.columns.append((joint.idx_q, joint.nq, variable[driver], mult, offset))
+
+    def configurations(self, Q):
+        """Return pinocchio's (N, nq) configurations of our (N, n_joints) joint values."""
+        out = np.tile(self.pin.neutral(self.model), (len(Q), 1))
+        for index, nq, k, mult, offset in self.columns:
+            value = mult * Q[:, k] + offset
+            if nq == 2:
+                out[:, index], out[:, index + 1] = np.cos(value), np.sin(value)
+            else:
+                out[:, index] = value
+        return out
+
+    def single(self, q):
+        """Return the timed call: the tip placement (4, 4) in the world at pinocchio's q."""
+        model, data, tip = self.model, self.data, self.tip
+        forward, update, placements = self.pin.forwardKinematics, \
+            self.pin.updateFramePlacement, data.oMf
+
+        def call():
+            forward(model, data, q)
+            update(model, data, tip)
+            return placements[tip].homogeneous
+        return call
+
+    def loop(self, qs, out):
+        """Write the tip placement of every configuration of qs into out (N, 4, 4)."""
+        pin, model, data, tip = self.pin, self.model, self.data, self.tip
+        forward, update, placements = pin.forwardKinematics, pin.updateFramePlacement, data.oMf
+        for k, q in enumerate(qs):
+            forward(model, data, q)
+            update(model, data, tip)
+            out[k] = placements[tip].homogeneous
+        return out
+
+    def in_base(self, q):
+        """Return the tip in the chain's base frame at pinocchio's q (for the difference)."""
+        self.pin.framesForwardKinematics(self.model, self.data, q)
+        placements = self.data.oMf
+        return np.linalg.solve(placements[self.base].homogeneous,
+                               placements[self.tip].homogeneous)
+
+
+def urdf_timings(chain, peer, sizes, rng):
+    """Return (single medians, batch medians, max |diff|) of our chain and pinocchio's."""
+    Q = urdf_configurations(chain, rng, sizes['fk_batch'])
+    pin_Q = peer.configurations(Q)
+    q, pin_q = Q[0].copy(), pin_Q[0].copy()
+    qs, out = list(pin_Q), np.empty((len(Q), 4, 4))
+    checked = min(len(Q), 100)
+    ours = chain.forward_kinematics(Q[:checked])
+    error = max(float(np.abs(ours[k] - peer.in_base(pin_Q[k])).max()) for k in range(checked))
+    single = interleaved({'ours': lambda: chain.forward_kinematics(q),
+                          'pinocchio': peer.single(pin_q)},
+                         sizes['repeats'], sizes['fk_loop'])
+    batch = interleaved({'ours': lambda: chain.forward_kinematics(Q),
+                         'pinocchio': lambda: peer.loop(qs, out)}, sizes['repeats'])
+    return single, {name: value / len(Q) for name, value in batch.items()}, error
+
+
+def urdf_kinematics(core, pin, sizes, report):
+    """FK of the vendored URDF chains against pinocchio, single calls and batches."""
+    if pin is None:
+        report.add('Forward kinematics of URDF chains (vs pinocchio)',
+                   'pinocchio (`pip install pin`) is not installed: not measured.')
+        return
+    rng = np.random.default_rng(8)
+    rows = []
+    for label, name, base, tip in URDF_CHAINS:
+        path = URDF_DIR / name
+        model = core.parse_urdf(path.read_text())
+        chain = model.chain(base, tip)
+        single, batch, error = urdf_timings(chain, PinocchioChain(pin, path, model, chain),
+                                            sizes, rng)
+        single_ratio = single['ours'] / single['pinocchio']
+        batch_ratio = batch['ours'] / batch['pinocchio']
+        rows.append((f'{label} ({chain.n_joints}-DOF, {base} -> {tip})', fmt_us(single['ours']),
+                     fmt_us(single['pinocchio']), f'{single_ratio:.2f}', fmt_ns(batch['ours']),
+                     fmt_ns(batch['pinocchio']), f'{batch_ratio:.2f}', f'{error:.1e}'))
+        report.target(f'FK single {label} URDF', f'{single_ratio:.2f}x pinocchio single',
+                      f'<= {URDF_GOAL_SINGLE:g}x', single_ratio <= URDF_GOAL_SINGLE)
+        report.target(f'FK batch {label} URDF per configuration',
+                      f'{batch_ratio:.2f}x pinocchio loop', f'<= {URDF_GOAL_BATCH:g}x',
+                      batch_ratio <= URDF_GOAL_BATCH)
+    report.add('Forward kinematics of URDF chains (vs pinocchio)',
+               'Our `parse_urdf(text).chain(base, tip)` against pinocchio '
+               f'{pin.__version__} (`buildModelFromUrdf(path)`; per configuration '
+               '`forwardKinematics`, `updateFramePlacement` of the tip frame and '
+               '`oMf[tip].homogeneous`) on the vendored URDFs of test/data/urdf. Single: one '
+               f'configuration per call (loop of {sizes["fk_loop"]:,}); batch: ours one '
+               f'`forward_kinematics(Q)` of N = {sizes["fk_batch"]:,} configurations, '
+               'pinocchio a Python loop over them writing each pose into an (N, 4, 4) array '
+               '(its q converted beforehand: continuous joints as cos, sin; mimic joints set '
+               f'from their formula); median of {sizes["repeats"]} interleaved repeats, ratios '
+               f'ours / pinocchio (goals <= {URDF_GOAL_SINGLE:g}x single, '
+               f'<= {URDF_GOAL_BATCH:g}x batch). Max difference of the tip pose in the base '
+               'frame over 100 configurations in the last column.\n\n'
+               + table(('chain', 'ours single (us)', 'pinocchio single (us)', 'ratio',
+                        'ours batch (ns/config)', 'pinocchio loop (ns/config)', 'ratio',
+                        'max |diff|'), rows))
+
+
 def random_chain(core, links, rng):
     return core.DHChain(a=rng.uniform(-0.5, 0.5, links),
                         alpha=rng.uniform(-math.pi, math.pi, links),
@@ -638,9 +778,9 @@ def main(argv=None):
     import roboticstoolbox as rtb
     import scipy
     from scipy.spatial.transform import Rotation
-    t3d = optional('transforms3d')
+    t3d, pin = optional('transforms3d'), optional('pinocchio')
     libraries = {'numpy': np, 'scipy': scipy, 'opencv (cv2)': cv2, 'roboticstoolbox-python': rtb,
-                 'transforms3d': t3d}
+                 'transforms3d': t3d, 'pinocchio': pin}
     started = time.perf_counter()
     report = Report()
     report.add('Machine', machine_section(libraries))
@@ -648,6 +788,7 @@ def main(argv=None):
     rotation_singles(core, Rotation, t3d, sizes, report)
     more_singles(core, Rotation, t3d, sizes, report)
     kinematics(core, rtb, sizes, report)
+    urdf_kinematics(core, pin, sizes, report)
     fk_results = fk_scaling(core, rtb, sizes, report)
     camera_section(core, cv2, sizes, report)
     projection_results = projection_scaling(core, cv2, sizes, report)

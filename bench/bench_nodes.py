@@ -21,8 +21,9 @@ at 1 and 10 items, 2,000 calls each (after a warm-up), interleaved in chunks wit
 ``std_srvs/Trigger`` service and a bare service of our own type that answers without math,
 with the CPU time each server process spends per call. The DH topic path is timed against a
 bare echo node, and dh_pose_publisher is driven at fixed rates to find the highest it
-sustains. The service scaling section times one request of N items (1 to 100,000) against the
-same-type peer.
+sustains, on the UR5e DH preset and on a 7-joint URDF arm (the Panda, every output on). The
+service scaling section times one request of N items (1 to 100,000) against the same-type
+peer.
 Every process of the run (this client, our nodes, the peers) uses pose_tools' Fast DDS profile
 (config/fastdds.xml: a 16 MiB shared-memory segment, see pose_tools/nodes/dds_profile.py), as
 the README recommends for large messages; the cloud section is also run (in child runs) with
@@ -58,6 +59,14 @@ HERE = pathlib.Path(__file__).resolve().parent
 RUN = os.getpid()  # every node of this run lives under /bench_<pid>_...: no leftover answers
 UR5E = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_joint',
         'wrist_2_joint', 'wrist_3_joint']
+#: The 7-joint URDF arm of the sustained-rate runs, its chain and its joint states: rate
+#: publisher specs name:center:amplitude, within the joint limits (the finger, which the mimic
+#: finger follows, is off the chain but on /tf).
+PANDA_URDF = HERE.parent / 'test' / 'data' / 'urdf' / 'panda.urdf'
+PANDA_CHAIN = ('panda_link0', 'panda_hand')
+PANDA_JOINTS = ('panda_joint1', 'panda_joint2', 'panda_joint3', 'panda_joint4:-1.5',
+                'panda_joint5', 'panda_joint6:1.5', 'panda_joint7',
+                'panda_finger_joint1:0.02:0.02')
 
 
 def executable(name):
@@ -353,8 +362,13 @@ def services_markdown(result, calls, rounds):
     return '\n'.join(lines)
 
 
-def topic_run(bench, namespace, rate, seconds, chain=None):
-    """Drive ``namespace``/joint_states at ``rate``; return delivery and latency figures."""
+def topic_run(bench, namespace, rate, seconds, chain=None, joints=None):
+    """
+    Drive ``namespace``/joint_states at ``rate``; return delivery and latency figures.
+
+    ``joints`` is the rate publisher's JOINTS argument (None: the UR5e joints); the last pose
+    is checked against the chain's FK at the last joint state sent, matched by name.
+    """
     received = []
 
     def on_pose(msg):
@@ -363,7 +377,8 @@ def topic_run(bench, namespace, rate, seconds, chain=None):
     sub = bench.node.create_subscription(PoseStamped, f'{namespace}/end_effector_pose',
                                          on_pose, 1000)
     load = subprocess.Popen([sys.executable, str(HERE / 'peers' / 'rate_publisher.py'),
-                             f'{namespace}/joint_states', str(rate), str(seconds)],
+                             f'{namespace}/joint_states', str(rate), str(seconds)]
+                            + ([','.join(joints)] if joints else []),
                             stdout=subprocess.PIPE, text=True, start_new_session=True)
     while load.poll() is None:
         bench.executor.spin_once(timeout_sec=0.01)
@@ -382,7 +397,8 @@ def topic_run(bench, namespace, rate, seconds, chain=None):
     }
     if chain is not None and received:
         last = received[-1][1]
-        expected = core.forward_kinematics(chain, summary['last_position'])[:3, 3]
+        sent = dict(zip(summary['names'], summary['last_position']))
+        expected = chain.forward_kinematics([sent[name] for name in chain.joint_names])[:3, 3]
         p = last.pose.position
         result['last_pose_error_m'] = float(np.max(np.abs([p.x, p.y, p.z] - expected)))
         result['last_stamp_matches'] = [last.header.stamp.sec, last.header.stamp.nanosec] == \
@@ -390,34 +406,68 @@ def topic_run(bench, namespace, rate, seconds, chain=None):
     return result
 
 
+def urdf_parameters(directory):
+    """Write the parameters file of dh_pose_publisher on the Panda URDF; return its path."""
+    import yaml
+    path = pathlib.Path(directory) / 'panda_urdf.yaml'
+    values = {'robot_model': 'urdf', 'robot_description': PANDA_URDF.read_text(),
+              'base_frame': PANDA_CHAIN[0], 'end_effector_frame': PANDA_CHAIN[1],
+              'publish_link_poses': True, 'publish_markers': True, 'publish_tf': True}
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': values}}))
+    return str(path)
+
+
+def urdf_support(process):
+    """Return why the URDF node cannot be measured (None when it can)."""
+    if process.poll() is not None:
+        return (f'dh_pose_publisher with robot_model urdf exited at start-up (exit code '
+                f'{process.returncode}): it does not run URDF robots (yet)')
+    return None
+
+
 def topic_benchmarks(bench, seconds, rates, repeats):
+    """
+    Return (latency, sustained, URDF skip reason) of the topic path.
+
+    The latency runs (200 Hz) cover the echo peer and the UR5e DH node; the sustained runs
+    also the Panda URDF node, every output on (``sustained['urdf']`` is empty, and the
+    reason says why, when the node cannot run it).
+    """
     ns = {'echo': f'/bench_{RUN}_echo', 'ours': f'/bench_{RUN}_ours_topics',
-          'pose_only': f'/bench_{RUN}_pose_only'}
+          'pose_only': f'/bench_{RUN}_pose_only', 'urdf': f'/bench_{RUN}_urdf_topics'}
     ur5e = str(HERE.parent / 'config' / 'ur5e.yaml')
     dh = [executable('dh_pose_publisher'), '--ros-args', '--params-file', ur5e]
-    processes = [start(dh, ns['ours']),
-                 start(dh + ['-p', 'publish_tf:=false', '-p', 'publish_link_poses:=false',
-                             '-p', 'publish_markers:=false'], ns['pose_only']),
-                 start([sys.executable, str(HERE / 'peers' / 'bare_echo.py')], ns['echo'])]
-    chain = core.chain_from_preset('ur5e')
-    try:
-        bench.spin_until(lambda: False, 2.0)
-        # Interleaved repeats; a VM stall inside one run cannot move the median of medians.
-        runs = {key: [] for key in ns}
-        for _ in range(repeats):
-            for key, name in ns.items():
-                runs[key].append(topic_run(bench, name, 200, 3,
-                                           None if key == 'echo' else chain))
-        latency = {key: min(results, key=lambda r: abs(
-            r['latency_median_us'] - np.median([x['latency_median_us'] for x in results])))
-            for key, results in runs.items()}
-        sustained = {key: [topic_run(bench, name, rate, seconds,
-                                     None if key == 'echo' else chain) for rate in rates]
-                     for key, name in ns.items()}
-    finally:
-        for process in processes:
-            stop(process)
-    return latency, sustained
+    chains = {'echo': None, 'ours': core.chain_from_preset('ur5e'),
+              'pose_only': core.chain_from_preset('ur5e'),
+              'urdf': core.parse_urdf(PANDA_URDF.read_text()).chain(*PANDA_CHAIN)}
+    joints = {'urdf': PANDA_JOINTS}
+    with tempfile.TemporaryDirectory() as scratch:
+        processes = [start(dh, ns['ours']),
+                     start(dh + ['-p', 'publish_tf:=false', '-p', 'publish_link_poses:=false',
+                                 '-p', 'publish_markers:=false'], ns['pose_only']),
+                     start([sys.executable, str(HERE / 'peers' / 'bare_echo.py')], ns['echo']),
+                     start([executable('dh_pose_publisher'), '--ros-args', '--params-file',
+                            urdf_parameters(scratch)], ns['urdf'])]
+        try:
+            bench.spin_until(lambda: False, 2.0)
+            skipped = urdf_support(processes[-1])
+            if skipped:
+                print(f'bench: skipping the URDF rows: {skipped}', file=sys.stderr)
+            # Interleaved repeats; a VM stall inside one run cannot move the median of medians.
+            runs = {key: [] for key in ns if key != 'urdf'}
+            for _ in range(repeats):
+                for key in runs:
+                    runs[key].append(topic_run(bench, ns[key], 200, 3, chains[key]))
+            latency = {key: min(results, key=lambda r: abs(
+                r['latency_median_us'] - np.median([x['latency_median_us'] for x in results])))
+                for key, results in runs.items()}
+            sustained = {key: [] if key == 'urdf' and skipped else
+                         [topic_run(bench, name, rate, seconds, chains[key], joints.get(key))
+                          for rate in rates] for key, name in ns.items()}
+        finally:
+            for process in processes:
+                stop(process)
+    return latency, sustained, skipped
 
 
 SCALING_SIZES = {'convert_rotation': (1, 10, 100, 1000, 10000),
@@ -674,10 +724,35 @@ def sustains(run):
 
 
 LABELS = {'echo': 'bare echo peer', 'ours': 'dh_pose_publisher, all outputs (pose, link_poses, '
-          '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only'}
+          '/tf, markers)', 'pose_only': 'dh_pose_publisher, end_effector_pose only',
+          'urdf': 'dh_pose_publisher, Panda URDF (7 joints), all outputs'}
 
 
-def markdown(services, latency, sustained, seconds, repeats):
+def highest_sustained(runs):
+    """Return the highest rate of runs that sustains (None: none)."""
+    ok = [r['rate'] for r in runs if sustains(r)]
+    return max(ok) if ok else None
+
+
+def _hz(rate):
+    return f'{rate} Hz' if rate is not None else 'none of the rates tried'
+
+
+def urdf_comparison(sustained, skipped):
+    """Return the line comparing the highest sustained rates of the URDF and the DH node."""
+    if skipped:
+        return f'- Panda URDF against the UR5e DH preset: not measured ({skipped}).'
+    urdf, dh = highest_sustained(sustained['urdf']), highest_sustained(sustained['ours'])
+    if dh is None:
+        verdict = 'the DH preset sustained none of the rates tried'
+    else:
+        verdict = 'goal met' if urdf is not None and urdf >= dh else '**goal not met**'
+    return ('- Highest sustained rate, every output on: Panda URDF (7 joints, '
+            f'{PANDA_CHAIN[0]} -> {PANDA_CHAIN[1]}, plus the finger on /tf) {_hz(urdf)}, UR5e '
+            f'DH preset {_hz(dh)} (goal: the same rate; {verdict}).')
+
+
+def markdown(services, latency, sustained, skipped, seconds, repeats):
     lines = [services.rstrip('\n')]
     echo = latency['echo']['latency_median_us']
     lines += ['', 'joint_states -> end_effector_pose latency at 200 Hz (median, stamp to '
@@ -687,7 +762,10 @@ def markdown(services, latency, sustained, seconds, repeats):
     for key, result in latency.items():
         lines.append(f'| {LABELS[key]} | {result["latency_median_us"]:.0f} | '
                      f'{result["latency_median_us"] / echo:.2f} |')
-    lines += ['', f'Driven at fixed rates for {seconds} s each (default QoS, UR5e):', '',
+    lines += ['', f'Driven at fixed rates for {seconds} s each (default QoS; UR5e DH preset, '
+              'and the Panda URDF as `robot_description` with `robot_model: urdf`, chain '
+              f'{PANDA_CHAIN[0]} -> {PANDA_CHAIN[1]}, joint states of its 7 joints and the '
+              'finger):', '',
               '| node | rate (Hz) | sent | poses | delivered | latency median (us) | first 10% | '
               'last 10% | last pose error (m) | last stamp matches |',
               '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |']
@@ -700,10 +778,12 @@ def markdown(services, latency, sustained, seconds, repeats):
                          f'{r.get("last_stamp_matches", "")} |')
     lines.append('')
     for key, runs in sustained.items():
-        ok = [r['rate'] for r in runs if sustains(r)]
+        if key == 'urdf' and skipped:
+            continue
+        best = highest_sustained(runs)
         lines.append(f'- {LABELS[key]}: highest rate sustained (>= 99.5% delivered, no '
-                     f'backlog): {max(ok) if ok else "none of those tried"} Hz.')
-    lines.append('')
+                     f'backlog): {best if best is not None else "none of those tried"} Hz.')
+    lines += [urdf_comparison(sustained, skipped), '']
     return '\n'.join(lines)
 
 
@@ -771,11 +851,11 @@ def main():
     try:
         services = services_markdown(service_benchmarks(bench, calls, rounds), calls, rounds)
         scaling_rows = service_scaling(bench, args.quick)
-        latency, sustained = topic_benchmarks(bench, seconds, rates, repeats)
+        latency, sustained, skipped = topic_benchmarks(bench, seconds, rates, repeats)
         clouds = cloud_sections(bench, args.quick)
     finally:
         bench.close()
-    text = markdown(services, latency, sustained, seconds, repeats) + '\n' + \
+    text = markdown(services, latency, sustained, skipped, seconds, repeats) + '\n' + \
         scaling_markdown(scaling_rows, scaling_plot(scaling_rows, plot_dir)) + '\n' + \
         cloud_markdown(clouds) + '\n' + lost_text(bench)
     (results_dir / 'nodes.md').write_text(text)

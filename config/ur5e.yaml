@@ -7,6 +7,8 @@
     base_frame: base
     end_effector_frame: tool0
     # base_transform: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    # The URDF of the chain on robot_description (for RViz's RobotModel display).
+    publish_robot_description: true
     # compute_ik defaults: a request's 0 (timeout, tolerance, max_restarts) means these; a
     # request timeout above ik_max_timeout is capped to it.
     ik_timeout: 1.0

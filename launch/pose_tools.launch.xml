@@ -20,12 +20,16 @@
 -->
 <launch>
   <arg name="robot_model" default="three_link" description="DH preset of dh_pose_publisher: three_link, ur5e or panda"/>
+  <arg name="robot_description_file" default="" description="a URDF file: dh_pose_publisher runs this robot (instead of robot_model)"/>
+  <arg name="end_effector_frame" default="" description="with robot_description_file: the tip link (empty: the only leaf)"/>
   <arg name="camera_params" default="$(find-pkg-share pose_tools)/config/camera.yaml" description="parameter file of camera_projector"/>
   <arg name="namespace" default="" description="namespace of every node (empty: the root)"/>
   <arg name="single_process" default="false" description="true: pose_tools_suite; false: three processes"/>
   <arg name="rviz" default="false" description="also start rviz2 with rviz/pose_tools.rviz"/>
   <include file="$(find-pkg-share pose_tools)/launch/pose_tools.launch.py">
     <arg name="robot_model" value="$(var robot_model)"/>
+    <arg name="robot_description_file" value="$(var robot_description_file)"/>
+    <arg name="end_effector_frame" value="$(var end_effector_frame)"/>
     <arg name="camera_params" value="$(var camera_params)"/>
     <arg name="namespace" value="$(var namespace)"/>
     <arg name="single_process" value="$(var single_process)"/>

@@ -19,7 +19,9 @@ Starts each executable from the installed package (as ``ros2 run`` does), calls 
 this separate rclpy process and prints requests and answers the way ``ros2 service call`` and
 ``ros2 topic echo`` show them (requests with only the fields given, number lists on one line).
 Then it draws what the camera sees of the arm's sweep and the arm in 3-D (scripts/
-demo_pictures.py) into ``demo/`` and prints the paths. Run through scripts/ros_env.sh (DDS on
+demo_pictures.py) into ``demo/`` and prints the paths. Last, a URDF arm: dh_pose_publisher on
+the Franka Panda's public URDF (test/data/urdf/panda.urdf), its compute_fk, compute_ik and
+robot_state_publisher-style TF. Run through scripts/ros_env.sh (DDS on
 loopback only)::
 
     scripts/demo.py [--out DIR] [--ros-args ARGS...]   # ARGS go to pose_tools_suite
@@ -32,6 +34,7 @@ import re
 import signal
 import subprocess
 import sys
+import textwrap
 import time
 
 from ament_index_python.packages import get_package_prefix
@@ -44,7 +47,10 @@ from pose_tools_interfaces.srv import (ComposeTransforms, ComputeForwardKinemati
                                        ComputeInverseKinematics, ConvertRotation,
                                        GetCameraModel, ProjectPoints)
 import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
+from tf2_msgs.msg import TFMessage
+import yaml
 
 NAMESPACE = f'/pose_tools_demo_{os.getpid()}'
 OUT_DIR = pathlib.Path(__file__).resolve().parent.parent / 'demo'
@@ -52,6 +58,12 @@ OUT_DIR = pathlib.Path(__file__).resolve().parent.parent / 'demo'
 SWEEP = [(0.25 * k, 0.3 + 0.1 * k, 0.0 - 0.4 * k) for k in range(5)]
 #: The configuration whose end-effector position compute_ik solves back to joints (rad).
 IK_Q = (0.6, 0.4, -0.8)
+#: The URDF arm of the demo (a public file, see test/data/urdf/README.md), its chain's tip
+#: and a configuration of its seven arm joints (rad).
+URDF_ARM = pathlib.Path(__file__).resolve().parent.parent / 'test' / 'data' / 'urdf' / \
+    'panda.urdf'
+URDF_TIP = 'panda_hand'
+URDF_Q = (0.3, -0.5, 0.2, -2.2, 0.1, 1.9, 0.6)
 #: Samples of the end-effector path between two configurations of the sweep.
 PATH_STEPS = 8
 WIDTH = 99
@@ -60,10 +72,10 @@ _KEY = re.compile(r'^(\s*(?:- )?)(\w+):$')
 _clients = {}
 
 
-def start(executable, *ros_args):
+def start(executable, *ros_args, namespace=NAMESPACE):
     """Start an installed pose_tools executable in the demo namespace."""
     path = os.path.join(get_package_prefix('pose_tools'), 'lib', 'pose_tools', executable)
-    return subprocess.Popen([path, '--ros-args', '-r', f'__ns:={NAMESPACE}', *ros_args],
+    return subprocess.Popen([path, '--ros-args', '-r', f'__ns:={namespace}', *ros_args],
                             start_new_session=True)
 
 
@@ -306,6 +318,71 @@ def pictures(node, model, out_dir):
     print(f'  {arm}  (link frames, chain and camera frustum in 3-D)')
 
 
+def urdf_demo(node, out_dir):
+    """Run dh_pose_publisher on a URDF arm: compute_fk, compute_ik and its /tf_static."""
+    params = out_dir / 'panda_urdf_parameters.yaml'
+    params.write_text(yaml.safe_dump({'/**': {'ros__parameters': {
+        'robot_model': 'urdf', 'robot_description': URDF_ARM.read_text(),
+        'end_effector_frame': URDF_TIP}}}))
+    print(f'A URDF arm: dh_pose_publisher --ros-args -p robot_model:=urdf -p '
+          f'robot_description:="$(cat {URDF_ARM.relative_to(URDF_ARM.parents[3])})" '
+          f'-p end_effector_frame:={URDF_TIP}')
+    process = start('dh_pose_publisher', '--params-file', str(params),
+                    namespace=f'{NAMESPACE}/urdf')
+    try:
+        names = [f'panda_joint{i}' for i in range(1, 8)] + ['panda_finger_joint1']
+        fk = call(node, ComputeForwardKinematics, 'urdf/compute_fk',
+                  ComputeForwardKinematics.Request(joint_state=JointState(
+                      name=names, position=list(URDF_Q) + [0.02])))
+        if not fk.success:
+            raise SystemExit(f'demo: compute_fk of the URDF arm failed: {fk.message}')
+        request = ComputeInverseKinematics.Request(target=fk.end_effector_pose)
+        request.seed.name = names[:7]
+        request.seed.position = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0]
+        answer = call(node, ComputeInverseKinematics, 'urdf/compute_ik', request)
+        if not answer.success:
+            raise SystemExit(f'demo: compute_ik of the URDF arm failed: {answer.message}')
+        check = call(node, ComputeForwardKinematics, 'urdf/compute_fk',
+                     ComputeForwardKinematics.Request(joint_state=answer.solution), quiet=True)
+        p, r = fk.end_effector_pose.pose.position, check.end_effector_pose.pose.position
+        error = math.dist((p.x, p.y, p.z), (r.x, r.y, r.z))
+        print(f'compute_fk of the compute_ik solution is {error:.1e} m from the target.\n')
+        urdf_tf(node, names, list(URDF_Q) + [0.02])
+    finally:
+        process.send_signal(signal.SIGINT)
+        code = process.wait(timeout=10)
+    return code
+
+
+def urdf_tf(node, names, positions):
+    """Publish one joint state of the URDF arm; print its /tf and /tf_static as rsp does."""
+    moving, fixed = [], []
+
+    def keep(messages):   # the arm's messages (the suite's DH arm publishes TF too)
+        return lambda msg: messages.append(msg) if any(
+            t.child_frame_id.startswith('panda_') for t in msg.transforms) else None
+
+    latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    node.create_subscription(TFMessage, '/tf', keep(moving), 100)
+    node.create_subscription(TFMessage, '/tf_static', keep(fixed), latched)
+    publisher = node.create_publisher(JointState, f'{NAMESPACE}/urdf/joint_states', 100)
+    deadline = time.monotonic() + 20.0
+    while not (moving and fixed) and time.monotonic() < deadline:
+        publisher.publish(JointState(name=names, position=positions))
+        rclpy.spin_once(node, timeout_sec=0.1)
+    if not (moving and fixed):
+        raise SystemExit('demo: no /tf or /tf_static from the URDF arm')
+    print(f'/tf (one message per joint state): the {len(moving[0].transforms)} movable joints '
+          'with a value, parent link -> child link:')
+    print(textwrap.fill(', '.join(f'{t.header.frame_id} -> {t.child_frame_id}'
+                                  for t in moving[0].transforms), WIDTH, initial_indent='  ',
+                        subsequent_indent='  '))
+    print(f'/tf_static (one message): the {len(fixed[-1].transforms)} fixed joints:')
+    print(textwrap.fill(', '.join(f'{t.header.frame_id} -> {t.child_frame_id}'
+                                  for t in fixed[-1].transforms), WIDTH, initial_indent='  ',
+                        subsequent_indent='  ') + '\n')
+
+
 def main(argv):
     split = argv.index('--ros-args') if '--ros-args' in argv else len(argv)
     options, suite_args = argv[:split], argv[split + 1:]
@@ -317,10 +394,12 @@ def main(argv):
     processes = [start('pose_tools_suite', *suite_args)]
     rclpy.init()
     node = rclpy.create_node('pose_tools_demo')
+    urdf_code = None
     try:
         rotation_demo(node)
         model = arm_demo(node)
         pictures(node, model, out_dir)
+        urdf_code = urdf_demo(node, out_dir)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
@@ -328,7 +407,7 @@ def main(argv):
         for process in processes:
             process.send_signal(signal.SIGINT)
             codes.append(process.wait(timeout=10))
-    return 0 if all(code == 0 for code in codes) else 1
+    return 0 if all(code == 0 for code in codes + [urdf_code]) else 1
 
 
 if __name__ == '__main__':

@@ -13,12 +13,14 @@
 # limitations under the License.
 
 """
-Benchmark load: publish UR5e joint states at a fixed rate, stamped with the send time.
+Benchmark load: publish joint states at a fixed rate, stamped with the send time.
 
-Usage: rate_publisher.py TOPIC RATE_HZ SECONDS. Waits for a subscriber, publishes
+Usage: rate_publisher.py TOPIC RATE_HZ SECONDS [JOINTS]. Waits for a subscriber, publishes
 RATE_HZ * SECONDS messages on a fixed schedule (it sleeps to each deadline; a message that is
-late goes out at once), then prints one JSON line {"sent": n, "last_position": [...],
-"last_stamp": [sec, nanosec], "elapsed": s}.
+late goes out at once), then prints one JSON line {"sent": n, "names": [...],
+"last_position": [...], "last_stamp": [sec, nanosec], "elapsed": s}. JOINTS is a
+comma-separated list of ``name[:center[:amplitude]]`` (defaults 0 and 0.5): joint k moves as
+``center + amplitude * sin(phase + k)``; without it, the six UR5e joints.
 """
 
 import json
@@ -34,8 +36,19 @@ NAMES = ['shoulder_pan_joint', 'shoulder_lift_joint', 'elbow_joint', 'wrist_1_jo
          'wrist_2_joint', 'wrist_3_joint']
 
 
+def joints(spec):
+    """Return (names, centers, amplitudes) of a JOINTS argument (None: the UR5e joints)."""
+    entries = [entry.split(':') for entry in spec.split(',')] if spec else [[n] for n in NAMES]
+    names = [entry[0] for entry in entries]
+    centers = [float(entry[1]) if len(entry) > 1 else 0.0 for entry in entries]
+    amplitudes = [float(entry[2]) if len(entry) > 2 else 0.5 for entry in entries]
+    return names, centers, amplitudes
+
+
 def main():
     topic, rate, seconds = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+    names, centers, amplitudes = joints(sys.argv[4] if len(sys.argv) > 4 else None)
+    moves = list(enumerate(zip(centers, amplitudes)))
     rclpy.init()
     node = rclpy.create_node('rate_publisher')
     publisher = node.create_publisher(JointState, topic, QoSProfile(depth=100))
@@ -49,18 +62,19 @@ def main():
     period = 1.0 / rate
     start = time.monotonic()
     clock = node.get_clock()
-    msg = JointState(name=NAMES)
+    msg = JointState(name=names)
     for i in range(count):
         target = start + i * period
         delay = target - time.monotonic()
         if delay > 0:
             time.sleep(delay)
         phase = 2.0 * math.pi * i / count
-        msg.position = [0.5 * math.sin(phase + k) for k in range(6)]
+        msg.position = [center + amplitude * math.sin(phase + k)
+                        for k, (center, amplitude) in moves]
         msg.header.stamp = clock.now().to_msg()
         publisher.publish(msg)
     time.sleep(1.0)
-    print(json.dumps({'sent': count, 'last_position': list(msg.position),
+    print(json.dumps({'sent': count, 'names': names, 'last_position': list(msg.position),
                       'last_stamp': [msg.header.stamp.sec, msg.header.stamp.nanosec],
                       'elapsed': time.monotonic() - start}))
     node.destroy_node()

@@ -147,12 +147,15 @@ def reach(chain):
     """
     Return an upper bound of the end effector's distance from the base origin (m), or None.
 
-    The sum of the link translations ``hypot(a, d)`` and the tool translation: rotations do
-    not change lengths. None when a joint is prismatic (its reach is its travel).
+    The sum of the joint origins' translations (a DH row's ``hypot(a, d)``) and the tool
+    translation: rotations do not change lengths. None when a joint is prismatic (its reach
+    is its travel). ``chain`` is a DHChain or a Chain.
     """
-    if any(t == 'prismatic' for t in chain.joint_types):
+    model = getattr(chain, 'chain', chain)   # a DHChain's equivalent Chain
+    if model.prismatic.any():
         return None
-    return float(np.hypot(chain.a, chain.d).sum() + np.linalg.norm(chain.tool_transform[:3, 3]))
+    return float(sum(math.hypot(*joint.origin[:3, 3]) for joint in model.joints)
+                 + np.linalg.norm(model.tool_transform[:3, 3]))
 
 
 def joint_state(header, names, q):
@@ -190,13 +193,14 @@ def solve(config, request, response, joints, stamp):
     """
     Answer one compute_ik request: fill ``response``; return whether the target was met.
 
-    ``config`` is the node's Config (chain, joint names, parameter values), ``joints`` its
-    JointStateMerger and ``stamp`` the builtin_interfaces/Time of now. Raises InputError
+    ``config`` is the node's Config (chain, joint names, the poses' ``frame_id``, parameter
+    values), ``joints`` its JointStateMerger of the chain (or what has its ``positions`` and
+    ``missing()``) and ``stamp`` the builtin_interfaces/Time of now. Raises InputError
     naming the request field of a request that cannot be used.
     """
     begin = time.perf_counter()
     values, chain = config.values, config.chain
-    target = target_matrix(request.target, values['base_frame'])
+    target = target_matrix(request.target, config.frame_id)
     tolerance = request_tolerance(request.tolerance, values['ik_tolerance'])
     timeout, capped = request_timeout(request.timeout, values)
     q_seed, seed_note = request_seed(chain, request.seed, joints)
@@ -215,7 +219,7 @@ def solve(config, request, response, joints, stamp):
     if not np.isfinite(q).all():
         raise ValueError('the solver returned a non-finite configuration (a bug, please '
                          'report it)')
-    header = Header(stamp=stamp, frame_id=values['base_frame'])
+    header = Header(stamp=stamp, frame_id=config.frame_id)
     response.solution = joint_state(header, config.joint_names, q)
     solutions = result.solutions if request.all_solutions else []
     response.solutions = [joint_state(header, config.joint_names, s) for s in solutions]

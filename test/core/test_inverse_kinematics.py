@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Tests of pose_tools.core.kinematics.inverse: IK reaches FK's poses, inside the limits.
+Tests of pose_tools.core.kinematics.ik: IK reaches FK's poses, inside the limits.
 
 The reference is forward kinematics itself (FK of random in-limit configurations gives
 reachable targets) and, for the position and orientation errors, numpy and scipy formulas
@@ -29,6 +29,7 @@ from kinematics_samples import L1, L2, L3, PI, random_rigid
 import numpy as np
 from pose_tools import core
 from pose_tools.core.kinematics import DHChain, IKResult, inverse_kinematics
+from pose_tools.core.kinematics.chain import Chain, ChainJoint
 import pytest
 from scipy.spatial.transform import Rotation
 
@@ -213,6 +214,18 @@ def test_prismatic_only_chain_is_solved_exactly():
     assert result.iterations <= 6 and result.restarts == 0
 
 
+def test_chain_without_variables_gives_its_one_pose():
+    """A chain of fixed joints only (a URDF tip rigidly on its base): q is empty."""
+    origin = np.eye(4)
+    origin[:3, 3] = (0.1, 0.2, 0.3)
+    chain = Chain([ChainJoint('f', 'fixed', origin)], [])
+    at = inverse_kinematics(chain, origin)
+    assert at.success and at.q.shape == (0,) and at.position_error == 0.0
+    away = inverse_kinematics(chain, np.stack([np.eye(4), origin]), max_restarts=2)
+    np.testing.assert_array_equal(away.success, [False, True])
+    np.testing.assert_allclose(away.position_error, [math.sqrt(0.14), 0.0])
+
+
 # -- unreachable targets -----------------------------------------------------------------------
 
 def test_target_beyond_reach_gives_the_closest_pose():
@@ -286,26 +299,147 @@ def test_hostile_valid_input_raises_no_floating_point_warning(name):
             assert np.isfinite(batch.position_error).all()
 
 
-@pytest.mark.parametrize('count', [5, 400])
-def test_packed_normal_rows_match_one_configuration(count):
-    """Rows of normal_matrix (few and many) hold the lower triangle of each configuration's G."""
-    from pose_tools.core.kinematics import damped_steps as ds
-    n = 7
-    generator = np.random.default_rng(3)
-    X = generator.normal(size=(n + 1, 6, count))
-    weights = generator.uniform(0.5, 2.0, 6)
-    damping = generator.uniform(0.1, 1.0, count)
-    for unit in (True, False):
-        A, g = ds.normal_rows(ds.normal_matrix(X, weights, unit), n)
-        A_damped = ds.damped(A, damping)
-        diagonal = ds.packed_diagonal(A, n)
-        for k in (0, count // 2, count - 1):
-            G = ds.normal_matrix(X[:, :, k], weights, unit)
-            np.testing.assert_allclose(g[:, k], G[:n, n], rtol=1e-13, atol=1e-13)
-            np.testing.assert_allclose(diagonal[:, k], G[:n, :n].diagonal(), rtol=1e-13)
-            np.testing.assert_allclose(A_damped[:, :, k],
-                                       ds.damped(G[:n, :n], damping[k], np.eye(n)),
-                                       rtol=1e-13, atol=1e-13)
+@pytest.mark.parametrize('count', [3, 40])
+def test_normal_equations_of_few_and_many_runs(count):
+    """G = X W X^T holds J^T W J, J^T W e and e^T W e of each run (floats and rows alike)."""
+    from pose_tools.core.kinematics.ik import problem, steps
+    chain = core.chain_from_preset('panda')
+    rng = np.random.default_rng(3)
+    Q = random_inside(rng, chain, count)
+    T = chain.forward_kinematics(random_inside(rng, chain, count))
+    weights = rng.uniform(0.5, 2.0, 6)
+    options = {'position_only': False, 'weights': weights, 'tolerance': TOL,
+               'max_iterations': 100, 'max_restarts': 0, 'seed': 0, 'timeout': None,
+               'all_solutions': False}
+    described = problem.problem_of(chain, T, Q, options)
+    e, G = steps.evaluate(described, np.arange(count), np.ascontiguousarray(Q.T))
+    n = chain.n_joints
+    for k in (0, count // 2, count - 1):
+        reached = chain.forward_kinematics(Q[k])
+        rotation = Rotation.from_matrix(T[k, :3, :3] @ reached[:3, :3].T).as_rotvec()
+        twist = np.concatenate([T[k, :3, 3] - reached[:3, 3], rotation])
+        np.testing.assert_allclose(e[:, k], twist, atol=1e-12)
+        J = chain.jacobian(Q[k])
+        np.testing.assert_allclose(G[:n, :n, k], J.T @ np.diag(weights) @ J, atol=1e-12)
+        np.testing.assert_allclose(G[:n, n, k], J.T @ (weights * twist), atol=1e-12)
+        np.testing.assert_allclose(G[n, n, k], twist @ (weights * twist), atol=1e-12)
+
+
+def test_single_target_is_a_batch_of_one():
+    """A (4, 4) target and the same target as a batch of one give the same bits."""
+    chain = core.chain_from_preset('panda')
+    rng = np.random.default_rng(11)
+    T = chain.forward_kinematics(random_inside(rng, chain, 8))
+    far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    for target in [*T, far]:
+        seed = random_inside(rng, chain)
+        single = inverse_kinematics(chain, target, seed, seed=5)
+        batch = inverse_kinematics(chain, target[None], seed[None], seed=5)
+        np.testing.assert_array_equal(single.q, batch.q[0])
+        assert (single.success, single.iterations, single.restarts) == (
+            batch.success[0], batch.iterations[0], batch.restarts[0])
+        assert single.position_error == batch.position_error[0]
+        assert single.orientation_error == batch.orientation_error[0]
+        assert isinstance(single.success, bool) and isinstance(single.iterations, int)
+
+
+@pytest.mark.parametrize('name', ['three_link', 'ur5e', 'panda'])
+def test_a_batch_gives_each_target_its_single_result(name):
+    """
+    One stopping rule and per-target restarts: a target ends in a batch as it does alone.
+
+    Reachable targets (some need restarts) and unreachable ones, in a batch and one call
+    each with the same seeds: the same success, iterations, restarts and configurations
+    (the same bits in a batch of fewer than 256 runs).
+    """
+    chain = core.chain_from_preset(name)
+    rng = np.random.default_rng(5)
+    T = chain.forward_kinematics(random_inside(rng, chain, 40))
+    far = np.stack([np.eye(4)] * 2)
+    far[:, :3, 3] = [(3.0, 0.5, 0.2), (-0.1, 4.0, 1.0)]
+    T = np.concatenate([T, far])
+    seeds = random_inside(rng, chain, len(T))
+    batch = inverse_kinematics(chain, T, seeds, seed=4, max_restarts=5)
+    singles = [inverse_kinematics(chain, T[i], seeds[i], seed=4, max_restarts=5)
+               for i in range(len(T))]
+    np.testing.assert_array_equal(batch.success, [s.success for s in singles])
+    np.testing.assert_array_equal(batch.iterations, [s.iterations for s in singles])
+    np.testing.assert_array_equal(batch.restarts, [s.restarts for s in singles])
+    np.testing.assert_array_equal(batch.q, [s.q for s in singles])
+    assert (batch.restarts[:40] > 0).any() and not batch.success[40:].any()
+    # reordered, the batch gives each target the same answer
+    order = rng.permutation(len(T))
+    shuffled = inverse_kinematics(chain, T[order], seeds[order], seed=4, max_restarts=5)
+    np.testing.assert_array_equal(shuffled.q, batch.q[order])
+    np.testing.assert_array_equal(shuffled.iterations, batch.iterations[order])
+
+
+def test_restarts_run_ahead_without_changing_any_result(monkeypatch):
+    """Restarts that run before their turn (rows to spare) change the time, nothing else."""
+    from pose_tools.core.kinematics.ik import solver
+    chain = core.chain_from_preset('panda')
+    rng = np.random.default_rng(9)
+    T = chain.forward_kinematics(random_inside(rng, chain, 30))
+    far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)
+    T = np.concatenate([T, far[None]])
+    seeds = random_inside(rng, chain, len(T))
+    ahead = inverse_kinematics(chain, T, seeds, max_restarts=8)
+    one = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True)
+    monkeypatch.setattr(solver, '_SPARE_ROWS', 0)   # every restart waits for its turn
+    in_turn = inverse_kinematics(chain, T, seeds, max_restarts=8)
+    for field in ('q', 'success', 'position_error', 'iterations', 'restarts'):
+        np.testing.assert_array_equal(getattr(ahead, field), getattr(in_turn, field))
+    assert (ahead.restarts >= 2).sum() >= 2
+    again = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True)
+    np.testing.assert_array_equal(one.q, again.q)
+    assert (one.iterations, one.restarts) == (again.iterations, again.restarts)
+
+
+def _unit(v):
+    return np.asarray(v, dtype=float) / np.linalg.norm(v)
+
+
+def mimic_chain():
+    """
+    Return a URDF-style Chain: arbitrary axes, a fixed joint, a slider and a mimic joint.
+
+    Six variables; the last revolute joint follows variable 1 (``0.5 q1 + 0.2``).
+    """
+    rng = np.random.default_rng(21)
+    axes = [_unit(rng.normal(size=3)) for _ in range(6)]
+    joints = [
+        ChainJoint('j0', 'revolute', random_rigid(rng, 0.3), axes[0], 0, child='l0'),
+        ChainJoint('j1', 'revolute', random_rigid(rng, 0.3), axes[1], 1, child='l1'),
+        ChainJoint('j2', 'prismatic', random_rigid(rng, 0.3), axes[2], 2, child='l2'),
+        ChainJoint('f', 'fixed', random_rigid(rng, 0.3), child='lf'),
+        ChainJoint('j3', 'revolute', random_rigid(rng, 0.3), axes[3], 3, child='l3'),
+        ChainJoint('j4', 'revolute', random_rigid(rng, 0.3), axes[4], 4, child='l4'),
+        ChainJoint('j5', 'revolute', random_rigid(rng, 0.3), axes[5], 5, child='l5'),
+        ChainJoint('m', 'revolute', random_rigid(rng, 0.3), (0.0, 0.0, 1.0), 1, 0.5, 0.2,
+                   child='lm'),
+    ]
+    return Chain(joints, ['q0', 'q1', 'q2', 'q3', 'q4', 'q5'],
+                 lower_limits=[-PI, -2.0, -0.3, -PI, -2.5, -np.inf],
+                 upper_limits=[PI, 2.0, 0.4, PI, 2.5, np.inf],
+                 tool_transform=random_rigid(rng, 0.1))
+
+
+def test_urdf_style_chain_with_a_mimic_joint_is_solved():
+    chain = mimic_chain()
+    rng = np.random.default_rng(8)
+    lower = np.maximum(chain.lower_limits, -PI)
+    upper = np.minimum(chain.upper_limits, PI)
+    Q = rng.uniform(lower, upper, (15, chain.n_joints))
+    T = chain.forward_kinematics(Q)
+    seeds = rng.uniform(lower, upper, (15, chain.n_joints))
+    batch = inverse_kinematics(chain, T, seeds, max_restarts=40)
+    assert batch.success.all()
+    for i in range(15):
+        single = inverse_kinematics(chain, T[i], seeds[i], max_restarts=40)
+        assert_solution(chain, single, T[i])
+        np.testing.assert_array_equal(single.q, batch.q[i])
 
 
 # -- batches -----------------------------------------------------------------------------------
@@ -339,12 +473,12 @@ def test_batch_matches_singles(name):
     assert batch.position_error[40] == pytest.approx(singles[40].position_error, abs=1e-2)
 
 
-def test_batch_restarts_run_side_by_side_within_max_restarts():
+def test_batch_restarts_stay_within_max_restarts():
     """
-    A small batch has spare rows: failed and long runs restart several at once.
+    A target whose run fails restarts, up to max_restarts times.
 
-    Every target still makes at most max_restarts restarts (an unreachable one exactly that
-    many), and each reachable one ends with a success, its other runs stopped.
+    Every target makes at most max_restarts restarts (an unreachable one exactly that
+    many), and each reachable one ends with a success.
     """
     chain = core.chain_from_preset('panda')
     rng = np.random.default_rng(5)
@@ -372,7 +506,7 @@ def test_batch_restarts_run_side_by_side_within_max_restarts():
 
 def test_big_batch_restarts_that_wait_to_join_all_run():
     """
-    In a batch of more than _WAIT_ROWS runs, restarts wait to join until they are many.
+    In a batch of more than 2048 runs, restarts wait to join until they are many.
 
     None is lost while it waits: every target ends solved or with all max_restarts restarts
     made, an unreachable one with its closest pose.

@@ -181,11 +181,3 @@ def test_all_fixed_chain_has_no_joints():
                                                        joint_types=['fixed', 'fixed']),
                                                   [])[-1], atol=1e-15)
     assert chain.jacobian([]).shape == (6, 0)
-
-
-def test_compiled_links_name_their_fields():
-    chain = kin.chain_from_preset('ur5e')
-    first = chain._const.links[0]
-    assert first._fields[:4] == ('kind', 'joint', 'theta', 'd')
-    assert (first.joint, first.d, first.a) == (0, 0.1625, 0.0)
-    assert [link.joint for link in chain._const.links] == list(range(6))

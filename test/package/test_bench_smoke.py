@@ -55,6 +55,15 @@ def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
                          re.MULTILINE)
     assert len(targets) >= 15, report
     assert re.search(r'\| [\d.]+x faster \| >= 10x \|', report)
+    # The URDF chains against pinocchio: single and batch ratios, both goals in the targets.
+    urdf = report.split('## Forward kinematics of URDF chains (vs pinocchio)')[1].split('\n## ')[0]
+    rows = re.findall(r'^\| (panda|ur5|xarm7|kinova) \(\d-DOF, [^|]+\) \| [\d,.]+ \| [\d,.]+ \| '
+                      r'([\d.]+) \| [\d,.]+ \| [\d,.]+ \| ([\d.]+) \| ([\d.e+-]+) \|$', urdf,
+                      re.MULTILINE)
+    assert [row[0] for row in rows] == ['panda', 'ur5', 'xarm7', 'kinova'], urdf
+    assert all(float(a) > 0 and float(b) > 0 and float(error) < 1e-12 for _, a, b, error in rows)
+    assert len(re.findall(r'^\| FK (single|batch) \w+ URDF.* \| (yes|\*\*no\*\*) \|$', report,
+                          re.MULTILINE)) == 8, report
     assert 'transforms3d' in report and 'roboticstoolbox' in report
     for plot in ('fk_scaling.png', 'projection_scaling.png'):
         assert (tmp_path / plot).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n', plot
@@ -125,9 +134,12 @@ def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
         ('project_points', '100')], report
     assert all(float(ratio) > 0.0 for _, _, ratio in rows)
     # The quick 200 Hz runs produced poses, the last one matching the last joint state sent.
-    for label in ('dh_pose_publisher, all outputs', 'dh_pose_publisher, end_effector_pose only'):
+    for label in ('dh_pose_publisher, all outputs', 'dh_pose_publisher, end_effector_pose only',
+                  'dh_pose_publisher, Panda URDF (7 joints), all outputs'):
         match = re.search(rf'^\| {re.escape(label)}[^|]* \| 200 \| (\d+) \| (\d+) \|'
                           r'.* \| 0\.0e\+00 \| True \|$', report, re.MULTILINE)
         assert match and int(match.group(2)) > 0, label
+    assert re.search(r'^- Highest sustained rate, every output on: Panda URDF .* Hz, UR5e DH '
+                     r'preset \d+ Hz \(goal: the same rate; ', report, re.MULTILINE), report
     assert (tmp_path / 'service_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     assert 'wrote ' + str(tmp_path) in result.stdout

@@ -71,7 +71,7 @@ def near_run(domain_id, tmp_path_factory):
 
 def test_demo_prints_correct_conversions_poses_and_pixels(default_run):
     out, _ = default_run
-    assert out.count('success: true') == 6, out
+    assert out.count('success: true') == 8, out   # 6, then the URDF arm's compute_fk and _ik
     # 10, 20, 30 degrees roll, pitch, yaw come back as the principal solution.
     first = out.split('response:\n', 1)[1].split('\n\n', 1)[0]
     answer = yaml.safe_load(first)
@@ -95,7 +95,7 @@ def test_demo_prints_correct_conversions_poses_and_pixels(default_run):
     numbers = [float(n) for n in re.findall(r'-?\d+\.\d+', row.group(0))]
     assert numbers[3:8] == [round(x, 3), 0.0, round(z, 3), 319.5, round(v, 2)], numbers
     assert row.group(0).endswith('True')
-    assert len(out.splitlines()) < 290, len(out.splitlines())
+    assert len(out.splitlines()) < 380, len(out.splitlines())
     # compute_ik solves the position of a compute_fk answer back to joints, which compute_fk
     # confirms; the empty seed (the sweep's last joint state) picks the branch of IK_Q.
     ik = out.split('ComputeInverseKinematics ...\n', 1)[1].split('\n\n', 2)
@@ -188,6 +188,31 @@ def check_border_mark(view, point):
     ray, mark = (point['u'] - cx, point['v'] - cy), (du - cx, dv - cy)
     assert abs(ray[0] * mark[1] - ray[1] * mark[0]) <= 1e-9 * math.hypot(*ray) ** 2, point
     assert ray[0] * mark[0] + ray[1] * mark[1] > 0, point
+
+
+def test_demo_runs_a_urdf_arm_like_robot_state_publisher(default_run):
+    out, _ = default_run
+    urdf = out.split('A URDF arm: dh_pose_publisher', 1)[1]
+    fk = yaml.safe_load(urdf.split('response:\n', 1)[1].split('\n\n', 1)[0])
+    assert fk['success'] and fk['joint_names'] == [f'panda_joint{i}' for i in range(1, 8)]
+    assert fk['end_effector_pose']['header']['frame_id'] == 'panda_link0'
+    ik = yaml.safe_load(urdf.split('response:\n', 2)[2].split('\n\n', 1)[0])
+    assert ik['success'] and ik['position_error'] < 1e-9 and ik['orientation_error'] < 1e-9
+    distance = re.search(r'^compute_fk of the compute_ik solution is (\S+) m from the target',
+                         urdf, re.M)
+    assert distance and float(distance.group(1)) < 1e-9, urdf
+    # TF as robot_state_publisher: the 7 arm joints and both (mimic) fingers move, the
+    # flange, hand and TCP joints are fixed.
+    moving = re.search(r'the (\d+) movable joints with a value, parent link -> child link:\n'
+                       r'((?:  .*\n)+)', urdf)
+    assert moving and int(moving.group(1)) == 9, urdf
+    pairs = ' '.join(moving.group(2).split())
+    assert 'panda_link6 -> panda_link7' in pairs and 'panda_hand -> panda_rightfinger' in pairs
+    fixed = re.search(r'/tf_static \(one message\): the (\d+) fixed joints:\n((?:  .*\n)+)',
+                      urdf)
+    assert fixed and int(fixed.group(1)) == 3, urdf
+    assert ' '.join(fixed.group(2).split()) == ('panda_link7 -> panda_link8, panda_link8 -> '
+                                                'panda_hand, panda_hand -> panda_hand_tcp')
 
 
 def test_demo_pictures_show_what_project_points_answers(domain_id, default_run):

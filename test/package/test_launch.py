@@ -49,6 +49,7 @@ THREE_LINK = ['joint1', 'joint2', 'joint3']
 PANDA = [f'panda_joint{i}' for i in range(1, 8)]
 NODES = ('rotation_converter', 'dh_pose_publisher', 'camera_projector')
 SHARE = pathlib.Path(get_package_share_directory('pose_tools'))
+PANDA_URDF = pathlib.Path(__file__).resolve().parents[1] / 'data' / 'urdf' / 'panda.urdf'
 
 
 def _cli_missing():
@@ -139,7 +140,7 @@ def _camera_file(tmp_path, fx):
     return path
 
 
-def _check_running(launch, domain_id, joint_names, base_frame, fx, executables):
+def _check_running(launch, domain_id, joint_names, base_frame, fx, executables, n_links):
     """Check the services, the topics and the node names of a running launch."""
     client = Client(domain_id, name='launch_test_client')
     try:
@@ -174,9 +175,8 @@ def _check_running(launch, domain_id, joint_names, base_frame, fx, executables):
         expected = answer.end_effector_pose.pose
         assert (pose.position.x, pose.position.y, pose.position.z) == (
             expected.position.x, expected.position.y, expected.position.z)
-        # One frame after each link (the panda has a fixed flange link), then the end effector.
-        links_count = len(joint_names) + (joint_names == PANDA)
-        assert len(links.messages[0].poses) == links_count + 1
+        # One frame after each link, then the end effector.
+        assert len(links.messages[0].poses) == n_links + 1
         last = links.messages[0].poses[-1].position
         assert (last.x, last.y, last.z) == (pose.position.x, pose.position.y, pose.position.z)
 
@@ -190,30 +190,37 @@ def _check_running(launch, domain_id, joint_names, base_frame, fx, executables):
         client.close()
 
 
-# (launch file, arguments, expected joint names, base frame, executables); camera_params is
+# (launch file, arguments, expected joint names, base frame, executables, links: the DH rows,
+# the Panda's with its fixed flange, or the joints of a URDF chain); camera_params is
 # the bundled file with fx = 600 where 'camera' stands. The suite loads three_link.yaml and
 # camera.yaml itself first: the launch's files must win over them.
 LAUNCHES = {
-    'default': ('pose_tools.launch.py', [], THREE_LINK, 'base_link', NODES),
+    'default': ('pose_tools.launch.py', [], THREE_LINK, 'base_link', NODES, 3),
     'ur5e_single_process': ('pose_tools.launch.py',
                             ['robot_model:=ur5e', 'single_process:=true', 'camera'],
-                            UR5E, 'base', ['pose_tools_suite']),
+                            UR5E, 'base', ['pose_tools_suite'], 6),
     'xml_panda_three_nodes': ('pose_tools.launch.xml',
                               ['robot_model:=panda', 'single_process:=false', 'camera'],
-                              PANDA, 'panda_link0', NODES),
+                              PANDA, 'panda_link0', NODES, 8),
+    # The Panda's URDF (a mimic finger, three leaves): its arm from the root to panda_hand,
+    # seven joints, then the fixed panda_joint8 and panda_hand_joint.
+    'urdf_file_single_process': ('pose_tools.launch.py',
+                                 [f'robot_description_file:={PANDA_URDF}',
+                                  'end_effector_frame:=panda_hand', 'single_process:=true'],
+                                 PANDA, 'panda_link0', ['pose_tools_suite'], 9),
 }
 
 
 @needs_cli
 @pytest.mark.parametrize('case', LAUNCHES)
 def test_launch_serves_publishes_and_stops_on_ctrl_c(domain_id, tmp_path, case):
-    launch_file, args, joint_names, base_frame, executables = LAUNCHES[case]
+    launch_file, args, joint_names, base_frame, executables, n_links = LAUNCHES[case]
     camera = _camera_file(tmp_path, 600.0)
     args = [f'camera_params:={camera}' if arg == 'camera' else arg for arg in args]
     launch = LaunchProcess(launch_file, domain_id, args)
     try:
         fx = 600.0 if any(arg.startswith('camera_params:=') for arg in args) else 525.0
-        _check_running(launch, domain_id, joint_names, base_frame, fx, executables)
+        _check_running(launch, domain_id, joint_names, base_frame, fx, executables, n_links)
     finally:
         _assert_clean_exit(launch)
 
@@ -300,6 +307,10 @@ def test_rviz_argument_starts_rviz2_with_the_bundled_config(launch_file):
     # The fixed frame is the preset's base_frame (UR5e: base); the camera frame comes from
     # camera_projector's own /tf_static.
     assert nodes[3][2] == ['-d', rviz, '-f', 'base']
+    # A URDF robot: the fixed frame is its root link.
+    context, entities = _entities(launch_file, {'rviz': 'true',
+                                                'robot_description_file': str(PANDA_URDF)})
+    assert _nodes(context, entities)[3][2] == ['-d', rviz, '-f', 'panda_link0']
     context, entities = _entities(launch_file, {'single_process': 'true'})
     assert [(package, executable) for package, executable, _ in _nodes(context, entities)] == [
         ('pose_tools', 'pose_tools_suite')]
@@ -312,9 +323,14 @@ def test_rviz_config_shows_tf_markers_poses_and_the_camera_frame():
     assert manager['Global Options']['Fixed Frame'] == 'base_link'
     displays = {display['Class']: display for display in manager['Displays']}
     assert set(displays) == {f'rviz_default_plugins/{name}' for name in
-                             ('Grid', 'TF', 'MarkerArray', 'PoseArray', 'Pose', 'Axes')}
+                             ('Grid', 'TF', 'RobotModel', 'MarkerArray', 'PoseArray', 'Pose',
+                              'Axes')}
     topics = {name: displays[f'rviz_default_plugins/{name}']['Topic']['Value']
               for name in ('MarkerArray', 'PoseArray', 'Pose')}
+    model = displays['rviz_default_plugins/RobotModel']
+    assert (model['Description Source'], model['Description Topic']['Value'],
+            model['Description Topic']['Durability Policy']) == \
+        ('Topic', 'robot_description', 'Transient Local')
     assert topics == {'MarkerArray': 'robot_markers', 'PoseArray': 'link_poses',
                       'Pose': 'end_effector_pose'}
     camera = yaml.safe_load((SHARE / 'config' / 'camera.yaml').read_text())

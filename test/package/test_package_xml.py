@@ -41,7 +41,7 @@ IMPORT_KEYS = {
         'ament_index_python', 'rclpy', 'builtin_interfaces', 'diagnostic_msgs',
         'geometry_msgs', 'rcl_interfaces', 'sensor_msgs', 'std_msgs', 'std_srvs', 'tf2_msgs',
         'visualization_msgs', 'pose_tools_interfaces', 'launch', 'launch_ros',
-        'rosidl_parser', 'ament_flake8', 'ament_pep257')},
+        'rosidl_parser', 'ament_flake8', 'ament_pep257', 'pinocchio')},
 }
 #: Imports without a rosdep key, installed from pip (requirements/test.txt, bench.txt).
 PIP_ONLY = {'roboticstoolbox': 'roboticstoolbox-python', 'spatialmath': 'spatialmath-python'}
@@ -51,8 +51,8 @@ KNOWN_ROSDEP_KEYS = {
     'ament_copyright', 'ament_flake8', 'ament_index_python', 'ament_pep257',
     'builtin_interfaces', 'diagnostic_msgs', 'geometry_msgs', 'launch', 'launch_ros',
     'launch_xml', 'rcl_interfaces', 'rclpy', 'ros2launch', 'rosidl_parser', 'rviz2',
-    'rviz_default_plugins', 'sensor_msgs', 'std_msgs', 'std_srvs', 'tf2_msgs', 'tf2_ros',
-    'visualization_msgs',
+    'pinocchio', 'rviz_default_plugins', 'sensor_msgs', 'std_msgs', 'std_srvs', 'tf2_msgs',
+    'tf2_ros', 'visualization_msgs',
     'python3-hypothesis', 'python3-matplotlib', 'python3-numpy', 'python3-opencv',
     'python3-pil', 'python3-pytest', 'python3-scipy', 'python3-yaml',
 }

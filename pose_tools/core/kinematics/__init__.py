@@ -14,43 +14,47 @@
 
 
 """
-Denavit-Hartenberg kinematics: chains, evaluation (FK, Jacobian), IK, presets, joint states.
+Serial-chain kinematics: one chain model read from DH tables or URDF, FK, Jacobian, IK.
 
 Modules
 -------
 ``chain``
-    The DH table check, ``DHChain`` and the compiled plan its evaluation walks.
+    The one model of a serial chain (``Chain``, ``ChainJoint``) and its compiled plan.
+``dh``
+    The DH table check and ``DHChain``, which compiles into a ``Chain``.
 ``evaluation``
     The one chain walker (floats for one configuration, numpy rows for a batch), the pose,
     link frames, geometric Jacobian and limit flags.
-``inverse``
-    Numerical inverse kinematics (damped least squares with random restarts).
-``damped_steps``
-    The formulas of one damped least-squares step, for floats and batches (used by
-    ``inverse``).
-``ik_plan``
-    The per-chain constants of ``inverse``: limits, wrap windows, random ranges.
-``ik_input``
-    The input checks of ``inverse``: options, targets and seeds.
+``ik``
+    Numerical inverse kinematics (damped least squares with random restarts), one solver
+    for a single target and a batch.
 ``presets``
     YAML presets and ROS-style parameter dicts.
+``urdf``, ``urdf_read``, ``urdf_xml``
+    The URDF reader (safe XML, the tree, chain selection) and ``URDFModel``.
+``urdf_export``
+    Any chain written as an equivalent URDF.
 ``joint_states``
     Merging partial joint states by name.
 """
 
-from .chain import (DH_CONVENTIONS, DH_JOINT_TYPES, DHChain)
+from .chain import Chain, CHAIN_JOINT_KINDS, ChainJoint
+from .dh import DH_CONVENTIONS, DH_JOINT_TYPES, DHChain
 from .evaluation import (forward_kinematics, jacobian, link_transforms, out_of_limits)
-from .ik_input import IK_DEFAULT_WEIGHTS
-from .inverse import (IKResult, inverse_kinematics, SOLUTION_TOLERANCE)
+from .ik import IK_DEFAULT_WEIGHTS, IKResult, inverse_kinematics, SOLUTION_TOLERANCE
 from .joint_states import (configuration_from_joint_state, JointStateMerger)
 from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
                       PARAMETER_KEYS, preset_names)
+from .urdf import DEFAULT_MAX_URDF_BYTES, parse_urdf, URDFJoint, URDFModel
+from .urdf_export import urdf_from_chain
 
 __all__ = [
-    'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain', 'forward_kinematics', 'jacobian',
-    'link_transforms', 'out_of_limits', 'IK_DEFAULT_WEIGHTS', 'IKResult', 'inverse_kinematics',
+    'Chain', 'CHAIN_JOINT_KINDS', 'ChainJoint', 'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain',
+    'forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits', 'IK_DEFAULT_WEIGHTS',
+    'IKResult', 'inverse_kinematics',
     'SOLUTION_TOLERANCE',
     'configuration_from_joint_state', 'JointStateMerger',
     'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
     'PARAMETER_KEYS', 'preset_names',
+    'DEFAULT_MAX_URDF_BYTES', 'parse_urdf', 'URDFJoint', 'URDFModel', 'urdf_from_chain',
 ]

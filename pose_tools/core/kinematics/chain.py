@@ -13,117 +13,93 @@
 # limitations under the License.
 
 """
-Denavit-Hartenberg forward kinematics: chains, link poses, the geometric Jacobian, presets.
+The one kinematic model of a serial chain, which DH tables and URDF files both compile into.
 
-Conventions
------------
-- Units are metres and radians. Transforms are (4, 4) homogeneous matrices acting on column
-  vectors; ``T_target_source`` maps points from frame ``source`` into frame ``target``.
-- A chain has ``n_links`` rows ``(a, alpha, d, theta)``. Each row is one link with a joint type:
-  ``revolute`` (the joint variable adds to ``theta``), ``prismatic`` (it adds to ``d``) or
-  ``fixed`` (no variable). ``n_joints`` counts the movable links; a configuration ``q`` has
-  one value per movable link, in chain order.
-- ``standard`` DH: ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``; joint i moves about
-  (or along) the z axis of frame i-1.
-- ``modified`` DH (Craig): ``A_i = Rx(alpha_i) Tx(a_i) Rz(theta_i) Tz(d_i)``, where row i
-  holds Craig's ``alpha_{i-1}, a_{i-1}, d_i, theta_i``; joint i moves about the z axis of
-  frame i.
-- ``A_i`` maps frame i into frame i-1, ``T_n^0 = A_1 ... A_n`` and the end effector is
-  ``T_e^b(q) = T_0^b T_n^0(q) T_e^n`` with ``T_0^b = base_transform`` and
-  ``T_e^n = tool_transform`` (both the identity by default).
-- Every function accepts one configuration, shape ``(n_joints,)``, or a batch, shape
-  ``(N, n_joints)``, and returns the matching single or batched result. Batches are
-  vectorized over N (the only Python loop runs over the links).
-- The Jacobian is geometric, shape ``(6, n_joints)``, rows ``[vx, vy, vz, wx, wy, wz]``: the
-  linear velocity of the end-effector point (after ``tool_transform``) and the angular
-  velocity, both expressed in the base frame (after ``base_transform``).
-- Joint limits are reported by :func:`out_of_limits`, never enforced: poses are computed for
-  any finite configuration.
-- Invalid input raises ``InputError`` (a ValueError) naming the field in ``err.field`` and
-  in its message (and, in a batch, the 0-based item as ``err.index`` and ``item 5: ...``).
-  Inputs are never modified.
+Model
+-----
+``T_base_tip(q) = B * O_1 M_1(q) * O_2 M_2(q) * ... * O_n M_n(q) * T``: a base transform
+``B``, then per joint a fixed transform ``O_k`` (the joint frame in the frame before it, a
+URDF joint's ``<origin>``) and a motion ``M_k``: a rotation by the joint value about the unit
+``axis`` (``revolute``; a URDF ``continuous`` joint is a revolute joint without limits), a
+translation along it (``prismatic``), or nothing (``fixed``), then a tool transform ``T``.
+The frame after ``M_k`` is the joint's ``child`` (a URDF child link).
 
-This module validates a DH table and compiles it into a plan (:class:`Link` rows) for the
-walker of ``evaluation``; ``presets`` reads YAML presets and ROS-style parameter dicts.
+The joint value of joint k is ``multiplier * q[variable] + offset``: ``variable`` indexes the
+chain's variables ``joint_names`` (base to tip), so a mimic joint follows its parent, and a
+chain joint that mimics a joint off the chain makes that joint a variable. The geometric
+Jacobian column of a variable sums ``multiplier`` times the columns of the joints it drives.
+Limits are per variable (a mimic joint's own limits are not checked, as in
+robot_state_publisher).
 
-References
-----------
-J. Denavit, R. S. Hartenberg, "A kinematic notation for lower-pair mechanisms based on
-matrices", J. Appl. Mech. 22 (1955). J. J. Craig, "Introduction to Robotics: Mechanics and
-Control", ch. 3 (modified convention). B. Siciliano et al., "Robotics: Modelling, Planning
-and Control", sections 2.8-2.9 and 3.1 (standard convention, geometric Jacobian).
+Units: metres and radians; transforms are (4, 4) homogeneous matrices acting on column
+vectors. ``frames`` picks the link frames :func:`evaluation.link_transforms` returns: pairs
+``(k, after_motion)``, the frame of joint k before (``False``) or after (``True``) its motion;
+by default every joint's child. Invalid input raises ``InputError`` naming the field.
 
+Compilation (:class:`Plan`) turns every axis into the z axis of a rotated frame (``O_k C_k``
+with ``C_k z = axis``, a signed permutation for a coordinate axis), so the walker of
+``evaluation`` only ever turns about or slides along z, and classifies every fixed rotation
+as the identity, a signed permutation or general, so that sparse ones cost no products.
 """
 
-import dataclasses
 import math
 import typing
 
 import numpy as np
 
-from .evaluation import (FIXED, forward_kinematics, jacobian, link_transforms, out_of_limits,
-                         PRISMATIC, REVOLUTE, RX_180, RX_GENERAL, RX_MINUS_90, RX_NONE,
-                         RX_PLUS_90, walk)
 from .._arrays import batch_error, InputError
-from ..ranges import check_magnitude, degrees_hint, MAX_DH_ANGLE, MAX_JOINT_ANGLE, MAX_LENGTH
+from ..ranges import check_magnitude, MAX_JOINT_ANGLE, MAX_LENGTH
 from ..transforms import check_transform
 
-__all__ = ['DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain']
+__all__ = ['Chain', 'ChainJoint', 'CHAIN_JOINT_KINDS']
 
-DH_CONVENTIONS = ('standard', 'modified')
-DH_JOINT_TYPES = ('revolute', 'prismatic', 'fixed')
+CHAIN_JOINT_KINDS = ('revolute', 'prismatic', 'fixed')
+REVOLUTE, PRISMATIC, FIXED = 0, 1, 2
+# Rotation kinds of a fixed step (see _fixed_step): quarter turns about x, y or z are kinds
+# of their own (the walker swaps two columns), other signed permutations and general ones.
+ROT_IDENTITY, ROT_PERMUTATION, ROT_GENERAL, ROT_X, ROT_Y, ROT_Z = range(6)
+#: (kind, quarter turns) -> the signed permutation ((source column, sign) per new column).
+_QUARTER_TURNS = {
+    (ROT_X, 1): ((0, 1.0), (2, 1.0), (1, -1.0)), (ROT_X, -1): ((0, 1.0), (2, -1.0), (1, 1.0)),
+    (ROT_X, 2): ((0, 1.0), (1, -1.0), (2, -1.0)),
+    (ROT_Y, 1): ((2, -1.0), (1, 1.0), (0, 1.0)), (ROT_Y, -1): ((2, 1.0), (1, 1.0), (0, -1.0)),
+    (ROT_Y, 2): ((0, -1.0), (1, 1.0), (2, -1.0)),
+    (ROT_Z, 1): ((1, 1.0), (0, -1.0), (2, 1.0)), (ROT_Z, -1): ((1, -1.0), (0, 1.0), (2, 1.0)),
+    (ROT_Z, 2): ((0, -1.0), (1, -1.0), (2, 1.0)),
+}
+_QUARTER_TURN_OF = {pairs: key for key, pairs in _QUARTER_TURNS.items()}
+# Entries within this of 0 or +-1 make a rotation a signed permutation (cos(pi/2) = 6e-17).
+_SNAP = 1e-15
 
-# cos/sin of a link twist below this magnitude are set to exactly 0 (cos(pi/2) = 6e-17).
-_TRIG_SNAP = 1e-15
+
+class ChainJoint(typing.NamedTuple):
+    """
+    One joint of a :class:`Chain` (see the module docstring).
+
+    ``origin`` is the (4, 4) joint frame in the frame before it; ``axis`` a unit 3-vector in
+    the joint frame (any for ``fixed``); ``variable`` the index into q (-1 for ``fixed``);
+    ``multiplier`` and ``offset`` map q[variable] to the joint value; ``child`` names the
+    frame after the motion.
+    """
+
+    name: str
+    kind: str
+    origin: typing.Any
+    axis: typing.Any = (0.0, 0.0, 1.0)
+    variable: int = -1
+    multiplier: float = 1.0
+    offset: float = 0.0
+    child: str = ''
 
 
-def _readonly(arr):
-    arr.flags.writeable = False
-    return arr
-
-
-def _read_floats(value, name):
-    """Return value as a new float64 array, or raise InputError naming it."""
+def rigid_transform(value, name):
+    """Return value as a new (4, 4) float64 rigid transform, or raise InputError naming it."""
+    if value is None:
+        return np.eye(4)
     try:
-        return np.array(value, dtype=np.float64)
+        arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as err:
         raise InputError(name, f': cannot be read as numbers ({err})') from None
-
-
-def float_vector(value, name):
-    """Return value as a new 1-D float64 array, or raise InputError naming it."""
-    if isinstance(value, (str, bytes)):
-        raise InputError(name, ': expected a list of numbers, got a string')
-    arr = _read_floats(value, name)
-    if arr.ndim != 1:
-        raise InputError(name, f': expected a 1-D list of numbers, got shape {arr.shape}')
-    return arr
-
-
-def check_all_finite(arr, name):
-    """Raise InputError naming the first non-finite entry of the 1-D array arr."""
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        i = int(bad[0])
-        raise InputError(name, f'[{i}] is not finite ({arr[i]})')
-
-
-def _string_tuple(value, name):
-    if isinstance(value, (str, bytes)) or not hasattr(value, '__iter__'):
-        raise InputError(name, f': expected a list of strings, got {type(value).__name__}')
-    items = tuple(value)
-    for i, item in enumerate(items):
-        if not isinstance(item, str):
-            raise InputError(name, f'[{i}]: expected a string, got {type(item).__name__} '
-                             f'{item!r}')
-    return items
-
-
-def _transform_field(value, name):
-    """Return value as a read-only (4, 4) rigid transform (core.check_transform decides)."""
-    if value is None:
-        return _readonly(np.eye(4))
-    arr = _read_floats(value, name)
     if arr.shape != (4, 4):
         raise InputError(name, f': expected a (4, 4) homogeneous transform, got shape '
                          f'{arr.shape}')
@@ -133,247 +109,285 @@ def _transform_field(value, name):
         raise err.renamed(name) from None
     check_magnitude(arr[:3, 3], MAX_LENGTH, f'{name} translation', 'm')
     arr[3] = (0.0, 0.0, 0.0, 1.0)
-    return _readonly(arr)
+    return arr
 
 
-def _snap(value):
-    value = float(value)
-    return 0.0 if abs(value) < _TRIG_SNAP else value
+def _unit_axis(value, name):
+    arr = np.array(value, dtype=np.float64).reshape(-1)
+    norm = float(np.linalg.norm(arr)) if arr.shape == (3,) else 0.0
+    if arr.shape != (3,) or not np.isfinite(arr).all() or norm < 1e-9:
+        raise InputError(name, f': expected a finite non-zero 3-vector, got {value!r}')
+    return arr / norm
 
 
-def _rx_kind(ca, sa):
-    if sa == 0.0:
-        return RX_NONE if ca == 1.0 else RX_180 if ca == -1.0 else RX_GENERAL
-    if ca == 0.0 and sa in (1.0, -1.0):
-        return RX_PLUS_90 if sa == 1.0 else RX_MINUS_90
-    return RX_GENERAL
+def _readonly(arr):
+    arr = np.array(arr, dtype=np.float64)
+    arr.flags.writeable = False
+    return arr
 
 
-class Link(typing.NamedTuple):
+class Chain:
     """
-    One step of a compiled chain: ``Rz(theta) Tz(d)``, then ``Tx(a) Rx(alpha)``.
-
-    In the standard convention both halves are the link's own; in the modified one the
-    ``Tx Rx`` half is the next link's (the first link's goes into the start frame).
-    """
-
-    kind: int          # REVOLUTE, PRISMATIC or FIXED
-    joint: int         # index into q of the joint variable, -1 for a fixed link
-    theta: float       # joint angle offset [rad]
-    d: float           # offset along z [m]
-    a: float           # length along x [m] of the Tx Rx half
-    rx: int            # shape of its Rx(alpha): RX_NONE, RX_PLUS_90, ... RX_GENERAL
-    cos_alpha: float   # cos and sin of its alpha (snapped to 0 below _TRIG_SNAP)
-    sin_alpha: float
-    cos_theta: float   # cos and sin of theta (used as they are by non-revolute links)
-    sin_theta: float
-    rotate_z: bool     # whether Rz(theta) is applied (not for a fixed identity rotation)
-    shift_z: bool      # whether Tz(d) is applied (prismatic, or d != 0)
-
-
-@dataclasses.dataclass(frozen=True)
-class _Constants:
-    """Per-chain values precomputed at construction for the hot paths."""
-
-    links: tuple              # the Link of every row of the table, in chain order
-    steps: tuple              # the same as plain tuples (they unpack faster in the walker)
-    start: tuple              # 12 top-row floats of the frame the links act on
-    modified: bool            # link frames fall after the Rz Tz half of a Link
-    tool_rows: tuple          # 12 top-row floats of tool_transform, None for the identity
-    joint_links: np.ndarray   # (n_joints,) link index of every movable joint
-    prismatic: np.ndarray     # (n_joints,) True for prismatic joints
-    prismatic_flags: tuple    # the same as Python bools
-    limits: tuple             # (lower, upper) floats of every joint
-
-
-def _compile(chain, types, joint_links):
-    """Return the _Constants of a validated chain."""
-    joint_of = {int(k): j for j, k in enumerate(joint_links)}
-    modified = chain.convention == 'modified'
-    alpha, a = chain.alpha.tolist(), chain.a.tolist()
-    twists = [(x, _rx_kind(c, s), c, s) for x, c, s in
-              ((a[k], _snap(math.cos(alpha[k])), _snap(math.sin(alpha[k])))
-               for k in range(len(a)))]
-    start = tuple(chain.base_transform[:3].ravel().tolist())
-    if modified:  # Rx(alpha_1) Tx(a_1) acts on the base, every other one ends a link before
-        first = Link(FIXED, -1, 0.0, 0.0, *twists[0], 1.0, 0.0, False, False)
-        start = walk((first,), start, (), math.cos, math.sin)
-        twists = twists[1:] + [(0.0, RX_NONE, 1.0, 0.0)]
-    links = []
-    for k, kind_name in enumerate(types):
-        kind = DH_JOINT_TYPES.index(kind_name)
-        theta = float(chain.theta[k])
-        c, s = _snap(math.cos(theta)), _snap(math.sin(theta))
-        d = float(chain.d[k])
-        links.append(Link(kind, joint_of.get(k, -1), theta, d, *twists[k], c, s,
-                          kind == REVOLUTE or c != 1.0 or s != 0.0, kind == PRISMATIC or d != 0.0))
-    tool = chain.tool_transform
-    prismatic = [types[k] == 'prismatic' for k in joint_links]
-    return _Constants(
-        links=tuple(links), steps=tuple(tuple(link) for link in links), start=start,
-        modified=modified,
-        tool_rows=None if np.array_equal(tool, np.eye(4)) else tuple(tool[:3].ravel().tolist()),
-        joint_links=_readonly(joint_links),
-        prismatic=_readonly(np.array(prismatic, dtype=bool)), prismatic_flags=tuple(prismatic),
-        limits=tuple(zip(chain.lower_limits.tolist(), chain.upper_limits.tolist())))
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class DHChain:
-    """
-    Describe a serial chain by its Denavit-Hartenberg table (validated on construction).
+    A serial chain in the one model of this module (validated on construction, read-only).
 
     Parameters
     ----------
-    a, alpha, d, theta : array-like, shape (n_links,)
-        The DH table: link lengths [m], twists [rad], offsets [m], joint angle offsets [rad].
-    joint_types : sequence of str, length n_links
-        ``'revolute'``, ``'prismatic'`` or ``'fixed'`` per link (case-insensitive).
-    convention : str
-        ``'standard'`` or ``'modified'`` (Craig), see the module docstring.
-    base_transform, tool_transform : array-like, shape (4, 4), optional
-        ``T_0^b`` and ``T_e^n``; rigid transforms, the identity when None.
+    joints : sequence of ChainJoint
+        Base to tip.
+    joint_names : sequence of str
+        The variables (the entries of q), base to tip; every ``variable`` indexes them.
     lower_limits, upper_limits : array-like, shape (n_joints,), optional
-        Limits of the movable joints [rad or m]; None or empty means unlimited (+-inf).
-    joint_names : sequence of str, length n_joints, optional
-        Names of the movable joints; ``joint1`` ... ``jointN`` when None.
-
-    Raises
-    ------
-    InputError
-        Naming the field: lengths differ, unknown joint type or convention, non-finite
-        values, lower > upper, duplicate names, base/tool not a rigid transform.
-
-    Notes
-    -----
-    Arrays are stored as read-only float64 copies. Equality is identity (eq=False). The
-    methods are those of ``evaluation`` (:func:`forward_kinematics` ...) with this chain.
+        Limits of the variables [rad or m]; None or empty: unlimited (+-inf).
+    base_transform, tool_transform : array-like, shape (4, 4), optional
+        ``B`` and ``T`` of the model; the identity when None.
+    frames : sequence of (int, bool), optional
+        The link frames of ``link_transforms``, in walk order: ``(k, after_motion)``.
+        Default: the child of every joint.
+    base_frame, tip_frame : str
+        Names of the base frame and of the end effector (after the tool transform).
 
     """
 
-    a: np.ndarray
-    alpha: np.ndarray
-    d: np.ndarray
-    theta: np.ndarray
-    joint_types: tuple
-    convention: str = 'standard'
-    base_transform: np.ndarray = None
-    tool_transform: np.ndarray = None
-    lower_limits: np.ndarray = None
-    upper_limits: np.ndarray = None
-    joint_names: tuple = None
-    _const: _Constants = dataclasses.field(init=False, repr=False, default=None)
+    def __init__(self, joints, joint_names, lower_limits=None, upper_limits=None,
+                 base_transform=None, tool_transform=None, frames=None,
+                 base_frame='base', tip_frame='tip'):
+        names = tuple(str(name) for name in joint_names)
+        if len(set(names)) != len(names):
+            dup = next(n for i, n in enumerate(names) if n in names[:i])
+            raise InputError('joint_names', f': duplicate name {dup!r}')
+        checked = tuple(_checked_joint(joint, k, len(names)) for k, joint in enumerate(joints))
+        driven = {joint.variable for joint in checked if joint.kind != 'fixed'}
+        idle = [j for j in range(len(names)) if j not in driven]
+        if idle:
+            raise InputError('joint_names', f'[{idle[0]}] ({names[idle[0]]}) drives no joint')
+        if frames is None:
+            frames = tuple((k, True) for k in range(len(checked)))
+        frames = tuple((int(k), bool(after)) for k, after in frames)
+        if list(frames) != sorted(frames) or any(not 0 <= k < len(checked) for k, _ in frames):
+            raise InputError('frames', ': expected (joint index, after_motion) pairs in walk '
+                             'order')
+        self.__dict__.update(
+            joints=checked, joint_names=names, frames=frames,
+            base_transform=_readonly(rigid_transform(base_transform, 'base_transform')),
+            tool_transform=_readonly(rigid_transform(tool_transform, 'tool_transform')),
+            base_frame=str(base_frame), tip_frame=str(tip_frame))
+        lower, upper = check_limits(lower_limits, upper_limits, names)
+        self.__dict__.update(lower_limits=_readonly(lower), upper_limits=_readonly(upper))
+        self.__dict__['_plan'] = Plan(self)
 
-    def __post_init__(self):
-        def put(name, value):
-            object.__setattr__(self, name, value)
-
-        table = {}
-        for name in ('a', 'alpha', 'd', 'theta'):
-            table[name] = float_vector(getattr(self, name), name)
-        n_links = table['a'].shape[0]
-        if n_links == 0:
-            raise InputError('a', ': a chain needs at least one link, got 0 values')
-        for name in ('alpha', 'd', 'theta'):
-            if table[name].shape[0] != n_links:
-                raise InputError(name, f': has {table[name].shape[0]} values but a has '
-                                 f'{n_links} (one per link)')
-        for name, arr in table.items():
-            check_all_finite(arr, name)
-            if name in ('a', 'd'):
-                check_magnitude(arr, MAX_LENGTH, name, 'm')
-            else:
-                check_magnitude(arr, MAX_DH_ANGLE, name, 'rad', hint=degrees_hint)
-            put(name, _readonly(arr))
-
-        types = _string_tuple(self.joint_types, 'joint_types')
-        if len(types) != n_links:
-            raise InputError('joint_types', f': has {len(types)} values but a has {n_links} '
-                             '(one per link)')
-        types = tuple(t.strip().lower() for t in types)
-        for i, t in enumerate(types):
-            if t not in DH_JOINT_TYPES:
-                raise InputError('joint_types', f'[{i}]: unknown joint type '
-                                 f'{self.joint_types[i]!r} (expected one of '
-                                 f'{", ".join(DH_JOINT_TYPES)})')
-        put('joint_types', types)
-
-        if not isinstance(self.convention, str) or \
-                self.convention.strip().lower() not in DH_CONVENTIONS:
-            raise InputError('convention', f': unknown DH convention {self.convention!r} '
-                             f'(expected one of {", ".join(DH_CONVENTIONS)})')
-        put('convention', self.convention.strip().lower())
-        put('base_transform', _transform_field(self.base_transform, 'base_transform'))
-        put('tool_transform', _transform_field(self.tool_transform, 'tool_transform'))
-
-        joint_links = np.array([i for i, t in enumerate(types) if t != 'fixed'], dtype=np.intp)
-        n_joints = joint_links.shape[0]
-        self._init_names(n_joints)
-        self._init_limits(n_joints)
-        put('_const', _compile(self, types, joint_links))
-
-    def _init_names(self, n_joints):
-        if self.joint_names is None:
-            names = tuple(f'joint{j + 1}' for j in range(n_joints))
-        else:
-            names = _string_tuple(self.joint_names, 'joint_names')
-            if len(names) != n_joints:
-                raise InputError('joint_names', f': expected {n_joints} names (one per movable '
-                                 f'joint), got {len(names)}')
-            seen = set()
-            for j, name in enumerate(names):
-                if not name:
-                    raise InputError('joint_names', f'[{j}] is empty')
-                if name in seen:
-                    raise InputError('joint_names', f'[{j}]: duplicate name {name!r}')
-                seen.add(name)
-        object.__setattr__(self, 'joint_names', names)
-
-    def _init_limits(self, n_joints):
-        limits = {}
-        for name, sign in (('lower_limits', -1.0), ('upper_limits', 1.0)):
-            value = getattr(self, name)
-            arr = None if value is None else float_vector(value, name)
-            if arr is None or arr.shape[0] == 0:
-                arr = np.full(n_joints, sign * np.inf)
-            if arr.shape[0] != n_joints:
-                raise InputError(name, f': expected {n_joints} values (one per movable joint) '
-                                 f'or none, got {arr.shape[0]}')
-            nan = np.flatnonzero(np.isnan(arr))
-            if nan.size:
-                raise InputError(name, f'[{int(nan[0])}] is NaN')
-            wrong = np.flatnonzero(arr == -sign * np.inf)
-            if wrong.size:
-                raise InputError(name, f'[{int(wrong[0])}] is {arr[wrong[0]]} (no joint value '
-                                 'could satisfy it)')
-            limits[name] = arr
-        lower, upper = limits['lower_limits'], limits['upper_limits']
-        bad = np.flatnonzero(lower > upper)
-        if bad.size:
-            j = int(bad[0])
-            raise InputError('lower_limits', f'[{j}] = {lower[j]:g} is greater than '
-                             f'upper_limits[{j}] = {upper[j]:g} (joint {self.joint_names[j]})')
-        object.__setattr__(self, 'lower_limits', _readonly(lower))
-        object.__setattr__(self, 'upper_limits', _readonly(upper))
-
-    @property
-    def n_links(self):
-        """Return the number of links (rows of the DH table), fixed ones included."""
-        return self.a.shape[0]
+    def __setattr__(self, name, value):
+        raise AttributeError(f'{type(self).__name__} is read-only')
 
     @property
     def n_joints(self):
-        """Return the number of movable (revolute or prismatic) joints: the length of q."""
-        return self._const.joint_links.shape[0]
+        """Return the number of variables: the length of q."""
+        return len(self.joint_names)
 
     @property
-    def joint_link_indices(self):
-        """Return the link index (0-based row of the DH table) of every movable joint."""
-        return self._const.joint_links.copy()
+    def frame_names(self):
+        """Return the names of the frames of ``link_transforms`` (the last: ``tip_frame``)."""
+        return tuple(self.joints[k].child if after else self.joints[k].name + '_frame'
+                     for k, after in self.frames) + (self.tip_frame,)
 
-    # -- input check ---------------------------------------------------------------------------
+    @property
+    def prismatic(self):
+        """Return, per variable, whether it drives a prismatic joint (read-only array)."""
+        return self._plan.prismatic
 
-    def _joint_values(self, q):
+    def forward_kinematics(self, q):
+        """Return the end-effector pose at q, shape (4, 4) or (N, 4, 4)."""
+        from .evaluation import forward_kinematics
+        return forward_kinematics(self, q)
+
+    def link_transforms(self, q):
+        """Return the link frames (``frames``), then the end effector, in the base frame."""
+        from .evaluation import link_transforms
+        return link_transforms(self, q)
+
+    def jacobian(self, q):
+        """Return the geometric Jacobian at q, shape (6, n_joints) or (N, 6, n_joints)."""
+        from .evaluation import jacobian
+        return jacobian(self, q)
+
+    def out_of_limits(self, q):
+        """Return True for every joint value of q outside the limits (not clamped)."""
+        from .evaluation import out_of_limits
+        return out_of_limits(self, q)
+
+
+def _checked_joint(joint, k, n_variables):
+    label = f'joints[{k}] ({joint.name})'
+    kind = str(joint.kind).strip().lower()
+    if kind not in CHAIN_JOINT_KINDS:
+        raise InputError(label, f': unknown joint type {joint.kind!r} (expected one of '
+                         f'{", ".join(CHAIN_JOINT_KINDS)})')
+    origin = rigid_transform(joint.origin, f'{label} origin')
+    if kind == 'fixed':
+        return joint._replace(kind=kind, origin=origin, axis=(0.0, 0.0, 1.0), variable=-1)
+    axis = _unit_axis(joint.axis, f'{label} axis')
+    variable = int(joint.variable)
+    if not 0 <= variable < n_variables:
+        raise InputError(label, f': variable {variable} is not an index of joint_names '
+                         f'({n_variables} names)')
+    mult, offset = float(joint.multiplier), float(joint.offset)
+    if not (math.isfinite(mult) and math.isfinite(offset)):
+        raise InputError(label, f': multiplier {mult} and offset {offset} must be finite')
+    return joint._replace(kind=kind, origin=origin, axis=tuple(axis.tolist()),
+                          variable=variable, multiplier=mult, offset=offset)
+
+
+def check_limits(lower_limits, upper_limits, names):
+    """
+    Return the (lower, upper) limits of the variables ``names`` as float64 arrays.
+
+    None or an empty list means unlimited (+-inf); raises InputError naming the field for a
+    wrong length, NaN, a limit no value satisfies (lower +inf, upper -inf) or lower > upper.
+    """
+    n = len(names)
+    out = []
+    for name, value, sign in (('lower_limits', lower_limits, -1.0),
+                              ('upper_limits', upper_limits, 1.0)):
+        arr = np.full(n, sign * np.inf) if value is None else np.array(value, np.float64)
+        if arr.ndim != 1 or arr.shape[0] not in (0, n):
+            raise InputError(name, f': expected {n} values (one per movable joint) or none, '
+                             f'got {arr.size}')
+        if arr.shape[0] == 0:
+            arr = np.full(n, sign * np.inf)
+        for j in np.flatnonzero(np.isnan(arr))[:1]:
+            raise InputError(name, f'[{j}] is NaN')
+        for j in np.flatnonzero(arr == -sign * np.inf)[:1]:
+            raise InputError(name, f'[{j}] is {arr[j]} (no joint value could satisfy it)')
+        out.append(arr)
+    bad = np.flatnonzero(out[0] > out[1])
+    if bad.size:
+        j = int(bad[0])
+        raise InputError('lower_limits', f'[{j}] = {out[0][j]:g} is greater than '
+                         f'upper_limits[{j}] = {out[1][j]:g} (joint {names[j]})')
+    return out
+
+
+# -- compilation --------------------------------------------------------------------------------
+
+def _alignment(axis):
+    """Return a rotation C (3, 3) with C @ z = axis: a signed permutation for +-x, +-y, +-z."""
+    u = np.asarray(axis, dtype=np.float64)
+    k = int(np.argmax(np.abs(u)))
+    if np.all(np.abs(np.delete(u, k)) <= _SNAP):
+        sign = 1.0 if u[k] > 0 else -1.0
+        i, j = (k + 1) % 3, (k + 2) % 3   # a right-handed (e_i, e_j, sign e_k) with det 1
+        C = np.zeros((3, 3))
+        C[k, 2] = sign
+        C[i, 0] = 1.0
+        C[j, 1] = sign
+        return C
+    # Rodrigues rotation taking z to u (u is not +-z here).
+    v = np.cross((0.0, 0.0, 1.0), u)
+    s, c = np.linalg.norm(v), u[2]
+    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]]) / s
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def _fixed_step(T):
+    """
+    Return a fixed transform (4, 4) as the walker's ``(kind, rotation, translation)``.
+
+    ``rotation`` is None (identity), the number of quarter turns (1, -1 or 2) of
+    ``ROT_X``, ``ROT_Y``, ``ROT_Z``, three ``(source column, sign)`` pairs (another signed
+    permutation: new column j is sign times old column source) or the 9 entries of R, row
+    major; ``translation`` the 3 entries of t, or None when t = 0.
+    """
+    R, t = T[:3, :3], T[:3, 3]
+    trans = None if not t.any() else tuple(t.tolist())
+    rounded = np.where(np.abs(R) <= _SNAP, 0.0, np.where(np.abs(np.abs(R) - 1.0) <= _SNAP,
+                                                         np.sign(R), R))
+    if np.array_equal(rounded, np.eye(3)):
+        return (ROT_IDENTITY, None, trans)
+    if np.all(np.isin(rounded, (-1.0, 0.0, 1.0))) and np.all(np.abs(rounded).sum(0) == 1):
+        pairs = tuple((int(np.flatnonzero(rounded[:, j])[0]),
+                       float(rounded[np.flatnonzero(rounded[:, j])[0], j])) for j in range(3))
+        return (*_QUARTER_TURN_OF.get(pairs, (ROT_PERMUTATION, pairs)), trans)
+    return (ROT_GENERAL, tuple(R.ravel().tolist()), trans)
+
+
+_IDENTITY_STEP = (ROT_IDENTITY, None, None)
+
+
+def _homogeneous(R, t=(0.0, 0.0, 0.0)):
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, t
+    return T
+
+
+class Step(typing.NamedTuple):
+    """One joint of a compiled chain: a fixed transform, then a motion about or along z."""
+
+    fixed: tuple        # _fixed_step of the transform before the motion, None: identity
+    kind: int           # REVOLUTE, PRISMATIC or FIXED
+    variable: int       # index into q, -1 for FIXED
+    mimic: tuple        # None (the value is q[variable]) or (multiplier, offset)
+    before: typing.Any  # None (no frame), () (the frame as it is) or the fixed step C_k^T
+    after: typing.Any   # the same, after the motion
+
+
+def _steps(chain, marks):
+    """
+    Return the steps of a chain, the tool last; fixed joints without a frame in ``marks`` fold.
+
+    ``acc`` maps the walker's frame after the last step into the chain's true frame there:
+    ``C^T`` after a moving joint whose axis was turned onto z, times the fixed joints since.
+    """
+    acc = np.eye(4)
+    steps = []
+    for k, joint in enumerate(chain.joints):
+        before, after = (k, False) in marks, (k, True) in marks
+        if joint.kind == 'fixed' and not (before or after):
+            acc = acc @ joint.origin
+            continue
+        C = _homogeneous(np.eye(3) if joint.kind == 'fixed' else _alignment(joint.axis))
+        fixed = _fixed_step(acc @ joint.origin @ C)
+        correction = () if np.array_equal(C, np.eye(4)) else _fixed_step(C.T)
+        mimic = (joint.multiplier, joint.offset)
+        steps.append(Step(None if fixed == _IDENTITY_STEP else fixed,
+                          CHAIN_JOINT_KINDS.index(joint.kind), joint.variable,
+                          None if mimic == (1.0, 0.0) else mimic,
+                          correction if before else None, correction if after else None))
+        acc = C.T
+    tool = _fixed_step(acc @ chain.tool_transform)
+    if tool != _IDENTITY_STEP:   # the tool transform, as a last fixed step
+        steps.append(Step(tool, CHAIN_JOINT_KINDS.index('fixed'), -1, None, None, None))
+    return tuple(steps)
+
+
+class Plan:
+    """
+    The compiled chain that ``evaluation`` walks (built once per chain).
+
+    ``steps`` walk to the end effector (fixed joints folded into the next step);
+    ``frame_steps`` also stop at every link frame of the chain.
+    """
+
+    def __init__(self, chain):
+        self.steps = _steps(chain, set())
+        self.frame_steps = _steps(chain, set(chain.frames))
+        B = chain.base_transform
+        self.start = tuple(B[:3, :].ravel().tolist())   # the top rows (see evaluation)
+        self.names = chain.joint_names
+        prismatic = [False] * len(chain.joint_names)
+        for joint in chain.joints:
+            if joint.kind == 'prismatic':
+                prismatic[joint.variable] = True
+        self.prismatic_flags = tuple(prismatic)
+        self.prismatic = np.array(prismatic, dtype=bool)
+        self.prismatic.flags.writeable = False
+        self.limits = tuple(zip(chain.lower_limits.tolist(), chain.upper_limits.tolist()))
+        self.lower, self.upper = chain.lower_limits, chain.upper_limits
+        self.n_frames = len(chain.frames) + 1
+        # Variable j drives the j-th moving joint alone, as itself (no mimic joints).
+        moving = [step for step in self.steps if step.kind != FIXED]
+        self.one_joint_per_variable = [step.variable for step in moving] == \
+            list(range(len(self.names))) and all(step.mimic is None for step in moving)
+
+    def joint_values(self, q):
         """
         Check q and return (q as a float64 ndarray, its values as a list or None).
 
@@ -383,7 +397,7 @@ class DHChain:
             arr = np.asarray(q, dtype=np.float64)
         except (TypeError, ValueError) as err:
             raise InputError('q', f': cannot be read as numbers ({err})') from None
-        n = self._const.joint_links.shape[0]
+        n = len(self.names)
         if arr.ndim == 1 and arr.shape[0] == n:
             vals = arr.tolist()
             # Cheap check first: finite (NaN slips through min and max, not through the sum)
@@ -397,45 +411,20 @@ class DHChain:
                                  and arr.max() <= MAX_LENGTH):
                 self._check_batch(arr)
             return arr, None
-        if arr.ndim in (1, 2):
-            got = f'{arr.shape[-1]} values (shape {arr.shape})'
-        else:
-            got = f'shape {arr.shape}'
+        got = f'{arr.shape[-1]} values (shape {arr.shape})' if arr.ndim in (1, 2) else \
+            f'shape {arr.shape}'
         raise InputError('q', f': expected {n} joint values (shape ({n},) or (N, {n})), '
                          f'got {got}')
 
     def _check_batch(self, batch):
-        """
-        Raise the InputError of the first bad joint value of a 2-D batch, if any.
-
-        Non-finite values first, then the ranges: MAX_LENGTH (m) for prismatic joints and
-        MAX_JOINT_ANGLE (rad) for revolute ones.
-        """
+        """Raise the InputError of the first non-finite or out-of-range joint value."""
         bad = ~np.isfinite(batch)
         if bad.any():
             item = int(np.argmax(bad.any(axis=1)))
             j = int(np.argmax(bad[item]))
-            raise batch_error('q', f'[{j}] (joint {self.joint_names[j]}) is not finite '
+            raise batch_error('q', f'[{j}] (joint {self.names[j]}) is not finite '
                               f'({batch[item, j]})', item, len(batch))
-        prismatic = self._const.prismatic_flags
-        check_magnitude(batch, np.array([MAX_LENGTH if p else MAX_JOINT_ANGLE for p in prismatic]),
-                        'q', ['m' if p else 'rad' for p in prismatic], batch=True,
-                        labels=[f'joint {name}' for name in self.joint_names])
-
-    # -- evaluation (see the module ``evaluation``) --------------------------------------------
-
-    def forward_kinematics(self, q):
-        """Return the end-effector pose at q, shape (4, 4) or (N, 4, 4)."""
-        return forward_kinematics(self, q)
-
-    def link_transforms(self, q):
-        """Return the frames after every link, then the end effector, in the base frame."""
-        return link_transforms(self, q)
-
-    def jacobian(self, q):
-        """Return the geometric Jacobian at q, shape (6, n_joints) or (N, 6, n_joints)."""
-        return jacobian(self, q)
-
-    def out_of_limits(self, q):
-        """Return True for every joint value of q outside the limits (not clamped)."""
-        return out_of_limits(self, q)
+        flags = self.prismatic_flags
+        check_magnitude(batch, np.array([MAX_LENGTH if p else MAX_JOINT_ANGLE for p in flags]),
+                        'q', ['m' if p else 'rad' for p in flags], batch=True,
+                        labels=[f'joint {name}' for name in self.names])

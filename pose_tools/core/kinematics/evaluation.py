@@ -13,104 +13,161 @@
 # limitations under the License.
 
 """
-Evaluation of a compiled DH chain: poses, link frames, the geometric Jacobian, limits.
+Evaluation of a compiled chain (``chain.Plan``): poses, link frames, the Jacobian, limits.
 
-One walker, :func:`walk`, chains the links. It is written with ``+ - *`` only, so it runs on
-Python floats for one configuration (the fast path) and on numpy rows, one entry per
-configuration, for a batch (vectorized over the configurations, looping over the links).
-The running transform is kept as its 12 top-row entries, named after its columns
-``x, y, z, p`` and their rows ``0, 1, 2``.
+One walker, :func:`walk`, chains the steps. It is written with ``+ - *`` only, so it runs on
+Python floats for one configuration and on numpy rows, one entry per configuration, for a
+batch (vectorized over the configurations, looping over the joints). The running transform
+is kept as its 12 top-row entries, ``(x0, y0, z0, p0, x1, ..., p2)``: row r of the columns
+x, y, z of the rotation and of the translation p. Every function takes a ``Chain``
+or a ``DHChain`` (which carries the plan of its equivalent chain).
 """
 
 import math
 
 import numpy as np
 
-from .. import _arrays as ar
+from .chain import FIXED, REVOLUTE, ROT_GENERAL, ROT_IDENTITY, ROT_X, ROT_Y, ROT_Z, Step
+from .._arrays import PACK16
 
 __all__ = ['forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits']
 
-# Link kinds (indices into DH_JOINT_TYPES) and the shapes of the Rx(alpha) step of a link.
-REVOLUTE, PRISMATIC, FIXED = 0, 1, 2
-RX_NONE, RX_PLUS_90, RX_MINUS_90, RX_180, RX_GENERAL = range(5)
-
-_BOTTOM = (0.0, 0.0, 0.0, 1.0)
+_BLOCK = 8192   # configurations walked together (bounds the rows' memory)
 _FEW_ANGLES = 256   # fewer angles than this: numpy's cos and sin (measured)
+_BOTTOM = (0.0, 0.0, 0.0, 1.0)
 
 
-def walk(links, start, q, cos, sin, frames=None, axes=None, frame_after_z=False):
+class _OneStep:
+    """A plan of one fixed step from a given frame (see :func:`times`)."""
+
+    def __init__(self, start, fixed):
+        self.start = start
+        self.steps = (Step(fixed, FIXED, -1, None, None, None),)
+
+
+def times(f, fixed):
+    """Return the 12-tuple f (top rows, see the module docstring) times a fixed step."""
+    return walk(_OneStep(f, fixed), (), None, None)
+
+
+def _record(frames, f, correction):
+    frames.append(f if correction == () else times(f, correction))
+
+
+def walk(plan, q, cos, sin, frames=None, axes=None):
     """
-    Chain links, each ``Rz(theta) Tz(d)`` then ``Tx(a) Rx(alpha)``, onto a start frame.
+    Chain the steps of a plan onto its start frame; return the 12-tuple of the tip frame.
 
-    Rz(theta) mixes the columns x and y, Rx(alpha) mixes y and z, Tz(d) and Tx(a) move p
-    along z and x. ``links`` are the compiled links of ``chain.Link``; ``start`` is the
-    12-tuple of the frame they act on; ``q[j]`` is the value of joint j (a float, or a row
-    over the batch) and ``cos``, ``sin`` are math's or numpy's. Returns the 12-tuple of the
-    last frame, rows first: ``(x0, y0, z0, p0, x1, ..., p2)``.
-
-    When lists are given, ``axes`` receives ``(z0, z1, z2, p0, p1, p2)`` (the joint axis and
-    a point on it) before every movable link and ``frames`` the 12-tuple after every link:
-    after its Tx Rx step, or after its Rz Tz step when ``frame_after_z`` (the modified
-    convention, whose Tx Rx step belongs to the next link).
+    ``q[j]`` is variable j (a float, or a row over the batch) and ``cos``, ``sin`` are
+    math's or numpy's. When lists are given, ``axes`` receives ``(kind, variable, mimic, z0,
+    z1, z2, p0, p1, p2)`` (the joint, its motion axis and a point on it) for every moving
+    joint and ``frames`` the 12-tuples of the link frames of ``chain.frames`` (the walk then
+    takes the plan's ``frame_steps``, which keep the fixed joints). A fixed step is the product of
+    :func:`times`, written out here for the frame in local variables (the hot loop).
     """
-    x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2 = start
-    late = frames is not None and not frame_after_z
-    early = frames is not None and frame_after_z
-    for kind, joint, theta, d, a, rx, ca, sa, c, s, rotate_z, shift_z in links:
-        if kind == REVOLUTE:
-            theta = theta + q[joint]
-            c = cos(theta)
-            s = sin(theta)
-        elif kind == PRISMATIC:
-            d = d + q[joint]
-        if axes is not None and kind != FIXED:
-            axes.append((z0, z1, z2, p0, p1, p2))
-        if rotate_z:
-            x0, x1, x2, y0, y1, y2 = (c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2,
-                                      c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2)
-        if shift_z:
-            p0, p1, p2 = p0 + d * z0, p1 + d * z1, p2 + d * z2
-        if early:
-            frames.append((x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2))
-        if a:
-            p0, p1, p2 = p0 + a * x0, p1 + a * x1, p2 + a * x2
-        if rx:  # not RX_NONE
-            if rx == RX_PLUS_90:
-                y0, y1, y2, z0, z1, z2 = z0, z1, z2, -y0, -y1, -y2
-            elif rx == RX_MINUS_90:
-                y0, y1, y2, z0, z1, z2 = -z0, -z1, -z2, y0, y1, y2
-            elif rx == RX_GENERAL:
-                y0, y1, y2, z0, z1, z2 = (ca * y0 + sa * z0, ca * y1 + sa * z1,
-                                          ca * y2 + sa * z2, ca * z0 - sa * y0,
-                                          ca * z1 - sa * y1, ca * z2 - sa * y2)
-            else:  # RX_180
-                y0, y1, y2, z0, z1, z2 = -y0, -y1, -y2, -z0, -z1, -z2
-        if late:
-            frames.append((x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2))
+    x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2 = plan.start
+    for fixed, kind, var, mimic, before, after in \
+            plan.frame_steps if frames is not None else plan.steps:
+        if fixed is not None:
+            rk, rotation, t = fixed
+            if t is not None:
+                a, b, c = t
+                if a:
+                    p0, p1, p2 = p0 + a * x0, p1 + a * x1, p2 + a * x2
+                if b:
+                    p0, p1, p2 = p0 + b * y0, p1 + b * y1, p2 + b * y2
+                if c:
+                    p0, p1, p2 = p0 + c * z0, p1 + c * z1, p2 + c * z2
+            if rk == ROT_IDENTITY:
+                pass
+            elif rk == ROT_X:   # about x by rotation = 1, -1 or 2 quarter turns
+                if rotation == 1:
+                    y0, y1, y2, z0, z1, z2 = z0, z1, z2, -y0, -y1, -y2
+                elif rotation == -1:
+                    y0, y1, y2, z0, z1, z2 = -z0, -z1, -z2, y0, y1, y2
+                else:
+                    y0, y1, y2, z0, z1, z2 = -y0, -y1, -y2, -z0, -z1, -z2
+            elif rk == ROT_Y:
+                if rotation == 1:
+                    x0, x1, x2, z0, z1, z2 = -z0, -z1, -z2, x0, x1, x2
+                elif rotation == -1:
+                    x0, x1, x2, z0, z1, z2 = z0, z1, z2, -x0, -x1, -x2
+                else:
+                    x0, x1, x2, z0, z1, z2 = -x0, -x1, -x2, -z0, -z1, -z2
+            elif rk == ROT_Z:
+                if rotation == 1:
+                    x0, x1, x2, y0, y1, y2 = y0, y1, y2, -x0, -x1, -x2
+                elif rotation == -1:
+                    x0, x1, x2, y0, y1, y2 = -y0, -y1, -y2, x0, x1, x2
+                else:
+                    x0, x1, x2, y0, y1, y2 = -x0, -x1, -x2, -y0, -y1, -y2
+            elif rk == ROT_GENERAL:
+                r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation
+                x0, y0, z0 = (r00 * x0 + r10 * y0 + r20 * z0, r01 * x0 + r11 * y0 + r21 * z0,
+                              r02 * x0 + r12 * y0 + r22 * z0)
+                x1, y1, z1 = (r00 * x1 + r10 * y1 + r20 * z1, r01 * x1 + r11 * y1 + r21 * z1,
+                              r02 * x1 + r12 * y1 + r22 * z1)
+                x2, y2, z2 = (r00 * x2 + r10 * y2 + r20 * z2, r01 * x2 + r11 * y2 + r21 * z2,
+                              r02 * x2 + r12 * y2 + r22 * z2)
+            else:   # another signed permutation: new column = +-old column
+                columns = ((x0, x1, x2), (y0, y1, y2), (z0, z1, z2))
+                (i, si), (j, sj), (n, sn) = rotation
+                x0, x1, x2 = columns[i] if si > 0 else [-v for v in columns[i]]
+                y0, y1, y2 = columns[j] if sj > 0 else [-v for v in columns[j]]
+                z0, z1, z2 = columns[n] if sn > 0 else [-v for v in columns[n]]
+        if frames is not None and before is not None:
+            _record(frames, (x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2), before)
+        if kind != FIXED:
+            value = q[var] if mimic is None else mimic[0] * q[var] + mimic[1]
+            if axes is not None:
+                axes.append((kind, var, mimic, z0, z1, z2, p0, p1, p2))
+            if kind == REVOLUTE:
+                c, s = cos(value), sin(value)
+                x0, x1, x2, y0, y1, y2 = (c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2,
+                                          c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2)
+            else:
+                p0, p1, p2 = p0 + value * z0, p1 + value * z1, p2 + value * z2
+        if frames is not None and after is not None:
+            _record(frames, (x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2), after)
     return (x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2)
 
 
-def apply_tool(f, t):
-    """Return the 12-tuple of the frame f (12-tuple) times the tool transform (12-tuple t)."""
-    out = ()
-    for r in (0, 4, 8):
-        x, y, z, p = f[r:r + 4]
-        out += (x * t[0] + y * t[4] + z * t[8], x * t[1] + y * t[5] + z * t[9],
-                x * t[2] + y * t[6] + z * t[10], p + x * t[3] + y * t[7] + z * t[11])
-    return out
+def jacobian_columns(chain, end, axes):
+    """
+    Return the Jacobian columns ``[v; w]`` of a walk, one 6-tuple per variable.
 
-
-def _jacobian_columns(axes, end, prismatic):
-    """Return, per joint, the 6 entries ``[z x (p_e - o); z]`` (revolute) or ``[z; 0]``."""
+    A revolute joint with unit axis z through o contributes ``[z x (p_e - o); z]``, a
+    prismatic one ``[z; 0]``, each times its multiplier, to its variable's column.
+    """
     px, py, pz = end[3], end[7], end[11]
     columns = []
-    for (zx, zy, zz, ox, oy, oz), slides in zip(axes, prismatic):
-        if slides:
-            columns.append((zx, zy, zz, 0.0, 0.0, 0.0))
-            continue
-        rx, ry, rz = px - ox, py - oy, pz - oz
-        columns.append((zy * rz - zz * ry, zz * rx - zx * rz, zx * ry - zy * rx, zx, zy, zz))
-    return columns
+    for kind, _, _, zx, zy, zz, ox, oy, oz in axes:
+        if kind == REVOLUTE:
+            rx, ry, rz = px - ox, py - oy, pz - oz
+            columns.append((zy * rz - zz * ry, zz * rx - zx * rz, zx * ry - zy * rx, zx, zy, zz))
+        else:
+            columns.append((zx, zy, zz, 0.0 * zx, 0.0 * zx, 0.0 * zx))
+    if chain._plan.one_joint_per_variable:
+        return columns
+    summed = [None] * len(chain._plan.names)
+    for (_, j, mimic, *_), col in zip(axes, columns):
+        if mimic is not None:
+            col = tuple(mimic[0] * c for c in col)
+        summed[j] = col if summed[j] is None else tuple(a + b for a, b in zip(summed[j], col))
+    return summed
+
+
+def pose_and_axes(chain, q):
+    """Return the end-effector 12-tuple and the joint axes of one walk of q (list or rows)."""
+    axes = []
+    end = walk(chain._plan, q, *_trig(None if type(q) is list else q.shape[-1]), None, axes)
+    return end, axes
+
+
+def pose_and_jacobian_columns(chain, q):
+    """Return the end-effector 12-tuple and the Jacobian columns of one walk of q."""
+    end, axes = pose_and_axes(chain, q)
+    return end, jacobian_columns(chain, end, axes)
 
 
 class _RowTrig:
@@ -147,62 +204,68 @@ class _RowTrig:
         return s
 
 
-def _run(chain, q, frames=None, axes=None):
-    """Walk one configuration (q a list of floats) or one batch block (q its rows)."""
-    cst = chain._const
-    if type(q) is list:
-        return walk(cst.steps, cst.start, q, math.cos, math.sin, frames, axes, cst.modified)
+def _matrices(frames, count):
+    """Return 12-tuples of floats as (F, 4, 4), or of rows of ``count`` as (count, F, 4, 4)."""
+    if count is None:
+        return np.array([f + _BOTTOM for f in frames]).reshape(len(frames), 4, 4)
+    rows = np.empty((len(frames), 16, count))   # rows first: each entry a contiguous write
+    rows[:, 12:] = np.array(_BOTTOM)[:, None]
+    for i, f in enumerate(frames):
+        for entry, value in enumerate(f):
+            rows[i, entry] = value
+    return np.ascontiguousarray(rows.transpose(2, 0, 1)).reshape(count, len(frames), 4, 4)
+
+
+def _batched(chain, q, one):
+    """Run ``one(chain, q_rows, count)`` over blocks of a batch and stack its results."""
+    parts = [one(chain, np.ascontiguousarray(q[b:b + _BLOCK].T), len(q[b:b + _BLOCK]))
+             for b in range(0, q.shape[0], _BLOCK)]
+    return np.concatenate(parts) if parts else one(chain, q.T, 0)
+
+
+def _trig(count):
+    """Return the cos and sin of a walk: math's for floats (count None), else of rows."""
+    if count is None:
+        return math.cos, math.sin
     trig = _RowTrig()
-    return walk(cst.steps, cst.start, q, trig.cos, trig.sin, frames, axes, cst.modified)
+    return trig.cos, trig.sin
 
 
-def pose_and_axes(chain, q):
-    """
-    Return the end-effector 12-tuple and the joint axes of one walk (see :func:`walk`).
-
-    ``q`` is a list of floats (one configuration) or its rows (a batch block, one entry per
-    configuration). :func:`jacobian_columns` makes the Jacobian of the two.
-    """
-    cst = chain._const
-    axes = []
-    end = _run(chain, q, None, axes)
-    if cst.tool_rows is not None:
-        end = apply_tool(end, cst.tool_rows)
-    return end, axes
+def _fk_rows(chain, q, count):
+    return _matrices([walk(chain._plan, q, *_trig(count))], count)[:, 0]
 
 
-def jacobian_columns(chain, end, axes):
-    """Return the Jacobian columns of :func:`jacobian`, one 6-tuple per joint, of a walk."""
-    return _jacobian_columns(axes, end, chain._const.prismatic_flags)
+def _links(chain, q, count):
+    frames = []
+    end = walk(chain._plan, q, *_trig(count), frames)
+    return _matrices(frames + [end], count)
 
 
-def pose_and_jacobian_columns(chain, q):
-    """
-    Return the end-effector 12-tuple and the Jacobian columns of one walk.
-
-    ``q`` is a list of floats (one configuration) or its rows (a batch block, one entry per
-    configuration). The columns are those of :func:`jacobian`, one 6-tuple per joint.
-    """
-    end, axes = pose_and_axes(chain, q)
-    return end, jacobian_columns(chain, end, axes)
-
-
-def _batch_result(chain, q, rows_of, items_per_config):
-    """Fill an (N, K) array block by block: rows_of(q rows) gives the K rows of a block."""
-    out = np.empty((q.shape[0], items_per_config))
-    scratch = np.empty((items_per_config, min(q.shape[0], ar.BLOCK)))
-    for block in ar.blocks(q.shape[0]):
-        ar.put(out[block], rows_of(q[block].T), scratch)
+def _jac(chain, q, count):
+    columns = pose_and_jacobian_columns(chain, q)[1]
+    if count is None:
+        return np.array([col[r] for r in range(6) for col in columns]).reshape(6, -1)
+    out = np.empty((count, 6, len(columns)))
+    for j, col in enumerate(columns):
+        for r in range(6):
+            out[:, r, j] = col[r]
     return out
+
+
+def _evaluate(chain, q, one):
+    q, vals = chain._plan.joint_values(q)
+    if vals is not None:
+        return one(chain, vals, None)
+    return _batched(chain, q, one)
 
 
 def forward_kinematics(chain, q):
     """
-    Compute the end-effector pose T_e^b(q) = T_0^b T_n^0(q) T_e^n.
+    Compute the end-effector pose ``T_base_ee(q)`` (base transform and tool included).
 
     Parameters
     ----------
-    chain : DHChain
+    chain : Chain or DHChain
         The chain.
     q : array-like, shape (n_joints,) or (N, n_joints)
         Joint values [rad for revolute, m for prismatic joints], in chain order.
@@ -218,48 +281,29 @@ def forward_kinematics(chain, q):
         Field ``q``: the wrong number of joints or a non-finite value.
 
     """
-    q, vals = chain._joint_values(q)
-    cst = chain._const
-    tool = cst.tool_rows
-    if vals is not None:
-        T = np.empty((4, 4))
-        rows = walk(cst.steps, cst.start, vals, math.cos, math.sin)
-        ar.PACK16(T, 0, *(rows if tool is None else apply_tool(rows, tool)), *_BOTTOM)
-        return T
-
-    def rows_of(qt):
-        rows = _run(chain, qt)
-        return (rows if tool is None else apply_tool(rows, tool)) + _BOTTOM
-
-    return _batch_result(chain, q, rows_of, 16).reshape(q.shape[0], 4, 4)
+    plan = chain._plan
+    q, vals = plan.joint_values(q)
+    if vals is None:
+        return _batched(chain, q, _fk_rows)
+    T = np.empty((4, 4))
+    PACK16(T, 0, *walk(plan, vals, math.cos, math.sin), *_BOTTOM)
+    return T
 
 
 def link_transforms(chain, q):
     """
-    Compute the pose of the frame after every link, then of the end effector.
+    Compute the pose of every link frame of the chain, then of the end effector.
 
     ``chain`` and ``q`` are as in :func:`forward_kinematics`; so are the errors.
 
     Returns
     -------
-    T_base_frames : ndarray, shape (n_links + 1, 4, 4) or (N, n_links + 1, 4, 4)
-        ``T_0^b A_1 ... A_i`` for i = 1 ... n_links, then the end effector (after
-        ``tool_transform``), all in the base frame.
+    T_base_frames : ndarray, shape (F + 1, 4, 4) or (N, F + 1, 4, 4)
+        The frames of ``chain.frames`` (a DHChain: ``T_0^b A_1 ... A_i`` for every link),
+        then the end effector (after the tool transform), all in the base frame.
 
     """
-    q, vals = chain._joint_values(q)
-    tool = chain._const.tool_rows
-    n_frames = chain.n_links + 1
-
-    def rows_of(qt):
-        frames = []
-        _run(chain, qt, frames)
-        frames.append(frames[-1] if tool is None else apply_tool(frames[-1], tool))
-        return [entry for frame in frames for entry in frame + _BOTTOM]
-
-    if vals is not None:
-        return np.array(rows_of(vals)).reshape(n_frames, 4, 4)
-    return _batch_result(chain, q, rows_of, n_frames * 16).reshape(q.shape[0], n_frames, 4, 4)
+    return _evaluate(chain, q, _links)
 
 
 def jacobian(chain, q):
@@ -272,20 +316,11 @@ def jacobian(chain, q):
     -------
     J : ndarray, shape (6, n_joints) or (N, 6, n_joints)
         Rows ``[vx, vy, vz, wx, wy, wz]``: ``[v; w] = J dq``. A revolute joint with unit
-        axis z through o contributes ``[z x (p_e - o); z]``, a prismatic one ``[z; 0]``.
+        axis z through o contributes ``[z x (p_e - o); z]``, a prismatic one ``[z; 0]``; a
+        mimic joint adds its multiplier times its column to its variable's.
 
     """
-    q, vals = chain._joint_values(q)
-    cst = chain._const
-    n_joints = cst.prismatic.shape[0]
-
-    def rows_of(qt):
-        columns = pose_and_jacobian_columns(chain, qt)[1]
-        return [column[r] for r in range(6) for column in columns]
-
-    if vals is not None:
-        return np.array(rows_of(vals), dtype=np.float64).reshape(6, n_joints)
-    return _batch_result(chain, q, rows_of, 6 * n_joints).reshape(q.shape[0], 6, n_joints)
+    return _evaluate(chain, q, _jac)
 
 
 def out_of_limits(chain, q):
@@ -300,8 +335,9 @@ def out_of_limits(chain, q):
         True where ``q < lower`` or ``q > upper``; a value equal to a limit is inside.
 
     """
-    q, vals = chain._joint_values(q)
+    plan = chain._plan
+    q, vals = plan.joint_values(q)
     if vals is not None:  # one configuration, on floats
         return np.array([not lower <= value <= upper
-                         for value, (lower, upper) in zip(vals, chain._const.limits)], dtype=bool)
-    return (q < chain.lower_limits) | (q > chain.upper_limits)
+                         for value, (lower, upper) in zip(vals, plan.limits)], dtype=bool)
+    return (q < plan.lower) | (q > plan.upper)

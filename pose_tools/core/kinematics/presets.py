@@ -25,7 +25,7 @@ import pathlib
 import numpy as np
 import yaml
 
-from .chain import DHChain, float_vector
+from .dh import DHChain, float_vector
 from .._arrays import InputError
 from ..transforms import transform_from_quaternion
 
