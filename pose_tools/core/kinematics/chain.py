@@ -58,16 +58,12 @@ REVOLUTE, PRISMATIC, FIXED = 0, 1, 2
 # Rotation kinds of a fixed step (see _fixed_step): quarter turns about x, y or z are kinds
 # of their own (the walker swaps two columns), other signed permutations and general ones.
 ROT_IDENTITY, ROT_PERMUTATION, ROT_GENERAL, ROT_X, ROT_Y, ROT_Z = range(6)
-#: (kind, quarter turns) -> the signed permutation ((source column, sign) per new column).
-_QUARTER_TURNS = {
-    (ROT_X, 1): ((0, 1.0), (2, 1.0), (1, -1.0)), (ROT_X, -1): ((0, 1.0), (2, -1.0), (1, 1.0)),
-    (ROT_X, 2): ((0, 1.0), (1, -1.0), (2, -1.0)),
-    (ROT_Y, 1): ((2, -1.0), (1, 1.0), (0, 1.0)), (ROT_Y, -1): ((2, 1.0), (1, 1.0), (0, -1.0)),
-    (ROT_Y, 2): ((0, -1.0), (1, 1.0), (2, -1.0)),
-    (ROT_Z, 1): ((1, 1.0), (0, -1.0), (2, 1.0)), (ROT_Z, -1): ((1, -1.0), (0, 1.0), (2, 1.0)),
-    (ROT_Z, 2): ((0, -1.0), (1, -1.0), (2, 1.0)),
+#: The signed permutation ((source column, sign) per new column) of a quarter turn.
+_QUARTER_TURN_OF = {
+    ((0, 1.0), (2, 1.0), (1, -1.0)): (ROT_X, 1), ((0, 1.0), (2, -1.0), (1, 1.0)): (ROT_X, -1),
+    ((2, -1.0), (1, 1.0), (0, 1.0)): (ROT_Y, 1), ((2, 1.0), (1, 1.0), (0, -1.0)): (ROT_Y, -1),
+    ((1, 1.0), (0, -1.0), (2, 1.0)): (ROT_Z, 1), ((1, -1.0), (0, 1.0), (2, 1.0)): (ROT_Z, -1),
 }
-_QUARTER_TURN_OF = {pairs: key for key, pairs in _QUARTER_TURNS.items()}
 # Entries within this of 0 or +-1 make a rotation a signed permutation (cos(pi/2) = 6e-17).
 _SNAP = 1e-15
 
@@ -291,8 +287,8 @@ def _fixed_step(T):
     """
     Return a fixed transform (4, 4) as the walker's ``(kind, rotation, translation)``.
 
-    ``rotation`` is None (identity), the number of quarter turns (1, -1 or 2) of
-    ``ROT_X``, ``ROT_Y``, ``ROT_Z``, three ``(source column, sign)`` pairs (another signed
+    ``rotation`` is None (identity), the direction (1 or -1) of a quarter turn ``ROT_X``,
+    ``ROT_Y``, ``ROT_Z``, three ``(source column, sign)`` pairs (another signed
     permutation: new column j is sign times old column source) or the 9 entries of R, row
     major; ``translation`` the 3 entries of t, or None when t = 0.
     """

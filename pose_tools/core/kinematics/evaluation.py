@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from .chain import FIXED, REVOLUTE, ROT_GENERAL, ROT_IDENTITY, ROT_X, ROT_Y, ROT_Z, Step
+from .chain import FIXED, REVOLUTE, ROT_GENERAL, ROT_PERMUTATION, ROT_X, ROT_Y, ROT_Z, Step
 from .._arrays import PACK16
 
 __all__ = ['forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits']
@@ -61,15 +61,14 @@ def walk(plan, q, cos, sin, frames=None, axes=None):
     ``q[j]`` is variable j (a float, or a row over the batch) and ``cos``, ``sin`` are
     math's or numpy's. When lists are given, ``axes`` receives ``(kind, variable, mimic, z0,
     z1, z2, p0, p1, p2)`` (the joint, its motion axis and a point on it) for every moving
-    joint and ``frames`` the 12-tuples of the link frames of ``chain.frames`` (the walk then
-    takes the plan's ``frame_steps``, which keep the fixed joints). A fixed step is the product of
-    :func:`times`, written out here for the frame in local variables (the hot loop).
+    joint and ``frames`` the link frames of ``chain.frames`` (the walk then takes the
+    plan's ``frame_steps``, which keep the fixed joints). The hot loop: frames in locals.
     """
     x0, y0, z0, p0, x1, y1, z1, p1, x2, y2, z2, p2 = plan.start
     for fixed, kind, var, mimic, before, after in \
             plan.frame_steps if frames is not None else plan.steps:
         if fixed is not None:
-            rk, rotation, t = fixed
+            rk, r, t = fixed
             if t is not None:
                 a, b, c = t
                 if a:
@@ -78,40 +77,25 @@ def walk(plan, q, cos, sin, frames=None, axes=None):
                     p0, p1, p2 = p0 + b * y0, p1 + b * y1, p2 + b * y2
                 if c:
                     p0, p1, p2 = p0 + c * z0, p1 + c * z1, p2 + c * z2
-            if rk == ROT_IDENTITY:
-                pass
-            elif rk == ROT_X:   # about x by rotation = 1, -1 or 2 quarter turns
-                if rotation == 1:
-                    y0, y1, y2, z0, z1, z2 = z0, z1, z2, -y0, -y1, -y2
-                elif rotation == -1:
-                    y0, y1, y2, z0, z1, z2 = -z0, -z1, -z2, y0, y1, y2
-                else:
-                    y0, y1, y2, z0, z1, z2 = -y0, -y1, -y2, -z0, -z1, -z2
+            if rk == ROT_X:   # a quarter turn, r = 1 or -1, about x
+                y0, y1, y2, z0, z1, z2 = (z0, z1, z2, -y0, -y1, -y2) if r > 0 else \
+                    (-z0, -z1, -z2, y0, y1, y2)
             elif rk == ROT_Y:
-                if rotation == 1:
-                    x0, x1, x2, z0, z1, z2 = -z0, -z1, -z2, x0, x1, x2
-                elif rotation == -1:
-                    x0, x1, x2, z0, z1, z2 = z0, z1, z2, -x0, -x1, -x2
-                else:
-                    x0, x1, x2, z0, z1, z2 = -x0, -x1, -x2, -z0, -z1, -z2
+                x0, x1, x2, z0, z1, z2 = (-z0, -z1, -z2, x0, x1, x2) if r > 0 else \
+                    (z0, z1, z2, -x0, -x1, -x2)
             elif rk == ROT_Z:
-                if rotation == 1:
-                    x0, x1, x2, y0, y1, y2 = y0, y1, y2, -x0, -x1, -x2
-                elif rotation == -1:
-                    x0, x1, x2, y0, y1, y2 = -y0, -y1, -y2, x0, x1, x2
-                else:
-                    x0, x1, x2, y0, y1, y2 = -x0, -x1, -x2, -y0, -y1, -y2
-            elif rk == ROT_GENERAL:
-                r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation
-                x0, y0, z0 = (r00 * x0 + r10 * y0 + r20 * z0, r01 * x0 + r11 * y0 + r21 * z0,
-                              r02 * x0 + r12 * y0 + r22 * z0)
-                x1, y1, z1 = (r00 * x1 + r10 * y1 + r20 * z1, r01 * x1 + r11 * y1 + r21 * z1,
-                              r02 * x1 + r12 * y1 + r22 * z1)
-                x2, y2, z2 = (r00 * x2 + r10 * y2 + r20 * z2, r01 * x2 + r11 * y2 + r21 * z2,
-                              r02 * x2 + r12 * y2 + r22 * z2)
-            else:   # another signed permutation: new column = +-old column
+                x0, x1, x2, y0, y1, y2 = (y0, y1, y2, -x0, -x1, -x2) if r > 0 else \
+                    (-y0, -y1, -y2, x0, x1, x2)
+            elif rk == ROT_GENERAL:   # r: the 9 entries of R, row major
+                x0, y0, z0 = (r[0] * x0 + r[3] * y0 + r[6] * z0, r[1] * x0 + r[4] * y0
+                              + r[7] * z0, r[2] * x0 + r[5] * y0 + r[8] * z0)
+                x1, y1, z1 = (r[0] * x1 + r[3] * y1 + r[6] * z1, r[1] * x1 + r[4] * y1
+                              + r[7] * z1, r[2] * x1 + r[5] * y1 + r[8] * z1)
+                x2, y2, z2 = (r[0] * x2 + r[3] * y2 + r[6] * z2, r[1] * x2 + r[4] * y2
+                              + r[7] * z2, r[2] * x2 + r[5] * y2 + r[8] * z2)
+            elif rk == ROT_PERMUTATION:   # r: (source column, sign) of every new column
                 columns = ((x0, x1, x2), (y0, y1, y2), (z0, z1, z2))
-                (i, si), (j, sj), (n, sn) = rotation
+                (i, si), (j, sj), (n, sn) = r
                 x0, x1, x2 = columns[i] if si > 0 else [-v for v in columns[i]]
                 y0, y1, y2 = columns[j] if sj > 0 else [-v for v in columns[j]]
                 z0, z1, z2 = columns[n] if sn > 0 else [-v for v in columns[n]]
