@@ -163,26 +163,6 @@ class JointMotions:
         return q.tolist(), (t + (values * slides)[:, None] * Ra).tolist()
 
 
-def drivers(model):
-    """
-    Return {movable joint: (driver, multiplier, offset)} of a URDFModel.
-
-    A mimic joint follows the joint it mimics, through mimics of mimics (the parser has
-    checked that they exist, move and do not loop); any other joint drives itself.
-    """
-    out = {}
-    for joint in model.joints:
-        if joint.type not in ('revolute', 'continuous', 'prismatic'):
-            continue
-        mult, offset, current = 1.0, 0.0, joint
-        while current.mimic is not None:
-            target, m, o = current.mimic
-            mult, offset = mult * m, mult * o + offset
-            current = model.joint(target)
-        out[joint.name] = (current.name, mult, offset)
-    return out
-
-
 class Robot:
     """
     What the node computes with for one robot (see the module docstring).
@@ -270,7 +250,7 @@ class DHRobot(Robot):
     def _urdf_leaves(self):
         model = core.parse_urdf(self.description(), max_bytes=2 ** 31 - 1,
                                 max_joints=4 * len(self.frames) + len(self.joint_names) + 8)
-        ours, by_driver = set(self.frames), drivers(model)
+        ours, by_driver = set(self.frames), model.drivers
         index = {name: j for j, name in enumerate(self.joint_names)}
         moving, sources, static = [], [], []
         for joint in model.joints:
@@ -305,7 +285,7 @@ class URDFRobot(Robot):
         if chain.base_frame == chain.tip_frame:
             raise core.InputError('end_effector_frame', f': {chain.tip_frame!r} is the '
                                   'base_frame; the end effector must be another link')
-        by_driver = drivers(model)
+        by_driver = model.drivers
         movable = [j for j in model.joints if j.name in by_driver]
         super().__init__(chain, prefix + chain.base_frame, f'urdf {model.name}',
                          [j.name for j in movable])
