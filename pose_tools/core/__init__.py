@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Pure-numpy pose mathematics: rotations, transforms, DH kinematics (FK and IK), the camera.
+Pure-numpy pose mathematics: rotations, transforms, kinematics of DH and URDF chains, camera.
 
 No module below this package imports rclpy or any message package (a test enforces it).
 Conventions, shared by every module: quaternions are (x, y, z, w) (scalar last), angles
@@ -23,7 +23,7 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, evaluation, inverse, presets, joint_states) and ``camera`` (model, pose, projection,
+(chain, dh, urdf, evaluation, ik, presets, joint_states) and ``camera`` (model, pose, projection,
 backprojection); the module ``ranges`` holds the physical range of every input and the one
 range checker.
 """

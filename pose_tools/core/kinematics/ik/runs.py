@@ -55,6 +55,10 @@ SEARCH = StopRule(0.9, 4, 0.05)
 #: The rule of the last run of a target that every search failed: any decrease in 8 steps.
 POLISH = StopRule(1.0 - 1e-12, 8, 0.0)
 
+# the first values of (nu, gain, stall, flat, quiet, window - cost) of a run of each rule
+_START = {rule: np.array([[2.0], [rule.gain], [rule.steps], [rule.flat], [0.0], [0.0]])
+          for rule in (SEARCH, POLISH)}
+
 _ROW_FIELDS = ('target', 'number', 'q', 'e', 'G', 'cost', 'ok', 'floor', 'cap', 'mu', 'nu',
                'window', 'quiet', 'steps', 'gain', 'stall', 'flat', 'done')
 
@@ -108,9 +112,7 @@ class Runs:
         scale, mu = damping_start(G)
         cost, count = G[-1, -1], len(targets)
         ok = converged(problem, e, cost)
-        nu, gain, stall, flat, quiet, window = np.repeat(
-            np.array([[2.0], [rule.gain], [rule.steps], [rule.flat], [0.0], [0.0]]), count,
-            axis=1)
+        nu, gain, stall, flat, quiet, window = np.repeat(_START[rule], count, axis=1)
         window += cost
         return cls({
             'target': targets, 'number': numbers, 'q': q, 'e': e, 'G': G, 'cost': cost,

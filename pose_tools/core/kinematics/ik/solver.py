@@ -177,9 +177,9 @@ def _search(problem):
 
 
 def _errors(e):
-    """Return (position error [m], orientation error [rad]) of twist errors (..., 6)."""
-    return np.sqrt((e[..., :3] * e[..., :3]).sum(axis=-1)), np.sqrt(
-        (e[..., 3:] * e[..., 3:]).sum(axis=-1))
+    """Return (position error [m], orientation error [rad]) of twist errors (N, 6)."""
+    norms = np.sqrt((e * e).reshape(-1, 2, 3).sum(axis=2))
+    return norms[:, 0], norms[:, 1]
 
 
 def _solutions(problem, found):

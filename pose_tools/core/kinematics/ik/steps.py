@@ -143,8 +143,8 @@ def damping_start(G):
     starts at ``_TAU scale / |e|_W`` and follows Nielsen's rule (:func:`nielsen`).
     """
     n = len(G) - 1
-    diagonal = G[np.arange(n), np.arange(n)]
-    scale = np.maximum(diagonal.max(axis=0, initial=0.0), _MIN_SCALE)
+    diagonal = np.diagonal(G[:n, :n])   # (M, n)
+    scale = np.maximum(diagonal.max(axis=1, initial=0.0), _MIN_SCALE)
     return scale, _TAU * scale / np.sqrt(G[n, n] + _TINY)
 
 
