@@ -19,7 +19,9 @@ Serial-chain kinematics: one chain model read from DH tables or URDF, FK, Jacobi
 Modules
 -------
 ``chain``
-    The one model of a serial chain (``Chain``, ``ChainJoint``) and its compiled plan.
+    The one model of a serial chain (``Chain``, ``ChainJoint``) and its checks.
+``plan``
+    Its compiled form, the steps the walker of ``evaluation`` runs.
 ``dh``
     The DH table check and ``DHChain``, which compiles into a ``Chain``.
 ``evaluation``

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Evaluation of a compiled chain (``chain.Plan``): poses, link frames, the Jacobian, limits.
+Evaluation of a compiled chain (``plan.Plan``): poses, link frames, the Jacobian, limits.
 
 One walker, :func:`walk`, chains the steps. It is written with ``+ - *`` only, so it runs on
 Python floats for one configuration and on numpy rows, one entry per configuration, for a
@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from .chain import FIXED, REVOLUTE, ROT_GENERAL, ROT_PERMUTATION, ROT_X, ROT_Y, ROT_Z, Step
+from .plan import FIXED, REVOLUTE, ROT_GENERAL, ROT_PERMUTATION, ROT_X, ROT_Y, ROT_Z, Step
 from .._arrays import PACK16
 
 __all__ = ['forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits']
