@@ -89,7 +89,6 @@ class Limits:
         # the same per joint as columns (n, 1), for configurations as rows (n, M)
         self.rows = tuple(a[:, None] for a in (
             inner_low, inner_high, self.window_start, self.turn, self.per_turn, lower, upper))
-        self.identity = np.eye(self.n)[:, :, None]
 
     def wrap(self, q):
         """
