@@ -23,9 +23,9 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, dh, urdf, evaluation, ik, presets, joint_states) and ``camera`` (model, pose, projection,
-backprojection); the module ``ranges`` holds the physical range of every input and the one
-range checker.
+(chain, dh, urdf, evaluation, ik, presets, joint_states) and ``camera`` (model, camera_info,
+optics, pose, projection, backprojection); the module ``ranges`` holds the physical range of
+every input and the one range checker.
 """
 
 from ._arrays import InputError
@@ -33,7 +33,7 @@ from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_
                      camera_pose_from_extrinsics, camera_pose_from_translation_quat, CameraModel,
                      DISTORTION_COEFFICIENTS, extrinsics_from_camera_pose,
                      extrinsics_from_rotation_translation, field_of_view, field_of_view_from_mm,
-                     FLOAT_ITEMS, focal_length_mm_from_pixels, focal_length_pixels_from_mm,
+                     focal_length_mm_from_pixels, focal_length_pixels_from_mm,
                      ifov, ifov_approximate, PixelBackprojection, PointProjection,
                      project_points, R_BODY_OPTICAL,
                      rotation_translation_from_extrinsics, unconverged_message,
@@ -73,7 +73,7 @@ __all__ = [
     'DISTORTION_COEFFICIENTS', 'extrinsics_from_camera_pose',
     'extrinsics_from_rotation_translation', 'field_of_view', 'field_of_view_from_mm',
     'focal_length_mm_from_pixels', 'focal_length_pixels_from_mm', 'ifov', 'ifov_approximate',
-    'FLOAT_ITEMS', 'PixelBackprojection', 'PointProjection', 'project_points', 'R_BODY_OPTICAL',
+    'PixelBackprojection', 'PointProjection', 'project_points', 'R_BODY_OPTICAL',
     'rotation_translation_from_extrinsics',
     'unconverged_message', 'UNDISTORT_TOLERANCE', 'Chain', 'CHAIN_JOINT_KINDS', 'ChainJoint',
     'chain_from_parameters', 'chain_from_preset',

@@ -131,21 +131,246 @@ def unbatch(batch, single):
     return batch[0] if single else batch
 
 
-#: Items per block of the batch loops (one float64 row of a block is 64 KiB).
+# --------------------------------------------------------------------------- one path
+
+# Every public function reads each argument with ``components``, runs its one formula on the
+# components and returns ``result(...)``, usually through ``evaluate``. One item gives Python
+# floats, a batch gives numpy rows (a (K, N) array), and the formula is the same code for
+# both: ``+ - * /``, ``abs`` and comparisons with ``&`` and ``|`` behave alike on floats and
+# rows, and ``sqrt``, ``where``, the numpy routines below, ``not_``, ``any_true`` and
+# ``raise_for`` are the few operations that need a word for each (never ``not``, ``~``,
+# ``and``, ``or`` or ``if`` on values). IEEE arithmetic is correctly rounded and nothing is
+# fused, so an item gives bitwise the same result alone and in any batch.
+
+_PYFLOAT = float
+_isfinite = math.isfinite
+
+
+def components(value, name, item_shape, finite=True):
+    """
+    Return (components, single) of one item of item_shape or an (N,) + item_shape batch.
+
+    components are the item's K = prod(item_shape) values as a list of Python floats, or,
+    for a batch, a (K, N) float64 array whose rows are the components (iterating it yields
+    the rows; a view of the caller's array when possible: never write into it). Every value
+    is checked finite unless finite is False; ``InputError`` names the argument, the
+    expected shape, and a batch's first bad item.
+    """
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
+    if arr.shape == item_shape:
+        values = arr.ravel().tolist()
+        if finite:
+            total = sum(values)
+            if total - total != 0.0 and not all(map(_isfinite, values)):  # inf - inf, NaN
+                raise InputError(name, f' is not finite ({format_values(arr)})')
+        return values, True
+    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
+        if finite:
+            check_finite(arr, name)
+        return arr.reshape(arr.shape[0], math.prod(item_shape)).T, False
+    raise InputError(
+        name, f': expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
+        f', got shape {arr.shape}')
+
+
+def result(entries, single, item_shape):
+    """
+    Return entries, the K components of a formula, as one item or an (N,) + item_shape batch.
+
+    For one item (floats) a new item_shape float64 array (a float64 scalar when item_shape
+    is (), K = 1); for a batch (rows, or floats broadcast over them) a new (N,) + item_shape
+    array.
+    """
+    if single:
+        if item_shape == ():
+            return _FLOAT64_SCALAR(entries[0])
+        out = _EMPTY(item_shape)
+        _PACKERS[len(entries)](out, 0, *entries)
+        return out
+    rows = np.broadcast_arrays(*entries)
+    return np.stack(rows, axis=-1).reshape(rows[0].shape + item_shape)
+
+
+def evaluate(formula, inputs, shapes):
+    """
+    Run formula on the components of inputs, one item or block by block, and return its result.
+
+    inputs is a sequence of (value, name, item_shape); formula takes the components of each
+    (floats for one item, rows for a batch) and returns the K entries of each output: one
+    sequence for the one item shape ``shapes``, or a tuple of them for a tuple of shapes
+    (several outputs, returned as a tuple). An input of one item pairs with each item of the
+    others; a batch of one runs as its one item. A larger batch runs in blocks of ``BLOCK``
+    items, so temporaries stay in cache, with numpy's warnings off; an InputError that the
+    formula raises about a batch (``raise_for`` on rows: a 0-based index in the block) names
+    the item of the whole batch, one about an input of one item (index None) is raised as it
+    is.
+    """
+    read = [components(value, name, shape) for value, name, shape in inputs]
+    for comps, single in read:
+        if not single and comps.shape[1] != 1:
+            return _evaluate_batch(formula, inputs, read, shapes)
+    # One item, or a batch of one, which runs as its one item and gets its batch axis back.
+    out = formula(*[comps if single else comps[:, 0].tolist() for comps, single in read])
+    several = bool(shapes) and type(shapes[0]) is tuple
+    results = [result(entries, True, shape)
+               for entries, shape in zip(out if several else (out,), shapes if several
+                                         else (shapes,))]
+    if not all(single for _, single in read):
+        results = [np.expand_dims(value, 0) for value in results]
+    return tuple(results) if several else results[0]
+
+
+def _evaluate_batch(formula, inputs, read, shapes):
+    """Return evaluate's result for components read of which at least one is a batch."""
+    count = common_count(*[(1 if single else comps.shape[1], name)
+                           for (comps, single), (_, name, _) in zip(read, inputs)])
+    several = bool(shapes) and type(shapes[0]) is tuple
+    out_shapes = shapes if several else (shapes,)
+    outputs = [np.empty((count, math.prod(shape))) for shape in out_shapes]
+    with np.errstate(all='ignore'):
+        for part in blocks(count):
+            try:
+                # Contiguous rows: numpy 1.26's SIMD routines may fall back to other bits for
+                # strided operands near the end of a buffer (arctan2 at a block's end).
+                out = formula(*[comps if single else np.ascontiguousarray(comps[:, part])
+                                for comps, single in read])
+            except InputError as err:
+                if err.index is None:
+                    raise
+                raise batch_error(err.field, err.problem, part.start + err.index,
+                                  count) from None
+            for target, entries in zip(outputs, out if several else (out,)):
+                np.stack(np.broadcast_arrays(*entries), axis=1, out=target[part])
+    outputs = tuple(o.reshape((count,) + shape) for o, shape in zip(outputs, out_shapes))
+    return outputs if several else outputs[0]
+
+
+#: struct's pack_into of K float64 values, by K: writes one item's floats into its array.
+_PACKERS = {count: struct.Struct(f'{count}d').pack_into for count in range(1, 65)}
+
+
+def sqrt(x):
+    """Return the square root of a float or of numpy rows (both correctly rounded)."""
+    return math.sqrt(x) if type(x) is _PYFLOAT else np.sqrt(x)
+
+
+def _numpy_routine(ufunc):
+    """
+    Return ufunc for floats (giving a float) or rows: numpy's routine either way.
+
+    The math module's routines may differ from numpy's in the last bit, and an item must
+    give the same bits alone and in a batch.
+    """
+    def routine(*args):
+        value = ufunc(*args)
+        return float(value) if value.ndim == 0 else value
+
+    routine.__name__ = routine.__qualname__ = ufunc.__name__
+    return routine
+
+
+sin, cos, tan, arctan2 = map(_numpy_routine, (np.sin, np.cos, np.tan, np.arctan2))
+
+
+def each(ufunc, *arguments):
+    """
+    Return the list of ufunc of each value of arguments (sequences of K floats or rows).
+
+    ``each(np.arctan2, (y1, y2), (x1, x2))`` is ``[arctan2(y1, x1), arctan2(y2, x2)]``:
+    numpy's routine either way, in one numpy call for one item's floats.
+    """
+    for values in arguments:
+        for value in values:
+            if type(value) is _NDARRAY:
+                return [ufunc(*values) for values in zip(*arguments)]
+    return ufunc(*arguments).tolist()
+
+
+#: Degrees to radians and back, as numpy's deg2rad and rad2deg multiply (the same bits).
+RADIANS_PER_DEGREE = math.pi / 180.0
+DEGREES_PER_RADIAN = 180.0 / math.pi
+
+
+def where(condition, a, b):
+    """
+    Return a where condition holds, else b: for one item's bool, or elementwise for rows.
+
+    a and b may be tuples of K values (floats or rows): the K values of a or b, for one item,
+    or a (K, N) array, for rows.
+    """
+    if type(condition) is _NDARRAY:
+        return np.where(condition, a, b)
+    return a if condition else b
+
+
+def any_true(mask):
+    """Tell whether a bool (one item) or a boolean row (a batch) holds any True."""
+    return bool(mask) if type(mask) is bool else bool(np.any(mask))
+
+
+def not_(mask):
+    """Return the negation of a bool (one item) or of a boolean row (a batch)."""
+    if type(mask) is bool or isinstance(mask, np.bool_):
+        return not mask
+    return ~mask
+
+
+def one_item(value):
+    """Tell whether a formula's value is of one item (a float or bool), not numpy rows."""
+    return type(value) is not _NDARRAY
+
+
+def item_values(comps, index):
+    """Return the K values of item index of components (floats, or rows, or both mixed)."""
+    return [value[index] if isinstance(value, np.ndarray) else value for value in comps]
+
+
+def first_true(mask):
+    """Return the 0-based item of the first True of a bool or boolean row, or None."""
+    if type(mask) is bool or isinstance(mask, np.bool_):
+        return 0 if mask else None
+    return first_bad(mask)
+
+
+def raise_for(mask, name, problem, single):
+    """
+    Raise the InputError of the first item where mask (a bool, or a boolean row) holds.
+
+    problem is a string, or a function of the item index returning the string (for details
+    such as the bad values: ``item_values``). single tells one item (floats) from rows: the
+    error about rows carries the 0-based item of the block, which ``evaluate`` turns into
+    the item of the whole batch; the error about one item has no index.
+    """
+    index = first_true(mask)
+    if index is None:
+        return
+    text = problem(index) if callable(problem) else problem
+    raise InputError(name, text, None if single else index)
+
+
+def one_and_many(one, one_ndim, many, many_ndim):
+    """
+    Tell whether one is one item (one_ndim dimensions) and many a batch of over one item.
+
+    For the documented matrix product of one rotation or transform with many vectors; any
+    input that numpy cannot read gives False (``evaluate`` then raises its message).
+    """
+    try:
+        return np.ndim(one) == one_ndim and np.ndim(many) == many_ndim and len(many) > 1
+    except (TypeError, ValueError):
+        return False
+
+
+#: Items per block of ``evaluate`` (one float64 row of a block is 64 KiB).
 BLOCK = 8192
 DEFAULT_TOLERANCE = 1e-6
 
 _NDARRAY = np.ndarray
-_FLOAT64 = np.dtype(np.float64)
-_FLOAT = float
 _EMPTY = np.empty
-PACK3 = struct.Struct('3d').pack_into
-PACK4 = struct.Struct('4d').pack_into
-PACK9 = struct.Struct('9d').pack_into
-PACK16 = struct.Struct('16d').pack_into
-#: Batches of at most this many items take the float path item by item (same bits, and
-#: faster than the block loop's fixed cost of about 60 us).
-SMALL_BATCH = 16
+_FLOAT64_SCALAR = np.float64
 
 
 # --------------------------------------------------------------------------- input
@@ -158,205 +383,10 @@ def check_tolerance(tolerance):
     return value
 
 
-def fast_tolerance(tolerance):
-    """Return a valid tolerance as a float, or None (the reference path then raises)."""
-    if tolerance is DEFAULT_TOLERANCE:
-        return tolerance
-    try:
-        return check_tolerance(tolerance)
-    except (TypeError, ValueError):
-        return None
-
-
-class CheckMemo:
-    """
-    The last float64 array that passed a check, recognised again by its shape and bytes.
-
-    A single-item fast path asks ``recall`` first: the same matrix given again (a transform
-    applied to one point after another) is not checked again. The check is a pure function
-    of the bytes and the tolerance, so the answer is the same; a changed array has other
-    bytes. One entry, replaced whole (safe across threads).
-    """
-
-    __slots__ = ('_entry',)
-
-    def __init__(self):
-        self._entry = (None, None, None, None)
-
-    def recall(self, value, tolerance):
-        """Return (floats, key) for value: floats remembered for it (else None), its key."""
-        if type(value) is not _NDARRAY or value.dtype is not _FLOAT64:
-            return None, None
-        key = (value.shape, value.tobytes())
-        shape, data, tol, floats = self._entry
-        if tol is tolerance and shape == key[0] and data == key[1]:
-            return floats, key
-        return None, key
-
-    def store(self, key, tolerance, floats):
-        """
-        Remember that the array of key passed the check with tolerance; return the floats.
-
-        They are kept, and returned, as a tuple: no caller can change what is remembered.
-        """
-        floats = tuple(floats)
-        if key is not None and type(tolerance) is _FLOAT:
-            self._entry = (key[0], key[1], tolerance, floats)
-        return floats
-
-
-def read_items(value, name, item_shape):
-    """
-    Return value as a float64 (N,) + item_shape array (no copy when possible), single flag.
-
-    Only the shape is checked here; the values are checked by the callers' formulas.
-    Never write into the result: it may be the caller's array.
-    """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        return as_batch(value, name, item_shape)  # raises the standard message
-    if arr.shape == item_shape:
-        return arr.reshape((1,) + item_shape), True
-    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
-        return arr, False
-    return as_batch(arr, name, item_shape)  # raises the standard shape message
-
-
-def floats4(value):
-    """Return the 4 floats of a (4,) float64 array or a 4-sequence of floats, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.dtype is not _FLOAT64 or value.size != 4:
-            return None
-        values = value.tolist()
-        return values if type(values[0]) is _FLOAT else None  # else not of shape (4,)
-    if (kind is list or kind is tuple) and len(value) == 4:
-        x, y, z, w = value
-        if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT \
-                and type(w) is _FLOAT:
-            return value
-    return None
-
-
-def floats16(value):
-    """Return the 16 floats of a (4, 4) float64 array, else None."""
-    if type(value) is _NDARRAY and value.shape == (4, 4) and value.dtype is _FLOAT64:
-        a, b, c, d = value.tolist()
-        return a + b + c + d
-    return None
-
-
-def finite_floats(value, reader):
-    """Return reader(value) (a list of floats, or None) when it is not None and all finite."""
-    values = reader(value)
-    if values is None or not math.isfinite(sum(values)):
-        return None  # a non-finite value (or an overflowing sum): the reference path decides
-    return values
-
-
-def floats3(value):
-    """Return the 3 floats of a (3,) float64 array or a 3-sequence of floats, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.shape != (3,) or value.dtype is not _FLOAT64:
-            return None
-        return value.tolist()
-    if (kind is list or kind is tuple) and len(value) == 3:
-        x, y, z = value
-        if type(x) is _FLOAT and type(y) is _FLOAT and type(z) is _FLOAT:
-            return value
-    return None
-
-
-def floats9(value):
-    """Return the 9 floats of a (3, 3) float64 array or nested 3x3 float lists, else None."""
-    kind = type(value)
-    if kind is _NDARRAY:
-        if value.shape != (3, 3) or value.dtype is not _FLOAT64:
-            return None
-        a, b, c = value.tolist()
-        return a + b + c
-    if (kind is list or kind is tuple) and len(value) == 3:
-        rows = []
-        for row in value:
-            if (type(row) is not list and type(row) is not tuple) or len(row) != 3:
-                return None
-            for entry in row:
-                if type(entry) is not _FLOAT:
-                    return None
-            rows.extend(row)
-        return rows
-    return None
-
-
-def vector3(values):
-    """Return a new (3,) float64 array holding 3 floats (bit for bit; faster than np.array)."""
-    out = _EMPTY(3)
-    PACK3(out, 0, *values)
-    return out
-
-
-def vector4(values):
-    """Return a new (4,) float64 array holding 4 floats (bit for bit; faster than np.array)."""
-    out = _EMPTY(4)
-    PACK4(out, 0, *values)
-    return out
-
-
-def small_batch(value, item_shape):
-    """Return a float64 (N,) + item_shape ndarray with 1 <= N <= SMALL_BATCH, else None."""
-    if type(value) is _NDARRAY and value.dtype is _FLOAT64 \
-            and value.ndim == len(item_shape) + 1 and value.shape[1:] == item_shape \
-            and 1 <= value.shape[0] <= SMALL_BATCH:
-        return value
-    return None
-
-
-def small_items(value, item_shape):
-    """
-    Return the items of a batch of 1 to SMALL_BATCH items as a list, else None.
-
-    A float64 (N,) + item_shape ndarray gives its rows as nested lists of floats; a list of
-    1 to SMALL_BATCH items is returned as it is, for the caller's float reader (``floats4``
-    ...) to accept or refuse each item (no numpy call: a list of message values stays a list).
-    """
-    if type(value) is list:
-        return value if 1 <= len(value) <= SMALL_BATCH else None
-    small = small_batch(value, item_shape)
-    return None if small is None else small.tolist()
-
-
 def blocks(count):
     """Yield the slices of consecutive blocks of at most BLOCK items covering range(count)."""
     for start in range(0, count, BLOCK):
         yield slice(start, min(start + BLOCK, count))
-
-
-def put(out, rows, scratch):
-    """Write K component rows into out, shape (b, K), through a (K, BLOCK) scratch array."""
-    block = scratch[:, :out.shape[0]]
-    for index, row in enumerate(rows):
-        block[index] = row
-    out[...] = block.T  # one transposing copy beats K strided column writes
-
-
-# --------------------------------------------------------------------------- component-major
-
-def cm(batch):
-    """Return a C-contiguous component-major (K, N) copy of an (N, ...) batch."""
-    return np.ascontiguousarray(batch.reshape(batch.shape[0], math.prod(batch.shape[1:])).T)
-
-
-def rm(comp, item_shape):
-    """Return the C-contiguous (N,) + item_shape array of a component-major (K, N) array."""
-    return np.ascontiguousarray(comp.T).reshape((comp.shape[1],) + tuple(item_shape))
-
-
-def batch_cm(value, name, item_shape):
-    """Return the validated component-major (K, N) copy of value and the single flag."""
-    batch, single = as_batch(value, name, item_shape)
-    return cm(batch), single
 
 
 def common_count(*counts_and_names):

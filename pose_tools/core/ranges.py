@@ -116,8 +116,6 @@ def check_range(values, low, high, field, unit='', batch=False, labels=None, hin
         number), with ``index`` the batch item when batch is True.
 
     """
-    if _within_floats(values, low, high):
-        return
     arr = np.asarray(values, dtype=np.float64)
     inside = (arr >= low) & (arr <= high)
     if inside.all():
@@ -143,27 +141,6 @@ def check_range(values, low, high, field, unit='', batch=False, labels=None, hin
     if batch:
         raise batch_error(field, problem, item, count)
     raise InputError(field, problem)
-
-
-#: Most entries of an array checked on Python floats (a dozen numpy calls cost more).
-_FLOAT_PATH_SIZE = 64
-
-
-def _within_floats(values, low, high):
-    """
-    Tell whether a small float64 array lies within float bounds, deciding on Python floats.
-
-    False for anything else too (a larger array, array bounds, NaN or an entry outside):
-    the numpy path of check_range then decides, and names the entry.
-    """
-    if type(values) is not np.ndarray or values.dtype != np.float64 \
-            or values.size > _FLOAT_PATH_SIZE or type(low) is not float \
-            or type(high) is not float:
-        return False
-    for value in values.ravel().tolist():
-        if not low <= value <= high:
-            return False
-    return True
 
 
 def _number(value, digits):

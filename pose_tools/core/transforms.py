@@ -43,10 +43,8 @@ Validation
 import numpy as np
 
 from . import _arrays as ar
-from ._arrays import as_batch, first_bad, format_values, unbatch
 from .rotations import _kernels as rb
-from .rotations.matrices import _nearest_rotation_batch
-from .rotations.quaternions import matrix_from_quaternion
+from .rotations.matrices import nearest_rotation
 
 __all__ = [
     'transform_from', 'transform_from_quaternion', 'rotation_translation_from_transform',
@@ -54,109 +52,67 @@ __all__ = [
     'invert_transform', 'compose_transforms', 'apply_transform',
 ]
 
-_DEFAULT_TOLERANCE = 1e-6
-_BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+_DEFAULT_TOLERANCE = ar.DEFAULT_TOLERANCE
+_T = (4, 4)
+_ROTATION_ROWS = (0, 1, 2, 4, 5, 6, 8, 9, 10)  # of the 16 row-major entries of a transform
 
 
-# Rows of the component-major (16, N) form of (N, 4, 4) transforms.
-_ROTATION_ROWS = [0, 1, 2, 4, 5, 6, 8, 9, 10]
-_TRANSLATION_ROWS = [3, 7, 11]
+# --------------------------------------------------------------------------- formulas
+# Each takes the 16 row-major entries c of a transform (floats or rows).
+
+def _rotation(c):
+    """Return the 9 entries of the rotation block."""
+    return [c[row] for row in _ROTATION_ROWS]
 
 
-def _check_transform(c, tolerance, name, check_rotation=True):
-    """Raise ValueError for the first invalid transform of a finite (16, N) array."""
-    bottom = c[12:16]
-    row_errors = np.abs(bottom - _BOTTOM_ROW[:, None]).max(axis=0, initial=0.0)
-    bad = first_bad(row_errors > tolerance)
-    if bad is not None:
-        raise ar.batch_error(name, f' bottom row must be [0, 0, 0, 1] (within {tolerance:g}),'
-                             f' got {format_values(bottom[:, bad])}', bad, c.shape[1])
-    if check_rotation:
-        rb.check_rotation(c[_ROTATION_ROWS], tolerance, name, ' rotation block')
+def _translation(c):
+    """Return the 3 entries of the translation."""
+    return c[3], c[7], c[11]
+
+
+def _checked(c, tolerance, name, rotation=True):
+    """Return c after checking its bottom row and (when rotation) its rotation block."""
+    bad = (abs(c[12]) > tolerance) | (abs(c[13]) > tolerance) | (abs(c[14]) > tolerance) \
+        | (abs(c[15] - 1.0) > tolerance)
+
+    def problem(index):
+        bottom = ar.format_values(ar.item_values(c[12:16], index))
+        return f' bottom row must be [0, 0, 0, 1] (within {tolerance:g}), got {bottom}'
+
+    ar.raise_for(bad, name, problem, ar.one_item(bad))
+    if rotation:
+        rb.checked_rotation(_rotation(c), tolerance, name, ' rotation block')
     return c
 
 
-def _transform_cm(T, tolerance, name):
-    """Return the validated (N, 4, 4) batch, its (16, N) components and the single flag."""
-    batch, single = as_batch(T, name, (4, 4))
-    c = _check_transform(ar.cm(batch), ar.check_tolerance(tolerance), name)
-    return batch, c, single
+def _assembled(m, t):
+    """Return the 16 entries of ``[[R, t], [0, 0, 0, 1]]`` of 9 rotation and 3 translation ones."""
+    return (m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8], t[2],
+            0.0, 0.0, 0.0, 1.0)
 
 
-def _valid_floats(T, tolerance):
-    """
-    Return the 16 floats of one float64 (4, 4) transform that passes the check, else None.
-
-    Decides exactly as _check_transform does; None sends every other input (and every
-    invalid one) to the reference path, which raises its message.
-    """
-    c, key = _TRANSFORMS.recall(T, tolerance)
-    if c is not None:
-        return c
-    tol = ar.fast_tolerance(tolerance)
-    c = ar.finite_floats(T, ar.floats16)
-    if c is None or tol is None:
-        return None
-    if max(abs(c[12]), abs(c[13]), abs(c[14]), abs(c[15] - 1.0)) > tol:
-        return None
-    if not rb.is_rotation_floats(_rotation_block(c), tol):
-        return None
-    return _TRANSFORMS.store(key, tolerance, c)
-
-
-_TRANSFORMS = ar.CheckMemo()  # the last single transform that passed _valid_floats
-
-
-def transform_floats(T, tolerance=_DEFAULT_TOLERANCE):
-    """
-    Return the 16 row-major floats of one float64 (4, 4) transform that passes the check.
-
-    The float path of ``check_transform`` for callers that work on floats; None for every
-    other input (a batch, a list, an invalid transform), which ``check_transform`` decides.
-    """
-    return _valid_floats(T, tolerance)
-
-
-def _inverse_entries(c):
-    """Return the top 12 row-major entries of the inverse of a transform (floats or rows)."""
+def _inverse(c):
+    """Return the 16 entries of the inverse ``[[R^T, -R^T t], [0, 0, 0, 1]]``."""
     r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z = c[:12]
     return (r00, r10, r20, -(r00 * x + r10 * y + r20 * z),
             r01, r11, r21, -(r01 * x + r11 * y + r21 * z),
-            r02, r12, r22, -(r02 * x + r12 * y + r22 * z))
+            r02, r12, r22, -(r02 * x + r12 * y + r22 * z), 0.0, 0.0, 0.0, 1.0)
 
 
-def _mapped_point(c, x, y, z):
-    """Return ``R p + t`` of a transform's entries and a point (floats or rows)."""
+def _mapped(c, p):
+    """Return ``R p + t`` of a point's 3 entries."""
+    x, y, z = p
     return (c[0] * x + c[1] * y + c[2] * z + c[3], c[4] * x + c[5] * y + c[6] * z + c[7],
             c[8] * x + c[9] * y + c[10] * z + c[11])
 
 
-def _rotation_block(c):
-    """Return the 9 rotation entries of the 16 floats of a transform."""
-    return [c[row] for row in _ROTATION_ROWS]
+def _of_transforms(T, tolerance, formula, shapes, name='T'):
+    """Return formula of the checked entries of transforms T, (4, 4) or (N, 4, 4)."""
+    tolerance = ar.check_tolerance(tolerance)
+    return ar.evaluate(lambda c: formula(_checked(c, tolerance, name)), [(T, name, _T)], shapes)
 
 
-def _pack_transform(out, offset, m, t):
-    """Write the transform of 9 rotation floats and 3 translation floats at byte offset of out."""
-    ar.PACK16(out, offset, m[0], m[1], m[2], t[0], m[3], m[4], m[5], t[1], m[6], m[7], m[8],
-              t[2], 0.0, 0.0, 0.0, 1.0)
-
-
-def _transform_floats(m, t):
-    """Return a new (4, 4) array from 9 rotation floats and 3 translation floats."""
-    T = np.empty((4, 4))
-    _pack_transform(T, 0, m, t)
-    return T
-
-
-def _assemble(m, t):
-    """Return (N, 4, 4) transforms from broadcastable (9, N) rotations and (3, N) translations."""
-    c = np.zeros((16, max(m.shape[1], t.shape[1])))
-    c[_ROTATION_ROWS] = m
-    c[_TRANSLATION_ROWS] = t
-    c[15] = 1.0
-    return ar.rm(c, (4, 4))
-
+# --------------------------------------------------------------------------- public
 
 def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
     """
@@ -168,13 +124,9 @@ def transform_from(R, t, tolerance=_DEFAULT_TOLERANCE):
     lengths that differ.
 
     """
-    m, vector = rb.rotation_floats(R, tolerance), ar.finite_floats(t, ar.floats3)
-    if m is not None and vector is not None:
-        return _transform_floats(m, vector)
-    m, single_r = rb.rotation_cm(R, tolerance, 'R')
-    translations, single_t = as_batch(t, 't', (3,))
-    ar.common_count((m.shape[1], 'R'), (translations.shape[0], 't'))
-    return unbatch(_assemble(m, ar.cm(translations)), single_r and single_t)
+    tolerance = ar.check_tolerance(tolerance)
+    return ar.evaluate(lambda m, v: _assembled(rb.checked_rotation(m, tolerance, 'R'), v),
+                       [(R, 'R', (3, 3)), (t, 't', (3,))], _T)
 
 
 def transform_from_quaternion(q_xyzw, t):
@@ -186,26 +138,8 @@ def transform_from_quaternion(q_xyzw, t):
     ``transform_from``.
 
     """
-    m, vector = rb.matrix_floats(q_xyzw), ar.finite_floats(t, ar.floats3)
-    if m is not None and vector is not None:
-        return _transform_floats(m, vector)
-    quaternions, translations = ar.small_items(q_xyzw, (4,)), ar.small_items(t, (3,))
-    if quaternions is not None and translations is not None \
-            and len(quaternions) == len(translations):  # item by item, on floats
-        out = np.empty((len(quaternions), 4, 4))
-        for index, (q, vector) in enumerate(zip(quaternions, translations)):
-            m, vector = rb.matrix_floats(q), ar.finite_floats(vector, ar.floats3)
-            if m is None or vector is None:
-                break  # the batch path below rescales or raises
-            _pack_transform(out, 128 * index, m, vector)
-        else:
-            return out
-    R = matrix_from_quaternion(q_xyzw)  # the one quaternion -> matrix path, rescaling included
-    single_q = R.ndim == 2
-    translations, single_t = as_batch(t, 't', (3,))
-    R = R.reshape(-1, 3, 3)
-    ar.common_count((R.shape[0], 'q_xyzw'), (translations.shape[0], 't'))
-    return unbatch(_assemble(ar.cm(R), ar.cm(translations)), single_q and single_t)
+    return ar.evaluate(lambda q, v: _assembled(rb.quaternion_matrix(q), v),
+                       [(q_xyzw, 'q_xyzw', (4,)), (t, 't', (3,))], _T)
 
 
 def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -220,10 +154,7 @@ def check_transform(T, tolerance=_DEFAULT_TOLERANCE):
     reflection).
 
     """
-    if _valid_floats(T, tolerance) is not None:
-        return T.copy()
-    batch, _, single = _transform_cm(T, tolerance, 'T')
-    return unbatch(batch, single)
+    return _of_transforms(T, tolerance, lambda c: c, _T)
 
 
 def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -237,10 +168,14 @@ def orthonormalize_transform(T, tolerance=_DEFAULT_TOLERANCE):
     bottom row or a block with ``det <= 0``.
 
     """
-    batch, single = as_batch(T, 'T', (4, 4))
-    c = _check_transform(ar.cm(batch), ar.check_tolerance(tolerance), 'T', check_rotation=False)
-    rotations = _nearest_rotation_batch(batch[:, :3, :3], 'T', ' rotation block')
-    return unbatch(_assemble(ar.cm(rotations), c[_TRANSLATION_ROWS]), single)
+    tolerance = ar.check_tolerance(tolerance)
+
+    def formula(c):
+        c = _checked(c, tolerance, 'T', rotation=False)
+        return _assembled(nearest_rotation(_rotation(c), 'T', ' rotation block'),
+                          _translation(c))
+
+    return ar.evaluate(formula, [(T, 'T', _T)], _T)
 
 
 def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -250,11 +185,8 @@ def rotation_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     Returns R, (3, 3) or (N, 3, 3), and t, (3,) or (N, 3).
 
     """
-    if _valid_floats(T, tolerance) is not None:
-        return T[:3, :3].copy(), T[:3, 3].copy()
-    batch, c, single = _transform_cm(T, tolerance, 'T')
-    return (unbatch(ar.rm(c[_ROTATION_ROWS], (3, 3)), single),
-            unbatch(ar.rm(c[_TRANSLATION_ROWS], (3,)), single))
+    return _of_transforms(T, tolerance, lambda c: (_rotation(c), _translation(c)),
+                          ((3, 3), (3,)))
 
 
 def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -265,12 +197,8 @@ def quaternion_translation_from_transform(T, tolerance=_DEFAULT_TOLERANCE):
     validated as ``check_transform`` does with tolerance.
 
     """
-    c = _valid_floats(T, tolerance)
-    if c is not None:
-        return ar.vector4(rb.shepperd_floats(_rotation_block(c))), T[:3, 3].copy()
-    batch, c, single = _transform_cm(T, tolerance, 'T')
-    q = rb.quaternion_from_valid_matrix(c[_ROTATION_ROWS])
-    return unbatch(ar.rm(q, (4,)), single), unbatch(ar.rm(c[_TRANSLATION_ROWS], (3,)), single)
+    return _of_transforms(T, tolerance, lambda c: (rb.shepperd(_rotation(c)), _translation(c)),
+                          ((4,), (3,)))
 
 
 def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
@@ -282,17 +210,7 @@ def invert_transform(T, tolerance=_DEFAULT_TOLERANCE):
     or (N, 4, 4), validated as ``check_transform`` does with tolerance.
 
     """
-    c = _valid_floats(T, tolerance)
-    if c is not None:
-        out = np.empty((4, 4))
-        ar.PACK16(out, 0, *_inverse_entries(c), 0.0, 0.0, 0.0, 1.0)
-        return out
-    _, c, single = _transform_cm(T, tolerance, 'T')
-    inverse = np.zeros_like(c)
-    for row, entry in enumerate(_inverse_entries(c)):
-        inverse[row] = entry
-    inverse[15] = 1.0
-    return unbatch(ar.rm(inverse, (4, 4)), single)
+    return _of_transforms(T, tolerance, _inverse, _T)
 
 
 def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERANCE, check=True):
@@ -324,9 +242,10 @@ def compose_transforms(transforms, fixed_frame=False, tolerance=_DEFAULT_TOLERAN
     if empty:
         return np.eye(4)
     if check:
-        batch, _, _ = _transform_cm(transforms, tolerance, 'transforms')
+        batch = _of_transforms(transforms, tolerance, lambda c: c, _T, 'transforms')
     else:
-        batch, _ = ar.read_items(transforms, 'transforms', (4, 4))
+        batch = np.asarray(ar.components(transforms, 'transforms', _T, finite=False)[0])
+    batch = batch.reshape(-1, 4, 4) if check else batch.T.reshape(-1, 4, 4)
     if fixed_frame:
         batch = batch[::-1]
     # Pairwise (tree) reduction keeps the order and needs only log2(N) vectorized products.
@@ -360,18 +279,10 @@ def apply_transform(T, points, tolerance=_DEFAULT_TOLERANCE):
         point, a wrong shape or batch lengths that differ.
 
     """
-    c, point = _valid_floats(T, tolerance), ar.finite_floats(points, ar.floats3)
-    if c is not None and point is not None:
-        out = np.empty(3)
-        ar.PACK3(out, 0, *_mapped_point(c, *point))
-        return out
-    batch, c, single_t = _transform_cm(T, tolerance, 'T')
-    pts, single_p = as_batch(points, 'points', (3,))
-    ar.common_count((batch.shape[0], 'T'), (pts.shape[0], 'points'))
-    if batch.shape[0] == 1 and pts.shape[0] > 1:
-        # One transform, many points: a matrix product (rows may differ from one-by-one calls
-        # in the last bit).
-        out = pts @ batch[0, :3, :3].T + batch[0, :3, 3]
-    else:
-        out = ar.rm(np.stack(_mapped_point(c, *pts.T)), (3,))
-    return unbatch(out, single_t and single_p)
+    if ar.one_and_many(T, 2, points, 2):
+        T = check_transform(T, tolerance)
+        pts, _ = ar.components(points, 'points', (3,))
+        return pts.T @ T[:3, :3].T + T[:3, 3]  # one transform, many points: a matrix product
+    tolerance = ar.check_tolerance(tolerance)
+    return ar.evaluate(lambda c, p: _mapped(_checked(c, tolerance, 'T'), p),
+                       [(T, 'T', _T), (points, 'points', (3,))], (3,))

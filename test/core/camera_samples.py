@@ -110,5 +110,17 @@ def opencv_undistort(camera, uv):
         out = cv2.fisheye.undistortPoints(plain, skew_free(camera), camera.D,
                                           criteria=CRITERIA)
     else:
-        out = cv2.undistortPoints(plain, skew_free(camera), camera.D, criteria=CRITERIA)
+        out = undistort_points(plain, skew_free(camera), camera.D)
     return out.reshape(-1, 2)
+
+
+def undistort_points(src, k_matrix, d, R=None, P=None):
+    """
+    Return cv2.undistortPoints of src with CRITERIA, in every OpenCV version.
+
+    OpenCV 4.x (4.6 on Ubuntu 24.04) takes the criteria in ``undistortPointsIter`` only,
+    OpenCV 5 only as ``undistortPoints(..., criteria=)``; both run the same iteration.
+    """
+    if hasattr(cv2, 'undistortPointsIter'):
+        return cv2.undistortPointsIter(src, k_matrix, d, R, P, CRITERIA)
+    return cv2.undistortPoints(src, k_matrix, d, R=R, P=P, criteria=CRITERIA)

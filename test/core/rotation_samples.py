@@ -13,9 +13,10 @@
 # limitations under the License.
 
 """
-Sample grids, hypothesis strategies and assertions shared by the core rotation tests.
+Sample grids, settings and assertions shared by the core rotation tests.
 
-The samples are built with scipy (the independent oracle), never with pose_tools, so a
+The hypothesis strategies are in test/strategies/values.py (shared with the node tests and the
+fuzzer). The samples are built with scipy (the independent oracle), never with pose_tools, so a
 bug in pose_tools cannot hide in its own test data.
 """
 
@@ -24,10 +25,10 @@ import math
 import warnings
 
 from hypothesis import settings
-from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 import numpy as np
 from scipy.spatial.transform import Rotation
+from strategies.tolerances import EXACT
+from strategies.values import DIRECTIONS, TINY_ANGLES
 
 # Bounded, deterministic property tests: no example database in the source tree, same
 # examples on every run (CI must not flake), no per-example deadline.
@@ -66,14 +67,7 @@ def rng():
 
 # Rotations chosen to break formulas: half turns about axes and diagonals (where
 # sign-of-difference matrix-to-quaternion formulas lose a component), tiny angles.
-_DIRECTIONS = np.array([
-    [1, 0, 0], [0, 1, 0], [0, 0, 1], [-1, 0, 0], [0, -1, 0], [0, 0, -1],
-    [1, 1, 0], [1, 0, 1], [0, 1, 1], [1, -1, 0], [-1, 0, 1], [0, 1, -1],
-    [1, 1, 1], [-1, 1, 1], [1, -1, 1], [1, 1, -1], [1, 2, 3], [-3, 0.5, 2],
-], dtype=float)
-DIRECTIONS = _DIRECTIONS / np.linalg.norm(_DIRECTIONS, axis=1)[:, None]
 HALF_TURN_ROTVECS = math.pi * DIRECTIONS
-TINY_ANGLES = (1e-12, 1e-8, 1e-6, 1e-4)
 TINY_ROTVECS = np.concatenate([angle * DIRECTIONS for angle in TINY_ANGLES])
 NEAR_HALF_TURN_ROTVECS = np.concatenate(
     [(math.pi - eps) * DIRECTIONS for eps in (1e-12, 1e-8, 1e-6)])
@@ -110,57 +104,9 @@ def scipy_euler(R, scipy_seq):
         return Rotation.from_matrix(R).as_euler(scipy_seq)
 
 
-# ------------------------------------------------------------------ hypothesis strategies
-
-ADVERSARIAL_ANGLES = (0.0, 1e-12, -1e-12, 1e-8, -1e-8, math.pi, -math.pi, math.pi / 2,
-                      -math.pi / 2, math.pi / 2 + 1e-9, math.pi / 2 - 1e-9,
-                      math.pi / 2 + 1e-6, -math.pi / 2 + 1e-6, math.pi - 1e-9, 1e-9,
-                      2 * math.pi, -1.5 * math.pi)
-
-
-def floats(low, high):
-    """Return a strategy of finite, normal floats in [low, high]."""
-    return st.floats(low, high, allow_nan=False, allow_infinity=False,
-                     allow_subnormal=False)
-
-
-ANGLE = st.one_of(floats(-7.0, 7.0), st.sampled_from(ADVERSARIAL_ANGLES))
-
-
-def batches(item_shape, elements, max_items=8):
-    """Return a strategy of (N,) + item_shape float arrays, N in 1..max_items."""
-    shape = st.integers(1, max_items).map(lambda n: (n,) + tuple(item_shape))
-    return hnp.arrays(np.float64, shape, elements=elements)
-
-
-EULER_ANGLE_BATCHES = batches((3,), ANGLE)
-
-
-def _nonzero_rows(q, fallback):
-    q = q.copy()
-    q[np.linalg.norm(q, axis=1) < 1e-3] = fallback
-    return q
-
-
-QUATERNION_BATCHES = st.tuples(
-    batches((4,), st.one_of(floats(-1.0, 1.0), st.sampled_from((0.0, 1.0, -1.0, 1e-9)))),
-    st.sampled_from((1.0, 1e-3, 7.5, 1e3)),
-).map(lambda pair: _nonzero_rows(pair[0], (0.3, -0.2, 0.1, -0.9)) * pair[1])
-
-AXIS_BATCHES = batches((3,), st.one_of(floats(-2.0, 2.0), st.sampled_from((0.0, 1.0)))).map(
-    lambda axes: _nonzero_rows(axes, (0.0, 0.0, 1.0)))
-
-ROTVEC_BATCHES = st.one_of(
-    batches((3,), floats(-6.0, 6.0)),
-    st.tuples(st.sampled_from(DIRECTIONS.tolist()),
-              st.sampled_from(ADVERSARIAL_ANGLES + TINY_ANGLES)).map(
-        lambda pair: np.array([pair[0]]) * pair[1]),
-)
-
-
 # ------------------------------------------------------------------ assertions
 
-def assert_quat_equal(q1, q2, atol=1e-12):
+def assert_quat_equal(q1, q2, atol=EXACT):
     """Assert that quaternions (x, y, z, w) are equal up to sign, row by row."""
     q1 = np.atleast_2d(np.asarray(q1, dtype=float))
     q2 = np.atleast_2d(np.asarray(q2, dtype=float))
@@ -172,7 +118,7 @@ def assert_quat_equal(q1, q2, atol=1e-12):
         f'{q1[worst]} vs {q2[worst]}')
 
 
-def assert_so3(R, atol=1e-12):
+def assert_so3(R, atol=EXACT):
     """Assert that R (or each item of a batch) is a rotation matrix."""
     R = np.asarray(R, dtype=float).reshape(-1, 3, 3)
     gram = np.matmul(np.swapaxes(R, 1, 2), R)
@@ -181,7 +127,7 @@ def assert_so3(R, atol=1e-12):
     np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=0, atol=atol)
 
 
-def assert_matrix_equal(R1, R2, atol=1e-12):
+def assert_matrix_equal(R1, R2, atol=EXACT):
     """Assert element-wise equality of matrices within an absolute tolerance."""
     np.testing.assert_allclose(np.asarray(R1, dtype=float), np.asarray(R2, dtype=float),
                                rtol=0, atol=atol)

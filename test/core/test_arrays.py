@@ -24,7 +24,6 @@ import math
 
 import numpy as np
 from pose_tools.core import InputError, rotations as rot, transforms
-from pose_tools.core._arrays import CheckMemo
 import pytest
 from rotation_samples import assert_input_unchanged_and_not_aliased, rng
 from scipy.spatial.transform import Rotation
@@ -180,27 +179,7 @@ def test_input_unchanged_and_not_aliased(func, args):
     assert_input_unchanged_and_not_aliased(func, args)
 
 
-# ------------------------------------------------------------------ the check memo
-
-def test_check_memo_recognises_only_the_same_bytes_shape_and_tolerance():
-    memo = CheckMemo()
-    R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix()
-    floats, key = memo.recall(R, 1e-6)
-    assert floats is None and key == ((3, 3), R.tobytes())
-    stored = memo.store(key, 1e-6, R.ravel().tolist())
-    assert stored == tuple(R.ravel().tolist())
-    tolerance = 1e-6
-    memo.store(key, tolerance, R.ravel().tolist())
-    assert memo.recall(R.copy(), tolerance)[0] == stored  # same bytes, another array
-    assert memo.recall(R, 1e-7)[0] is None  # another tolerance
-    assert memo.recall(R.reshape(9), tolerance)[0] is None  # another shape
-    changed = R.copy()
-    changed[0, 0] = np.nextafter(changed[0, 0], 2.0)
-    assert memo.recall(changed, tolerance)[0] is None  # one bit differs
-    assert memo.recall(R.tolist(), tolerance) == (None, None)  # not an array: no key
-    memo.store(memo.recall(R, np.float64(1e-6))[1], np.float64(1e-6), [0.0] * 9)
-    assert memo.recall(R, tolerance)[0] == stored  # a non-float tolerance is not stored
-
+# ------------------------------------------------------------------ no hidden state
 
 def test_a_matrix_changed_in_place_after_a_valid_call_is_checked_again():
     R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix()
@@ -224,3 +203,19 @@ def test_a_stricter_tolerance_is_checked_again():
     rot.quaternion_from_matrix(R)  # valid at the default 1e-6: remembered
     with pytest.raises(InputError, match='not orthonormal'):
         rot.quaternion_from_matrix(R, tolerance=1e-12)
+
+
+def test_errors_name_the_item_of_the_whole_batch_or_none_for_one_item():
+    q = np.tile([0.0, 0.0, 0.0, 1.0], (8193, 1))  # two blocks, the second of one item
+    q[8192] = 0.0
+    with pytest.raises(InputError, match='^item 8192: q_xyzw is zero'):
+        rot.matrix_from_quaternion(q)
+    with pytest.raises(InputError, match='^item 8192: q2_xyzw is zero'):
+        rot.quaternion_angular_distance([0.0, 0.0, 0.0, 1.0], q)
+    # A bad single item paired with a batch: its error has no item prefix.
+    with pytest.raises(InputError, match='^q1_xyzw is zero'):
+        rot.quaternion_angular_distance([0.0, 0.0, 0.0, 0.0], q[:3])
+    with pytest.raises(InputError, match='^q_xyzw is zero'):
+        transforms.transform_from_quaternion([0.0, 0.0, 0.0, 0.0], np.zeros((3, 3)))
+    with pytest.raises(InputError, match=r'^R is a reflection'):
+        transforms.transform_from(np.diag([1.0, 1.0, -1.0]), np.zeros((3, 3)))

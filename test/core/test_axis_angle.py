@@ -27,11 +27,11 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    assert_matrix_equal, assert_quat_equal, assert_so3, AXIS_BATCHES, DIRECTIONS,
-    HALF_TURN_ROTVECS, NEAR_HALF_TURN_ROTVECS, ROTVEC_BATCHES, SETTINGS, TINY_ANGLES,
-    TINY_ROTVECS,
+    assert_matrix_equal, assert_quat_equal, assert_so3, DIRECTIONS, HALF_TURN_ROTVECS,
+    NEAR_HALF_TURN_ROTVECS, SETTINGS, TINY_ANGLES, TINY_ROTVECS,
 )
 from scipy.spatial.transform import Rotation
+from strategies.values import AXIS_BATCHES, ROTVEC_BATCHES
 
 
 # ------------------------------------------------------------------ axis-angle

@@ -18,8 +18,8 @@ import dataclasses
 import math
 import warnings
 
-from camera_samples import (CRITERIA, HEIGHT, MODELS, opencv_project, opencv_undistort,
-                            random_camera, random_camera_points, random_pose, random_scene,
+from camera_samples import (HEIGHT, MODELS, opencv_project, opencv_undistort, random_camera,
+                            random_camera_points, random_pose, random_scene, undistort_points,
                             WIDTH)
 import cv2
 import numpy as np
@@ -92,8 +92,8 @@ def test_rectified_projection_matches_opencv_undistort_with_r_and_p():
     points = random_camera_points(rng, 300)
     uv_raw, _, _, _ = cam.project_points(camera, points)
     uv_rect, depth, _, _ = cam.project_points(camera, points, rectified=True)
-    reference = cv2.undistortPoints(uv_raw.reshape(-1, 1, 2), camera.K, camera.D, R=rect,
-                                    P=np.array(p_matrix), criteria=CRITERIA).reshape(-1, 2)
+    reference = undistort_points(uv_raw.reshape(-1, 1, 2), camera.K, camera.D, R=rect,
+                                 P=np.array(p_matrix)).reshape(-1, 2)
     np.testing.assert_allclose(uv_rect, reference, rtol=0, atol=1e-8)
     np.testing.assert_allclose(depth, (points @ rect.T)[:, 2], rtol=1e-12)
 

@@ -21,17 +21,18 @@ Euler angles are compared through their matrices.
 
 import math
 
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    assert_matrix_equal, assert_quat_equal, assert_so3, EULER_ANGLE_BATCHES, EULER_GRID, FEW,
-    is_tait_bryan, sample_matrices, scipy_euler, singular_middle_angles, SPELLING_IDS,
-    SPELLINGS, wrapped_difference,
+    assert_matrix_equal, assert_quat_equal, assert_so3, EULER_GRID, FEW, is_tait_bryan,
+    sample_matrices, scipy_euler, singular_middle_angles, SPELLING_IDS, SPELLINGS,
+    wrapped_difference,
 )
 from scipy.spatial.transform import Rotation
+from strategies.values import EULER_ANGLE_BATCHES
 
 
 # ------------------------------------------------------------------ roll-pitch-yaw
@@ -128,19 +129,37 @@ def test_euler_to_matrix_and_quaternion_match_scipy(spelling, scipy_seq, angles,
 
 # ------------------------------------------------------------------ rotations -> angles
 
+# Within this distance of the gimbal-lock threshold rounding decides the flag (the matrix and
+# the quaternion of the same angles can fall on its two sides, by ~1e-24 at 1e-7): the
+# properties leave such flags alone, test_gimbal_lock_threshold_on_both_routes checks the band.
+THRESHOLD_BAND = 1e-12
+
+
+def _at_lock_threshold(middle, scipy_seq):
+    """Tell which middle angles lie within THRESHOLD_BAND of the gimbal-lock threshold."""
+    middle = np.asarray(middle)
+    if is_tait_bryan(scipy_seq):
+        distance = np.abs(math.pi / 2 - np.abs(middle))
+    else:
+        distance = np.minimum(middle, math.pi - middle)
+    return np.abs(distance - rot.GIMBAL_LOCK_TOLERANCE) <= THRESHOLD_BAND
+
+
 def _check_euler_solution(R, spelling, scipy_seq, angles, alternative, lock):
     """Check ranges, validity of both solutions and the gimbal-lock rules."""
     angles, alternative = np.atleast_2d(angles), np.atleast_2d(alternative)
     lock = np.atleast_1d(lock)
     R = np.asarray(R).reshape(-1, 3, 3)
     middle = angles[:, 1]
+    tolerance = rot.GIMBAL_LOCK_TOLERANCE
     if is_tait_bryan(scipy_seq):
         assert ((middle >= -math.pi / 2) & (middle <= math.pi / 2)).all()
-        expected_lock = np.abs(math.pi / 2 - np.abs(middle)) <= 1e-7
+        expected_lock = np.abs(math.pi / 2 - np.abs(middle)) <= tolerance
     else:
         assert ((middle >= 0) & (middle <= math.pi)).all()
-        expected_lock = (middle <= 1e-7) | (middle >= math.pi - 1e-7)
-    np.testing.assert_array_equal(lock, expected_lock)
+        expected_lock = (middle <= tolerance) | (middle >= math.pi - tolerance)
+    decided = ~_at_lock_threshold(middle, scipy_seq)
+    np.testing.assert_array_equal(lock[decided], expected_lock[decided])
     outer = angles[:, [0, 2]]
     assert ((outer > -math.pi) & (outer <= math.pi)).all()
     assert ((alternative > -math.pi) & (alternative <= math.pi)).all()
@@ -170,16 +189,43 @@ def _check_euler_solution(R, spelling, scipy_seq, angles, alternative, lock):
 @pytest.mark.parametrize('spelling, scipy_seq', SPELLINGS, ids=SPELLING_IDS)
 @FEW
 @given(angles=EULER_ANGLE_BATCHES)
+# On the threshold (hypothesis found it); the Tait-Bryan threshold too.
+@example(angles=np.array([[1e-7, 1e-7, 1e-7], [0.3, math.pi - 1e-7, -1.2]]))
+@example(angles=np.array([[0.3, math.pi / 2 - 1e-7, -1.2], [1e-7, -math.pi / 2 + 1e-7, 2.0]]))
 def test_euler_round_trip_and_scipy_agreement(spelling, scipy_seq, angles):
     R = Rotation.from_euler(scipy_seq, angles).as_matrix()
     solution = rot.euler_from_matrix(R, spelling)
     _check_euler_solution(R, spelling, scipy_seq, *solution)
-    # The quaternion path gives the same result.
+    # The quaternion path is as valid, and gives the same result wherever rounding cannot
+    # put the two inputs on two sides of the lock threshold.
     q = Rotation.from_euler(scipy_seq, angles).as_quat() * 3.0
     angles, alternative, lock = rot.euler_from_quaternion(q, spelling)
-    np.testing.assert_array_equal(lock, solution[2])
+    _check_euler_solution(R, spelling, scipy_seq, angles, alternative, lock)
+    decided = ~(_at_lock_threshold(solution[0][:, 1], scipy_seq)
+                | _at_lock_threshold(angles[:, 1], scipy_seq))
+    np.testing.assert_array_equal(lock[decided], solution[2][decided])
     for mine, other in ((solution[0], angles), (solution[1], alternative)):
-        np.testing.assert_allclose(wrapped_difference(mine, other), 0, atol=1e-6)
+        np.testing.assert_allclose(wrapped_difference(mine, other)[decided], 0, atol=1e-6)
+
+
+@pytest.mark.parametrize('spelling, scipy_seq', SPELLINGS, ids=SPELLING_IDS)
+def test_gimbal_lock_threshold_on_both_routes(spelling, scipy_seq):
+    """A middle angle just inside the threshold locks on both routes, just outside neither."""
+    tolerance = rot.GIMBAL_LOCK_TOLERANCE
+    outer = np.array([[0.3, -1.1], [2.5, 0.7], [-3.0, 3.0], [0.0, 0.0]])
+    for singular in singular_middle_angles(scipy_seq):
+        # 1e-4 of the tolerance (1e-11 rad) is far beyond rounding (~1e-16 rad).
+        for factor, locked in ((0.5, True), (1 - 1e-4, True), (1 + 1e-4, False), (2.0, False)):
+            for offset in (factor * tolerance, -factor * tolerance):
+                angles_in = np.column_stack([outer[:, 0], np.full(len(outer), singular + offset),
+                                             outer[:, 1]])
+                rotation = Rotation.from_euler(scipy_seq, angles_in)
+                for solution in (rot.euler_from_matrix(rotation.as_matrix(), spelling),
+                                 rot.euler_from_quaternion(rotation.as_quat() * 3.0, spelling)):
+                    angles, _, lock = solution
+                    assert (lock == locked).all(), (singular + offset, lock)
+                    assert not _at_lock_threshold(angles[:, 1], scipy_seq).any()
+                    _check_euler_solution(rotation.as_matrix(), spelling, scipy_seq, *solution)
 
 
 @pytest.mark.parametrize('spelling, scipy_seq', SPELLINGS, ids=SPELLING_IDS)

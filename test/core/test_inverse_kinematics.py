@@ -21,7 +21,7 @@ written here (distance of translations, angle of the relative rotation).
 """
 
 import math
-import time
+import types
 import warnings
 
 from hypothesis import given, settings, strategies as st
@@ -30,6 +30,7 @@ import numpy as np
 from pose_tools import core
 from pose_tools.core.kinematics import DHChain, IKResult, inverse_kinematics
 from pose_tools.core.kinematics.chain import Chain, ChainJoint
+from pose_tools.core.kinematics.ik import problem as ik_problem
 import pytest
 from scipy.spatial.transform import Rotation
 
@@ -623,20 +624,62 @@ def test_all_solutions_of_a_batch_is_refused():
 
 # -- timeout -----------------------------------------------------------------------------------
 
-def test_timeout_returns_promptly_with_the_best_so_far():
+class _Clock:
+    """
+    The solver's clock, read through ``time.perf_counter`` of ik/problem.py.
+
+    It reads 0 for the deadline and the first ``checks`` checks, then infinity: the
+    timeout is over after exactly ``checks`` checks, whatever the machine's speed.
+    """
+
+    def __init__(self, checks):
+        self.reads, self.checks = 0, checks
+
+    def perf_counter(self):
+        self.reads += 1
+        return 0.0 if self.reads <= self.checks + 1 else math.inf
+
+
+def _timed_solve(monkeypatch, checks, target, **options):
+    """Solve with a timeout that ends after ``checks`` checks; return (result, clock)."""
+    clock = _Clock(checks)
+    monkeypatch.setattr(ik_problem, 'time',
+                        types.SimpleNamespace(perf_counter=clock.perf_counter))
+    result = inverse_kinematics(core.chain_from_preset('panda'), target, timeout=0.01,
+                                **options)
+    monkeypatch.undo()
+    return result, clock
+
+
+def test_timeout_ends_the_search_with_the_best_so_far(monkeypatch):
     chain = core.chain_from_preset('panda')
     far = np.eye(4)
+    far[:3, 3] = (3.0, 0.0, 0.0)   # out of reach: without a timeout, all 200 restarts run
+    seed = np.array([0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0])
+    assert inverse_kinematics(chain, far, seed, max_restarts=200).restarts == 200
+    seed_error, _ = pose_errors(chain.forward_kinematics(seed), far)
+    steps = []
+    for checks in (0, 20, 100):
+        result, clock = _timed_solve(monkeypatch, checks, far, q_seed=seed, max_restarts=200)
+        assert clock.reads == checks + 2   # the deadline, the checks, the one past it: no more
+        assert not result.success and result.restarts < 200
+        position, _ = pose_errors(chain.forward_kinematics(result.q), far)
+        assert result.position_error == pytest.approx(position, abs=1e-12)
+        steps.append(result.iterations)
+        if checks == 0:   # over before the first step: the seed, untouched
+            assert result.restarts == 0
+            np.testing.assert_array_equal(result.q, seed)
+            assert result.position_error == pytest.approx(seed_error, abs=1e-12)
+    assert 0 == steps[0] < steps[1] < steps[2]   # the search goes on until the timeout
+
+
+def test_timeout_ends_a_batch_search(monkeypatch):
+    far = np.eye(4)
     far[:3, 3] = (3.0, 0.0, 0.0)
-    start = time.perf_counter()
-    result = inverse_kinematics(chain, far, max_restarts=100000, timeout=0.01)
-    assert time.perf_counter() - start < 1.0
-    assert not result.success and result.restarts < 100000
-    position, _ = pose_errors(chain.forward_kinematics(result.q), far)
-    assert result.position_error == pytest.approx(position, abs=1e-12)
-    start = time.perf_counter()
-    batch = inverse_kinematics(chain, np.stack([far] * 50), max_restarts=100000, timeout=0.01)
-    assert time.perf_counter() - start < 1.0
+    batch, clock = _timed_solve(monkeypatch, 20, np.stack([far] * 50), max_restarts=200)
+    assert clock.reads == 22
     assert not batch.success.any()
+    assert (batch.restarts < 200).all() and (batch.iterations > 0).all()
 
 
 # -- bad input ---------------------------------------------------------------------------------

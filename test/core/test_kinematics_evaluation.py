@@ -308,7 +308,7 @@ def test_batch_equals_loop_of_singles(params, data):
 
 
 def test_many_rows_match_single_configurations():
-    """A batch of many rows (cos and sin from the half-angle tangent) matches the float path."""
+    """A batch of many rows (cos and sin from the half-angle tangent) matches one at a time."""
     chain = kin.chain_from_preset('panda')
     Q = np.random.default_rng(7).uniform(-7.0, 7.0, (600, chain.n_joints))
     Q[:8] = [[0.0], [PI], [-PI], [HALF_PI], [-HALF_PI], [2 * PI], [1e-9], [PI - 1e-9]]

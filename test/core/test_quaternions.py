@@ -28,10 +28,11 @@ import numpy as np
 from pose_tools.core import rotations as rot
 import pytest
 from rotation_samples import (
-    assert_matrix_equal, assert_quat_equal, assert_so3, DIRECTIONS, HALF_TURN_ROTVECS,
-    QUATERNION_BATCHES, rng, sample_rotations, scipy_euler, SETTINGS, TINY_ANGLES,
+    assert_matrix_equal, assert_quat_equal, assert_so3, DIRECTIONS, HALF_TURN_ROTVECS, rng,
+    sample_rotations, scipy_euler, SETTINGS, TINY_ANGLES,
 )
 from scipy.spatial.transform import Rotation
+from strategies.values import QUATERNION_BATCHES
 
 
 # ------------------------------------------------------------------ reference values
@@ -312,9 +313,10 @@ def test_angular_distance_is_accurate_near_zero_and_pi():
 def test_wxyz_helpers_match_scipy_scalar_first(q):
     wxyz = rot.quaternion_wxyz_from_xyzw(q)
     np.testing.assert_array_equal(wxyz[:, 0], q[:, 3])
-    np.testing.assert_allclose(wxyz / np.linalg.norm(q, axis=1)[:, None],
-                               Rotation.from_quat(q).as_quat(scalar_first=True,
-                                                             canonical=False), atol=1e-15)
+    # scipy's own (x, y, z, w), reordered here: as_quat(scalar_first=) needs scipy >= 1.14.
+    scipy_wxyz = Rotation.from_quat(q).as_quat(canonical=False)[:, [3, 0, 1, 2]]
+    np.testing.assert_allclose(wxyz / np.linalg.norm(q, axis=1)[:, None], scipy_wxyz,
+                               atol=1e-15)
     np.testing.assert_array_equal(rot.quaternion_xyzw_from_wxyz(wxyz), q)
 
 

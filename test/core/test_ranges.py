@@ -63,14 +63,14 @@ def test_check_range_message_layouts():
     assert core.check_range([0.0, 1.0], 0.0, 1.0, 'v') is None  # inclusive
 
 
-def test_small_float_arrays_are_decided_as_the_numpy_path_decides():
-    """A small float64 array is checked on Python floats: same decisions, same messages."""
+def test_edges_are_decided_alike_in_every_form_and_batch_size():
+    """Edge values give the same decision and message as arrays, views, lists and batches."""
     bound = MAX_COORDINATE
     edges = [0.0, -0.0, bound, -bound, beyond(bound), beyond(-bound), math.nan, math.inf,
              -math.inf, 5e-324]
     for value in edges:
         small = np.array([[0.5, -1.0, 2.0], [0.0, value, 1.0]])
-        large = np.zeros((30, 3))  # beyond the float path: numpy decides
+        large = np.zeros((30, 3))
         large[:2] = small
         outcomes = []
         for values in (small, small[:, ::-1][:, ::-1], small.tolist(), large[:2], large):

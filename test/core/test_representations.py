@@ -15,27 +15,26 @@
 """
 Every representation in one call (``representations``) gives the bits of the four functions.
 
-The one-pass float path (one item, small batches) and the batch path (longer batches) must
-both equal, bit for bit, ``quaternion_from_matrix`` followed by ``euler_from_quaternion``,
-``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of its quaternion
-(matrices), or every conversion of the given quaternion itself (quaternions), including half
-turns, tiny angles, gimbal lock and rescaled quaternions.
+One item and batches must equal, bit for bit, ``quaternion_from_matrix`` followed by
+``euler_from_quaternion``, ``axis_angle_from_quaternion`` and
+``rotation_vector_from_quaternion`` of its quaternion (matrices), or every conversion of the
+given quaternion itself (quaternions), including half turns, tiny angles, gimbal lock and
+rescaled quaternions.
 """
 
 import math
 
 import numpy as np
 from pose_tools import core
-from pose_tools.core import _arrays as ar
 import pytest
 from scipy.spatial.transform import Rotation
 
 SEQUENCES = ('xyz', 'ZYX', 'rzxz', 'yxy', 'sxzy')
-SIZES = (1, 2, 10, ar.SMALL_BATCH, ar.SMALL_BATCH + 1, 40)
+SIZES = (1, 2, 10, 17, 40)
 
 
 def quaternions(count, seed):
-    """Return an (N, 4) batch with the cases the float paths branch on, not unit."""
+    """Return an (N, 4) batch, not unit, with half turns, the identity and tiny angles."""
     rng = np.random.default_rng(seed)
     q = rng.normal(size=(count, 4)) * rng.uniform(0.5, 2.0, size=(count, 1))
     specials = [(0.0, 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0), (0.0, -1.0, 0.0, 0.0),
@@ -89,10 +88,10 @@ def test_matrices_give_the_bits_of_the_four_conversions(count, seq, degrees):
 def test_quaternions_give_the_conversions_of_themselves(count, seq, degrees, rescaled):
     q = quaternions(count, 7 * count)
     if rescaled:
-        q[count // 2] *= 1e-200  # rescaled before use: the whole batch takes the batch path
+        q[count // 2] *= 1e-200  # rescaled before use
     expected = reference_of_quaternions(q, seq, degrees)
     assert_same_bits(core.representations_from_quaternion(q, seq, degrees), expected)
-    # A list of float tuples (as the node reads messages) takes the same path.
+    # A list of float tuples (as the node reads messages) gives the same bits.
     as_tuples = [tuple(item) for item in q.tolist()]
     assert_same_bits(core.representations_from_quaternion(as_tuples, seq, degrees), expected)
     for index in {0, count - 1}:
@@ -114,21 +113,18 @@ def test_quaternions_come_back_canonical_unit_and_equal_to_their_matrices_within
                                    rtol=0.0, atol=1e-15)
 
 
-def test_gimbal_lock_in_a_small_batch_takes_the_batch_euler_angles():
+def test_gimbal_lock_items_of_a_batch():
     angles = np.array([[0.3, math.pi / 2, 0.2], [0.1, 0.2, 0.3], [0.4, -math.pi / 2, -0.2]])
     q = core.quaternion_from_euler(angles, 'xyz')
     result = core.representations_from_quaternion(q, 'xyz')
     assert result.gimbal_lock.tolist() == [True, False, True]
-    lists = core.representations_from_quaternion(q, 'xyz', as_lists=True)
-    assert lists.gimbal_lock == [True, False, True]
-    assert lists.euler_angles == result.euler_angles.ravel().tolist()
     assert result.euler_angles[0, 2] == 0.0 and result.euler_angles[2, 2] == 0.0
     assert_same_bits(result, reference_of_quaternions(q, 'xyz', False))
     R = core.matrix_from_quaternion(q)
     assert_same_bits(core.representations_from_matrix(R, 'xyz'), reference(R, 'xyz', False))
 
 
-@pytest.mark.parametrize('count', (3, ar.SMALL_BATCH + 4))
+@pytest.mark.parametrize('count', (3, 20))
 def test_errors_name_the_field_and_item(count):
     q = quaternions(count, 3)
     q[2] = 0.0
@@ -163,22 +159,20 @@ def test_empty_batches_and_fresh_outputs():
         assert part.flags.writeable and not np.shares_memory(part, q)
 
 
-@pytest.mark.parametrize('count', (1, 3, ar.SMALL_BATCH, ar.SMALL_BATCH + 1))
 @pytest.mark.parametrize('degrees', (False, True))
-def test_as_lists_gives_the_same_values_as_flat_lists(count, degrees):
-    q = quaternions(count, 13 * count)
+def test_one_item_gives_arrays_and_a_flag(degrees):
+    q = quaternions(3, 13)
     R = core.matrix_from_quaternion(q)
-    calls = [(core.representations_from_quaternion, q), (core.representations_from_matrix, R),
-             (core.representations_from_quaternion, [tuple(item) for item in q.tolist()])]
-    if count == 1:  # one item (not a batch of one) gives lists of one item too
-        calls += [(core.representations_from_quaternion, q[0]),
-                  (core.representations_from_matrix, R[0])]
-    for function, given in calls:
-        arrays = function(given, 'ZXZ', degrees)
-        lists = function(given, 'ZXZ', degrees, as_lists=True)
-        assert type(lists) is core.Representations
-        for name, values, array in zip(core.Representations._fields, lists, arrays):
-            assert type(values) is list, name
-            flat = np.ravel(array)
-            assert [type(value) for value in values] == [type(value) for value in flat.tolist()]
-            assert np.array(values, dtype=flat.dtype).tobytes() == flat.tobytes(), name
+    shapes = ((3, 3), (4,), (3,), (3,), (), (3,), (), (3,))
+    for function, batch in ((core.representations_from_quaternion, q),
+                            (core.representations_from_matrix, R)):
+        whole = function(batch, 'ZXZ', degrees)
+        one = function(batch[1], 'ZXZ', degrees)
+        for name, part, row, shape in zip(core.Representations._fields, one, whole, shapes):
+            assert np.shape(part) == shape and np.shape(row) == (3,) + shape, name
+            if name == 'gimbal_lock':
+                assert type(part) is bool and row.dtype == bool
+            else:
+                assert isinstance(part, (np.ndarray, np.float64)), name
+                assert part.dtype == np.float64 and row.dtype == np.float64, name
+        assert_same_bits(tuple(part[1] for part in whole), one)

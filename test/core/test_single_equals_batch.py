@@ -15,19 +15,17 @@
 """
 One item gives its batch row, bit for bit, in every public rotation and transform function.
 
-A single item takes the float path (a float64 array, a list or a tuple of floats), a batch
-of up to ``SMALL_BATCH`` items runs item by item and a longer batch runs the block loop: all
-three must give the same bits. A bad item raises, alone, the message the batch raises for it
-without the ``item K: `` prefix. Each case names the function (looked up in its module at
-call time), the kinds of its arguments and which of them are batched; the other arguments
-keep one fixed value.
+A single item (a float64 array, a list or a tuple of floats), a short batch and a longer
+batch run the same formula: all must give the same bits. A bad item raises, alone, the
+message the batch raises for it without the ``item K: `` prefix. Each case names the
+function (looked up in its module at call time), the kinds of its arguments and which of
+them are batched; the other arguments keep one fixed value.
 """
 
 import collections
 import math
 
 import numpy as np
-from pose_tools.core import _arrays as ar
 from pose_tools.core import rotations
 from pose_tools.core import transforms
 from pose_tools.core.rotations import axis_angle, euler, matrices, quaternions, representations
@@ -35,7 +33,8 @@ import pytest
 from rotation_samples import rng
 from scipy.spatial.transform import Rotation
 
-N = 40  # more than ar.SMALL_BATCH: the whole batch runs the block loop
+N = 40
+SHORT = 16  # the length of the short batches cut from the whole one
 BAD_INDEX = 5
 # Not one item or a batch of items: a whole chain composes into one transform, the
 # sequence helpers take strings and Representations is the result type.
@@ -44,7 +43,7 @@ NOT_ITEMWISE = {'compose_transforms', 'parse_euler_sequence', 'describe_euler_se
 
 
 def _rotation_batches(generator):
-    """Return batches of every argument kind, full of the cases the float paths branch on."""
+    """Return batches of every argument kind, full of the cases the formulas branch on."""
     q = generator.normal(size=(N, 4))
     q[:4, 3] = 0.0  # half turns: the canonical sign rule for w == 0
     q[4:8] *= 1e-3  # not unit
@@ -259,8 +258,8 @@ def test_single_item_equals_its_batch_row(test_case):
         for form in range(3):
             values = {key: forms(batch[index])[form] for key, batch in batches.items()}
             assert_row(call(test_case, values), whole, index, arrays, test_case.last_bit)
-    # Small batches run item by item.
-    for start, stop in ((0, 2), (N - ar.SMALL_BATCH, N)):
+    # Short batches give the rows of the whole one.
+    for start, stop in ((0, 2), (N - SHORT, N)):
         part = call(test_case, {key: batch[start:stop] for key, batch in batches.items()})
         for offset in range(stop - start):
             rows = tuple(p[offset] for p in part) if isinstance(part, tuple) else part[offset]

@@ -23,15 +23,17 @@ from pose_tools.core import transforms as tf
 import pytest
 from rotation_samples import (
     assert_input_unchanged_and_not_aliased, assert_matrix_equal, assert_quat_equal, assert_so3,
-    batches, floats, QUATERNION_BATCHES, rng, sample_rotations, SETTINGS,
+    rng, sample_rotations, SETTINGS,
 )
 from scipy.spatial.transform import Rotation
+from strategies.values import batches, floats, QUATERNION_BATCHES
 
 
 def random_transforms(count, generator):
     """Return (count, 4, 4) transforms built with scipy (independent of pose_tools)."""
     T = np.zeros((count, 4, 4))
-    T[:, :3, :3] = Rotation.from_quat(generator.normal(size=(count, 4))).as_matrix()
+    if count:  # scipy < 1.13 (Ubuntu 24.04: 1.11) holds no zero-length Rotation
+        T[:, :3, :3] = Rotation.from_quat(generator.normal(size=(count, 4))).as_matrix()
     T[:, :3, 3] = generator.normal(scale=3.0, size=(count, 3))
     T[:, 3, 3] = 1.0
     return T

@@ -20,9 +20,12 @@ parameter that holds the text). Untrusted-input cases: DTDs and entity bombs, ov
 texts, too many joints, unexpanded xacro.
 """
 
-import time
+import collections
+import pathlib
+import sys
 
 from pose_tools.core import InputError
+from pose_tools.core.kinematics import urdf_xml
 from pose_tools.core.kinematics.urdf import DEFAULT_MAX_URDF_BYTES, parse_urdf
 import pytest
 from urdf_samples import joint, link, read, robot, two_links
@@ -31,6 +34,43 @@ RUN_XACRO = '(run xacro first: robot_description must be the expanded URDF)'
 TYPES = 'revolute, continuous, prismatic, fixed, floating, planar'
 XACRO_URIS = ('http://www.ros.org/wiki/xacro', 'http://ros.org/wiki/xacro',
               'http://wiki.ros.org/xacro')
+
+
+PACKAGE = str(pathlib.Path(urdf_xml.__file__).resolve().parents[2])
+
+
+class _CountingParser:
+    """An expat parser that counts the calls of each handler set on it (and forwards all)."""
+
+    def __init__(self, parser, calls):
+        object.__setattr__(self, '_parser', parser)
+        object.__setattr__(self, '_calls', calls)
+
+    def __getattr__(self, name):
+        return getattr(self._parser, name)
+
+    def __setattr__(self, name, handler):
+        if name.endswith('Handler'):
+            def counted(*args):
+                self._calls[name] += 1
+                return handler(*args)
+            setattr(self._parser, name, counted)
+        else:
+            setattr(self._parser, name, handler)
+
+
+@pytest.fixture
+def expat_calls(monkeypatch):
+    """Count the parsers created (``'parsers'``) and the calls of each expat handler."""
+    calls = collections.Counter()
+    create = urdf_xml.expat.ParserCreate
+
+    def counting(*args, **kwargs):
+        calls['parsers'] += 1
+        return _CountingParser(create(*args, **kwargs), calls)
+
+    monkeypatch.setattr(urdf_xml.expat, 'ParserCreate', counting)
+    return calls
 
 
 def refused(xml, message, **kwargs):
@@ -154,14 +194,21 @@ def test_numbers_are_checked_naming_the_joint_and_attribute(extra, message):
     refused(two_links(extra), f"joint 'j': {message}")
 
 
-def test_dtds_and_entities_are_refused_before_any_expansion():
+def test_the_counting_parser_sees_every_element(expat_calls):
+    """The spy of the tests below: one parser, one start and one end per element."""
+    assert len(parse_urdf(two_links()).joints) == 1   # robot, 2 links, joint and its 3 children
+    assert expat_calls == {'parsers': 1, 'StartElementHandler': 7, 'EndElementHandler': 7}
+
+
+def test_dtds_and_entities_are_refused_before_any_expansion(expat_calls):
     laughs = ('<?xml version="1.0"?>\n<!DOCTYPE robot [\n <!ENTITY a "aaaaaaaaaa">\n' +
               ''.join(f' <!ENTITY {chr(98 + i)} "{("&" + chr(97 + i) + ";") * 10}">\n'
                       for i in range(9)) + ']>\n<robot name="&j;"><link name="a"/></robot>')
-    start = time.perf_counter()
     refused(laughs, 'line 2: a document type declaration (DOCTYPE): DTDs and entities are not '
             'accepted')
-    assert time.perf_counter() - start < 0.05
+    # The parse stopped at the declaration: no entity was declared, no element (whose name
+    # would expand &j; to 10^9 characters) was started.
+    assert expat_calls == {'parsers': 1, 'StartDoctypeDeclHandler': 1}
     refused('<!DOCTYPE robot SYSTEM "file:///etc/passwd">\n<robot name="r"/>',
             'line 1: a document type declaration (DOCTYPE): DTDs and entities are not '
             'accepted')
@@ -170,7 +217,7 @@ def test_dtds_and_entities_are_refused_before_any_expansion():
             'accepted')
 
 
-def test_size_and_joint_count_limits():
+def test_size_and_joint_count_limits(expat_calls):
     assert DEFAULT_MAX_URDF_BYTES >= 10 * 1024 * 1024
     text = two_links()
     parse_urdf(text, max_bytes=len(text))
@@ -183,9 +230,17 @@ def test_size_and_joint_count_limits():
     chain = robot(*map(link, 'abcd'), joint('j1', 'fixed', 'a', 'b'),
                   joint('j2', 'fixed', 'b', 'c'), '\n', joint('j3', 'fixed', 'c', 'd'))
     assert len(parse_urdf(chain, max_joints=3).joints) == 3
+    expat_calls.clear()
     refused(chain, 'line 2: more than max_joints = 2 joints', max_joints=2)
+    # It stopped at the third joint: robot, 4 links, j1 and j2 with their parent and child,
+    # j3; its children and the rest were never read.
+    assert expat_calls['StartElementHandler'] == 1 + 4 + 3 + 3 + 1
+    expat_calls.clear()
     big = 'x' * (DEFAULT_MAX_URDF_BYTES + 1)
     refused(big, f'{len(big)} characters is larger than max_bytes = {DEFAULT_MAX_URDF_BYTES}')
+    refused(big.encode(), f'{len(big)} bytes is larger than max_bytes = '
+            f'{DEFAULT_MAX_URDF_BYTES}')
+    assert expat_calls == {}   # refused before any parser was made
 
 
 @pytest.mark.parametrize('field, value', [('max_bytes', 0), ('max_bytes', 1.5),
@@ -246,19 +301,37 @@ def test_the_vendored_xacro_outputs_parse(name):
     assert model.joints and model.notes == ()
 
 
-def test_parsing_is_fast_and_linear():
-    text = read('pr2.urdf')
-    best = min(_seconds(parse_urdf, text) for _ in range(3))
-    assert best < 0.1, f'pr2.urdf took {best * 1e3:.1f} ms'
-    n = 4000
-    long = robot(*(link(f'l{i}') for i in range(n + 1)),
-                 *(joint(f'j{i}', 'revolute', f'l{i}', f'l{i + 1}') for i in range(n)))
-    model = parse_urdf(long, max_joints=n)
-    assert len(model.chain().joint_names) == n
-    assert _seconds(parse_urdf, long, max_joints=n) < 2.0
+def test_parsing_is_linear_in_the_joints():
+    """The work (lines of pose_tools run) of parsing a chain and building it grows as n."""
+    def work(n):
+        text = robot(*(link(f'l{i}') for i in range(n + 1)),
+                     *(joint(f'j{i}', 'revolute', f'l{i}', f'l{i + 1}') for i in range(n)))
+        model, lines = _lines_run(parse_urdf, text, max_joints=n)
+        chain, chain_lines = _lines_run(model.chain)
+        assert len(model.joints) == len(chain.joint_names) == n
+        return lines, chain_lines
+
+    small, large = work(500), work(2000)
+    for few, many in zip(small, large):   # linear: 4x; n log n: 4.8x; quadratic: 16x
+        assert 3.9 * few < many < 4.2 * few, (small, large)
 
 
-def _seconds(function, *args, **kwargs):
-    start = time.perf_counter()
-    function(*args, **kwargs)
-    return time.perf_counter() - start
+def _lines_run(function, *args, **kwargs):
+    """Return (the result of a call, the number of lines of pose_tools code it ran)."""
+    count = 0
+
+    def in_package(frame, event, arg):
+        nonlocal count
+        count += event == 'line'
+        return in_package
+
+    def calls(frame, event, arg):
+        return in_package if frame.f_code.co_filename.startswith(PACKAGE) else None
+
+    previous = sys.gettrace()
+    sys.settrace(calls)
+    try:
+        result = function(*args, **kwargs)
+    finally:
+        sys.settrace(previous)
+    return result, count

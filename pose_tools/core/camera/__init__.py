@@ -52,22 +52,25 @@ The conventions shared by the whole core are in docs/CONVENTIONS.md.
 
 Modules
 -------
-``model`` (``CameraModel``, its constructors, field of view), ``pose`` (extrinsics and
-camera poses, built on ``pose_tools.core.transforms``), ``projection`` (``project_points``,
-``PointProjection``), ``backprojection`` (``backproject_pixels``, ``PixelBackprojection``)
-and the private ``_distortion`` (lens maps and their Newton inverses); this package
-re-exports the public names of all of them, so its ``__all__`` is the whole camera API.
+``model`` (``CameraModel``, ``camera_from_intrinsics``), ``camera_info`` (the model of a
+CameraInfo, ROI and binning applied), ``optics`` (focal lengths, fields of view), ``pose``
+(extrinsics and camera poses, built on ``pose_tools.core.transforms``), ``projection``
+(``project_points``, ``PointProjection``), ``backprojection`` (``backproject_pixels``,
+``PixelBackprojection``) and the private ``_distortion`` (lens maps and their Newton
+inverses); this package re-exports the public names of all of them, so its ``__all__`` is
+the whole camera API.
 """
 
 from .backprojection import backproject_pixels, PixelBackprojection, unconverged_message
-from .model import (camera_from_camera_info_fields, camera_from_intrinsics, CameraModel,
-                    DISTORTION_COEFFICIENTS, field_of_view, field_of_view_from_mm,
-                    focal_length_mm_from_pixels, focal_length_pixels_from_mm, ifov,
-                    ifov_approximate, R_BODY_OPTICAL, UNDISTORT_TOLERANCE)
+from .camera_info import camera_from_camera_info_fields
+from .model import (camera_from_intrinsics, CameraModel, DISTORTION_COEFFICIENTS,
+                    R_BODY_OPTICAL, UNDISTORT_TOLERANCE)
+from .optics import (field_of_view, field_of_view_from_mm, focal_length_mm_from_pixels,
+                     focal_length_pixels_from_mm, ifov, ifov_approximate)
 from .pose import (camera_pose_from_extrinsics, camera_pose_from_translation_quat,
                    extrinsics_from_camera_pose, extrinsics_from_rotation_translation,
                    rotation_translation_from_extrinsics)
-from .projection import FLOAT_ITEMS, PointProjection, project_points
+from .projection import PointProjection, project_points
 
 __all__ = [
     'camera_from_camera_info_fields', 'camera_from_intrinsics', 'CameraModel',
@@ -76,7 +79,7 @@ __all__ = [
     'R_BODY_OPTICAL', 'UNDISTORT_TOLERANCE',
     'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat',
     'extrinsics_from_camera_pose', 'extrinsics_from_rotation_translation',
-    'rotation_translation_from_extrinsics', 'backproject_pixels', 'FLOAT_ITEMS',
+    'rotation_translation_from_extrinsics', 'backproject_pixels',
     'PixelBackprojection', 'PointProjection', 'project_points',
     'unconverged_message',
 ]

@@ -17,7 +17,7 @@ Lens distortion of the camera model: OpenCV's lens maps and their Newton inverse
 
 ``plumb_bob`` / ``rational_polynomial`` (radial-tangential, ``cv2.projectPoints``) and
 ``equidistant`` (``cv2.fisheye``) act on normalized coordinates. The functions work on rows
-of a block (temporaries stay in cache); the radial-tangential map also on Python floats.
+of a block, one entry per point (temporaries stay in cache).
 """
 
 import numpy as np
@@ -63,9 +63,8 @@ def _distort_radial_tangential(coefficients, x, y):
     """
     Return the plumb_bob / rational_polynomial distortion of normalized x, y (OpenCV).
 
-    ``coefficients`` are the 8 of ``_coefficients``. x and y are Python floats or numpy rows
-    (never written): the formula uses ``+ - * /`` only, so both give the same bits. With
-    floats a zero rational denominator raises ZeroDivisionError (rows give inf or NaN).
+    ``coefficients`` are the 8 of ``_coefficients``. x and y are numpy rows (never written);
+    a zero rational denominator gives inf or NaN.
     """
     k1, k2, p1, p2, k3, k4, k5, k6 = coefficients
     r2 = x * x

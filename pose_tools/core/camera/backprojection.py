@@ -16,20 +16,16 @@
 Back-projection of pixels to rays and 3-D points (conventions: ``camera``).
 
 ``PixelBackprojection`` holds what one camera, pose and mode fix, checked once;
-``backproject_pixels`` builds one per call. The formulas are written once, with ``+ - * /``
-and a ``sqrt`` argument (math's or numpy's: both correctly rounded), so they run on Python
-floats (a few pixels of a distortion-free camera) and on numpy rows with the same bits.
+``backproject_pixels`` builds one per call. One path for one pixel and a batch (one pixel is
+a batch of one): the formulas run on numpy rows, one entry per pixel.
 """
-
-import math
 
 import numpy as np
 
 from ._distortion import _undistort
-from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLERANCE
+from .model import _check_camera, _items, _positive_float, _positive_int, UNDISTORT_TOLERANCE
 from .pose import _rotation_translation, _row_dot
-from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, read_items
-from .._arrays import unbatch
+from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, unbatch
 from ..ranges import check_magnitude, MAX_COORDINATE, MAX_PIXEL_COORDINATE
 
 __all__ = ['PixelBackprojection', 'backproject_pixels', 'unconverged_message']
@@ -62,7 +58,7 @@ def _depth_type(depth_type):
 
 def _read_pixels(uv):
     """Return (pixels (N, 2), single) of uv, finite and within MAX_PIXEL_COORDINATE."""
-    pixels, single = read_items(uv, 'uv', (2,))
+    pixels, single = _items(uv, 'uv', (2,))
     if not np.isfinite(pixels).all():
         check_finite(pixels, 'uv')
     check_magnitude(pixels, MAX_PIXEL_COORDINATE, 'uv', 'pixels', batch=True)
@@ -76,8 +72,7 @@ class PixelBackprojection:
     ``PixelBackprojection(camera, T_world_camera, rectified).backproject(uv, depth, ...)`` is
     ``backproject_pixels(camera, uv, depth, ..., T_world_camera=T_world_camera,
     rectified=rectified)`` (see there for the arguments, results and errors); keep one to
-    answer request after request with the same camera and pose. ``backproject_floats``
-    answers a few pixels on Python floats.
+    answer request after request with the same camera and pose.
     """
 
     def __init__(self, camera, T_world_camera=None, rectified=False):
@@ -110,47 +105,6 @@ class PixelBackprojection:
         values = None if depth is None else _depth_values(depth, count, single)
         return self._backproject(pixels, single, values, depth_type, tolerance, max_iterations)
 
-    def backproject_floats(self, u, v, depth=None, depth_type='z'):
-        """
-        Back-project a few pixels given as float sequences u, v (and depth) on Python floats.
-
-        Returns ``(points, converged)``: a list of (x, y, z) float triples and a list of
-        bools, the values of ``backproject``'s rows bit for bit, with its errors (naming
-        ``uv`` or ``depth`` and the item) and its default tolerance and iterations. A camera
-        with distortion (Newton iterations) takes the array path.
-        """
-        depth_type = _depth_type(depth_type)
-        count = len(u)
-        if len(v) != count:
-            raise InputError('uv', f': u has {count} values but v has {len(v)}')
-        if (depth is None or len(depth) == count) and not self.distorted:
-            try:
-                points = self._float_points(u, v, depth, depth_type)
-            except (TypeError, ValueError, ZeroDivisionError):
-                points = None  # the array path raises the reference message
-            if points is not None:
-                return points, [True] * count
-        uv = np.column_stack([np.asarray(u, dtype=np.float64), np.asarray(v, dtype=np.float64)])
-        result, converged = self.backproject(uv.reshape(-1, 2), depth=depth,
-                                             depth_type=depth_type)
-        return [tuple(point) for point in result.tolist()], converged.tolist()
-
-    def _float_points(self, u, v, depth, depth_type):
-        """Return the points of backproject_floats, or None (a bad pixel or depth)."""
-        points = []
-        for index, (u_i, v_i) in enumerate(zip(u, v)):
-            if not (-MAX_PIXEL_COORDINATE <= u_i <= MAX_PIXEL_COORDINATE
-                    and -MAX_PIXEL_COORDINATE <= v_i <= MAX_PIXEL_COORDINATE):
-                return None  # NaN too
-            d_i = None
-            if depth is not None:
-                d_i = depth[index]
-                if not 0.0 < d_i <= MAX_COORDINATE:
-                    return None
-            x, y = self._ray(u_i, v_i)
-            points.append(self._place(x, y, 1.0, d_i, depth_type, math.sqrt))
-        return points
-
     def _backproject(self, pixels, single, values, depth_type, tolerance, max_iterations):
         """Return (result, converged) of checked pixels (N, 2) and depths (N,) or None."""
         count = pixels.shape[0]
@@ -163,11 +117,11 @@ class PixelBackprojection:
                     z[~converged] = np.nan
             else:
                 converged = np.ones(count, dtype=bool)
-            result = np.array(self._place(x, y, z, values, depth_type, np.sqrt)).T
+            result = np.array(self._place(x, y, z, values, depth_type)).T
         return unbatch(result, single), (bool(converged[0]) if single else converged)
 
     def _ray(self, u, v):
-        """Return the direction (x, y) at z = 1 of the pixel's ray from the projection centre."""
+        """Return the direction rows (x, y) at z = 1 of the pixels' rays from the centre."""
         # P[:, :3]^-1 (u, v, 1), still distorted unless rectified or distortion free.
         y = v - self.c_y
         y /= self.f_y
@@ -177,15 +131,15 @@ class PixelBackprojection:
         x /= self.f_x
         return x, y
 
-    def _place(self, x, y, z, depth, depth_type, sqrt):
+    def _place(self, x, y, z, depth, depth_type):
         """
-        Return the point (depth given) or unit ray (depth None) of ray (x, y, z), z = 1 or NaN.
+        Return the point (depth given) or unit ray (depth None) of ray rows (x, y, z).
 
-        In the output frame: the camera frame, or the world (rays rotated only). Floats or
-        rows; ``sqrt`` is math's or numpy's.
+        z is 1 or NaN (not converged). In the output frame: the camera frame, or the world
+        (rays rotated only). The rows are fresh: written in place.
         """
         if depth is None or depth_type == 'range':
-            norm = sqrt(x * x + y * y + 1.0)
+            norm = np.sqrt(x * x + y * y + 1.0)
             if depth is not None:
                 norm /= depth
             x /= norm
@@ -203,7 +157,7 @@ class PixelBackprojection:
         if self.rotation is not None:
             x, y, z = [_row_dot(row, x, y, z) for row in self.rotation]
             if depth is None:
-                norm = sqrt(x * x + y * y + z * z)
+                norm = np.sqrt(x * x + y * y + z * z)
                 x /= norm
                 y /= norm
                 z /= norm

@@ -13,13 +13,15 @@
 # limitations under the License.
 
 """
-The pinhole camera model: intrinsics, distortion coefficients, rectification, field of view.
+The pinhole camera model: intrinsics, distortion coefficients, rectification.
 
 Conventions: see the ``pose_tools.core.camera`` package docstring and docs/CONVENTIONS.md.
-``CameraModel`` is immutable and validated on construction; projection lives in
-``camera.projection`` and ``camera.backprojection``, the lens maps in ``camera._distortion``
-and the extrinsics helpers in ``camera.pose``. Invalid input raises ``InputError`` (a
-``ValueError``) whose ``field`` is the argument or CameraModel field it names.
+``CameraModel`` is immutable and validated on construction; its CameraInfo constructor lives
+in ``camera.camera_info``, focal lengths and fields of view in ``camera.optics``, projection
+in ``camera.projection`` and ``camera.backprojection``, the lens maps in
+``camera._distortion`` and the extrinsics helpers in ``camera.pose``. Invalid input raises
+``InputError`` (a ``ValueError``) whose ``field`` is the argument or CameraModel field it
+names.
 """
 
 from dataclasses import dataclass
@@ -27,9 +29,9 @@ import math
 
 import numpy as np
 
-from .._arrays import format_values, InputError
+from .._arrays import as_batch, format_values, InputError
 from ..ranges import (check_magnitude, check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE,
-                      MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE, MAX_PIXEL_PITCH)
+                      MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE)
 from ..rotations.matrices import check_rotation_matrix
 
 __all__ = [
@@ -37,14 +39,7 @@ __all__ = [
     'R_BODY_OPTICAL',
     'UNDISTORT_TOLERANCE',
     'CameraModel',
-    'camera_from_camera_info_fields',
     'camera_from_intrinsics',
-    'field_of_view',
-    'field_of_view_from_mm',
-    'focal_length_mm_from_pixels',
-    'focal_length_pixels_from_mm',
-    'ifov',
-    'ifov_approximate',
 ]
 
 #: Coefficient names of each distortion model, in CameraInfo ``d`` order.
@@ -356,244 +351,25 @@ def camera_from_intrinsics(fx, fy, cx, cy, width, height, skew=0.0, distortion_m
                        distortion_model=distortion_model, D=d)
 
 
-def camera_from_camera_info_fields(k, d, r, p, distortion_model, width, height, binning_x=0,
-                                   binning_y=0, roi=None):
-    """
-    Build the CameraModel of the published image from sensor_msgs/CameraInfo fields.
-
-    ROI and binning are applied as ``image_geometry`` does: the ROI offset is subtracted from
-    cx, cy (in K and P), then rows 0 and 1 of K and P are divided by binning_x and binning_y
-    (fx, skew, cx, Tx and fy, cy, Ty). The size becomes the ROI size (or the full size) divided
-    by the binning, rounded down. Like ``image_geometry`` this uses ``cx / binning`` rather
-    than the pixel-centre exact ``(cx + 0.5) / binning - 0.5``.
-
-    Parameters
-    ----------
-    k : array-like, shape (9,) or (3, 3)
-        Full-resolution intrinsics; all zero (uncalibrated) is rejected.
-    d : array-like
-        Distortion coefficients; empty means all zeros for a named model.
-    r : array-like, shape (9,) or (3, 3)
-        Rectification rotation; all zero means the identity.
-    p : array-like, shape (12,) or (3, 4)
-        Rectified projection; all zero means ``[K | 0]`` (after ROI and binning).
-    distortion_model : str
-        CameraInfo ``distortion_model`` (``''`` means none).
-    width, height : int
-        Full calibrated resolution in pixels.
-    binning_x, binning_y : int, optional
-        Binning factors; 0 (the CameraInfo default) means 1.
-    roi : sequence or None, optional
-        ``(x_offset, y_offset, roi_height, roi_width[, do_rectify])`` in sensor_msgs/
-        RegionOfInterest order, full-resolution pixels; None or all zero means the full image.
-        ``do_rectify`` is accepted and not used.
-
-    Returns
-    -------
-    camera : CameraModel
-        The model of the image as published (ROI cropped and binned).
-
-    Raises
-    ------
-    InputError
-        A ValueError naming the field (see CameraModel), also ``binning_x``, ``binning_y`` for
-        negative binning and ``roi`` for an ROI outside the image.
-
-    """
-    k_matrix = _read_k(k)
-    p_matrix = _read_p(p, k_matrix)
-    width = _image_size(width, 'width')
-    height = _image_size(height, 'height')
-    factors = []
-    for label, value in (('binning_x', binning_x), ('binning_y', binning_y)):
-        factors.append(1 if value == 0 else _positive_int(value, label))
-    bin_x, bin_y = factors
-
-    if roi is None:
-        roi = (0, 0, 0, 0)
-    roi = tuple(roi)
-    if len(roi) not in (4, 5):
-        raise InputError('roi', ': expected (x_offset, y_offset, height, width[, do_rectify]), '
-                         f'got {len(roi)} values')
-    try:
-        x_off, y_off, roi_h, roi_w = (int(v) for v in roi[:4])
-        ok = min(x_off, y_off, roi_h, roi_w) >= 0 and roi[:4] == (x_off, y_off, roi_h, roi_w)
-    except (TypeError, ValueError):
-        ok = False
-    if not ok:
-        raise InputError('roi', f': offsets and size must be non-negative integers, got '
-                         f'{roi[:4]}')
-    if roi_h == 0 and roi_w == 0 and x_off == 0 and y_off == 0:
-        roi_w, roi_h = width, height
-    if roi_w == 0 or roi_h == 0 or x_off + roi_w > width or y_off + roi_h > height:
-        raise InputError('roi', f': x_offset={x_off}, y_offset={y_off}, height={roi_h}, '
-                         f'width={roi_w} does not fit in the {width} x {height} image')
-
-    for matrix in (k_matrix, p_matrix):
-        matrix[0, 2] -= x_off
-        matrix[1, 2] -= y_off
-        matrix[0] /= bin_x
-        matrix[1] /= bin_y
-    out_width, out_height = roi_w // bin_x, roi_h // bin_y
-    if out_width == 0 or out_height == 0:
-        raise InputError('binning_x', f' and binning_y ({bin_x}, {bin_y}) leave no pixels of '
-                         f'the {roi_w} x {roi_h} image')
-    return CameraModel(K=k_matrix, width=out_width, height=out_height,
-                       distortion_model=distortion_model, D=d, R=r, P=p_matrix)
-
-
-def focal_length_mm_from_pixels(f_px, pixel_pitch_mm):
-    """
-    Convert a focal length from pixels to millimetres: ``f_mm = f_px * pixel_pitch_mm``.
-
-    Parameters
-    ----------
-    f_px : float or array-like
-        Focal length(s) in pixels (> 0).
-    pixel_pitch_mm : float or array-like
-        Physical pixel size on the sensor in mm (> 0, at most ``MAX_PIXEL_PITCH``),
-        broadcast against f_px.
-
-    Returns
-    -------
-    f_mm : float or ndarray
-        Focal length(s) in mm.
-
-    """
-    return _with_pitch(f_px, 'f_px', pixel_pitch_mm, np.multiply)
-
-
-def focal_length_pixels_from_mm(f_mm, pixel_pitch_mm):
-    """
-    Convert a focal length from millimetres to pixels: ``f_px = f_mm / pixel_pitch_mm``.
-
-    The inverse of ``focal_length_mm_from_pixels``: f_mm (> 0) and the pixel pitch in mm
-    (> 0) broadcast against each other, and a float comes back for scalar inputs, else an
-    ndarray. InputError names ``f_mm`` or ``pixel_pitch_mm``.
-    """
-    return _with_pitch(f_mm, 'f_mm', pixel_pitch_mm, np.divide)
-
-
-def _with_pitch(value, name, pixel_pitch_mm, operation):
-    """Return operation(value, pixel_pitch_mm) of checked positive inputs (float for 0-d)."""
-    value = _positive_array(value, name)
-    pitch = _positive_array(pixel_pitch_mm, 'pixel_pitch_mm')
-    check_range(pitch, 0.0, MAX_PIXEL_PITCH, 'pixel_pitch_mm', 'mm')
-    return _scalar_or_array(operation(value, pitch))
-
-
-def _positive_array(value, name):
-    """Return value as a float64 array of positive finite numbers or raise InputError."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise InputError(name, f': cannot be read as numbers ({err})') from None
-    if not (np.isfinite(arr).all() and (arr > 0).all()):
-        raise InputError(name, f' must be positive and finite, got {format_values(arr)}')
-    return arr
-
-
-def _scalar_or_array(arr):
-    """Return a Python float for 0-d arrays, else the array."""
-    return float(arr) if arr.ndim == 0 else arr
-
-
-def _intrinsics(camera, rectified):
-    """Return (fx, fy, cx, cy) of K, or of P when rectified."""
-    _check_camera(camera)
-    matrix = camera.P if rectified else camera.K
-    return (float(matrix[0, 0]), float(matrix[1, 1]), float(matrix[0, 2]),
-            float(matrix[1, 2]))
-
-
-def field_of_view(camera, rectified=False):
-    """
-    Compute the horizontal and vertical field of view from the pinhole intrinsics.
-
-    Uses the image edges of ``calibrationMatrixValues`` (u = 0 and u = width), so the two
-    half-angles differ when the principal point is off centre:
-    ``fov_x = atan(cx / fx) + atan((width - cx) / fx)``, likewise for y. Distortion and skew
-    are ignored.
-
-    Parameters
-    ----------
-    camera : CameraModel
-        The camera.
-    rectified : bool, optional
-        Use P (the rectified image) instead of K.
-
-    Returns
-    -------
-    fov_x, fov_y : float
-        Field of view in radians.
-
-    """
-    fx, fy, cx, cy = _intrinsics(camera, rectified)
-    fov_x = math.atan2(cx, fx) + math.atan2(camera.width - cx, fx)
-    fov_y = math.atan2(cy, fy) + math.atan2(camera.height - cy, fy)
-    return fov_x, fov_y
-
-
-def field_of_view_from_mm(f_mm, sensor_mm):
-    """
-    Compute the field of view from a focal length and sensor size in mm (centred lens).
-
-    ``fov = 2 atan(sensor_mm / (2 f_mm))``, with the sensor size in mm (not in pixels).
-
-    Parameters
-    ----------
-    f_mm : float or array-like
-        Focal length(s) in mm (> 0).
-    sensor_mm : float or array-like
-        Sensor width and/or height in mm (> 0), broadcast against f_mm.
-
-    Returns
-    -------
-    fov : float or ndarray
-        Field of view in radians.
-
-    """
-    f_mm = _positive_array(f_mm, 'f_mm')
-    sensor = _positive_array(sensor_mm, 'sensor_mm')
-    return _scalar_or_array(2.0 * np.arctan(sensor / (2.0 * f_mm)))
-
-
-def ifov(camera, rectified=False):
-    """
-    Compute the exact angle subtended by the pixel at the principal point.
-
-    ``ifov = 2 atan(0.5 / f)``. Off-centre pixels subtend less (``atan`` differences), most
-    visibly on wide lenses; ``ifov_approximate`` gives the notes' ``fov / pixels``.
-
-    Parameters
-    ----------
-    camera : CameraModel
-        The camera.
-    rectified : bool, optional
-        Use P instead of K.
-
-    Returns
-    -------
-    ifov_x, ifov_y : float
-        Angles in radians.
-
-    """
-    fx, fy, _, _ = _intrinsics(camera, rectified)
-    return 2.0 * math.atan(0.5 / fx), 2.0 * math.atan(0.5 / fy)
-
-
-def ifov_approximate(camera, rectified=False):
-    """
-    Compute the mean angle per pixel, ``fov / pixels`` (the notes' approximation).
-
-    Returns ``(fov_x / width, fov_y / height)`` in radians, with ``field_of_view(camera,
-    rectified)``; the arguments are those of ``ifov``, which gives the exact angle of the
-    pixel at the principal point.
-    """
-    fov_x, fov_y = field_of_view(camera, rectified)
-    return fov_x / camera.width, fov_y / camera.height
-
-
 def _check_camera(camera):
+    """Raise TypeError unless camera is a CameraModel."""
     if not isinstance(camera, CameraModel):
         raise TypeError(f'camera: expected a CameraModel, got {type(camera).__name__}')
+
+
+def _items(value, name, item_shape):
+    """
+    Return value as a float64 (N,) + item_shape array (no copy when possible), single flag.
+
+    One item is a batch of one. Only the shape is checked here (with ``as_batch``'s
+    messages); the callers check the values in the pass they make over them anyway. Never
+    write into the result: it may be the caller's array.
+    """
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+        single = arr.shape == item_shape
+        if single or (arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape):
+            return arr.reshape((-1,) + item_shape), single
+    except (TypeError, ValueError):
+        pass
+    return as_batch(value, name, item_shape)  # raises the standard message

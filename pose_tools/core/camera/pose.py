@@ -101,7 +101,7 @@ def _rotation_translation(transform, name):
 
 
 def _row_dot(row, x, y, z):
-    """Return row . (x, y, z) of a 3-float rotation row and floats or numpy rows (fixed order)."""
+    """Return row . (x, y, z) of a 3-float rotation row and numpy rows x, y, z (fixed order)."""
     a, b, c = row
     out = x * a
     out += y * b

@@ -15,26 +15,23 @@
 """
 Projection of 3-D points to pixels (conventions: ``camera``).
 
-Batches run in blocks of ``_BLOCK`` points: each block is read from the caller's (N, 3)
-array, taken through the extrinsics, the lens map and the intrinsics with its temporaries in
-cache, and written straight into the (3, N) output buffer whose rows are u, v and depth.
+One path for one point and a batch (one point is a batch of one): the points are read from
+the caller's (N, 3) array in blocks of ``_BLOCK``; each block is taken through the
+extrinsics, the lens map and the intrinsics with its temporaries in cache, and written
+straight into the (3, N) output buffer whose rows are u, v and depth.
 """
 
 import numpy as np
 
 from ._distortion import _coefficients, _distort_equidistant, _distort_radial_tangential
-from .model import _check_camera
+from .model import _check_camera, _items
 from .pose import _rotation_translation, _row_dot
-from .._arrays import check_finite, read_items
+from .._arrays import check_finite
 from ..ranges import check_magnitude, MAX_COORDINATE
 
-__all__ = ['FLOAT_ITEMS', 'PointProjection', 'project_points']
+__all__ = ['PointProjection', 'project_points']
 
 _BLOCK = 16384  # points per block (a few (BLOCK,) float64 rows fit in L2)
-#: Most points (pixels) a call computes on Python floats: for a few, a handful of float
-#: operations each cost less than the fixed cost of the numpy calls on rows.
-FLOAT_ITEMS = 16
-_NAN = float('nan')
 
 
 class PointProjection:
@@ -44,8 +41,7 @@ class PointProjection:
     ``PointProjection(camera, T_camera_world, rectified).project(points)`` is
     ``project_points(camera, points, T_camera_world, rectified)`` (see there for the
     arguments and errors); keep one to project request after request with the same camera
-    and pose. ``project_floats`` answers a few points on Python floats. Each formula is
-    written once, with ``+ - * /`` on Python floats or numpy rows (the same bits both ways).
+    and pose.
     """
 
     def __init__(self, camera, T_camera_world=None, rectified=False):
@@ -72,17 +68,11 @@ class PointProjection:
 
     def project(self, points):
         """Return project_points' (uv, depth, in_front, in_image) of points (see there)."""
-        pts, single = read_items(points, 'points', (3,))
+        return self._project(*_items(points, 'points', (3,)))
+
+    def _project(self, pts, single):
+        """Return the results of a read (N, 3) array of points (single: unbatched)."""
         count = pts.shape[0]
-        if count <= FLOAT_ITEMS and self.model != 'equidistant':
-            rows = self._float_rows(pts.tolist())
-            if rows is not None:
-                u, v, depth, in_front, in_image = rows
-                if single:
-                    return np.array((u[0], v[0])), depth[0], in_front[0], in_image[0]
-                out = np.array((u, v, depth)).reshape(3, count)
-                return out[:2].T, out[2], np.array(in_front, dtype=bool), \
-                    np.array(in_image, dtype=bool)
         out = np.empty((3, count))
         in_front = np.empty(count, dtype=bool)
         in_image = np.empty(count, dtype=bool)
@@ -102,50 +92,6 @@ class PointProjection:
             return uv[0], float(out[2, 0]), bool(in_front[0]), bool(in_image[0])
         return uv, out[2], in_front, in_image
 
-    def project_floats(self, points):
-        """
-        Project a few points given as (x, y, z) float triples on Python floats.
-
-        Returns lists ``(u, v, depth, in_front, in_image)``, the values of ``project``'s
-        rows bit for bit, with its errors (naming ``points`` and the item). Any number of
-        points works; past ``FLOAT_ITEMS`` or so, ``project`` on an array is faster.
-        """
-        if self.model != 'equidistant':
-            try:
-                rows = self._float_rows(points)
-            except (TypeError, ValueError):  # not float triples: the array path says why
-                rows = None
-            if rows is not None:
-                return rows
-        uv, depth, in_front, in_image = self.project(points)
-        return (uv[:, 0].tolist(), uv[:, 1].tolist(), depth.tolist(), in_front.tolist(),
-                in_image.tolist())
-
-    def _float_rows(self, points):
-        """Return the lists of project_floats, or None (a bad point, a zero denominator)."""
-        u_out, v_out, depth_out, front_out, image_out = [], [], [], [], []
-        try:
-            for x, y, z in points:
-                if not (-MAX_COORDINATE <= x <= MAX_COORDINATE
-                        and -MAX_COORDINATE <= y <= MAX_COORDINATE
-                        and -MAX_COORDINATE <= z <= MAX_COORDINATE):
-                    return None  # NaN too: the array path raises the reference message
-                x, y, depth = self._camera_frame(x, y, z)
-                if depth > 0.0:
-                    u, v = self._pixels(x, y, depth, _divide)
-                    inside = self._inside(u, v)
-                else:  # points with depth <= 0 are never divided: NaN pixels
-                    u = v = _NAN
-                    inside = False
-                u_out.append(u)
-                v_out.append(v)
-                depth_out.append(depth)
-                front_out.append(depth > 0.0)
-                image_out.append(inside)
-        except ZeroDivisionError:  # a rational denominator of zero: rows give inf or NaN
-            return None
-        return u_out, v_out, depth_out, front_out, image_out
-
     def _block(self, rows, out, in_front, in_image, scratch):
         """Project a (3, b) block of points into out (rows u, v, depth) and the flags."""
         x, y, out[2] = self._camera_frame(*rows)
@@ -160,11 +106,15 @@ class PointProjection:
             quotient.fill(np.nan)
             return np.divide(numerator, denominator, out=quotient, where=in_front)
 
-        self._pixels(x, y, depth, divide, out[:2])   # u and v straight into out
-        self._inside(out[0], out[1], in_image)
+        self._pixels(x, y, depth, divide, out[0], out[1])
+        # 0 <= u < width and 0 <= v < height (False for NaN).
+        np.greater_equal(out[0], 0.0, out=in_image)
+        in_image &= out[0] < self.width
+        in_image &= out[1] >= 0.0
+        in_image &= out[1] < self.height
 
     def _camera_frame(self, x, y, z):
-        """Return camera-frame (x, y, z) of x, y, z (floats or rows, never written)."""
+        """Return camera-frame rows (x, y, z) of rows x, y, z (never written)."""
         if self.rotation is None:
             return x, y, z
         frame = []
@@ -175,24 +125,23 @@ class PointProjection:
             frame.append(target)
         return frame
 
-    def _pixels(self, x, y, depth, divide, out=(None, None)):
+    def _pixels(self, x, y, depth, divide, u, v):
         """
-        Return (u, v) of camera-frame x, y, depth (floats with depth > 0, or rows).
+        Write the pixels of camera-frame rows x, y, depth into the rows u and v.
 
-        ``divide(a, depth)`` is ``a / depth``, NaN where depth <= 0 for rows; rows may give
-        ``out``, two rows that receive u and v (no temporaries for them).
+        ``divide(a, depth)`` is ``a / depth``, NaN where depth <= 0.
         """
         if self.plain:  # pinhole without skew or Tx, Ty: u = x (fx / z) + cx, v = y (fy / z) + cy
             scale = divide(self.fx, depth)
-            u = _product(x, scale, out[0])
+            np.multiply(x, scale, out=u)
             u += self.cx
             if self.fy != self.fx:  # fy == fx reuses fx / z
                 scale = divide(self.fy, depth)
-            v = _product(y, scale, out[1])
+            np.multiply(y, scale, out=v)
             v += self.cy
-            return u, v
+            return
         inverse = divide(1.0, depth)
-        if self.model == 'equidistant':  # rows only
+        if self.model == 'equidistant':
             x_d, y_d = _distort_equidistant(self.camera, x, y, depth)
             behind = ~(depth > 0.0)
             if behind.any():
@@ -204,39 +153,16 @@ class PointProjection:
             if self.model != 'none':
                 x_d, y_d = _distort_radial_tangential(self.coefficients, x_d, y_d)
         # u = fx x' + skew y' + cx (+ Tx / z), v = fy y' + cy (+ Ty / z).
-        u = _product(x_d, self.fx, out[0])
+        np.multiply(x_d, self.fx, out=u)
         if self.skew != 0.0:
             u += y_d * self.skew
         u += self.cx
         if self.tx != 0.0:
             u += self.tx * inverse
-        v = _product(y_d, self.fy, out[1])
+        np.multiply(y_d, self.fy, out=v)
         v += self.cy
         if self.ty != 0.0:
             v += self.ty * inverse
-        return u, v
-
-    def _inside(self, u, v, out=None):
-        """
-        Return 0 <= u < width and 0 <= v < height (False for NaN; floats or rows).
-
-        Rows may give ``out``, the bool row that receives the flags.
-        """
-        inside = u >= 0.0 if out is None else np.greater_equal(u, 0.0, out=out)
-        inside &= u < self.width
-        inside &= v >= 0.0
-        inside &= v < self.height
-        return inside
-
-
-def _product(a, b, out):
-    """Return ``a * b``: Python floats (out None), or rows written into ``out`` if given."""
-    return a * b if out is None else np.multiply(a, b, out=out)
-
-
-def _divide(numerator, denominator):
-    """Return numerator / denominator of Python floats (the float path divides by depth > 0)."""
-    return numerator / denominator
 
 
 def project_points(camera, points, T_camera_world=None, rectified=False):
@@ -286,5 +212,5 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
 
     """
     _check_camera(camera)
-    read_items(points, 'points', (3,))  # a malformed batch is named before the extrinsics
-    return PointProjection(camera, T_camera_world, rectified).project(points)
+    pts, single = _items(points, 'points', (3,))  # a malformed batch is named first
+    return PointProjection(camera, T_camera_world, rectified)._project(pts, single)

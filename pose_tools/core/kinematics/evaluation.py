@@ -28,7 +28,7 @@ import math
 import numpy as np
 
 from .plan import FIXED, REVOLUTE, ROT_GENERAL, ROT_PERMUTATION, ROT_X, ROT_Y, ROT_Z, Step
-from .._arrays import PACK16
+from .. import _arrays as ar
 
 __all__ = ['forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits']
 
@@ -269,9 +269,7 @@ def forward_kinematics(chain, q):
     q, vals = plan.joint_values(q)
     if vals is None:
         return _batched(chain, q, _fk_rows)
-    T = np.empty((4, 4))
-    PACK16(T, 0, *walk(plan, vals, math.cos, math.sin), *_BOTTOM)
-    return T
+    return ar.result(walk(plan, vals, math.cos, math.sin) + _BOTTOM, True, (4, 4))
 
 
 def link_transforms(chain, q):

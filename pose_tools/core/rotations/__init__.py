@@ -25,12 +25,14 @@ Modules
     Quaternion algebra, quaternion <-> matrix (Shepperd), scalar-first/last reordering.
 ``euler``
     Euler angles of every sequence, roll-pitch-yaw.
+``euler_sequences``
+    The Euler sequences: spellings, descriptions and the plans of the Euler formulas.
 ``axis_angle``
     Axis-angle and rotation vectors.
 ``representations``
     Every representation of matrices or quaternions in one call.
 ``_kernels``
-    The formulas, written once for Python floats and numpy rows alike.
+    The shared formulas, each written once for one item's floats and a batch's rows alike.
 """
 
 from .axis_angle import (axis_angle_from_matrix, axis_angle_from_quaternion,

@@ -13,134 +13,120 @@
 # limitations under the License.
 
 """
-Private kernels of the rotation modules: layouts, blocks, validation and shared formulas.
+Private formulas of the rotation modules, written once for one item and for a batch.
 
-Layouts
-    A batch is handled component-major: the rows of a (K, N) array (or K separate rows) are
-    the components, x, y, z, w of quaternions and r00, r01, ..., r22 of matrices, so every
-    formula reads and writes whole rows. Large batches run in blocks of ``BLOCK`` items, so
-    the temporaries stay in cache, and results go straight into the output array.
-Formulas
-    Each formula is written once with ``+ - * /`` and ``sqrt`` only, so it runs unchanged on
-    Python floats (the single-item fast paths) and on numpy rows (batches) and gives bitwise
-    the same result both ways: IEEE arithmetic is correctly rounded and nothing is fused.
-    ``arctan2`` goes through numpy in both paths, because numpy's vectorized routine may
-    differ from the math module's in the last bit.
+Each formula takes components as ``_arrays.components`` gives them: Python floats for one
+item, numpy rows (a (K, N) array, or K rows) for a batch, and serves both unchanged (see
+``_arrays``, section "one path"). Quaternions are (x, y, z, w), matrices their 9 row-major
+entries r00, r01, ..., r22.
+
 Validation
-    A fast path validates by computing: a quaternion whose squared norm is not within
-    (``SAFE_LOW``, ``SAFE_HIGH``) or a matrix that fails the rotation test is handed to the
-    reference checks, which raise the documented message for the first bad item (or, for
-    huge or tiny but valid quaternions, the block is rescaled by exact powers of two).
+    A quaternion whose squared norm could have under- or overflowed (outside ``SAFE_LOW``,
+    ``SAFE_HIGH``) is first scaled by an exact power of two, which changes no direction; a
+    zero one raises. A matrix is a rotation when ``max|R^T R - I| <= tolerance`` and
+    ``det R > 0``; the first item that fails raises the message of ``rotation_problem``.
 """
-
-import math
 
 import numpy as np
 
 from .. import _arrays as ar
-from .._arrays import first_bad, format_values
 
-# Squared norms outside this range could have under- or overflowed: rescale or reject.
+# Squared norms outside this range could have under- or overflowed: rescale first.
 SAFE_LOW = 1e-280
 SAFE_HIGH = 1e280
 
 
-def sum_squares(comp):
-    """Return the column sums of squares of (K, N), summed row by row (batch-independent)."""
-    total = comp[0] * comp[0]
-    for row in comp[1:]:
-        total += row * row
+# --------------------------------------------------------------------------- norms
+
+def sum_of_squares(values):
+    """Return the sum of the squares of values, summed in their order (floats or rows)."""
+    total = values[0] * values[0]
+    for value in values[1:]:
+        total = total + value * value
     return total
 
 
-def norms(comp):
+def squared_norm(x, y, z, w):
+    """Return x^2 + y^2 + z^2 + w^2, summed in this order (floats or rows)."""
+    return x * x + y * y + z * z + w * w
+
+
+def scaled(values):
     """
-    Return the Euclidean norms of the columns of (K, N), free of under/overflow.
+    Return (values, n, exponents): values rescaled where needed, n their sum of squares.
 
-    Each column stands alone: one whose squared norm leaves (SAFE_LOW, SAFE_HIGH) is
-    rescaled by its largest magnitude, the others are not, so a column's norm does not
-    depend on the rest of the batch (an item gives the same bits alone or in any batch).
+    An item whose n could have under- or overflowed (outside (SAFE_LOW, SAFE_HIGH)) is
+    multiplied by 2^-e (e its exponent: its largest magnitude goes to [0.5, 1)), an exact
+    scaling; the others keep e = 0 (exponents is None when no item needed it). A zero item stays
+    zero (n == 0). Floats or rows.
     """
-    with np.errstate(over='ignore', under='ignore', invalid='ignore'):
-        squared = sum_squares(comp)
-    lengths = np.sqrt(squared)
-    unsafe = ~((squared > SAFE_LOW) & (squared < SAFE_HIGH))
-    if unsafe.any():
-        part = comp[:, unsafe]
-        scale = np.abs(part).max(axis=0)
-        with np.errstate(invalid='ignore'):
-            scaled = part / np.where(scale > 0.0, scale, 1.0)
-        with np.errstate(over='ignore'):  # a norm beyond the float range is inf
-            lengths[unsafe] = np.sqrt(sum_squares(scaled)) * scale
-    return lengths
+    n = sum_of_squares(values)
+    unsafe = (n <= SAFE_LOW) | (n >= SAFE_HIGH)
+    if not ar.any_true(unsafe):
+        return values, n, None
+    rows = np.array(values, dtype=np.float64).reshape(len(values), -1)
+    _, exponents = np.frexp(np.abs(rows).max(axis=0))
+    exponents = np.where(unsafe, exponents, 0)
+    rows = np.ldexp(rows, -exponents)
+    if ar.one_item(n):
+        return rows[:, 0].tolist(), sum_of_squares(rows[:, 0].tolist()), int(exponents[0])
+    return rows, sum_of_squares(rows), exponents
 
 
-def norm_floats(values):
+def scaled_quaternion(q):
+    """Return (x, y, z, w, n) of quaternion components q as ``scaled`` rescales them."""
+    (x, y, z, w), n, _ = scaled(q)
+    return x, y, z, w, n
+
+
+def length(values):
+    """Return the Euclidean length of values (floats or rows), free of under- and overflow."""
+    values, n, exponents = scaled(values)
+    if exponents is None:
+        return ar.sqrt(n)
+    with np.errstate(over='ignore'):  # a length beyond the float range is inf
+        lengths = np.ldexp(np.sqrt(n), exponents)
+    return float(lengths) if ar.one_item(n) else lengths
+
+
+def _raise_zero(values, n, name, what):
+    """Raise InputError for the first item of values whose sum of squares n is zero."""
+    def problem(index):
+        return (f' is zero ({ar.format_values(ar.item_values(values, index))}); {what} must '
+                'be nonzero')
+
+    ar.raise_for(n == 0.0, name, problem, ar.one_item(n))
+
+
+def unit_vector(values, name, what):
     """
-    Return (x, y, z, w, norm) of one float quaternion as ``norms`` gives it, or None.
+    Return values (floats or rows) divided by their length.
 
-    None when the input is no single float quaternion or its norm needs rescaling (or it is
-    zero or not finite): the batch path then decides, with the reference messages.
+    A zero item raises InputError: ``name is zero ([...]); what must be nonzero``.
     """
-    values = ar.floats4(values)
-    if values is None:
-        return None
-    x, y, z, w = values
-    squared = x * x + y * y + z * z + w * w  # sum_squares
-    if not SAFE_LOW < squared < SAFE_HIGH:
-        return None
-    return x, y, z, w, math.sqrt(squared)
+    scaled_values, n, exponents = scaled(values)
+    if exponents is not None:  # else every n is safe, so nonzero
+        _raise_zero(values, n, name, what)
+    norm = ar.sqrt(n)
+    return tuple([value / norm for value in scaled_values])
 
 
-def unit_floats(values):
-    """Return the 4 floats of one quaternion divided by its norm as ``normalized`` does."""
-    values = norm_floats(values)
-    if values is None:
-        return None
-    x, y, z, w, length = values
-    return x / length, y / length, z / length, w / length
+def unit_quaternion(q, name='q_xyzw', what='a rotation quaternion'):
+    """Return the unit (x, y, z, w) of quaternion components q; a zero one raises."""
+    return unit_vector(q, name, what)
 
 
-def normalized(comp, name, what):
-    """Return (K, N) divided by its column norms; a zero column raises ValueError."""
-    lengths = norms(comp)
-    bad = first_bad(lengths == 0.0)
-    if bad is not None:
-        raise ar.batch_error(name, f' is zero ({format_values(comp[:, bad])}); {what} must '
-                             'be nonzero', bad, comp.shape[1])
-    return comp / lengths
-
-
-def quaternion_cm(q_xyzw, name):
-    """Return validated unit quaternions (4, N) and the single flag (the reference checks)."""
-    comp, single = ar.batch_cm(q_xyzw, name, (4,))
-    return normalized(comp, name, 'a rotation quaternion'), single
-
-
-def canonicalize(q):
-    """Flip columns of a fresh (4, N) array in place to w >= 0 (w == 0: first nonzero > 0)."""
-    w = q[3]
+def canonical(x, y, z, w):
+    """Return q or -q, whichever has w > 0 (w == 0: first nonzero of x, y, z > 0); no -0.0."""
     flip = w < 0.0
-    zero_w = w == 0.0
-    if zero_w.any():
-        vec = q[:3, zero_w]
-        first = vec[np.argmax(vec != 0.0, axis=0), np.arange(vec.shape[1])]
-        flip[zero_w] = first < 0.0
-    if flip.any():
-        np.negative(q, out=q, where=flip)
-    q += 0.0  # turn -0.0 into 0.0
-    return q
+    zero = w == 0.0
+    if ar.any_true(zero):  # (rare: half turns)
+        flip = flip | (zero & ((x < 0.0) | ((x == 0.0) & ((y < 0.0) | ((y == 0.0) & (z < 0.0))))))
+    sign = ar.where(flip, -1.0, 1.0)
+    return x * sign + 0.0, y * sign + 0.0, z * sign + 0.0, w * sign + 0.0
 
 
-def canonical_floats(x, y, z, w):
-    """Return the canonical sign of one quaternion of floats, as canonicalize does (a tuple)."""
-    if w > 0.0:  # the common case: no flip, and w + 0.0 is w
-        return x + 0.0, y + 0.0, z + 0.0, w
-    if w < 0.0 or (w == 0.0 and (x < 0.0 or (x == 0.0 and (y < 0.0 or (
-            y == 0.0 and z < 0.0))))):
-        return -x + 0.0, -y + 0.0, -z + 0.0, -w + 0.0
-    return x + 0.0, y + 0.0, z + 0.0, w + 0.0
-
+# --------------------------------------------------------------------------- quaternions
 
 def hamilton(q1, q2):
     """Return the 4 components (x, y, z, w) of the Hamilton product q1 q2 (floats or rows)."""
@@ -150,47 +136,6 @@ def hamilton(q1, q2):
             w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
             w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2)
-
-
-def multiply(q1, q2):
-    """Return the Hamilton products of broadcastable (4, N) xyzw arrays."""
-    return np.stack(hamilton(q1, q2))
-
-
-def conjugate(q):
-    """Return (-x, -y, -z, w) of a (4, N) array as a new array."""
-    out = 0.0 - q
-    out[3] = q[3]
-    return out
-
-
-# --------------------------------------------------------------------------- quaternion blocks
-
-def squared_norm(x, y, z, w):
-    """Return x^2 + y^2 + z^2 + w^2, summed in this order (floats or rows)."""
-    return x * x + y * y + z * z + w * w
-
-
-def quaternion_block(arr, block, name, state):
-    """
-    Return the rows x, y, z, w of arr[block] (an (N, 4) array) and their squared norms.
-
-    A block with a squared norm outside (SAFE_LOW, SAFE_HIGH) is checked against the whole
-    input once (raising the reference message for a non-finite or zero quaternion); a valid
-    one is then rescaled by exact powers of two, which changes no result.
-    state is a dict shared by the blocks of one call.
-    """
-    x, y, z, w = arr[block].T
-    n = squared_norm(x, y, z, w)
-    if n.min() > SAFE_LOW and n.max() < SAFE_HIGH:
-        return x, y, z, w, n
-    if not state.get('checked'):
-        quaternion_cm(arr, name)  # raises for the first bad item of the whole input
-        state['checked'] = True
-    rows = arr[block].T
-    _, exponents = np.frexp(np.abs(rows).max(axis=0))
-    x, y, z, w = np.ldexp(rows, -exponents)
-    return x, y, z, w, squared_norm(x, y, z, w)
 
 
 def matrix_entries(x, y, z, w, s):
@@ -209,38 +154,32 @@ def matrix_entries(x, y, z, w, s):
 
 
 def quaternion_matrix_entries(q):
-    """Return the 9 row-major matrix entries of a nonzero xyzw quaternion (floats or rows)."""
+    """Return the 9 row-major matrix entries of a safe nonzero xyzw quaternion (unchecked)."""
     x, y, z, w = q
     return matrix_entries(x, y, z, w, 2.0 / squared_norm(x, y, z, w))
 
 
-def matrix_floats(values):
+def nonzero_quaternion(q):
+    """Return (x, y, z, w, n) of ``scaled_quaternion(q)``; a zero quaternion raises InputError."""
+    (x, y, z, w), n, exponents = scaled(q)
+    if exponents is not None:  # else every n is safe, so nonzero
+        _raise_zero(q, n, 'q_xyzw', 'a rotation quaternion')
+    return x, y, z, w, n
+
+
+def quaternion_matrix(q):
     """
-    Return the 9 matrix entries of one quaternion given as 4 floats, or None.
+    Return the 9 matrix entries of quaternion components q, which need not be unit.
 
-    The float path of ``matrix_from_quaternion``: None when values are no 4 floats or the
-    squared norm needs rescaling (tiny, huge, zero, not finite), which the batch path decides.
+    Tiny and huge quaternions are rescaled exactly first; a zero one raises InputError.
     """
-    values = ar.floats4(values)
-    if values is None:
-        return None
-    x, y, z, w = values
-    n = x * x + y * y + z * z + w * w  # squared_norm, inlined
-    if SAFE_LOW < n < SAFE_HIGH:
-        return matrix_entries(x, y, z, w, 2.0 / n)
-    return None
+    x, y, z, w, n = nonzero_quaternion(q)
+    return matrix_entries(x, y, z, w, 2.0 / n)
 
 
-def matrix_from_unit(q):
-    """Return the (9, N) matrices of nonzero (4, N) xyzw quaternions."""
-    return np.stack(quaternion_matrix_entries(q))
-
-
-def matrix_from_floats(q):
-    """Return a new (3, 3) array: matrix_from_unit of one nonzero quaternion of 4 floats."""
-    R = np.empty((3, 3))
-    ar.PACK9(R, 0, *quaternion_matrix_entries(q))
-    return R
+def rotation_angle(x, y, z, w):
+    """Return the angle in [0, pi] of a unit quaternion: ``2 atan2(|(x, y, z)|, |w|)``."""
+    return 2.0 * ar.arctan2(ar.sqrt(x * x + y * y + z * z), abs(w))
 
 
 # --------------------------------------------------------------------------- matrices
@@ -263,87 +202,38 @@ def determinant(m):
             + r02 * (r10 * r21 - r11 * r20))
 
 
-def orthonormality_errors(m):
-    """Return max|R^T R - I| of each (9, N) matrix (NaN for non-finite items)."""
-    terms = orthonormality_terms(m)
-    errors = np.abs(terms[0])
-    for term in terms[1:]:
-        np.maximum(errors, np.abs(term), out=errors)
-    return errors
-
-
-def is_rotation_floats(m, tolerance):
-    """Tell whether 9 floats form a rotation, deciding exactly as check_rotation does."""
+def is_rotation(m, tolerance):
+    """Tell whether 9 entries form a rotation: max|R^T R - I| <= tolerance, det R > 0."""
+    ok = determinant(m) > 0.0
     for term in orthonormality_terms(m):
-        if not -tolerance <= term <= tolerance:
-            return False
-    return determinant(m) > 0.0
+        ok = ok & (abs(term) <= tolerance)
+    return ok
 
 
-def rotation_floats(R, tolerance):
+def rotation_problem(values, tolerance, part=''):
+    """Return the problem text of the 9 entries (floats) of a matrix that is no rotation."""
+    error = float(np.max(np.abs(np.array(orthonormality_terms(values), dtype=np.float64))))
+    det = float(determinant(values))
+    if det > 0.0:
+        return (f'{part} is not orthonormal: max|R^T R - I| = {error:.3g} exceeds the '
+                f'tolerance {tolerance:g}')
+    kind = 'a reflection' if det < 0.0 else 'singular'
+    detail = '' if error <= tolerance else (f'; also max|R^T R - I| = {error:.3g} exceeds the '
+                                            f'tolerance {tolerance:g}')
+    return f'{part} is {kind}, not a rotation: det = {det:.6g} (a rotation has det = +1){detail}'
+
+
+def checked_rotation(m, tolerance, name, part=''):
     """
-    Return the 9 floats of one float rotation matrix that passes the check, else None.
+    Return the 9 row-major entries m after checking that each item is a rotation.
 
-    None for any other input, an invalid tolerance or a matrix that fails (NaN and inf fail):
-    the reference path then decides, with its messages.
+    The first item that fails ``is_rotation`` (NaN fails) raises InputError naming name,
+    with the problem of ``rotation_problem`` (part names the block checked: ' rotation
+    block'). Floats or rows.
     """
-    m, key = _ROTATIONS.recall(R, tolerance)
-    if m is not None:
-        return m
-    m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
-    if m is not None and tol is not None and is_rotation_floats(m, tol):
-        return _ROTATIONS.store(key, tolerance, m)
-    return None
-
-
-_ROTATIONS = ar.CheckMemo()  # the last single matrix that passed rotation_floats
-
-
-def rotation_block_ok(m, tolerance):
-    """Tell whether every matrix of 9 rows passes check_rotation (False for NaN or inf)."""
-    with np.errstate(invalid='ignore', over='ignore'):
-        return bool(((orthonormality_errors(m) <= tolerance)
-                     & (determinant(m) > 0.0)).all())
-
-
-def check_rotation(m, tolerance, name, part=''):
-    """
-    Raise InputError for the first matrix of a finite (9, N) array that is no rotation.
-
-    part names the block of the field checked (' rotation block'), so ``field`` stays name.
-    """
-    errors = orthonormality_errors(m)
-    dets = determinant(m)
-    bad = first_bad(~(errors <= tolerance) | ~(dets > 0.0))
-    if bad is None:
-        return m
-    error, det = errors[bad], dets[bad]
-    orthonormal = error <= tolerance
-    if det <= 0.0:
-        kind = 'a reflection' if det < 0.0 else 'singular'
-        detail = '' if orthonormal else (f'; also max|R^T R - I| = {error:.3g} exceeds the '
-                                         f'tolerance {tolerance:g}')
-        raise ar.batch_error(name, f'{part} is {kind}, not a rotation: det = {det:.6g} '
-                             f'(a rotation has det = +1){detail}', bad, m.shape[1])
-    raise ar.batch_error(name, f'{part} is not orthonormal: max|R^T R - I| = {error:.3g} exceeds '
-                         f'the tolerance {tolerance:g}', bad, m.shape[1])
-
-
-def rotation_cm(R, tolerance, name):
-    """Return validated rotation matrices (9, N) and the single flag (the reference checks)."""
-    comp, single = ar.batch_cm(R, name, (3, 3))
-    return check_rotation(comp, ar.check_tolerance(tolerance), name), single
-
-
-def rotation_rows(arr, block, tolerance, name, full):
-    """
-    Return the 9 rows of the (N, 9) matrices arr[block], validated as rotations.
-
-    On failure the whole input full is checked by the reference path, which raises.
-    """
-    m = arr[block].T
-    if not rotation_block_ok(m, tolerance):
-        rotation_cm(full, tolerance, name)
+    ok = is_rotation(m, tolerance)
+    ar.raise_for(ar.not_(ok), name, lambda index: rotation_problem(
+        ar.item_values(m, index), tolerance, part), ar.one_item(ok))
     return m
 
 
@@ -360,48 +250,18 @@ def shepperd_terms(m):
             1.0 + trace, r01 + r10, r02 + r20, r21 - r12, r12 + r21, r02 - r20, r10 - r01)
 
 
-def shepperd_floats(m):
-    """Return the canonical unit quaternion of 9 floats of a valid rotation (as the rows do)."""
-    xx, yy, zz, ww, xy, xz, xw, yz, yw, zw = shepperd_terms(m)
-    if xx >= yy and xx >= zz and xx >= ww:
-        a, b, c, d = xx, xy, xz, xw
-    elif yy >= zz and yy >= ww:
-        a, b, c, d = xy, yy, yz, yw
-    elif zz >= ww:
-        a, b, c, d = xz, yz, zz, zw
-    else:
-        a, b, c, d = xw, yw, zw, ww
-    norm = math.sqrt(a * a + b * b + c * c + d * d)
-    return canonical_floats(a / norm, b / norm, c / norm, d / norm)
-
-
-def shepperd_rows(m):
+def shepperd(m):
     """
-    Return canonical unit quaternions (4, N) of rotation matrices given as 9 rows.
+    Return the canonical unit quaternion (x, y, z, w) of 9 row-major rotation entries.
 
-    K = 4 q q^T is built from the matrix entries; its column with the largest diagonal
-    entry is 4 q_c q with |q_c| >= 1/2, so normalizing it is well conditioned everywhere,
-    exact at 180 degrees (where w = 0 and the axis comes from the symmetric part R + R^T).
-    Ties go to x, then y, then z. Reference: S. W. Shepperd, "Quaternion from rotation
-    matrix", J. Guidance and Control 1(3), 1978.
+    K = 4 q q^T is built from the entries; its column with the largest diagonal entry
+    (ties to x, then y, then z) is 4 q_c q with |q_c| >= 1/2, so normalizing it is well
+    conditioned everywhere, exact at 180 degrees. Reference: S. W. Shepperd, "Quaternion
+    from rotation matrix", J. Guidance and Control 1(3), 1978. Floats or rows.
     """
     xx, yy, zz, ww, xy, xz, xw, yz, yw, zw = shepperd_terms(m)
-    q = np.stack([xw, yw, zw, ww])  # the w column, then overwritten by larger diagonals
-    use_z = zz >= ww
-    np.copyto(q, np.stack([xz, yz, zz, zw]), where=use_z)
-    use_y = (yy >= zz) & (yy >= ww)
-    np.copyto(q, np.stack([xy, yy, yz, yw]), where=use_y)
-    use_x = (xx >= yy) & (xx >= zz) & (xx >= ww)
-    np.copyto(q, np.stack([xx, xy, xz, xw]), where=use_x)
-    q /= np.sqrt(sum_squares(q))
-    return canonicalize(q)
-
-
-def angles_from_unit(q):
-    """Return the rotation angles in [0, pi] of unit (4, N) quaternions."""
-    return 2.0 * np.arctan2(np.sqrt(sum_squares(q[:3])), np.abs(q[3]))
-
-
-def quaternion_from_valid_matrix(m):
-    """Return canonical unit quaternions (4, N) of (9, N) rotation matrices."""
-    return shepperd_rows(m)
+    q = ar.where(zz >= ww, (xz, yz, zz, zw), (xw, yw, zw, ww))
+    q = ar.where((yy >= zz) & (yy >= ww), (xy, yy, yz, yw), q)
+    a, b, c, d = ar.where((xx >= yy) & (xx >= zz) & (xx >= ww), (xx, xy, xz, xw), q)
+    norm = ar.sqrt(a * a + b * b + c * c + d * d)
+    return canonical(a / norm, b / norm, c / norm, d / norm)

@@ -22,7 +22,6 @@ import numpy as np
 
 from . import _kernels as rb
 from .. import _arrays as ar
-from .._arrays import as_batch, first_bad, unbatch
 
 __all__ = [
     'matrix_about_x', 'matrix_about_y', 'matrix_about_z',
@@ -32,16 +31,18 @@ __all__ = [
 
 
 def _elementary(angle, axis):
-    comp, single = ar.batch_cm(angle, 'angle', ())
-    c, s = np.cos(comp[0]), np.sin(comp[0])
+    """Return the rotation matrices by angle (radians) about the x, y or z axis (0, 1, 2)."""
     i, j = (axis + 1) % 3, (axis + 2) % 3
-    m = np.zeros((9, comp.shape[1]))
-    m[4 * axis] = 1.0
-    m[4 * i] = c
-    m[4 * j] = c
-    m[3 * i + j] = -s
-    m[3 * j + i] = s
-    return unbatch(ar.rm(m, (3, 3)), single)
+
+    def formula(a):
+        c, s = ar.cos(a[0]), ar.sin(a[0])
+        m = [0.0] * 9
+        m[4 * axis] = 1.0
+        m[4 * i] = m[4 * j] = c
+        m[3 * i + j], m[3 * j + i] = -s, s
+        return m
+
+    return ar.evaluate(formula, [(angle, 'angle', ())], (3, 3))
 
 
 def matrix_about_x(angle):
@@ -97,15 +98,10 @@ def is_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
         For a shape other than (3, 3) or (N, 3, 3), or an invalid tolerance.
 
     """
-    m, tol = ar.floats9(R), ar.fast_tolerance(tolerance)
-    if m is not None and tol is not None:
-        return rb.is_rotation_floats(m, tol)  # as the rows below decide (False for NaN)
     tolerance = ar.check_tolerance(tolerance)
-    batch, single = ar.read_items(R, 'R', (3, 3))  # non-finite values pass: a predicate
-    m = ar.cm(batch)
+    m, single = ar.components(R, 'R', (3, 3), finite=False)  # NaN and inf give False
     with np.errstate(all='ignore'):
-        ok = (rb.orthonormality_errors(m) <= tolerance) & (rb.determinant(m) > 0.0)
-    return bool(ok[0]) if single else ok
+        return rb.is_rotation(m if single else np.ascontiguousarray(m), tolerance)
 
 
 def check_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE, name='matrix'):
@@ -133,14 +129,9 @@ def check_rotation_matrix(R, tolerance=ar.DEFAULT_TOLERANCE, name='matrix'):
         ``det <= 0`` (a reflection); batch messages start with ``item K: ``.
 
     """
-    m = rb.rotation_floats(R, tolerance)
-    if m is not None:
-        out = np.empty((3, 3))
-        ar.PACK9(out, 0, *m)
-        return out
-    batch, single = as_batch(R, name, (3, 3))
-    rb.check_rotation(ar.cm(batch), ar.check_tolerance(tolerance), name)
-    return unbatch(batch, single)
+    tolerance = ar.check_tolerance(tolerance)
+    return ar.evaluate(lambda m: rb.checked_rotation(m, tolerance, name),
+                       [(R, name, (3, 3))], (3, 3))
 
 
 def nearest_rotation_matrix(M):
@@ -155,30 +146,49 @@ def nearest_rotation_matrix(M):
     reflection or singular matrix has no meaningful nearest rotation).
 
     """
-    batch, single = as_batch(M, 'M', (3, 3))
-    return unbatch(_nearest_rotation_batch(batch, 'M'), single)
+    return ar.evaluate(lambda m: nearest_rotation(m, 'M'), [(M, 'M', (3, 3))], (3, 3))
 
 
-def _nearest_rotation_batch(M, name, part=''):
+def nearest_rotation(m, name, part=''):
+    """
+    Return the 9 entries of the nearest rotations of 9 entries (floats or rows).
+
+    The formula of ``nearest_rotation_matrix``, through numpy's batched SVD either way; a
+    matrix with ``det <= 0`` raises InputError naming name (part: ' rotation block').
+    """
+    single = ar.one_item(m[0])
+    M = np.array(m, dtype=np.float64).reshape(3, 3, -1).transpose(2, 0, 1)
     # The nearest rotation does not depend on the scale: each matrix is scaled by a power of
     # two (exactly) so that its determinant neither overflows nor underflows.
     _, exponents = np.frexp(np.abs(M).max(axis=(1, 2)))
     M = np.ldexp(M, -exponents[:, None, None])
-    dets = rb.determinant(ar.cm(M))
-    bad = first_bad(~(dets > 0.0))
-    if bad is not None:
-        kind = 'a reflection' if dets[bad] < 0.0 else 'singular'
+    dets = rb.determinant(M.reshape(-1, 9).T)
+
+    def problem(index):
+        kind = 'a reflection' if dets[index] < 0.0 else 'singular'
         with np.errstate(over='ignore', under='ignore'):
-            det = float(np.ldexp(dets[bad], 3 * exponents[bad]))  # of the input
-        raise ar.batch_error(name, f'{part} is {kind} (det = {det:.6g}); only matrices with '
-                             'det > 0 can be orthonormalized to a rotation', bad, M.shape[0])
+            det = float(np.ldexp(dets[index], 3 * exponents[index]))  # of the input
+        return (f'{part} is {kind} (det = {det:.6g}); only matrices with det > 0 can be '
+                'orthonormalized to a rotation')
+
+    ar.raise_for(~(dets > 0.0), name, problem, single)
     u, _, vt = np.linalg.svd(M)
     R = np.matmul(u, vt)
-    flip = rb.determinant(ar.cm(R)) < 0.0
+    flip = rb.determinant(R.reshape(-1, 9).T) < 0.0
     if flip.any():  # defensive: det M > 0 already implies det(U V^T) = +1
         u[flip, :, 2] *= -1.0
         R[flip] = np.matmul(u[flip], vt[flip])
-    return R
+    entries = R.reshape(-1, 9).T
+    return entries[:, 0].tolist() if single else entries
+
+
+def _angular_distance(m1, m2, tolerance):
+    m1 = rb.checked_rotation(m1, tolerance, 'R1')
+    m2 = rb.checked_rotation(m2, tolerance, 'R2')
+    # R1^T R2, entry (a, b) = sum_k R1[k, a] R2[k, b].
+    relative = [m1[a] * m2[b] + m1[3 + a] * m2[3 + b] + m1[6 + a] * m2[6 + b]
+                for a in range(3) for b in range(3)]
+    return (rb.rotation_angle(*rb.shepperd(relative)),)
 
 
 def matrix_angular_distance(R1, R2, tolerance=ar.DEFAULT_TOLERANCE):
@@ -190,10 +200,6 @@ def matrix_angular_distance(R1, R2, tolerance=ar.DEFAULT_TOLERANCE):
     ``InputError`` if a matrix is no rotation or the batch lengths differ.
 
     """
-    m1, s1 = rb.rotation_cm(R1, tolerance, 'R1')
-    m2, s2 = rb.rotation_cm(R2, tolerance, 'R2')
-    ar.common_count((m1.shape[1], 'R1'), (m2.shape[1], 'R2'))
-    # R1^T R2, entry (a, b) = sum_k R1[k, a] R2[k, b].
-    relative = np.stack([m1[a] * m2[b] + m1[3 + a] * m2[3 + b] + m1[6 + a] * m2[6 + b]
-                         for a in range(3) for b in range(3)])
-    return unbatch(rb.angles_from_unit(rb.quaternion_from_valid_matrix(relative)), s1 and s2)
+    tolerance = ar.check_tolerance(tolerance)
+    return ar.evaluate(lambda m1, m2: _angular_distance(m1, m2, tolerance),
+                       [(R1, 'R1', (3, 3)), (R2, 'R2', (3, 3))], ())

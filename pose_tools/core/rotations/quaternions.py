@@ -15,18 +15,14 @@
 """
 Quaternions (x, y, z, w), scalar last: algebra, quaternion <-> matrix, order helpers.
 
-Conventions: docs/CONVENTIONS.md. One quaternion or matrix given as a (4,) / (3, 3) float64
-array or as plain floats takes the float path of the same formula (``_kernels``), with bitwise
-the result of its batch row.
+Conventions: docs/CONVENTIONS.md. Each function runs one formula (``_kernels``) on one item
+or a batch (``_arrays.evaluate``), so one item gives bitwise its batch row.
 """
 
-import math
-
-import numpy as np
+import functools
 
 from . import _kernels as rb
 from .. import _arrays as ar
-from .._arrays import as_batch, unbatch
 
 __all__ = [
     'quaternion_multiply', 'quaternion_conjugate', 'quaternion_norm', 'quaternion_inverse',
@@ -35,12 +31,17 @@ __all__ = [
     'quaternion_wxyz_from_xyzw', 'quaternion_xyzw_from_wxyz',
 ]
 
-_DEFAULT_TOLERANCE = ar.DEFAULT_TOLERANCE
-_floats4 = ar.floats4
-_matrix_entries, _shepperd_floats = rb.matrix_entries, rb.shepperd_floats
-_is_rotation_floats, _fast_tolerance = rb.is_rotation_floats, ar.fast_tolerance
-_vector4, _small_batch = ar.vector4, ar.small_batch
-_pack4, _pack9, _empty = ar.PACK4, ar.PACK9, np.empty
+_Q = (4,)
+
+
+def _one(formula, q_xyzw, shape=_Q, name='q_xyzw'):
+    """Return formula evaluated on quaternions q_xyzw, (4,) or (N, 4)."""
+    return ar.evaluate(formula, [(q_xyzw, name, _Q)], shape)
+
+
+def _two(formula, q1_xyzw, q2_xyzw, shape):
+    """Return formula evaluated on pairs of quaternions (one pairs with each of N)."""
+    return ar.evaluate(formula, [(q1_xyzw, 'q1_xyzw', _Q), (q2_xyzw, 'q2_xyzw', _Q)], shape)
 
 
 def quaternion_multiply(q1_xyzw, q2_xyzw):
@@ -60,15 +61,12 @@ def quaternion_multiply(q1_xyzw, q2_xyzw):
         non-finite value or batch lengths that differ.
 
     """
-    a, b = _floats4(q1_xyzw), _floats4(q2_xyzw)
-    if a is not None and b is not None:
-        product = rb.hamilton(a, b)
-        if math.isfinite(sum(product)):  # else a value was not finite or the product overflowed
-            return _vector4(product)
-    q1, s1 = ar.batch_cm(q1_xyzw, 'q1_xyzw', (4,))
-    q2, s2 = ar.batch_cm(q2_xyzw, 'q2_xyzw', (4,))
-    ar.common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
-    return unbatch(ar.rm(rb.multiply(q1, q2), (4,)), s1 and s2)
+    return _two(rb.hamilton, q1_xyzw, q2_xyzw, _Q)
+
+
+def _conjugate(q):
+    x, y, z, w = q
+    return 0.0 - x, 0.0 - y, 0.0 - z, w
 
 
 def quaternion_conjugate(q_xyzw):
@@ -78,9 +76,7 @@ def quaternion_conjugate(q_xyzw):
     For a unit quaternion the conjugate is the inverse rotation.
 
     """
-    batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    batch[:, :3] = 0.0 - batch[:, :3]
-    return unbatch(batch, single)
+    return _one(_conjugate, q_xyzw)
 
 
 def quaternion_norm(q_xyzw):
@@ -92,11 +88,13 @@ def quaternion_norm(q_xyzw):
     when the norm itself exceeds the largest float (about 1.8e308), without a warning.
 
     """
-    values = rb.norm_floats(q_xyzw)
-    if values is not None:
-        return np.float64(values[4])
-    comp, single = ar.batch_cm(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(rb.norms(comp), single)
+    return _one(lambda q: (rb.length(q),), q_xyzw, ())
+
+
+def _inverse(q):
+    n = rb.length(q)
+    x, y, z, w = rb.unit_vector(q, 'q_xyzw', 'a quaternion to invert')
+    return (0.0 - x) / n, (0.0 - y) / n, (0.0 - z) / n, w / n
 
 
 def quaternion_inverse(q_xyzw):
@@ -107,15 +105,7 @@ def quaternion_inverse(q_xyzw):
     ``InputError`` names a zero or non-finite quaternion.
 
     """
-    values = rb.norm_floats(q_xyzw)
-    if values is not None:  # the float path of the rows below
-        x, y, z, w, n = values
-        return _vector4(((0.0 - x / n) / n, (0.0 - y / n) / n, (0.0 - z / n) / n,
-                         (w / n) / n))
-    comp, single = ar.batch_cm(q_xyzw, 'q_xyzw', (4,))
-    norms = rb.norms(comp)
-    unit = rb.normalized(comp, 'q_xyzw', 'a quaternion to invert')
-    return unbatch(ar.rm(rb.conjugate(unit) / norms, (4,)), single)
+    return _one(_inverse, q_xyzw)
 
 
 def quaternion_normalize(q_xyzw):
@@ -126,11 +116,7 @@ def quaternion_normalize(q_xyzw):
     quaternion.
 
     """
-    unit = rb.unit_floats(q_xyzw)
-    if unit is not None:
-        return _vector4(unit)
-    q, single = rb.quaternion_cm(q_xyzw, 'q_xyzw')
-    return unbatch(ar.rm(q, (4,)), single)
+    return _one(rb.unit_quaternion, q_xyzw)
 
 
 def quaternion_canonical(q_xyzw):
@@ -141,11 +127,18 @@ def quaternion_canonical(q_xyzw):
     norm is kept and the zero quaternion stays zero. One (4,) or an (N, 4) batch.
 
     """
-    values = ar.finite_floats(q_xyzw, _floats4)
-    if values is not None:
-        return _vector4(rb.canonical_floats(*values))
-    comp, single = ar.batch_cm(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(ar.rm(rb.canonicalize(comp), (4,)), single)
+    return _one(lambda q: rb.canonical(*q), q_xyzw)
+
+
+def _unit_matrix(q):
+    """Return the 9 matrix entries of the normalized quaternion q (a zero one raises)."""
+    return rb.quaternion_matrix_entries(rb.unit_quaternion(q))
+
+
+def _rotated(q, v):
+    m = _unit_matrix(q)
+    x, y, z = v
+    return tuple([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z for a in range(3)])
 
 
 def rotate_vectors(q_xyzw, v):
@@ -168,25 +161,18 @@ def rotate_vectors(q_xyzw, v):
         lengths that differ.
 
     """
-    unit, vector = rb.unit_floats(q_xyzw), ar.floats3(v)
-    if unit is not None and vector is not None and math.isfinite(sum(vector)):
-        m = rb.quaternion_matrix_entries(unit)  # the rows below, as floats
-        x, y, z = vector
-        return ar.vector3([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
-                           for a in range(3)])
-    q, sq = rb.quaternion_cm(q_xyzw, 'q_xyzw')
-    vecs, sv = as_batch(v, 'v', (3,))
-    ar.common_count((q.shape[1], 'q_xyzw'), (vecs.shape[0], 'v'))
-    m = rb.matrix_from_unit(q)
-    if q.shape[1] == 1 and vecs.shape[0] > 1:
-        # One rotation, many vectors: a matrix product (about 9x faster on large clouds; its
-        # rows may differ from one-by-one calls in the last bit).
-        out = vecs @ m[:, 0].reshape(3, 3).T
-    else:
-        x, y, z = vecs.T
-        out = ar.rm(np.stack([m[3 * a] * x + m[3 * a + 1] * y + m[3 * a + 2] * z
-                              for a in range(3)]), (3,))
-    return unbatch(out, sq and sv)
+    if ar.one_and_many(q_xyzw, 1, v, 2):
+        R = _one(_unit_matrix, q_xyzw, (3, 3))
+        vectors, _ = ar.components(v, 'v', (3,))
+        return vectors.T @ R.T  # one rotation, many vectors: a matrix product
+    return ar.evaluate(_rotated, [(q_xyzw, 'q_xyzw', _Q), (v, 'v', (3,))], (3,))
+
+
+def _distance(q1, q2):
+    x, y, z, w = rb.unit_vector(q1, 'q1_xyzw', 'a rotation quaternion')
+    r = rb.hamilton((0.0 - x, 0.0 - y, 0.0 - z, w),
+                    rb.unit_vector(q2, 'q2_xyzw', 'a rotation quaternion'))
+    return (rb.rotation_angle(*r),)
 
 
 def quaternion_angular_distance(q1_xyzw, q2_xyzw):
@@ -198,14 +184,7 @@ def quaternion_angular_distance(q1_xyzw, q2_xyzw):
     (N, 4) (one pairs with each of N), normalized first; q and -q give the same result.
 
     """
-    u1, u2 = rb.unit_floats(q1_xyzw), rb.unit_floats(q2_xyzw)
-    if u1 is not None and u2 is not None:  # the rows below, as floats
-        x, y, z, w = rb.hamilton((0.0 - u1[0], 0.0 - u1[1], 0.0 - u1[2], u1[3]), u2)
-        return np.float64(2.0 * float(np.arctan2(math.sqrt(x * x + y * y + z * z), abs(w))))
-    q1, s1 = rb.quaternion_cm(q1_xyzw, 'q1_xyzw')
-    q2, s2 = rb.quaternion_cm(q2_xyzw, 'q2_xyzw')
-    ar.common_count((q1.shape[1], 'q1_xyzw'), (q2.shape[1], 'q2_xyzw'))
-    return unbatch(rb.angles_from_unit(rb.multiply(rb.conjugate(q1), q2)), s1 and s2)
+    return _two(_distance, q1_xyzw, q2_xyzw, ())
 
 
 def matrix_from_quaternion(q_xyzw):
@@ -217,33 +196,14 @@ def matrix_from_quaternion(q_xyzw):
     zero or non-finite quaternion or a wrong shape.
 
     """
-    m = rb.matrix_floats(q_xyzw)
-    if m is not None:
-        R = _empty((3, 3))
-        _pack9(R, 0, *m)
-        return R
-    small = _small_batch(q_xyzw, (4,))
-    if small is not None:
-        out = _empty((small.shape[0], 3, 3))
-        for index, item in enumerate(small.tolist()):
-            m = rb.matrix_floats(item)
-            if m is None:
-                break  # the block loop below raises or rescales
-            _pack9(out, 72 * index, *m)
-        else:
-            return out
-    arr, single = ar.read_items(q_xyzw, 'q_xyzw', (4,))
-    out = np.empty((arr.shape[0], 9))
-    scratch = np.empty((9, min(arr.shape[0], ar.BLOCK)))
-    state = {}
-    with np.errstate(over='ignore', invalid='ignore'):
-        for block in ar.blocks(arr.shape[0]):
-            x, y, z, w, n = rb.quaternion_block(arr, block, 'q_xyzw', state)
-            ar.put(out[block], _matrix_entries(x, y, z, w, 2.0 / n), scratch)
-    return unbatch(out.reshape(-1, 3, 3), single)
+    return _one(rb.quaternion_matrix, q_xyzw, (3, 3))
 
 
-def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
+def _quaternion_of_matrix(m, tolerance):
+    return rb.shepperd(rb.checked_rotation(m, tolerance, 'R'))
+
+
+def quaternion_from_matrix(R, tolerance=ar.DEFAULT_TOLERANCE):
     """
     Return the canonical unit quaternions (``w >= 0``) of rotation matrices.
 
@@ -253,28 +213,8 @@ def quaternion_from_matrix(R, tolerance=_DEFAULT_TOLERANCE):
     is (4,) or (N, 4).
 
     """
-    m = rb.rotation_floats(R, tolerance)
-    if m is not None:
-        return _vector4(_shepperd_floats(m))
-    tol = _fast_tolerance(tolerance)
-    small = _small_batch(R, (3, 3)) if tol is not None else None
-    if small is not None:
-        out = _empty((small.shape[0], 4))
-        for index, (a, b, c) in enumerate(small.tolist()):
-            m = a + b + c
-            if not _is_rotation_floats(m, tol):
-                break  # the block loop below raises for the first bad matrix
-            _pack4(out, 32 * index, *_shepperd_floats(m))
-        else:
-            return out
-    if tol is None:
-        rb.rotation_cm(R, tolerance, 'R')  # raises in the reference order
-    arr, single = ar.read_items(R, 'R', (3, 3))
-    flat = arr.reshape(-1, 9)
-    out = np.empty((arr.shape[0], 4))
-    for block in ar.blocks(arr.shape[0]):
-        out[block] = rb.shepperd_rows(rb.rotation_rows(flat, block, tol, 'R', arr)).T
-    return unbatch(out, single)
+    formula = functools.partial(_quaternion_of_matrix, tolerance=ar.check_tolerance(tolerance))
+    return ar.evaluate(formula, [(R, 'R', (3, 3))], _Q)
 
 
 # --------------------------------------------------------------------------- order helpers
@@ -286,8 +226,7 @@ def quaternion_wxyz_from_xyzw(q_xyzw):
     For transforms3d, pytransform3d and the lecture notes; (4,) or (N, 4), same layout.
 
     """
-    batch, single = as_batch(q_xyzw, 'q_xyzw', (4,))
-    return unbatch(batch[:, [3, 0, 1, 2]], single)
+    return _one(lambda q: (q[3], q[0], q[1], q[2]), q_xyzw)
 
 
 def quaternion_xyzw_from_wxyz(q_wxyz):
@@ -297,5 +236,4 @@ def quaternion_xyzw_from_wxyz(q_wxyz):
     The inverse of ``quaternion_wxyz_from_xyzw``.
 
     """
-    batch, single = as_batch(q_wxyz, 'q_wxyz', (4,))
-    return unbatch(batch[:, [1, 2, 3, 0]], single)
+    return _one(lambda q: (q[1], q[2], q[3], q[0]), q_wxyz, name='q_wxyz')

@@ -22,23 +22,16 @@ result is, bit for bit, the canonical quaternion ``q = quaternion_from_matrix(R)
 conversion of the given quaternion itself, bit for bit: ``matrix_from_quaternion``,
 ``quaternion_canonical(quaternion_normalize(q))``, ``euler_from_quaternion``,
 ``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` (no round trip
-through the matrix). One item and batches of up to ``SMALL_BATCH`` run the float kernels of
-those functions item by item in one pass, with a single numpy arctan2 call for every angle of
-the batch (numpy's arctan2 gives the same bits on any array length, unlike the math
-module's); larger batches call the functions themselves.
+through the matrix).
 """
 
 import collections
-import math
-
-import numpy as np
+import functools
 
 from . import _kernels as rb
-from .axis_angle import (_axis_angle_parts, _axis_of, _rotvec_parts, _rotvec_scaled,
-                         axis_angle_from_quaternion, rotation_vector_from_quaternion)
-from .euler import _arguments, _euler_plan, _euler_solution, euler_from_quaternion
-from .quaternions import (matrix_from_quaternion, quaternion_canonical, quaternion_from_matrix,
-                          quaternion_normalize)
+from .axis_angle import _axis_angle, _rotvec
+from .euler import _angles_formula, _SOLUTION_SHAPES, _solutions
+from .euler_sequences import sequence
 from .. import _arrays as ar
 
 __all__ = ['Representations', 'representations_from_matrix', 'representations_from_quaternion']
@@ -52,108 +45,42 @@ The representations of rotations, each (N, ...) for a batch or one item's for on
 ``matrices`` (N, 3, 3); ``q_xyzw`` (N, 4) canonical unit quaternions; ``euler_angles`` and
 ``euler_alternative`` (N, 3) and ``gimbal_lock`` (N,) as ``euler_from_quaternion`` gives
 them; ``axes`` (N, 3) and ``angles`` (N,) as ``axis_angle_from_quaternion``;
-``rotation_vectors`` (N, 3), radians. With ``as_lists=True`` every field is instead a flat
-Python list of the same values in row-major order (``gimbal_lock`` a list of bools), N items
-also for one: what a message adapter writes, without a numpy call per field.
+``rotation_vectors`` (N, 3), radians.
 """
 
-#: Item shapes of the fields of Representations (gimbal_lock, index 4, holds bools).
-_SHAPES = ((3, 3), (4,), (3,), (3,), (), (3,), (), (3,))
-_LOCK = 4
-#: arctan2 arguments per item: six of the Euler solutions, the axis angle, the rotation vector.
-_ATAN_PER_ITEM = 8
+
+#: The item shapes of the fields of Representations.
+_SHAPES = ((3, 3), (4,)) + _SOLUTION_SHAPES + ((3,), (), (3,))
 
 
-def _matrix_item(m):
+def _of_quaternion(q, plan, degrees):
     """
-    Return the parts _rows takes of one rotation matrix of 9 floats (a rotation, checked).
+    Return the entries of every field of a quaternion's components, each its function's.
 
-    ``(m, q, Euler matrix, unit q of the axis angle, source q)``: q is
-    ``quaternion_from_matrix``'s and the source of its Euler angles and rotation vector.
+    ``matrix_from_quaternion``, ``quaternion_canonical(quaternion_normalize)``,
+    ``euler_from_quaternion``, ``axis_angle_from_quaternion`` and
+    ``rotation_vector_from_quaternion``: the same formulas on the same components.
     """
-    q = rb.shepperd_floats(m)  # quaternion_from_matrix's float path
-    return m, q, rb.quaternion_matrix_entries(q), rb.unit_floats(q), q
+    m = rb.quaternion_matrix(q)  # raises for a zero quaternion, as matrix_from_quaternion
+    unit = rb.canonical(*rb.unit_quaternion(q))
+    axis, angle = _axis_angle(*unit, degrees)
+    return (m, unit, *_angles_formula(m, plan, degrees), axis, angle,
+            _rotvec(*rb.canonical(*rb.nonzero_quaternion(q)[:4])))
 
 
-def _quaternion_item(q, m):
-    """
-    Return the parts _rows takes of one quaternion of 4 floats and its matrix ``m``.
-
-    m is ``matrix_floats(q)``, which is also the matrix ``euler_from_quaternion(q)`` solves;
-    the output quaternion is the canonical unit q, as quaternion_canonical(quaternion_normalize)
-    gives it, and the axis angle and rotation vector are those of q.
-    """
-    unit = rb.unit_floats(q)
-    return m, rb.canonical_floats(*unit), m, unit, q
+def _of_matrix(m, plan, degrees, tolerance):
+    """Return the entries of every field of a rotation's 9 entries, through its quaternion."""
+    q = rb.shepperd(rb.checked_rotation(m, tolerance, 'R'))  # quaternion_from_matrix's
+    return (m, q) + _of_quaternion(q, plan, degrees)[2:]
 
 
-def _rows(items, plan, seq, degrees):
-    """
-    Return the Representations of N rotations' parts as flat lists (see ``as_lists``).
-
-    items are ``_matrix_item`` or ``_quaternion_item`` tuples. An item at gimbal lock (or
-    with an Euler angle rounded to -pi) gets its Euler angles from the batch path of
-    ``euler_from_quaternion`` (with all the items' source quaternions).
-    """
-    parts, ys, xs = [], [], []
-    for m, q, euler_m, unit, source in items:
-        # euler_from_quaternion's float path: the six arctan2 pairs of its matrix.
-        euler_y, euler_x = _arguments(euler_m, plan, math.sqrt)
-        axis_parts = _axis_angle_parts(unit)  # axis_angle_from_quaternion's
-        rotvec_parts = _rotvec_parts(source)  # rotation_vector_from_quaternion's
-        ys += euler_y
-        xs += euler_x
-        ys += (axis_parts[4], rotvec_parts[4])
-        xs += (axis_parts[3], rotvec_parts[3])
-        parts.append((m, q, axis_parts, rotvec_parts))
-    atan = np.arctan2(np.array(ys), np.array(xs)).tolist()
-    matrices, quaternions, euler, alternative, axes, angles, rotvecs = [], [], [], [], [], [], []
-    locked = False
-    for index, (m, q, (x, y, z, _, norm), rotvec_parts) in enumerate(parts):
-        start = _ATAN_PER_ITEM * index
-        solution = _euler_solution(atan[start:start + 6], plan, degrees)
-        if solution is None:
-            locked = True
-            solution = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))  # replaced below
-        matrices += m
-        quaternions += q
-        euler += solution[0]
-        alternative += solution[1]
-        axes += _axis_of(x, y, z, norm)
-        angles.append(2.0 * atan[start + 6])
-        rotvecs += _rotvec_scaled(*rotvec_parts, atan[start + 7])
-    if degrees:
-        angles = np.rad2deg(angles).tolist()
-    lock = [False] * len(parts)
-    if locked:
-        euler, alternative, lock = (np.ravel(part).tolist() for part in euler_from_quaternion(
-            [item[4] for item in items], seq, degrees))
-    return Representations(matrices, quaternions, euler, alternative, lock, axes, angles,
-                           rotvecs)
+def _representations(outputs):
+    """Return Representations of evaluate's outputs, with the gimbal-lock flags as bools."""
+    matrices, q, *euler, axes, angles, rotation_vectors = outputs
+    return Representations(matrices, q, *_solutions(euler), axes, angles, rotation_vectors)
 
 
-def _finish(lists, single, as_lists):
-    """Return _rows' lists as they are (as_lists), or as arrays: (N, ...) or one item's."""
-    if as_lists:
-        return lists
-    count = len(lists.angles)
-    parts = [np.array(values, dtype=bool if index == _LOCK else np.float64).reshape(
-        (count,) + shape) for index, (values, shape) in enumerate(zip(lists, _SHAPES))]
-    if single:
-        parts = [part[0] for part in parts]
-        parts[_LOCK] = bool(parts[_LOCK])  # a flag, as euler_from_quaternion gives it
-    return Representations(*parts)
-
-
-def _batch_result(parts, as_lists):
-    """Return the Representations of the batch path's arrays, as flat lists when as_lists."""
-    if as_lists:
-        return Representations(*(np.ravel(part).tolist() for part in parts))
-    return Representations(*parts)
-
-
-def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLERANCE,
-                                as_lists=False):
+def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLERANCE):
     """
     Return every representation of rotation matrices: quaternion, Euler, axis-angle, vector.
 
@@ -168,8 +95,6 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
         always radians).
     tolerance : float
         Largest accepted ``max|R^T R - I|``.
-    as_lists : bool
-        Return every field as a flat list of floats (see ``Representations``).
 
     Returns
     -------
@@ -186,58 +111,22 @@ def representations_from_matrix(R, seq, degrees=False, tolerance=ar.DEFAULT_TOLE
         ``quaternion_from_matrix`` names it).
 
     """
-    plan = _euler_plan(seq)
-    tol = ar.fast_tolerance(tolerance)
-    if tol is not None:
-        small = ar.small_batch(R, (3, 3))
-        if small is not None:
-            matrices = [a + b + c for a, b, c in small.tolist()]
-            for m in matrices:
-                if not rb.is_rotation_floats(m, tol):
-                    break  # the batch path below raises for the first bad matrix
-            else:
-                return _finish(_rows([_matrix_item(m) for m in matrices], plan, seq, degrees),
-                               False, as_lists)
-        else:
-            m = rb.rotation_floats(R, tolerance)
-            if m is not None:
-                return _finish(_rows([_matrix_item(m)], plan, seq, degrees), True, as_lists)
-    q = quaternion_from_matrix(R, tolerance)
-    angles, alternative, lock = euler_from_quaternion(q, seq, degrees)
-    axes, axis_angles = axis_angle_from_quaternion(q, degrees)
-    matrices, single = ar.as_batch(R, 'R', (3, 3))
-    return _batch_result((ar.unbatch(matrices, single), q, angles, alternative, lock, axes,
-                          axis_angles, rotation_vector_from_quaternion(q)), as_lists)
+    formula = functools.partial(_of_matrix, plan=sequence(seq).angles, degrees=degrees,
+                                tolerance=ar.check_tolerance(tolerance))
+    return _representations(ar.evaluate(formula, [(R, 'R', (3, 3))], _SHAPES))
 
 
-def representations_from_quaternion(q_xyzw, seq, degrees=False, as_lists=False):
+def representations_from_quaternion(q_xyzw, seq, degrees=False):
     """
     Return every representation of the rotations of quaternions, each converted from them.
 
-    q_xyzw, (4,) or (N, 4) (a list of up to ``SMALL_BATCH`` 4-float tuples runs without a
-    numpy call on the input), need not be unit (tiny and huge ones are rescaled exactly; a
+    q_xyzw, (4,) or (N, 4), need not be unit (tiny and huge ones are rescaled exactly; a
     zero or non-finite one raises ``InputError`` naming ``q_xyzw``). The result is, bit for
     bit, ``matrix_from_quaternion(q_xyzw)``, the canonical unit quaternions
     ``quaternion_canonical(quaternion_normalize(q_xyzw))``, then ``euler_from_quaternion``,
     ``axis_angle_from_quaternion`` and ``rotation_vector_from_quaternion`` of q_xyzw (its
-    quaternions equal the canonical ones of the matrices within rounding). ``as_lists``: every
-    field as a flat list of floats (see ``Representations``).
+    quaternions equal the canonical ones of the matrices within rounding).
 
     """
-    plan = _euler_plan(seq)
-    values = ar.floats4(q_xyzw)  # one quaternion as 4 floats, else None
-    m = rb.matrix_floats(values)
-    if m is not None:
-        return _finish(_rows([_quaternion_item(values, m)], plan, seq, degrees), True, as_lists)
-    items = ar.small_items(q_xyzw, (4,))
-    if items is not None:
-        matrices = [rb.matrix_floats(q) for q in items]
-        if None not in matrices:
-            return _finish(_rows([_quaternion_item(q, m) for q, m in zip(items, matrices)],
-                                 plan, seq, degrees), False, as_lists)
-    matrices = matrix_from_quaternion(q_xyzw)  # raises for the first bad quaternion
-    angles, alternative, lock = euler_from_quaternion(q_xyzw, seq, degrees)
-    axes, axis_angles = axis_angle_from_quaternion(q_xyzw, degrees)
-    return _batch_result((matrices, quaternion_canonical(quaternion_normalize(q_xyzw)), angles,
-                          alternative, lock, axes, axis_angles,
-                          rotation_vector_from_quaternion(q_xyzw)), as_lists)
+    formula = functools.partial(_of_quaternion, plan=sequence(seq).angles, degrees=degrees)
+    return _representations(ar.evaluate(formula, [(q_xyzw, 'q_xyzw', (4,))], _SHAPES))

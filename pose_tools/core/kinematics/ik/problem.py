@@ -33,7 +33,7 @@ import numpy as np
 from ..chain import Chain
 from ..dh import DHChain
 from ..._arrays import InputError
-from ...transforms import check_transform, transform_floats
+from ...transforms import check_transform
 
 __all__ = ['DEFAULT_TOLERANCE', 'IK_DEFAULT_WEIGHTS', 'Limits', 'limits_of', 'Problem',
            'problem_of']
@@ -236,9 +236,6 @@ def _options(tolerance, max_iterations, max_restarts, timeout, seed):
 
 def _targets(T_target):
     """Return the checked targets as (N, 12) top rows, as lists, and whether one was given."""
-    floats = transform_floats(T_target)
-    if floats is not None:
-        return np.array(floats[:12]).reshape(1, 12), [floats[:12]], True
     try:
         T = check_transform(T_target)
     except InputError as err:

@@ -27,7 +27,7 @@ import numpy as np
 
 from .linear import MANY_SYSTEMS
 from ..evaluation import pose_and_jacobian_columns
-from ...rotations.axis_angle import log_map_floats, log_map_rows
+from ...rotations.axis_angle import log_map
 
 __all__ = ['converged', 'damping_start', 'evaluate', 'FLOAT_ROWS', 'nielsen', 'twist_error']
 
@@ -36,18 +36,19 @@ _MIN_SCALE = 1e-12       # the scale of the damping is at least this
 _SLOWEST_FALL = 0.6      # the damping falls at most to this fraction a step (Nielsen: 1/3)
 _TINY = 1e-300           # keeps the first damping of a run at its target finite
 _NEAR = 4.0              # a cost above _NEAR tol^2 max(w) is not converged (2 with rounding)
-#: Fewer runs than this are walked one by one on Python floats, the rest as numpy rows: one
-#: run on floats costs ~8 us, rows ~200 us whatever their number up to ~24 (UR5e, Panda,
-#: measured with the twist error); one run as rows, ~85 us.
+#: Fewer runs than this are walked one by one on Python floats, the rest as numpy rows (the
+#: same walk and twist error, the same bits): one run on floats costs ~8 us, rows ~200 us
+#: whatever their number up to ~24 (UR5e, Panda); one run as rows, ~85 us. A single target
+#: has up to three runs under way (``solver._LOOKAHEAD``).
 FLOAT_ROWS = 20
 
 
-def twist_error(target, current, log_map):
+def twist_error(target, current):
     """
     Return the 6 entries ``[p_t - p; log(R_t R^T)]`` of two frames given as 12-tuples.
 
-    Entries are floats (one configuration) or rows; ``log_map`` is the rotation log map of
-    ``rotations.axis_angle`` of the same kind. Position in metres, rotation in radians,
+    Entries are floats (one configuration) or rows (one entry per configuration), as
+    ``rotations.axis_angle.log_map`` takes them. Position in metres, rotation in radians,
     both in the base frame (the frame of the Jacobian's rows).
     """
     a0, a1, a2, ap, a3, a4, a5, aq, a6, a7, a8, ar_ = target
@@ -67,14 +68,14 @@ def _walked_floats(problem, targets, q):
     for t, row in zip(targets.tolist(), q.T.tolist()):
         end, columns = pose_and_jacobian_columns(chain, row)
         values.extend(itertools.chain.from_iterable(columns))
-        values.extend(twist_error(lists[t], end, log_map_floats))
+        values.extend(twist_error(lists[t], end))
     return np.array(values).reshape(len(targets), problem.n + 1, 6)
 
 
 def _walked_rows(problem, targets, q):
     """Return X (n + 1, 6, M) of many runs, walked as numpy rows."""
     end, columns = pose_and_jacobian_columns(problem.chain, q)
-    columns.append(twist_error(problem.target_rows[:, targets], end, log_map_rows))
+    columns.append(twist_error(problem.target_rows[:, targets], end))
     X = np.empty((len(columns), 6, len(targets)))
     for j, column in enumerate(columns):
         for r, entry in enumerate(column):   # (an entry that q does not move is a float)
