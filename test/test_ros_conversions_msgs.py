@@ -13,21 +13,20 @@
 # limitations under the License.
 
 """
-The messages of floats that ``pose_tools.ros_conversions`` builds slot by slot.
+The messages ``pose_tools.ros_conversions`` builds, against those of the public message API.
 
-They must be the messages the constructor and setters build: equal, serialized to the same
-bytes, printed the same, copyable and settable; and the setter path (taken when
-ROS_PYTHON_CHECK_FIELDS=1) must give the same.
+Messages built by the adapters must equal those the constructors and setters build and
+serialize to the same bytes; the one shortcut, bytes in ``bool[]`` fields, must decode to the
+message the public API's list builds, serialized to as many bytes (the same but for alignment
+padding, which Fast CDR leaves uninitialized), and a message that checks its fields gets the
+list.
 """
 
-import copy
-import importlib
-
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 import numpy as np
-from pose_tools import ros_conversions
-from pose_tools_interfaces.srv import ConvertRotation
+from pose_tools import core, ros_conversions
+from pose_tools_interfaces.srv import BackprojectPixels, ConvertRotation, ProjectPoints
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
@@ -39,78 +38,106 @@ def reference(msg_type, values):
     return msg_type(**dict(zip('xyzw', values)))
 
 
-@pytest.fixture(params=['slots', 'setters'])
-def conversions(request, monkeypatch):
-    """ros_conversions as imported (slots) and as ROS_PYTHON_CHECK_FIELDS=1 imports it."""
-    if request.param == 'setters':
-        monkeypatch.setenv('ROS_PYTHON_CHECK_FIELDS', '1')
-    module = importlib.reload(ros_conversions)
-    assert module.WRITE_SLOTS == (request.param == 'slots')
-    yield module
-    monkeypatch.delenv('ROS_PYTHON_CHECK_FIELDS', raising=False)
-    importlib.reload(ros_conversions)
+def decodes_to(built, expected):
+    """Assert that ``built`` serializes to as many bytes as ``expected`` and decodes to it."""
+    data = serialize_message(built)
+    assert len(data) == len(serialize_message(expected))
+    assert deserialize_message(data, type(expected)) == expected
 
 
-def test_slots_are_written_in_this_ros():
-    assert importlib.reload(ros_conversions).WRITE_SLOTS  # else the fast path is never tested
+def same(built, expected):
+    """Assert that two messages serialize to the same bytes and (without NaN) are equal."""
+    assert type(built) is type(expected)
+    assert serialize_message(built) == serialize_message(expected)
+    decoded = deserialize_message(serialize_message(built), type(expected))
+    assert serialize_message(decoded) == serialize_message(expected)
 
 
-@given(values=st.tuples(FLOATS, FLOATS, FLOATS, FLOATS))
-def test_built_messages_equal_the_constructor_s(values):
-    for msg_type, built in ((Point, ros_conversions.xyz_msg(Point, *values[:3])),
-                            (Vector3, ros_conversions.xyz_msg(Vector3, *values[:3])),
-                            (Quaternion, ros_conversions.quaternion_msg(*values))):
-        expected = reference(msg_type, values[:3] if msg_type is not Quaternion else values)
-        assert type(built) is msg_type
-        assert serialize_message(built) == serialize_message(expected)
-        assert repr(built) == repr(expected)
-        if not np.isnan(values).any():
-            assert built == expected and copy.deepcopy(built) == expected
+@given(st.lists(st.tuples(FLOATS, FLOATS, FLOATS, FLOATS), max_size=6))
+def test_batch_builders_give_the_constructor_s_messages(rows):
+    q = np.array(rows, dtype=np.float64).reshape(-1, 4)
+    for built, expected in zip(ros_conversions.msgs_from_quaternions(q),
+                               [reference(Quaternion, r) for r in q.tolist()]):
+        same(built, expected)
+    for builder, msg_type in ((ros_conversions.vector3_msgs_from_array, Vector3),
+                              (ros_conversions.point_msgs_from_array, Point)):
+        built = builder(q[:, :3])
+        assert len(built) == len(q)
+        for one, expected in zip(built, [reference(msg_type, r) for r in q[:, :3].tolist()]):
+            same(one, expected)
 
 
-def test_built_messages_behave_as_messages(conversions):
-    q = conversions.quaternion_msg(0.1, 0.2, 0.3, 0.9)
-    assert (q.x, q.y, q.z, q.w) == (0.1, 0.2, 0.3, 0.9)
-    q.x = 0.5  # the setter works on a built message
-    assert q.x == 0.5 and q != Quaternion(x=0.1, y=0.2, z=0.3, w=0.9)
-    back = deserialize_message(serialize_message(q), Quaternion)
-    assert back == q
-    p = conversions.xyz_msg(Point, 1.0, 2.0, 3.0)
-    assert Pose(position=p).position == Point(x=1.0, y=2.0, z=3.0)
-
-
-def test_batch_builders_give_the_same_messages_either_way(conversions):
+def test_matrix_builders_give_the_constructor_s_messages():
     rng = np.random.default_rng(4)
     q, t = rng.normal(size=(5, 4)), rng.normal(size=(5, 3))
-    assert conversions.msgs_from_quaternions(q) == [reference(Quaternion, r) for r in q.tolist()]
-    assert conversions.vector3_msgs_from_array(t) == [reference(Vector3, r) for r in t.tolist()]
-    # Flat lists of floats (the core's as_lists) and nested lists give the same messages.
-    for values in (q.ravel().tolist(), q.tolist()):
-        assert conversions.msgs_from_quaternions(values) == conversions.msgs_from_quaternions(q)
-    for values in (t.ravel().tolist(), t.tolist()):
-        assert conversions.vector3_msgs_from_array(values) == \
-            conversions.vector3_msgs_from_array(t)
-    assert conversions.point_msgs_from_array(t) == [reference(Point, r) for r in t.tolist()]
-    assert conversions.point_msgs_from_floats(t.tolist()) == [reference(Point, r)
-                                                              for r in t.tolist()]
-    T = np.tile(np.eye(4), (2, 1, 1))
-    T[:, :3, 3] = t[:2]
-    assert conversions.transform_msgs_from_matrices(T) == [
-        Transform(translation=reference(Vector3, r)) for r in t[:2].tolist()]
-    assert conversions.pose_msgs_from_matrices(T) == [
-        Pose(position=reference(Point, r)) for r in t[:2].tolist()]
-    response = ConvertRotation.Response(quaternions=conversions.msgs_from_quaternions(q))
-    assert deserialize_message(serialize_message(response), ConvertRotation.Response) == \
-        ConvertRotation.Response(quaternions=[reference(Quaternion, r) for r in q.tolist()])
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    T = np.tile(np.eye(4), (5, 1, 1))
+    T[:, :3, :3], T[:, :3, 3] = core.matrix_from_quaternion(q), t
+    canonical = core.quaternion_from_matrix(T[:, :3, :3]).tolist()
+    assert ros_conversions.transform_msgs_from_matrices(T) == [
+        Transform(translation=reference(Vector3, b), rotation=reference(Quaternion, a))
+        for a, b in zip(canonical, t.tolist())]
+    assert ros_conversions.pose_msgs_from_matrices(T) == [
+        Pose(position=reference(Point, b), orientation=reference(Quaternion, a))
+        for a, b in zip(canonical, t.tolist())]
+    np.testing.assert_array_equal(ros_conversions.quaternions_from_msgs(
+        ros_conversions.msgs_from_quaternions(q)), q)
+    assert ros_conversions.quaternions_from_msgs([]).shape == (0, 4)
+    rotations, translations = ros_conversions.rotations_translations_from_transform_msgs(
+        ros_conversions.transform_msgs_from_matrices(T))
+    np.testing.assert_array_equal(rotations, canonical)
+    np.testing.assert_array_equal(translations, t)
 
 
-@pytest.mark.parametrize('check_fields', (False, True))
-def test_bool_sequences_from_lists_and_arrays(check_fields):
-    for values in ([True, False, True], np.array([1, 0, 1], dtype=bool), []):
-        response = ConvertRotation.Response(check_fields=check_fields)
-        ros_conversions.set_bool_sequence(response, 'gimbal_lock', values)
-        # Bytes where the message takes them, else the list (a checking message refuses bytes).
-        if len(values):
-            assert type(response.gimbal_lock) is (list if check_fields else bytes)
-        back = deserialize_message(serialize_message(response), ConvertRotation.Response)
-        assert list(back.gimbal_lock) == list(np.asarray(values, dtype=bool).tolist())
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.booleans(), max_size=40), st.sampled_from([
+    (ConvertRotation.Response, 'gimbal_lock'), (ProjectPoints.Response, 'in_front'),
+    (ProjectPoints.Response, 'in_image'), (BackprojectPixels.Response, 'converged')]))
+def test_bool_bytes_are_the_public_list_s_message(flags, where):
+    response_type, name = where
+    for values in (flags, np.array(flags, dtype=bool)):
+        built = response_type()
+        ros_conversions.set_bool_sequence(built, name, values)
+        decodes_to(built, response_type(**{name: list(flags)}))
+
+
+def test_a_message_that_checks_its_fields_gets_the_list():
+    response = ConvertRotation.Response(check_fields=True)
+    ros_conversions.set_bool_sequence(response, 'gimbal_lock', np.array([1, 0, 1], dtype=bool))
+    assert response.gimbal_lock == [True, False, True]
+
+
+@pytest.mark.parametrize('count', [0, 1, 7])
+def test_fills_write_the_public_fields(count):
+    rng = np.random.default_rng(count)
+    uv, depth = rng.normal(size=(count, 2)), rng.normal(size=count)
+    front, image = depth > 0, rng.normal(size=count) > 0
+    response = ProjectPoints.Response()
+    ros_conversions.fill_projection(response, uv, depth, front, image)
+    expected = ProjectPoints.Response(u=uv[:, 0].tolist(), v=uv[:, 1].tolist(),
+                                      depth=depth.tolist(), in_front=front.tolist(),
+                                      in_image=image.tolist())
+    decodes_to(response, expected)
+    points = rng.normal(size=(count, 3))
+    response = BackprojectPixels.Response()
+    ros_conversions.fill_backprojection(response, points, front)
+    expected = BackprojectPixels.Response(points=[reference(Point, p) for p in points.tolist()],
+                                          converged=front.tolist())
+    decodes_to(response, expected)
+    q = rng.normal(size=(count, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    result = core.representations_from_quaternion(q, 'xyz')
+    response = ConvertRotation.Response()
+    ros_conversions.fill_representations(response, result)
+    expected = ConvertRotation.Response(
+        matrices=np.ravel(result.matrices).tolist(),
+        quaternions=[reference(Quaternion, r)
+                     for r in np.reshape(result.q_xyzw, (-1, 4)).tolist()],
+        euler_angles=np.ravel(result.euler_angles).tolist(),
+        euler_angles_alternative=np.ravel(result.euler_alternative).tolist(),
+        gimbal_lock=np.ravel(result.gimbal_lock).tolist(),
+        axes=[reference(Vector3, r) for r in np.reshape(result.axes, (-1, 3)).tolist()],
+        angles=np.ravel(result.angles).tolist(),
+        rotation_vectors=[reference(Vector3, r)
+                          for r in np.reshape(result.rotation_vectors, (-1, 3)).tolist()])
+    decodes_to(response, expected)

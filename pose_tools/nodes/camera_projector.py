@@ -22,21 +22,25 @@ override both. The camera pose is broadcast as ``world_frame -> camera_frame`` o
 """
 
 import math
+import os
 
 from geometry_msgs.msg import Quaternion, Transform, Vector3
 import numpy as np
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, guard_parameters,
-                                     Health, run_node)
+from pose_tools.nodes.dds_profile import use_bundled_profile
+from pose_tools.nodes.health import DiagnosticsTimer, Health
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, limit_values,
                                      SizeCheck)
+from pose_tools.nodes.parameter_guard import guard_parameters
+from pose_tools.nodes.running import run_node
+from pose_tools.nodes.services import create_service
 from pose_tools.nodes.static_tf import StaticBroadcaster
-from pose_tools.ros_conversions import (camera_from_camera_info, float64_array,
-                                        matrix_from_pose_msg, point_msgs_from_array,
-                                        point_msgs_from_floats, points_from_cloud, row_major,
-                                        set_bool_sequence, vectors_from_msgs)
+from pose_tools.nodes.text import brief
+from pose_tools.ros_conversions import (camera_from_camera_info, fill_backprojection,
+                                        fill_projection, matrix_from_pose_msg,
+                                        points_from_cloud, row_major, vectors_from_msgs)
 from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -313,23 +317,12 @@ class CameraProjector(rclpy.node.Node):
         camera = self._camera_for(request)
         points, frame, source = self._request_points(request)
         projection = self._projection(request, camera, frame)
-        if source == 'floats':  # a few points: the core's float path, lists in and out
-            u, v, depth, in_front, in_image = projection.project_floats(points)
-            count, missing, visible, ahead = len(u), 0, sum(in_image), sum(in_front)
-            response.u, response.v, response.depth = u, v, depth
-            response.in_front, response.in_image = in_front, in_image
-        else:
-            # InputErrors name the request field 'points' (and the item) as the core does, or
-            # 'cloud' and the cloud's point index.
-            uv, depth, in_front, in_image, missing = _project_measured(
-                projection, points, source == 'points')
-            response.u = float64_array(uv[:, 0])
-            response.v = float64_array(uv[:, 1])
-            response.depth = float64_array(depth)
-            set_bool_sequence(response, 'in_front', in_front)
-            set_bool_sequence(response, 'in_image', in_image)
-            count = points.shape[0]
-            visible, ahead = int(np.count_nonzero(in_image)), int(np.count_nonzero(in_front))
+        # InputErrors name the request field 'points' (and the item) as the core does, or
+        # 'cloud' and the cloud's point index.
+        *result, missing = _project_measured(projection, points, source == 'points')
+        fill_projection(response, *result)
+        count = points.shape[0]
+        visible, ahead = int(np.count_nonzero(result[3])), int(np.count_nonzero(result[2]))
         behind = count - missing - ahead
         if source != 'cloud':
             what = f'{count} point(s)'
@@ -347,11 +340,10 @@ class CameraProjector(rclpy.node.Node):
         """
         Return (points, frame, source) of a project_points request.
 
-        ``points`` when it has any (``source`` 'floats': up to core.FLOAT_ITEMS (x, y, z)
-        float triples, else 'points': an (N, 3) array), else the cloud when it has points
-        (``source`` 'cloud', an (N, 3) array):
-        its header's frame_id names the frame (the node's camera_frame or world_frame, empty
-        means world) and at most max_items points are read.
+        ``points`` (an (N, 3) array) when it has any (``source`` 'points'), else the cloud
+        when it has points (``source`` 'cloud', an (N, 3) array): its header's frame_id names
+        the frame (the node's camera_frame or world_frame, empty means world) and at most
+        max_items points are read.
         """
         cloud = request.cloud
         count = _cloud_size(cloud)
@@ -359,8 +351,6 @@ class CameraProjector(rclpy.node.Node):
             frame = _choice(request.points_frame, ProjectPoints.Request.WORLD,
                             (ProjectPoints.Request.WORLD, ProjectPoints.Request.CAMERA),
                             'points_frame')
-            if len(request.points) <= core.FLOAT_ITEMS:
-                return [(p.x, p.y, p.z) for p in request.points], frame, 'floats'
             return vectors_from_msgs(request.points), frame, 'points'
         max_items = limit_values(self)[0]
         if count > max_items:
@@ -411,24 +401,16 @@ class CameraProjector(rclpy.node.Node):
                         (BackprojectPixels.Request.CAMERA, BackprojectPixels.Request.WORLD),
                         'output_frame')
         backprojection = self._backprojection(request, camera, frame)
-        depth = request.depth if len(request.depth) else None
+        depth = np.asarray(request.depth, float) if len(request.depth) else None
+        uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
         try:
-            if count <= core.FLOAT_ITEMS:  # a few pixels: the core's float path, lists
-                points, converged = backprojection.backproject_floats(
-                    request.u, request.v, depth=depth, depth_type=depth_type)
-                response.points = point_msgs_from_floats(points)
-            else:
-                uv = np.column_stack([np.asarray(request.u, float), np.asarray(request.v, float)])
-                points, converged = backprojection.backproject(
-                    uv.reshape(-1, 2), depth=None if depth is None else np.asarray(depth, float),
-                    depth_type=depth_type)
-                response.points = point_msgs_from_array(points)
-                converged = converged.tolist()
+            points, converged = backprojection.backproject(uv, depth=depth,
+                                                           depth_type=depth_type)
         except InputError as err:  # the core's uv is the request's u and v
             raise err.renamed('(u, v)') if err.field == 'uv' else err from None
-        response.converged = converged
+        fill_backprojection(response, points, converged)
         kind = 'unit rays' if depth is None else 'points'
-        note = '' if all(converged) else core.unconverged_message(converged)
+        note = '' if np.all(converged) else core.unconverged_message(converged)
         response.message = f'{count} {kind} in the {frame} frame' + (f'; {note}' if note else '')
 
     def _camera_model(self, request, response):
@@ -493,8 +475,8 @@ def _project_measured(projection, points, strict):
 
 
 def main(args=None):
-    """Run the ``camera_projector`` node."""
-    run_node(CameraProjector, args)
+    """Run the ``camera_projector`` node, on pose_tools' Fast DDS profile (see dds_profile)."""
+    run_node(CameraProjector, args, use_bundled_profile(os.environ))
 
 
 if __name__ == '__main__':

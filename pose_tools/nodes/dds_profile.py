@@ -25,6 +25,9 @@ ROS_STATIC_PEERS on top of any profile. A node process uses the profile unless t
 is not Fast DDS, the user gives a profile of their own (``FASTRTPS_DEFAULT_PROFILES_FILE``,
 ``FASTDDS_DEFAULT_PROFILES_FILE``, or ``DEFAULT_FASTRTPS_PROFILES.xml`` in the working
 directory, which Fast DDS loads by itself), or ``POSE_TOOLS_FASTDDS_PROFILE=none``.
+
+Nothing here runs by itself: each executable's ``main`` calls ``use_bundled_profile(os.environ)``
+before ``rclpy.init`` (which creates the DDS participant that reads the profile).
 """
 
 import os
@@ -47,7 +50,7 @@ def bundled_profile():
     return path if os.path.isfile(path) else None
 
 
-def use_bundled_profile(environ=os.environ):
+def use_bundled_profile(environ):
     """
     Point ``environ`` at the bundled profile where it applies (see the module); before rclpy.init.
 

@@ -27,13 +27,14 @@ messages), ``robot_description`` (the URDF source and publisher), ``robot_servic
 (compute_fk, compute_ik, diagnostics); this module ties them to the node's callbacks.
 """
 
+import os
 import time
 
 from pose_tools import core
-from pose_tools.nodes.common import (brief, create_service, create_worker_service,
-                                     DiagnosticsTimer, guard_parameters, Health, run_node,
-                                     SequenceGaps, Worker)
+from pose_tools.nodes.dds_profile import use_bundled_profile
+from pose_tools.nodes.health import DiagnosticsTimer, Health
 from pose_tools.nodes.limits import check_parameter_sizes, limit_values, SizeCheck
+from pose_tools.nodes.parameter_guard import guard_parameters
 from pose_tools.nodes.robot_description import (DescriptionPublisher, parse_description,
                                                 subscribe, waiting_reason)
 from pose_tools.nodes.robot_frames import (JointStates, moving_hops, relative_frames,
@@ -42,7 +43,11 @@ from pose_tools.nodes.robot_outputs import Outputs, Publishers
 from pose_tools.nodes.robot_parameters import (_DEFAULTS, Config, declare, is_urdf,
                                                parameter_values, TABLE_PARAMETERS, VALIDATED)
 from pose_tools.nodes.robot_services import bind_ik, compute_fk, diagnostic_status
+from pose_tools.nodes.running import run_node
+from pose_tools.nodes.sequence_gaps import SequenceGaps
+from pose_tools.nodes.services import create_service, create_worker_service, Worker
 from pose_tools.nodes.static_tf import StaticBroadcaster
+from pose_tools.nodes.text import brief
 from pose_tools.ros_conversions import transform_msgs_from_matrices
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ComputeInverseKinematics
 from rcl_interfaces.msg import SetParametersResult
@@ -312,8 +317,8 @@ class DHPosePublisher(rclpy.node.Node):
 
 
 def main(args=None):
-    """Run the ``dh_pose_publisher`` node."""
-    run_node(DHPosePublisher, args)
+    """Run the ``dh_pose_publisher`` node, on pose_tools' Fast DDS profile (see dds_profile)."""
+    run_node(DHPosePublisher, args, use_bundled_profile(os.environ))
 
 
 if __name__ == '__main__':

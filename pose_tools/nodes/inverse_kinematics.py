@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 from pose_tools import core
-from pose_tools.nodes.common import brief, brief_list
+from pose_tools.nodes.text import brief, brief_list
 from pose_tools.ros_conversions import matrix_from_pose_msg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header

@@ -25,7 +25,7 @@ the URDF of its chain on that topic with the same QoS.
 import typing
 
 from pose_tools import core
-from pose_tools.nodes.common import PUBLISHER_EVENTS
+from pose_tools.nodes.qos import PUBLISHER_EVENTS
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String

@@ -25,11 +25,11 @@ import math
 
 from pose_tools import core
 from pose_tools.nodes import inverse_kinematics as ik
-from pose_tools.nodes.common import brief
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
                                      LIMIT_RANGE, MAX_FRAME_NAME)
 from pose_tools.nodes.robot_description import choose
 from pose_tools.nodes.robot_frames import dh_robot, urdf_robot
+from pose_tools.nodes.text import brief
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.parameter import Parameter
 

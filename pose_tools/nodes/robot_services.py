@@ -27,8 +27,8 @@ from geometry_msgs.msg import PoseStamped
 import numpy as np
 from pose_tools import core
 from pose_tools.nodes import inverse_kinematics as ik
-from pose_tools.nodes.common import brief, brief_list
 from pose_tools.nodes.robot_description import waiting_reason
+from pose_tools.nodes.text import brief, brief_list
 from pose_tools.ros_conversions import fill_pose_msg, pose_msgs_from_matrices, row_major
 
 

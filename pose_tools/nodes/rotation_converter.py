@@ -15,19 +15,23 @@
 """Node ``rotation_converter``: the ``convert_rotation`` and ``compose_transforms`` services."""
 
 import functools
+import os
 
 import numpy as np
 
 from pose_tools import core
 from pose_tools.core import InputError
-from pose_tools.nodes.common import (brief, create_service, DiagnosticsTimer, guard_parameters,
-                                     Health, run_node)
+from pose_tools.nodes.dds_profile import use_bundled_profile
+from pose_tools.nodes.health import DiagnosticsTimer, Health
 from pose_tools.nodes.limits import (check_parameter_sizes, declare_limits, remembered,
                                      SizeCheck)
-from pose_tools.ros_conversions import (fill_transform_msg, msgs_from_quaternions,
+from pose_tools.nodes.parameter_guard import guard_parameters
+from pose_tools.nodes.running import run_node
+from pose_tools.nodes.services import create_service
+from pose_tools.nodes.text import brief
+from pose_tools.ros_conversions import (fill_representations, fill_transform_msg,
                                         quaternions_from_msgs,
                                         rotations_translations_from_transform_msgs,
-                                        set_bool_sequence, vector3_msgs_from_array,
                                         vectors_from_msgs)
 from pose_tools_interfaces.srv import ComposeTransforms, ConvertRotation
 
@@ -62,33 +66,18 @@ def _per_item(values, width, field):
     return values.reshape(-1, width)
 
 
-def each(conversion, values, *args, **kwargs):
-    """
-    Apply a core conversion to a batch; a batch of one takes the core's single-item path.
-
-    The single-item path is bitwise equal to the batch path and many times faster for one
-    rotation; its results get their batch axis back here.
-    """
-    if len(values) != 1:
-        return conversion(values, *args, **kwargs)
-    result = conversion(values[0], *args, **kwargs)
-    if isinstance(result, tuple):
-        return tuple(np.asarray(part)[np.newaxis] for part in result)
-    return np.asarray(result)[np.newaxis]
-
-
 def representations_of_request(request, sequence):
     """
-    Return the core's ``Representations`` (flat lists) of a ``ConvertRotation`` request.
+    Return the core's ``Representations`` (arrays) of a ``ConvertRotation`` request.
 
     Quaternions go to the core in one call; every other input becomes (N, 3, 3) matrices
     first. Raises ``ValueError`` naming the field (and item) of invalid input.
     """
     if request.input_type == ConvertRotation.Request.QUATERNION:
         return core.representations_from_quaternion(quaternions_from_msgs(request.quaternions),
-                                                    sequence, request.degrees, as_lists=True)
+                                                    sequence, request.degrees)
     return core.representations_from_matrix(matrices_from_request(request, sequence), sequence,
-                                            request.degrees, as_lists=True)
+                                            request.degrees)
 
 
 def matrices_from_request(request, sequence):
@@ -106,38 +95,17 @@ def matrices_from_request(request, sequence):
         return matrices
     if kind == ConvertRotation.Request.EULER:
         angles = _per_item(request.euler_angles, 3, 'euler_angles')
-        return each(core.matrix_from_euler, angles, sequence, degrees=request.degrees)
+        return core.matrix_from_euler(angles, sequence, degrees=request.degrees)
     if kind == ConvertRotation.Request.AXIS_ANGLE:
         if len(request.axes) != len(request.angles):
             raise ValueError(f'axes has {len(request.axes)} entries but angles has '
                              f'{len(request.angles)}; give one angle per axis')
-        axes = vectors_from_msgs(request.axes)
-        angles = np.asarray(request.angles, dtype=np.float64)
-        if len(axes) == 1:  # the core's single-item path, as each() takes
-            return core.matrix_from_axis_angle(axes[0], float(angles[0]),
-                                               degrees=request.degrees)[np.newaxis]
-        return core.matrix_from_axis_angle(axes, angles, degrees=request.degrees)
+        return core.matrix_from_axis_angle(vectors_from_msgs(request.axes),
+                                           np.asarray(request.angles, dtype=np.float64),
+                                           degrees=request.degrees)
     if kind == ConvertRotation.Request.ROTATION_VECTOR:
-        return each(core.matrix_from_rotation_vector,
-                    vectors_from_msgs(request.rotation_vectors))
+        return core.matrix_from_rotation_vector(vectors_from_msgs(request.rotation_vectors))
     raise ValueError(f'unknown input_type {kind!r}; expected one of {", ".join(INPUT_TYPES)}')
-
-
-def fill_conversion(response, result):
-    """
-    Write the core's ``Representations`` of a batch, as flat lists, into a ``ConvertRotation``.
-
-    The float64[] fields take the lists (the messages copy them into ``array('d')``), the
-    flags go as bytes, which rclpy copies whole.
-    """
-    response.matrices = result.matrices
-    response.quaternions = msgs_from_quaternions(result.q_xyzw)
-    response.euler_angles = result.euler_angles
-    response.euler_angles_alternative = result.euler_alternative
-    set_bool_sequence(response, 'gimbal_lock', result.gimbal_lock)
-    response.axes = vector3_msgs_from_array(result.axes)
-    response.angles = result.angles
-    response.rotation_vectors = vector3_msgs_from_array(result.rotation_vectors)
 
 
 @functools.lru_cache(maxsize=256)
@@ -229,9 +197,9 @@ class RotationConverter(rclpy.node.Node):
         except InputError as err:
             fields = dict(_REQUEST_FIELDS.get(request.input_type, {}), seq='euler_sequence')
             raise err.renamed(fields.get(err.field, err.field)) from None
-        fill_conversion(response, result)
+        fill_representations(response, result)
         response.conventions = conventions_text(sequence, request.degrees)
-        response.message = f'converted {len(result.angles)} rotation(s)'
+        response.message = f'converted {len(response.angles)} rotation(s)'
 
     def _compose(self, request, response):
         # Finite by the range check: N rotations and translations within MAX_COORDINATE (1e12
@@ -243,8 +211,8 @@ class RotationConverter(rclpy.node.Node):
 
 
 def main(args=None):
-    """Run the ``rotation_converter`` node."""
-    run_node(RotationConverter, args)
+    """Run the ``rotation_converter`` node, on pose_tools' Fast DDS profile (see dds_profile)."""
+    run_node(RotationConverter, args, use_bundled_profile(os.environ))
 
 
 if __name__ == '__main__':

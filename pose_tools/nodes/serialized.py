@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Messages serialized once and rewritten in place: publishing without per-field conversion.
+A message serialized once and rewritten in place: publishing without per-field conversion.
 
 rclpy converts a Python message field by field on every ``publish``: about 40 us for a
 7-pose ``PoseArray`` or a 7-transform ``TFMessage`` here. A message whose strings and sizes do
@@ -21,8 +21,12 @@ not change between publications has the same CDR bytes except for its stamps and
 doubles, so ``SerializedMessage`` serializes it once (with marker values that locate those
 fields), then overwrites them with ``struct.pack_into`` and publishes the bytes, which
 rclpy hands to the middleware as they are. Subscribers decode exactly the message that
-would have been published field by field (tested; only alignment padding, which Fast CDR
-leaves uninitialized anyway, may differ).
+would have been published field by field: the bytes equal ``serialize_message``'s but for
+alignment padding, which Fast CDR leaves uninitialized (tested on fuzzed messages). Measured
+here: 3-6 us a publish against 8-14 (PoseStamped), 19-37 (7-pose PoseArray) and 32-63 us
+(7-transform TFMessage) field by field. dh_pose_publisher's read-only parameter
+``serialize_outputs`` (default true) turns it off: the messages are then filled and
+published as they are.
 """
 
 import re
@@ -111,6 +115,13 @@ class SerializedMessage:
             return
         for offset in self._stamp_offsets:
             _STAMP.pack_into(self.buffer, offset, sec, nanosec)
+
+    def write(self, stamp, quaternions, translations):
+        """Write ``stamp`` and the poses (xyzw, translation float lists); return ``data()``."""
+        self.set_stamps(stamp)
+        for index, (q, t) in enumerate(zip(quaternions, translations)):
+            self.set_pose(index, q, t)
+        return self.data()
 
     def set_pose(self, index, q, t):
         """Write xyzw ``q`` and translation ``t`` (floats) into pose slot ``index``."""

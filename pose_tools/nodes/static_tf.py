@@ -23,14 +23,10 @@ time of publication, and the message is sent again only when its content changes
 """
 
 from geometry_msgs.msg import TransformStamped
-from pose_tools.nodes.common import PUBLISHER_EVENTS
+from pose_tools.nodes.qos import PUBLISHER_EVENTS
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
-
-try:  # Every real Jazzy install has tf2_msgs; without it the nodes skip TF.
-    from tf2_msgs.msg import TFMessage
-except ImportError:  # pragma: no cover - depends on the installation
-    TFMessage = None
+from tf2_msgs.msg import TFMessage
 
 #: tf2_ros' StaticBroadcasterQoS (rclcpp) and the default of its Python broadcaster.
 STATIC_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -45,10 +41,8 @@ class StaticBroadcaster:
     def __init__(self, node):
         self._node = node
         self._sent = None
-        self.publisher = None
-        if TFMessage is not None:
-            self.publisher = node.create_publisher(TFMessage, STATIC_TOPIC, STATIC_QOS,
-                                                   event_callbacks=PUBLISHER_EVENTS)
+        self.publisher = node.create_publisher(TFMessage, STATIC_TOPIC, STATIC_QOS,
+                                               event_callbacks=PUBLISHER_EVENTS)
 
     def update(self, transforms, enabled=True):
         """
@@ -58,7 +52,7 @@ class StaticBroadcaster:
         pose of the child in the parent. When disabled nothing is sent (what was sent stays
         with the transient-local writer) and the next enabled update publishes again.
         """
-        if not enabled or self.publisher is None:
+        if not enabled:
             self._sent = None
             return False
         content = [(parent, child, transform) for parent, child, transform in transforms]

@@ -23,9 +23,10 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from pose_tools.nodes.camera_projector import CameraProjector
-from pose_tools.nodes.common import run_nodes
+from pose_tools.nodes.dds_profile import use_bundled_profile
 from pose_tools.nodes.dh_pose_publisher import DHPosePublisher
 from pose_tools.nodes.rotation_converter import RotationConverter
+from pose_tools.nodes.running import run_nodes
 
 NODES = (RotationConverter, DHPosePublisher, CameraProjector)
 DEFAULT_PARAMETER_FILES = ('three_link.yaml', 'camera.yaml')
@@ -41,8 +42,8 @@ def default_arguments():
 
 
 def main(args=None):
-    """Run rotation_converter, dh_pose_publisher and camera_projector together."""
-    run_nodes(NODES, args, default_arguments())
+    """Run rotation_converter, dh_pose_publisher and camera_projector together (see main)."""
+    run_nodes(NODES, args, default_arguments(), use_bundled_profile(os.environ))
 
 
 if __name__ == '__main__':

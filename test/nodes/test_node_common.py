@@ -20,12 +20,14 @@ of this test module's domain (nothing is published across processes here).
 """
 
 import threading
-import time
 
 from pose_tools.core import InputError
-from pose_tools.nodes.common import brief, brief_list, Health, SequenceGaps, spin
+from pose_tools.nodes.health import Health
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
                                      limit_values, SizeCheck)
+from pose_tools.nodes.running import spin
+from pose_tools.nodes.sequence_gaps import SequenceGaps
+from pose_tools.nodes.text import brief, brief_list
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
 import pytest
 import rclpy
@@ -73,13 +75,28 @@ def test_guard_keeps_the_signature_rclpy_reads(node):
 
 def test_spin_goes_on_after_a_callback_raises(node):
     """An exception out of an (unguarded) callback must not end the spin of the process."""
-    ticks = []
+    changed = threading.Condition()
+    ticks, failures = [], []
 
     def failing():
+        with changed:
+            failures.append(1)
+            changed.notify_all()
         raise RuntimeError('a bug')
 
+    def tick():
+        with changed:
+            ticks.append(1)
+            changed.notify_all()
+
+    def reached(tick_count, failure_count):
+        """Wait (30 s at most) until both counts are reached; return whether they were."""
+        with changed:
+            return changed.wait_for(lambda: len(ticks) >= tick_count and
+                                    len(failures) >= failure_count, timeout=30.0)
+
     node.create_timer(0.01, failing)
-    node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
+    node.create_timer(0.01, tick)
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     ended = []
@@ -93,11 +110,12 @@ def test_spin_goes_on_after_a_callback_raises(node):
 
     thread = threading.Thread(target=run, daemon=True)
     thread.start()
-    time.sleep(1.0)
+    assert reached(10, 10), (len(ticks), len(failures))
     assert thread.is_alive()
-    count = len(ticks)
-    time.sleep(0.3)
-    assert len(ticks) > count > 10
+    with changed:
+        count, failed = len(ticks), len(failures)
+    assert reached(count + 10, failed + 10), (count, failed, len(ticks), len(failures))
+    assert thread.is_alive() and not ended
     rclpy.try_shutdown(context=node.context)
     thread.join(5.0)
     assert not thread.is_alive() and ended

@@ -22,7 +22,6 @@ every solution is checked by forward kinematics again, through the node and thro
 
 import math
 import re
-import time
 
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 import numpy as np
@@ -403,10 +402,16 @@ def test_tolerance_and_restarts_are_used(ros):
     assert tight.success and tight.iterations >= loose.iterations
     # One restart only: an unreachable target ends after 2 runs, long before the timeout.
     far = Pose(position=Point(x=5.0))
-    begin = time.monotonic()
     one = compute_ik(ros, 'ur5e', far, position_only=True, max_restarts=1, timeout=30.0)
-    assert not one.success and '1 restart(s)' in one.message, one.message
-    assert time.monotonic() - begin < 15.0
+    assert not one.success and restarts(one) == 1 and one.iterations > 0, one.message
+    assert 'the timeout ended the search' not in one.message, one.message
+
+
+def restarts(response):
+    """Return the restarts a compute_ik answer reports (its message: 'N restart(s)')."""
+    counts = re.findall(r'(\d+) restart\(s\)', response.message)
+    assert len(counts) == 1, response.message
+    return int(counts[0])
 
 
 def set_parameters(ros, key, **values):
@@ -426,13 +431,11 @@ def test_a_search_holds_neither_the_poses_nor_the_other_services(ros):
                                ros.nodes['ur5e'].name('compute_ik')).call_async(request)
     states = JointStates(ros, 'ur5e')
     try:
-        begin = time.monotonic()
         for sec in range(900, 905):   # each waits for the node's pose of it
             states.publish(np.add(Q_UR5E, 0.01 * (sec - 900)), sec)
         fk = compute_fk(ros, 'ur5e', Q_UR5E)
         assert fk.success, fk.message
-        served = time.monotonic() - begin
-        assert not search.done(), f'the search ended first (served in {served:.2f} s)'
+        assert not search.done(), 'the search ended before the poses and compute_fk'
         assert ros.client.spin_until(search.done, CALL_TIMEOUT)
         response = search.result()
         assert not response.success
@@ -442,24 +445,22 @@ def test_a_search_holds_neither_the_poses_nor_the_other_services(ros):
 
 
 def test_timeout_is_honoured_and_capped(ros):
+    """The timeout, not the restarts, ends a search (how long it takes: bench/bench_ik.py)."""
     far = Pose(position=Point(x=5.0, y=1.0))
-    begin = time.monotonic()
     response = compute_ik(ros, 'ur5e', far, max_restarts=1_000_000, timeout=0.5)
-    took = time.monotonic() - begin
     assert not response.success
     assert 'the timeout ended the search' in response.message, response.message
-    assert took < 0.5 + 5.0, took   # generous: a loaded machine, DDS in between
+    assert 0 < restarts(response) < 1_000_000 and response.iterations > 0, response.message
     # A huge (or infinite) timeout is capped to ik_max_timeout, which the node says.
     result, = set_parameters(ros, 'ur5e', ik_max_timeout=1.0)
     assert result.successful, result.reason
     try:
         for huge in (1e9, INF):
-            begin = time.monotonic()
             response = compute_ik(ros, 'ur5e', far, max_restarts=1_000_000, timeout=huge)
-            took = time.monotonic() - begin
             assert not response.success
             assert 'capped to ik_max_timeout = 1 s' in response.message, response.message
-            assert took < 1.0 + 5.0, took
+            assert 'the timeout ended the search' in response.message, response.message
+            assert restarts(response) < 1_000_000, response.message
         solved = compute_ik(ros, 'ur5e', fk_pose('ur5e', Q_UR5E), seed=Q_UR5E, timeout=1e9)
         assert solved.success and 'capped to ik_max_timeout = 1 s' in solved.message
     finally:

@@ -13,15 +13,16 @@
 # limitations under the License.
 
 """
-The serialized messages dh_pose_publisher publishes decode to the messages it means.
+The serialized messages dh_pose_publisher publishes are the bytes of the messages it means.
 
-No node runs here: the messages are built as the node builds them, rewritten with random
-poses and stamps, and decoded; the reference is the same message filled field by field.
-The end-to-end tests of the node check what subscribers receive.
+No node runs here: the messages are built as the node builds them (and fuzzed: frame names,
+sizes, poses, stamps), rewritten, and compared with ``serialize_message`` of the same message
+filled field by field, byte for byte but for the alignment padding Fast CDR leaves
+uninitialized, and decoded. The end-to-end tests of the node check what subscribers receive.
 """
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Pose, PoseArray, TransformStamped
+from geometry_msgs.msg import Pose, PoseArray, PoseStamped, TransformStamped
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
@@ -38,6 +39,95 @@ VALUES = {'base_frame': 'base_link', 'link_frame_prefix': 'dh_link',
           'end_effector_frame': 'tool0'}
 floats = st.floats(allow_nan=False, width=64)
 stamps = st.tuples(st.integers(-2**31, 2**31 - 1), st.integers(0, 2**32 - 1))
+
+
+def padding(msg):
+    """
+    Return the offsets of the alignment padding in the CDR bytes of ``msg`` and their length.
+
+    For the three types the node publishes (PoseStamped, PoseArray, TFMessage): CDR aligns
+    each value to its size, counted from the end of the 4-byte encapsulation header.
+    """
+    gaps, at = set(), 4
+
+    def take(size, align=4):
+        nonlocal at
+        while (at - 4) % align:
+            gaps.add(at)
+            at += 1
+        at += size
+
+    def text(value):
+        take(4 + len(value.encode()) + 1)
+
+    def header(h):
+        take(8)
+        text(h.frame_id)
+    if isinstance(msg, PoseStamped):
+        header(msg.header)
+        take(56, 8)
+    elif isinstance(msg, PoseArray):
+        header(msg.header)
+        take(4)
+        for _ in msg.poses:
+            take(56, 8)
+    else:
+        take(4)
+        for transform in msg.transforms:
+            header(transform.header)
+            text(transform.child_frame_id)
+            take(56, 8)
+    return gaps, at
+
+
+def assert_same_bytes(data, msg):
+    """Assert that ``data`` is ``serialize_message(msg)`` but for alignment padding."""
+    expected = serialize_message(msg)
+    gaps, end = padding(msg)
+    assert len(data) == len(expected) and end <= len(data)
+    gaps |= set(range(end, len(data)))   # Fast CDR pads the end to 4 bytes
+    differ = [k for k in range(len(data)) if data[k] != expected[k] and k not in gaps]
+    assert not differ, differ
+
+
+names = st.text(st.characters(blacklist_categories=('Cs',), blacklist_characters='\x00'),
+                max_size=12)
+any_floats = st.floats(width=64)
+seven = st.lists(any_floats, min_size=7, max_size=7)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(['pose', 'links', 'tf']),
+       st.lists(st.tuples(names, names, seven), min_size=1, max_size=9), stamps)
+def test_rewritten_bytes_are_those_of_serialize_message_on_fuzzed_messages(kind, items, stamp):
+    stamp = Time(sec=stamp[0], nanosec=stamp[1])
+    frames = [(parent, child) for parent, child, _ in items]
+    if kind == 'tf':
+        def build():
+            tf = TFMessage(transforms=[TransformStamped(header=Header(frame_id=p),
+                                                        child_frame_id=c) for p, c in frames])
+            return (tf, [t.header.stamp for t in tf.transforms],
+                    [t.transform for t in tf.transforms])
+    elif kind == 'links':
+        def build():
+            links = PoseArray(header=Header(frame_id=frames[0][0]),
+                              poses=[Pose() for _ in items])
+            return links, [links.header.stamp], links.poses
+    else:
+        items = items[:1]
+
+        def build():
+            pose = PoseStamped(header=Header(frame_id=frames[0][0]))
+            return pose, [pose.header.stamp], [pose.pose]
+    quaternions = [values[3:] for _, _, values in items]
+    translations = [values[:3] for _, _, values in items]
+    rewritten = SerializedMessage(*build())
+    assert rewritten.serialized
+    data = rewritten.write(stamp, quaternions, translations)
+    plain = SerializedMessage(*build(), serialize=False)
+    msg = plain.write(stamp, quaternions, translations)
+    assert not plain.serialized and msg is plain._msg
+    assert_same_bytes(data, msg)
 
 
 def fill(messages, poses, stamp):
@@ -64,10 +154,8 @@ def test_rewritten_bytes_equal_serialize_message(n_frames, poses, stamp_values):
     for rewritten, field_by_field in zip(mine, plain):
         assert rewritten.serialized and not field_by_field.serialized
         assert field_by_field.data() is field_by_field._msg
-        expected = serialize_message(field_by_field.data())
         data = rewritten.data()
-        assert len(data) == len(expected)
-        # Fast CDR leaves alignment padding uninitialized: compare what readers decode.
+        assert_same_bytes(data, field_by_field.data())
         assert deserialize_message(data, type(field_by_field._msg)) == field_by_field._msg
 
 
