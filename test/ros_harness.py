@@ -41,7 +41,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from scipy.spatial.transform import Rotation
 
 _counter = itertools.count()
-#: The QoS of the nodes' services (pose_tools.nodes.common.SERVICE_QOS): a client whose
+#: The QoS of the nodes' services (pose_tools.nodes.qos.SERVICE_QOS): a client whose
 #: answer queue keeps only the default 10 loses answers when more arrive before it spins.
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE)

@@ -15,8 +15,9 @@
 """
 Smoke runs of bench/bench_core.py, bench_nodes.py and bench_ik.py --quick: the code cannot rot.
 
-Only the report's structure is checked (tables with ratios, plots written), never a timing:
-the numbers of a quick run on a shared machine mean nothing.
+The reports' tables are read as tables (a row is a dict by column name) and their numbers
+checked: every row measured, ratios positive, errors against the references small, every
+target met or not. Never a timing: the numbers of a quick run on a shared machine mean nothing.
 """
 
 import pathlib
@@ -28,6 +29,7 @@ from ros_harness import ros_env
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 TIME_BUDGET = 60.0  # seconds; the quick run takes ~10 s, the rest is slack for a busy machine
+PNG = b'\x89PNG\r\n\x1a\n'
 
 
 def quick_run(script, out, timeout=TIME_BUDGET, env=None):
@@ -39,107 +41,134 @@ def quick_run(script, out, timeout=TIME_BUDGET, env=None):
     return result
 
 
+def tables(report):
+    """Return {heading: [rows]} of a markdown report, a row a dict by column name."""
+    found, heading, header = {}, '', None
+    lines = report.splitlines()
+    for line, following in zip(lines, lines[1:] + ['']):
+        if line.startswith('#'):
+            heading, header = line.lstrip('#').strip(), None
+        elif line.startswith('| ') and following.startswith('| ---'):
+            header = cells(line)
+        elif line.startswith('| ') and header and not line.startswith('| ---'):
+            found.setdefault(heading, []).append(dict(zip(header, cells(line))))
+        elif not line.startswith('|'):
+            header = None
+    return found
+
+
+def cells(line):
+    """Return the cells of a table line (a cell may hold '|', as 'max |diff|' does)."""
+    return [cell.strip() for cell in line.strip()[1:-1].split(' | ')]
+
+
+def number(cell):
+    """Return the first number of a cell ('1,234.5 us', '0.98x', '**no**' has none: None)."""
+    match = re.search(r'-?\d[\d,]*(?:\.\d+)?(?:e[+-]?\d+)?', cell)
+    return float(match.group(0).replace(',', '')) if match else None
+
+
+def section(found, prefix):
+    """Return the rows of the one table whose heading starts with prefix."""
+    names = [name for name in found if name.startswith(prefix)]
+    assert len(names) == 1, (prefix, list(found))
+    return found[names[0]]
+
+
+def check_targets(rows, minimum):
+    """Check a Targets table: at least minimum rows, each measured and met or not."""
+    assert len(rows) >= minimum, rows
+    for row in rows:
+        assert number(row['measured']) is not None and number(row['measured']) >= 0, row
+        assert row['met'] in ('yes', '**no**', ''), row
+    return rows
+
+
 def test_bench_core_quick_writes_tables_with_ratios(tmp_path):
     result = quick_run('bench_core.py', tmp_path)
-    report = (tmp_path / 'core.md').read_text()
-    for heading in ('## Machine', '## Targets', '## Rotations, batch',
-                    '## Rotations, one per call', '## Forward kinematics', '## FK scaling',
-                    '## Camera projection', '## Projection scaling'):
-        assert heading in report, heading
-    # The batch table: one row per conversion with a numeric ratio and its target.
-    rows = re.findall(r'^\| quaternion -> matrix \| [\d,.]+ \| [\d,.]+ \| ([\d.]+) \| <= 1\.0 \|$',
-                      report, re.MULTILINE)
-    assert len(rows) == 1 and float(rows[0]) > 0.0, report
-    # Every target row names what was measured, the goal and whether it was met.
-    targets = re.findall(r'^\| (batch|single|FK|projection) .* \| (yes|\*\*no\*\*) \|$', report,
-                         re.MULTILINE)
-    assert len(targets) >= 15, report
-    assert re.search(r'\| [\d.]+x faster \| >= 10x \|', report)
-    # The URDF chains against pinocchio: single and batch ratios, both goals in the targets.
-    urdf = report.split('## Forward kinematics of URDF chains (vs pinocchio)')[1].split('\n## ')[0]
-    rows = re.findall(r'^\| (panda|ur5|xarm7|kinova) \(\d-DOF, [^|]+\) \| [\d,.]+ \| [\d,.]+ \| '
-                      r'([\d.]+) \| [\d,.]+ \| [\d,.]+ \| ([\d.]+) \| ([\d.e+-]+) \|$', urdf,
-                      re.MULTILINE)
-    assert [row[0] for row in rows] == ['panda', 'ur5', 'xarm7', 'kinova'], urdf
-    assert all(float(a) > 0 and float(b) > 0 and float(error) < 1e-12 for _, a, b, error in rows)
-    assert len(re.findall(r'^\| FK (single|batch) \w+ URDF.* \| (yes|\*\*no\*\*) \|$', report,
-                          re.MULTILINE)) == 8, report
-    assert 'transforms3d' in report and 'roboticstoolbox' in report
+    found = tables((tmp_path / 'core.md').read_text())
+    for prefix in ('Machine', 'Rotations, batch', 'Rotations, one per call',
+                   'Forward kinematics (vs', 'FK scaling', 'Camera projection',
+                   'Projection scaling'):
+        assert section(found, prefix), prefix
+    batch = {row['conversion']: row for row in section(found, 'Rotations, batch')}
+    assert number(batch['quaternion -> matrix']['ratio']) > 0.0
+    assert number(batch['quaternion -> matrix']['target']) == 1.0, batch
+    targets = check_targets(section(found, 'Targets'), 15)
+    # The URDF chains against pinocchio: single and batch ratios and their agreement.
+    urdf = section(found, 'Forward kinematics of URDF chains')
+    assert [row['chain'].split()[0] for row in urdf] == ['panda', 'ur5', 'xarm7', 'kinova']
+    for row in urdf:
+        ratios = [number(value) for name, value in row.items() if name == 'ratio']
+        assert number(row['ours single (us)']) > 0 and number(row['pinocchio single (us)']) > 0
+        assert all(ratio > 0 for ratio in ratios) and number(row['max |diff|']) < 1e-12, row
+    assert sum(row['target'].startswith('FK ') and 'URDF' in row['target']
+               for row in targets) == 8, targets
+    # The peers were measured: transforms3d single calls, roboticstoolbox FK.
+    assert all(number(row['transforms3d (us)']) > 0
+               for row in section(found, 'Rotations, one per call')), found
+    assert all(number(row['ets (us)']) > 0 for row in section(found, 'Forward kinematics (vs')
+               if 'ets (us)' in row), found
     for plot in ('fk_scaling.png', 'projection_scaling.png'):
-        assert (tmp_path / plot).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n', plot
+        assert (tmp_path / plot).read_bytes()[:8] == PNG, plot
     # A quick run never touches the committed results.
     assert str(tmp_path) in result.stdout
 
 
 def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
     result = quick_run('bench_ik.py', tmp_path)
-    report = (tmp_path / 'ik.md').read_text()
-    for heading in ('# Inverse kinematics', '## Targets', '### ur5e', '### panda',
-                    '## Scaling with the number of joints'):
-        assert heading in report, heading
+    found = tables((tmp_path / 'ik.md').read_text())
+    targets = check_targets(section(found, 'Targets'), 10)
     for preset in ('ur5e', 'panda'):
-        # Our rows and rtb's in the preset's own table, each with success rates.
-        section = report.split(f'### {preset} ')[1].split('\n#')[0]
-        for solver in ('pose_tools, one target per call', 'pose_tools, one batch of 30',
-                       'rtb ets.ik_LM, ETS built once (defaults: tol 1e-6)',
-                       'rtb robot.ets().ik_LM (ETS built each call, 10 targets, interleaved '
-                       'with ours)'):
-            assert re.search(rf'^\| {re.escape(solver)} \| \d+ \| [\d.]+% \| [\d.]+% \|',
-                             section, re.MULTILINE), (preset, solver)
-    targets = re.findall(r'^\| IK (ur5e|panda) .* \| (yes|\*\*no\*\*) \|$', report,
-                         re.MULTILINE)
-    assert len(targets) == 6, report
-    assert len(re.findall(r'^\| IK .* built once \| [\d.]+x \| \(reference\) \|  \|$',
-                          report, re.MULTILINE)) == 2, report
-    # the goal ratio is timed interleaved; the ratio of ours timed apart is shown beside it
-    assert len(re.findall(r'^\| IK .* \(interleaved, 10 targets\) \| [\d.]+x \| <= 0.5x \| ',
-                          report, re.MULTILINE)) == 2, report
-    assert len(re.findall(r'^\| IK .* timed apart\) \| [\d.]+x \| \(drifts\) \|  \|$',
-                          report, re.MULTILINE)) == 2, report
-    assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+        rows = {row['solver']: row for row in section(found, preset + ' ')}
+        ours = rows['pose_tools, one target per call']
+        assert number(ours['targets']) > 0 and number(ours['solved (<= 1e-10, in limits)']) >= 0
+        assert number(rows['pose_tools, one batch of 30']['median (us)']) > 0
+        for row in rows.values():  # every solver measured, rates in 0..100 %
+            rates = [number(row[name]) for name in ('success claimed', 'inside limits')]
+            assert number(row['targets']) > 0 and all(0 <= r <= 100 for r in rates), row
+        assert any(name.startswith('rtb ') for name in rows), rows
+        mine = [row for row in targets if row['target'].startswith(f'IK {preset} ')]
+        assert len(mine) == 5 and all(number(row['measured']) > 0 for row in mine), mine
+        assert sum(row['met'] != '' for row in mine) == 3, mine  # success, interleaved, batch
+    assert section(found, 'Scaling with the number of joints')
+    assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == PNG
     assert str(tmp_path) in result.stdout
 
 
 def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
-    """Real node processes and peers on this module's domain; only the structure is checked."""
+    """Real node processes and peers on this module's domain; only the numbers' sanity."""
     result = quick_run('bench_nodes.py', tmp_path, timeout=240, env=ros_env(domain_id))
-    report = (tmp_path / 'nodes.md').read_text()
-    for heading in ('## Nodes (real processes on loopback)',
-                    '## Service call scaling with the batch size'):
-        assert heading in report, heading
+    found = tables((tmp_path / 'nodes.md').read_text())
+    calls = {row['call']: row for row in section(found, 'Nodes (real processes on loopback)')
+             if 'call' in row}
     for label in ('std_srvs/Trigger (bare peer)', 'convert_rotation (1 quaternion)',
                   'compute_fk (UR5e)', 'project_points (10,000 points)'):
-        assert re.search(rf'^\| {re.escape(label)} \| \d+ \| \d+ \| [\d.]+ \|', report,
-                         re.MULTILINE), label
+        assert number(calls[label]['median (us)']) > 0, label
     # Every service at 1 and 10 items (compute_fk and get_camera_model: one row), against its
-    # interleaved same-type and Trigger peers, with the server CPU and the 1.2x goal marked.
-    rows = re.findall(r'^\| ([a-z_]+)(?: \(([\d,]+|UR5e)[^|]*\))? \| \d+ \| \d+ \| [\d.]+ \| '
-                      r'([\d.]+) \| \d+ \| \d+ \| \d+ \| \d+ \| \d+ \| [\d.]* \| '
-                      r'(met|\*\*not met\*\*|) \|$', report, re.MULTILINE)
-    assert [(service, count, goal != '') for service, count, _, goal in rows] == [
-        ('convert_rotation', '1', True), ('convert_rotation', '10', True),
-        ('compose_transforms', '1', True), ('compose_transforms', '10', True),
-        ('compute_fk', 'UR5e', True), ('project_points', '1', True),
-        ('project_points', '10', True), ('project_points', '10,000', False),
-        ('backproject_pixels', '1', True), ('backproject_pixels', '10', True),
-        ('get_camera_model', '', True)], report
-    assert all(float(ratio) > 0.0 for _, _, ratio, _ in rows)
-    assert re.search(r'^- services within 1\.2x of the same-type bare server .*: \d+ of 10 rows',
-                     report, re.MULTILINE), report
+    # interleaved same-type peer, with the server CPU and the 1.2x goal marked.
+    services = [re.sub(r' \(.*', '', name) for name in calls if 'bare peer' not in name]
+    assert sorted(set(services)) == ['backproject_pixels', 'compose_transforms', 'compute_fk',
+                                     'convert_rotation', 'get_camera_model', 'project_points']
+    for name, row in calls.items():
+        if 'bare peer' in name:
+            continue
+        assert number(row['ratio vs same type']) > 0 and number(row['CPU ours (us)']) > 0, row
+        goal = row['goal <= 1.2x same type']
+        assert goal in (('',) if '10,000' in name else ('met', '**not met**')), row
     # One scaling row per service and size, with a positive ratio to the same-type peer.
-    rows = re.findall(r'^\| (convert_rotation|project_points) \| ([\d,]+) \| 10 \| [\d,]+ \| '
-                      r'[\d,]+ \| [\d,.]+ \| ([\d.]+) \|$', report, re.MULTILINE)
-    assert [(service, count) for service, count, _ in rows] == [
-        ('convert_rotation', '1'), ('convert_rotation', '100'), ('project_points', '1'),
-        ('project_points', '100')], report
-    assert all(float(ratio) > 0.0 for _, _, ratio in rows)
+    scaling = section(found, 'Service call scaling')
+    assert [(row['service'], number(row['N'])) for row in scaling] == [
+        ('convert_rotation', 1), ('convert_rotation', 100), ('project_points', 1),
+        ('project_points', 100)], scaling
+    assert all(number(row['ratio']) > 0 for row in scaling)
     # The quick 200 Hz runs produced poses, the last one matching the last joint state sent.
+    rates = [row for rows in found.values() for row in rows if 'rate (Hz)' in row]
     for label in ('dh_pose_publisher, all outputs', 'dh_pose_publisher, end_effector_pose only',
                   'dh_pose_publisher, Panda URDF (7 joints), all outputs'):
-        match = re.search(rf'^\| {re.escape(label)}[^|]* \| 200 \| (\d+) \| (\d+) \|'
-                          r'.* \| 0\.0e\+00 \| True \|$', report, re.MULTILINE)
-        assert match and int(match.group(2)) > 0, label
-    assert re.search(r'^- Highest sustained rate, every output on: Panda URDF .* Hz, UR5e DH '
-                     r'preset \d+ Hz \(goal: the same rate; ', report, re.MULTILINE), report
-    assert (tmp_path / 'service_scaling.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+        mine = [row for row in rates if row['node'].startswith(label)
+                and number(row['rate (Hz)']) == 200]
+        assert mine and all(number(row['poses']) > 0 and number(row['last pose error (m)']) == 0
+                            and row['last stamp matches'] == 'True' for row in mine), label
+    assert (tmp_path / 'service_scaling.png').read_bytes()[:8] == PNG
     assert 'wrote ' + str(tmp_path) in result.stdout

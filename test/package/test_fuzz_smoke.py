@@ -13,24 +13,29 @@
 # limitations under the License.
 
 """
-Smoke run of bench/fuzz.py with 20 inputs per target: the code cannot rot.
+bench/fuzz.py: a smoke run of 20 inputs per target (the code cannot rot), and its verdicts.
 
-Only the report's structure is checked (every target listed, the counts add up), never the
-failures: the fuzzer is a report, and the nodes' failures are what it is there to find.
+The run's numbers (fuzz.json, written beside fuzz.md) are checked, never its failures: the
+fuzzer is a report, and the nodes' failures are what it is there to find. Its verdicts are
+checked on made-up answers: a wrong result, a silent or unnamed refusal is a failure.
 """
 
+import importlib.util
+import json
+import math
 import pathlib
-import re
 import subprocess
 import sys
 
+from geometry_msgs.msg import Quaternion, Vector3
+from pose_tools_interfaces.srv import ConvertRotation
+import pytest
 from ros_harness import ros_env
+from strategies.properties import Setup
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 COUNT = 20
-TIME_BUDGET = 300.0  # seconds; the run takes ~30 s, the rest is slack for a busy machine
-ROW = re.compile(r'^\| (.+?) \| (service|topic|parameter) \| ([\d,]+) \| ([\d,]+) \| ([\d,]+) \| '
-                 r'\**([\d,]+)\** \| ([\d.]+) \| ([^|]+) \|$', re.MULTILINE)
+TIME_BUDGET = 300.0  # seconds; the run takes ~60 s, the rest is slack for a busy machine
 SERVICES = ('convert_rotation', 'compose_transforms', 'compute_fk', 'compute_ik', 'project_points',
             'backproject_pixels', 'get_camera_model')
 # A few parameters of every node that exist now; any parameter found at run time is listed too.
@@ -39,8 +44,12 @@ PARAMETERS = ('rotation_converter.default_euler_sequence', 'dh_pose_publisher.ro
               'camera_projector.camera_pose')
 
 
-def number(text):
-    return int(text.replace(',', ''))
+@pytest.fixture(scope='module')
+def fuzz():
+    spec = importlib.util.spec_from_file_location('fuzz', ROOT / 'bench' / 'fuzz.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def test_fuzz_tiny_run_lists_every_target_and_the_counts_add_up(tmp_path, domain_id):
@@ -49,23 +58,52 @@ def test_fuzz_tiny_run_lists_every_target_and_the_counts_add_up(tmp_path, domain
                              str(tmp_path)], cwd=ROOT, capture_output=True, text=True,
                             timeout=TIME_BUDGET, env=env)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-4000:]
-    assert 'seed 11 (FUZZ_SEED)' in result.stdout
-    assert re.search(r'^fuzz: \d+ failures in \d+ inputs', result.stdout, re.MULTILINE)
-    report = (tmp_path / 'fuzz.md').read_text()
-    assert report.startswith('## Fuzzing (make fuzz)'), report[:200]
-    rows = {match.group(1): match for match in ROW.finditer(report)}
+    run = json.loads((tmp_path / 'fuzz.json').read_text())
+    assert (run['seed'], run['count']) == (11, COUNT)
+    assert (tmp_path / 'fuzz.md').read_text().startswith('## Fuzzing (make fuzz)')
+    rows = {row['target']: row for row in run['results']}
     expected = set()
     for prefix in ('', 'pose_tools_suite: '):
         expected.update(prefix + service for service in SERVICES)
         expected.update(prefix + 'topic ' + topic for topic in ('joint_states', 'camera_info'))
         expected.update(prefix + parameter for parameter in PARAMETERS)
     missing = expected - set(rows)
-    assert not missing, (sorted(missing), report[:3000])
+    assert not missing, (sorted(missing), run['not_fuzzed'])
     for target, row in rows.items():
-        inputs, accepted, rejected, failures = (number(row.group(i)) for i in (3, 4, 5, 6))
-        assert inputs >= COUNT, (target, inputs)
-        assert accepted + rejected + failures == inputs, row.group(0)
+        assert row['inputs'] >= COUNT, (target, row['inputs'])
+        assert row['accepted'] + row['rejected'] + row['failures'] == row['inputs'], row
+    assert run['failures'] == sum(row['failures'] for row in rows.values())
     # Every parameter a node declares is a target of its own (found at run time).
-    assert sum(row.group(2) == 'parameter' for row in rows.values()) >= 2 * len(PARAMETERS)
+    assert sum(row['kind'] == 'parameter' for row in rows.values()) >= 2 * len(PARAMETERS)
+    # Valid inputs dominate: most service inputs are answered with success=True somewhere.
+    assert all(rows[s]['accepted'] > 0 for s in SERVICES if s != 'compute_ik'), rows
     # A tiny run never touches the committed results.
     assert str(tmp_path) in result.stdout
+
+
+def rotation(w=1.0):
+    return ConvertRotation.Request(input_type='quaternion', quaternions=[Quaternion(w=w)])
+
+
+def answer(**fields):
+    """Return the right answer to rotation(): the identity in every representation."""
+    half_turns = [math.pi] * 3  # the other xyz angles of the identity
+    response = ConvertRotation.Response(
+        success=True, quaternions=[Quaternion(w=1.0)], matrices=[1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0],
+        euler_angles=[0.0] * 3, euler_angles_alternative=half_turns, gimbal_lock=[False],
+        axes=[Vector3(z=1.0)], angles=[0.0], rotation_vectors=[Vector3()])
+    for name, value in fields.items():
+        setattr(response, name, value)
+    return response
+
+
+def test_the_verdicts_are_the_properties_of_the_test_suite(fuzz):
+    assert fuzz.judge(ConvertRotation, Setup(), rotation(), answer()) == ('accepted', '')
+    outcome, problem = fuzz.judge(ConvertRotation, Setup(), rotation(), answer(
+        matrices=[1.0, 0, 0, 0, 0, -1.0, 0, 1.0, 0]))  # a rotation, not the one asked for
+    assert outcome == 'failure' and 'success=True' in problem
+    refused = ConvertRotation.Response(success=False, message='quaternions[0] has norm 0')
+    assert fuzz.judge(ConvertRotation, Setup(), rotation(0.0), refused) == ('rejected', '')
+    for message in ('', 'x' * 1001, 'something went wrong'):
+        refused.message = message
+        assert fuzz.judge(ConvertRotation, Setup(), rotation(0.0), refused)[0] == 'failure'

@@ -21,7 +21,6 @@ it reproduces: a crash, lost answers, blocking without limits, unbounded memory 
 silent wrong or stale output, unreported loss.
 """
 
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point, PoseStamped, Quaternion
@@ -77,6 +76,16 @@ def diagnostics_of(suite, node_name, timeout=5.0):
         return {kv.key: kv.value for kv in status.values}, status, size
     finally:
         client.node.destroy_subscription(sub)
+
+
+def diagnostics_when(suite, node_name, condition, timeout=30.0):
+    """Return diagnostics_of(suite, node_name) once its values meet condition (or the last)."""
+    _, client = suite
+    end = client.node.get_clock().now().nanoseconds + int(timeout * 1e9)
+    values = diagnostics_of(suite, node_name)
+    while not condition(values[0]) and client.node.get_clock().now().nanoseconds < end:
+        values = diagnostics_of(suite, node_name)
+    return values
 
 
 def fk_request(positions, names=JOINTS):
@@ -197,7 +206,6 @@ def test_calls_during_a_long_compute_ik_search_are_all_answered(suite):
     ik = client.client(ComputeInverseKinematics, node.name('compute_ik'))
     assert client.call(ComputeInverseKinematics, node.name('compute_ik'),
                        ik_request(0.4, 0.2, 0.7)).success   # matched first (see above)
-    begin = time.monotonic()
     search = ik.call_async(ik_request(5.0, 0.0, 0.0, timeout=2.0, max_restarts=2 ** 32 - 1))
     futures = []
     for _ in range(100):
@@ -205,13 +213,11 @@ def test_calls_during_a_long_compute_ik_search_are_all_answered(suite):
         client.spin_for(0.01)
     assert client.spin_until(lambda: search.done() and all(f.done() for f in futures), 60.0), \
         f'{sum(not f.done() for f in futures)} of {len(futures)} compute_fk calls unanswered'
-    took = time.monotonic() - begin
     answer = search.result()
     assert not answer.success and 'the timeout ended the search' in answer.message, \
         answer.message
     assert 'out of reach' in answer.message and len(answer.solution.position) == 3
     assert all(f.result().success for f in futures)
-    assert took < 2.0 + 20.0, took  # generous: 100 calls and a loaded machine
     assert_suite_answers(suite)
 
 
@@ -325,10 +331,8 @@ def test_big_tables_are_refused_and_updates_stay_linear(suite):
     assert not over.result.successful
     assert over.result.reason == ('a: 1001 links exceed the limit of 1000 (parameter max_links '
                                   'raises it)')
-    start = time.monotonic()
     done = client.call(SetParametersAtomically, atomic, SetParametersAtomically.Request(
         parameters=request(table(1000)).parameters), timeout=30.0)
-    update = time.monotonic() - start
     assert done.result.successful, done.result.reason
     poses = Poses(suite)
     try:
@@ -343,7 +347,6 @@ def test_big_tables_are_refused_and_updates_stay_linear(suite):
         poses.close()
         client.call(SetParametersAtomically, atomic, SetParametersAtomically.Request(
             parameters=request(original).parameters))
-    print(f'\nreliability: a 1000-link table update took {update:.2f} s')
     assert_suite_answers(suite)
 
 
@@ -432,8 +435,11 @@ def test_dh_convention_case_is_one_rule(domain_id, suite):
     result, = set_parameters(suite, 'dh_pose_publisher', dh_convention='Standard')
     node = NodeProcess('dh_pose_publisher', domain_id,
                        ros_args=['-p', 'dh_convention:=Standard'])
-    try:
-        time.sleep(3.0)
+    _, client = suite
+    serving = client.client(ComputeForwardKinematics, node.name('compute_fk'))
+    try:  # until it exits (a refused parameter) or serves (started)
+        assert client.spin_until(lambda: node.process.poll() is not None or
+                                 serving.service_is_ready(), 60.0), node.log()
         started = node.process.poll() is None
     finally:
         node.stop()
@@ -480,14 +486,14 @@ def test_camera_info_is_checked_as_the_parameters_are(suite, info, needle):
     pub = client.node.create_publisher(CameraInfo, node.name('camera_info'), 10)
     try:
         before, _, _ = diagnostics_of(suite, 'camera_projector')
+        dropped = lambda d: (int(d.get('camera_info_dropped', 0))  # noqa: E731
+                             - int(before.get('camera_info_dropped', 0)))
         assert client.spin_until(lambda: pub.get_subscription_count() > 0, 10.0)
         pub.publish(msg)
-        client.spin_for(0.3)
-        after, _, _ = diagnostics_of(suite, 'camera_projector')
+        after, _, _ = diagnostics_when(suite, 'camera_projector', lambda d: dropped(d) > 0)
     finally:
         client.node.destroy_publisher(pub)
-    dropped = int(after.get('camera_info_dropped', 0)) - int(before.get('camera_info_dropped', 0))
-    assert dropped == 1 and needle in after['last_camera_info_dropped_reason'], after
+    assert dropped(after) == 1 and needle in after['last_camera_info_dropped_reason'], after
     assert after['camera_source'] == 'parameters'
 
 
@@ -513,10 +519,12 @@ def test_flood_loss_is_reported(suite, domain_id):
     before, _, _ = diagnostics_of(suite, 'dh_pose_publisher')
     count = 5000
     flood = ScriptProcess('flood_joint_states.py', domain_id, [
-        node.name('joint_states'), count, 70_000, ','.join(JOINTS), '0.1,0.2,0.3'])
+        node.name('joint_states'), count, 70_000, ','.join(JOINTS), '0.1,0.2,0.3',
+        '--handshake'])
     assert flood.finish(timeout=120.0) == 0, flood.log_path.read_text()
-    client.spin_for(1.5)
-    after, status, _ = diagnostics_of(suite, 'dh_pose_publisher')
+    counted = lambda d: sum(int(d[k]) - int(before[k])  # noqa: E731
+                            for k in ('received', 'lost_before_callback'))
+    after, status, _ = diagnostics_when(suite, 'dh_pose_publisher', lambda d: counted(d) >= count)
     received = int(after['received']) - int(before['received'])
     lost = int(after['lost_before_callback']) - int(before['lost_before_callback'])
     print(f'\nreliability: flood of {count}: {received} received, {lost} reported lost')

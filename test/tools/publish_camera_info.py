@@ -18,14 +18,17 @@ Publish a sensor_msgs/CameraInfo with best-effort (sensor-data) QoS for a while 
 Usage: publish_camera_info.py INFO.json TOPIC SECONDS
 
 INFO.json holds the CameraInfo fields k, d, r, p, distortion_model, width, height. The message
-is published at 20 Hz for SECONDS once the topic has a subscriber, then the process exits 0
-(3 if no subscriber appears within 20 s).
+is published at 20 Hz (a timer, the node spinning) for SECONDS once the topic has a
+subscriber, then the process exits 0 (3 if no subscriber appears within 20 s). SECONDS is
+the tool's window, not a wait for delivery: a best-effort subscriber acknowledges nothing, so
+when the message arrived cannot be seen from here; the test checks the effect after the exit.
 """
 
 import json
 import sys
 import time
 
+import rclpy
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo
 import tool_node
@@ -41,10 +44,11 @@ def main(node):
         setattr(msg, key, value)
     if not tool_node.wait_for_subscribers(node, publisher):
         return tool_node.NO_SUBSCRIBER
+    publisher.publish(msg)
+    node.create_timer(0.05, lambda: publisher.publish(msg))
     end = time.monotonic() + seconds
     while time.monotonic() < end:
-        publisher.publish(msg)
-        time.sleep(0.05)
+        rclpy.spin_once(node, timeout_sec=max(0.0, end - time.monotonic()))
     return 0
 
 

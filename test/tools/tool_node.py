@@ -20,6 +20,8 @@ import time
 import rclpy
 
 NO_SUBSCRIBER = 3  # the exit code of a tool whose topic got no subscriber in time
+NOT_ACKNOWLEDGED = 4  # ... and of one whose reliable messages were not acknowledged in time
+ACK_TIMEOUT = 30.0  # seconds a tool waits for its subscribers to acknowledge its messages
 
 
 def wait_for_subscribers(node, publisher, count=1, timeout=20.0):
