@@ -7,7 +7,7 @@ export ROS_DOMAIN_ID ?= 61
 RUN := scripts/ros_env.sh
 PY := $(RUN) .venv/bin/python
 
-.PHONY: setup build test test-core lint demo bench fuzz clean
+.PHONY: setup build test test-core test-core-ubuntu lint demo bench fuzz clean
 
 setup:
 	@scripts/setup.sh
@@ -20,6 +20,11 @@ test: setup
 test-core: setup
 	$(PY) -m pytest -q -ra test/core
 
+# test/core again with Ubuntu 24.04's Python 3.12, numpy 1.26.4, scipy 1.11.4 and OpenCV 4.6.0
+# (requirements/ubuntu-24.04.txt) in a second virtualenv, build/venv-ubuntu-24.04; no ROS.
+test-core-ubuntu:
+	scripts/test_core_ubuntu.sh test/core $(PYTEST_ARGS)
+
 lint: setup
 	$(PY) -m pytest -q test/lint
 
@@ -27,22 +32,16 @@ demo: setup
 	$(PY) scripts/demo.py
 
 # A report, never a pass/fail test: writes bench/RESULTS.md (and PNG plots in bench/).
-# BENCH_BASELINE is the "before" of bench/results/before_after.md: the core as it was before
-# issue #10 reshaped it. Before and after run alternately, three times each, so both meet the
-# same machine states; the comparison takes each side's median run of every row.
-BENCH_BASELINE ?= 7043305
+# BENCH_BASELINE is the "before" of bench/results/before_after.md: the tree before issue #23
+# simplified the core (f273829). One run of its core benchmark, then one of this tree's; the
+# comparison is row by row, each ratio against its peer of the same run.
+BENCH_BASELINE ?= f273829
 bench: setup
-	for run in 1 2 3; do \
-	  ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline/$$run \
-	    > build/bench-baseline-$$run.log || exit 1; \
-	  if [ $$run = 3 ]; then out=; else out="--out build/bench-after/$$run"; fi; \
-	  ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py $$out || exit 1; \
-	done
-	$(PY) bench/compare.py --label $(BENCH_BASELINE) \
-		--before build/bench-baseline/1/core.md build/bench-baseline/2/core.md \
-		build/bench-baseline/3/core.md \
-		--after build/bench-after/1/core.md build/bench-after/2/core.md bench/results/core.md \
-		> bench/results/before_after.md
+	ROS_DOMAIN_ID=62 scripts/bench_baseline.sh $(BENCH_BASELINE) build/bench-baseline \
+	  > build/bench-baseline.log
+	ROS_DOMAIN_ID=62 $(PY) bench/bench_core.py
+	$(PY) bench/compare.py --label $(BENCH_BASELINE) --before build/bench-baseline/core.md \
+		--after bench/results/core.md > bench/results/before_after.md
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
 	$(PY) bench/bench_ik.py
 	$(PY) bench/report.py

@@ -7,7 +7,9 @@
   <maintainer email="pose-tools@example.org">pose_tools maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>python3-numpy</exec_depend>
+  <!-- numpy 1.26.4 (Ubuntu 24.04's) to 2.x: both run test/core (make test-core-ubuntu). No
+       version_lt: Debian's python3-numpy carries the epoch 1 (1:1.26.4), above any "3". -->
+  <exec_depend version_gte="1.26.4">python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>rclpy</exec_depend>

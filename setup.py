@@ -16,7 +16,8 @@ setup(
         ('share/' + package_name + '/launch', glob('launch/*.launch.*')),
         ('share/' + package_name + '/rviz', glob('rviz/*.rviz')),
     ],
-    install_requires=['setuptools'],
+    # numpy 1.26.4 (Ubuntu 24.04's, make test-core-ubuntu) to 2.x (.venv) run test/core.
+    install_requires=['setuptools', 'numpy>=1.26.4,<3'],
     zip_safe=True,
     maintainer='pose_tools maintainers',
     maintainer_email='pose-tools@example.org',

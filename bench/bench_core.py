@@ -73,37 +73,6 @@ EXPLANATIONS = {
         'cos, a sin and ~20 float operations, ~0.45 us a link in CPython) and builds the '
         '(4, 4) result (~0.7 us); ~4.3 us in a quiet run, ~5.3-5.6 us on a slower day (as on '
         '2026-12-16, before and after #10 alike).'),
-    'single q -> m': (
-        'Per call: reading the input (~0.1 us), 24 float operations of the shared formula '
-        '(~0.35 us, rotations._kernels.matrix_entries) and the (3, 3) result, now written by '
-        'struct.pack_into into np.empty (~0.3 us, against ~0.5 us for np.array + reshape): '
-        '~0.95-1.0 us in a quiet run, so a noisy run can land just above the target.'),
-    'single m -> q': (
-        'The matrix is validated exactly as in batches (max|R^T R - I| from 6 dot products '
-        "and det R: ~50 float operations, ~0.5 us in CPython) before Shepperd's method "
-        '(~0.5 us) and the (4,) result (struct.pack_into, ~0.2 us); the validation is part '
-        'of the documented semantics and cannot be skipped. It is 15-18x scipy and 5x '
-        'transforms3d, which does not validate.'),
-    'single q -> Euler': (
-        'The six arctan2 of the principal and alternative solutions go through one numpy '
-        "call (~0.45 us plus ~0.6 us to build its two argument arrays): numpy's AVX-512 "
-        'arctan2 differs from math.atan2 in the last bit for ~7% of inputs, and the tests '
-        'require a single item to equal its batch row bitwise. A math.atan2 variant measured '
-        '~2.4 us (1.8x transforms3d), so neither reaches the target, and its results would '
-        'differ from the batch rows by 1 ulp; arrays of 6 and the (3,) outputs cost ~1 us.'),
-    'single euler_from_matrix': (
-        'The matrix check is free for a repeated matrix (CheckMemo), but the six arctan2 '
-        'still go through one numpy call, ~1 us of the ~2.5 us, and transforms3d mat2euler '
-        'takes about as long in total: numpy is needed because its AVX-512 arctan2 differs '
-        'from math.atan2 in the last bit for ~7% of inputs and a single item must equal its '
-        'batch row bit for bit. With math.atan2 (tried) the call still measured 1.2x '
-        'transforms3d, whose mat2euler returns one solution without a lock flag.'),
-    'single quaternion_from_rpy': (
-        'The one product formula of all 24 sequences (_quaternion_rows, by axis roles) costs '
-        'its indexing, plus the canonical sign (-0.0 becomes 0.0, w >= 0) and the (4,) '
-        "array; transforms3d's euler2quat is a branch per sequence with neither. A formula "
-        'written for rpy alone would be a second copy of the product, which issue #10 rules '
-        'out.'),
 }
 
 
@@ -243,13 +212,6 @@ def rotation_singles(core, scipy_rotation, t3d, sizes, report):
                      f'{vs_scipy:.1f}x',
                      f'{fmt_us(medians["t3d"])} ({t3d_name})' if t3d_call else 'n/a',
                      f'{vs_t3d:.1f}x' if t3d_call else 'n/a'))
-        report.target(f'single {key}', f'{fmt_us(medians["ours"])} us', '<= 1 us',
-                      medians['ours'] <= 1e-6)
-        report.target(f'single {key} vs scipy', f'{vs_scipy:.1f}x faster', '>= 10x',
-                      vs_scipy >= 10.0)
-        if t3d_call:
-            report.target(f'single {key} vs transforms3d', f'{vs_t3d:.1f}x faster', '>= 2.5x',
-                          vs_t3d >= 2.5)
     report.add(f'Rotations, one per call (loop of {sizes["loop"]:,} calls)',
                'A (4,) / (3, 3) float64 array per call; median of {} interleaved repeats. '
                'Speed-ups are peer / ours.\n\n'.format(sizes['repeats'])
@@ -294,7 +256,7 @@ def more_singles(core, scipy_rotation, t3d, sizes, report):
         ('apply_transform', lambda: core.apply_transform(T, v), 'numpy T @ [p, 1]',
          lambda: (T @ point)[:3]),
     ]
-    # A new matrix every call: the check memo (one entry) never recognises it.
+    # A new matrix every call (kept beside the same-matrix rows for the before/after).
     fresh_T = [core.transform_from(scipy_rotation.random(random_state=k).as_matrix(), v)
                for k in range(64)]
     fresh_R = [T_k[:3, :3].copy() for T_k in fresh_T]
@@ -309,28 +271,22 @@ def more_singles(core, scipy_rotation, t3d, sizes, report):
          lambda: core.apply_transform(next(fresh['T']), v), 'numpy T @ [p, 1]',
          lambda: (next(fresh['T']) @ point)[:3]),
     ]
-    goals = {'quaternion_from_rpy': 1.0, 'euler_from_matrix xyz': 1.0, 'invert_transform': 1.0,
-             'apply_transform': 0.5}  # peer / ours at least this (issue #10)
     rows = []
     for name, ours, peer_name, peer in cases:
         if peer is None:
             continue
         medians = interleaved({'ours': ours, 'peer': peer}, sizes['repeats'], sizes['loop'])
         speed_up = medians['peer'] / medians['ours']
-        goal = goals.get(name)
         rows.append((name, fmt_us(medians['ours']), peer_name, fmt_us(medians['peer']),
-                     f'{speed_up:.2f}x', f'>= {goal}x' if goal else ''))
-        if goal:
-            report.target(f'single {name} vs {peer_name}', f'{speed_up:.2f}x as fast',
-                          f'>= {goal}x', speed_up >= goal)
+                     f'{speed_up:.2f}x'))
     report.add(f'More functions, one per call (loop of {sizes["loop"]:,} calls)',
                'Everyday single calls against the closest call of a peer; ours validate their '
                'input (the peers mostly do not) and return the same bits as a batch row. '
-               'Speed-ups are peer / ours. A single matrix or transform that passed the check '
-               'is recognised by its bytes on the next call (`CheckMemo`); the rows "a new R / '
-               'T each call" cycle through 64 matrices, so they pay for the check every time.'
-               '\n\n'
-               + table(('function', 'ours (us)', 'peer', 'peer (us)', 'speed-up', 'goal'), rows))
+               'Speed-ups are peer / ours. Every call checks its input; the rows "a new R / T '
+               'each call" cycle through 64 matrices (before issue #23 a repeated matrix skipped '
+               'its check). The single-call goals against transforms3d are retired (issue #23): '
+               'a single call is a batch of one through the same formula.\n\n'
+               + table(('function', 'ours (us)', 'peer', 'peer (us)', 'speed-up'), rows))
 
 
 # --------------------------------------------------------------------------- kinematics

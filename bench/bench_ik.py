@@ -26,6 +26,7 @@ bench/ik_scaling.png (time and success against the number of joints).
 
 import math
 import pathlib
+import statistics
 import sys
 import time
 
@@ -37,9 +38,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 SIZES = {
     'full': {'targets': 10_000, 'per_call': 1000, 'ikine': 300, 'scaling_targets': 1000,
-             'joints': (3, 4, 5, 6, 7, 8, 10), 'batch_repeats': 3},
+             'joints': (3, 4, 5, 6, 7, 8, 10), 'batch_repeats': 3, 'timeout_calls': 20},
     'quick': {'targets': 30, 'per_call': 10, 'ikine': 5, 'scaling_targets': 10,
-              'joints': (3, 6), 'batch_repeats': 1},
+              'joints': (3, 6), 'batch_repeats': 1, 'timeout_calls': 2},
 }
 #: Goals of issue #13.
 SUCCESS_GOAL = 0.999
@@ -285,6 +286,33 @@ def scaling_plot(results, out_dir):
     pyplot.close(figure)
 
 
+def timeout_section(core, sizes):
+    """
+    Return the table of how long an unreachable target takes against the timeout it was given.
+
+    The target lies 10 m from the UR5e base (out of reach), so every restart fails and only the
+    timeout ends the search (max_restarts 10^6); the time is the call's, median of the calls.
+    """
+    chain = core.chain_from_preset('ur5e')
+    target = np.eye(4)
+    target[0, 3] = 10.0
+    seed = np.zeros(chain.n_joints)
+    rows = []
+    for timeout in (0.005, 0.05, 0.5):
+        times = []
+        for i in range(sizes['timeout_calls']):
+            begin = time.perf_counter()
+            result = core.inverse_kinematics(chain, target, seed, timeout=timeout,
+                                             max_restarts=1_000_000, seed=i)
+            times.append(time.perf_counter() - begin)
+            assert not result.success
+        median = statistics.median(times)
+        rows.append((f'{timeout * 1e3:g}', f'{median * 1e3:.2f}', f'{median / timeout:.2f}',
+                     f'{max(times) * 1e3:.2f}'))
+    return table(('timeout (ms)', 'median call (ms)', 'median / timeout', 'max call (ms)'),
+                 rows)
+
+
 def main(argv=None):
     """Run every section and write ik.md and ik_scaling.png."""
     args = arguments(__doc__.splitlines()[1], 'ik.md and ik_scaling.png', argv)
@@ -330,7 +358,12 @@ def main(argv=None):
         f'Random revolute standard-DH chains, {sizes["scaling_targets"]:,} targets each, '
         'single solves, ik_LM on an ETS built once. Below 6 joints the targets are positions '
         '(ours `position_only`, ik_LM `mask=[1, 1, 1, 0, 0, 0]`). Plot: `ik_scaling.png`.', '',
-        scaling_markdown(results), ''])
+        scaling_markdown(results), '',
+        '## Timeout', '',
+        'An unreachable UR5e target (10 m away): only the timeout ends the search. The time '
+        "of a call against the timeout it was given (the tests check the solver's own "
+        'counts: which clock reading ended it, restarts and iterations).', '',
+        timeout_section(core, sizes), ''])
     (results_dir / 'ik.md').write_text(text)
     print(text)
     print(f'wrote {results_dir / "ik.md"}')

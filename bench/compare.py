@@ -129,11 +129,14 @@ def main(argv=None):
     parser.add_argument('--label', default='the baseline revision')
     args = parser.parse_args(argv)
     before, after = merged(args.before), merged(args.after)
-    out = ['## Core before and after (issue #10), one `make bench`', '',
-           f'Before: `{args.label}`, the core before issue #10 reshaped it; after: this tree. '
-           f'The two ran alternately, {len(args.before)} and {len(args.after)} times; each '
-           'row is the median run of its side (ordered by the row ratio), before -> after. '
-           'WORSE marks a ratio (ours vs a peer of the same run) more than 10% worse.', '']
+    runs = 'one run each'
+    if len(args.before) + len(args.after) > 2:
+        runs = (f'{len(args.before)} and {len(args.after)} runs, each row the median run of '
+                'its side (ordered by the row ratio)')
+    out = ['## Core before and after (issue #23), one `make bench`', '',
+           f'Before: `{args.label}`, the tree before issue #23 simplified the core; after: '
+           f'this tree; {runs}, before -> after. WORSE marks a ratio (ours vs a peer of the '
+           'same run) more than 10% worse.', '']
     marked = 0
     for key, (header, rows_after) in after.items():
         title, number = key
