@@ -272,7 +272,17 @@ def _numpy_routine(ufunc):
     return routine
 
 
-sin, cos, tan, arctan2 = map(_numpy_routine, (np.sin, np.cos, np.tan, np.arctan2))
+tan, arctan2 = map(_numpy_routine, (np.tan, np.arctan2))
+
+
+def sin(x):
+    """Return the sine of a float (math's, numpy's bit for bit: tested) or of numpy rows."""
+    return math.sin(x) if type(x) is _PYFLOAT else np.sin(x)
+
+
+def cos(x):
+    """Return the cosine of a float (math's, numpy's bit for bit: tested) or of numpy rows."""
+    return math.cos(x) if type(x) is _PYFLOAT else np.cos(x)
 
 
 def each(ufunc, *arguments):

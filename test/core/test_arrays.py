@@ -22,8 +22,9 @@ That a single item equals its batch row is test_single_equals_batch.py.
 
 import math
 
+from hypothesis import example, given, strategies as st
 import numpy as np
-from pose_tools.core import InputError, rotations as rot, transforms
+from pose_tools.core import _arrays as ar, InputError, rotations as rot, transforms
 import pytest
 from rotation_samples import assert_input_unchanged_and_not_aliased, rng
 from scipy.spatial.transform import Rotation
@@ -219,3 +220,15 @@ def test_errors_name_the_item_of_the_whole_batch_or_none_for_one_item():
         transforms.transform_from_quaternion([0.0, 0.0, 0.0, 0.0], np.zeros((3, 3)))
     with pytest.raises(InputError, match=r'^R is a reflection'):
         transforms.transform_from(np.diag([1.0, 1.0, -1.0]), np.zeros((3, 3)))
+
+
+@given(st.floats(-1e6, 1e6, allow_nan=False))
+@example(0.0)
+@example(-0.0)
+@example(math.pi)
+@example(1e-300)
+def test_sin_and_cos_of_floats_are_numpys(x):
+    """One item's sine and cosine (math's) are numpy's of rows, bit for bit."""
+    assert ar.sin(x) == np.sin(np.array([x, 0.5]))[0]
+    assert ar.cos(x) == np.cos(np.array([x, 0.5]))[0]
+    assert math.copysign(1.0, ar.sin(x)) == math.copysign(1.0, np.sin(np.array([x]))[0])

@@ -69,8 +69,8 @@ def _quaternion_formula(angles, plan, degrees):
                       a3 * ar.RADIANS_PER_DEGREE)
     hx, hy, hz = (0.5 * a1, 0.5 * a2, 0.5 * a3) if plan.intrinsic else \
         (0.5 * a3, 0.5 * a2, 0.5 * a1)
-    c1, c2, c3 = ar.each(np.cos, (hx, hy, hz))
-    s1, s2, s3 = ar.each(np.sin, (hx, hy, hz))
+    c1, c2, c3 = ar.cos(hx), ar.cos(hy), ar.cos(hz)
+    s1, s2, s3 = ar.sin(hx), ar.sin(hy), ar.sin(hz)
     # q_i(x) q_j(y) = (v, w0) with v = s1 c2 e_i + c1 s2 e_j + sign s1 s2 e_n.
     v = (s1 * c2, c1 * s2, s1 * s2 if plan.sign > 0.0 else 0.0 - s1 * s2)
     w0 = c1 * c2
