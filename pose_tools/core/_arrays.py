@@ -230,6 +230,7 @@ def _evaluate_batch(formula, inputs, read, shapes):
     several = bool(shapes) and type(shapes[0]) is tuple
     out_shapes = shapes if several else (shapes,)
     outputs = [np.empty((count, math.prod(shape))) for shape in out_shapes]
+    scratch = np.empty((max(out.shape[1] for out in outputs), min(count, BLOCK)))
     with np.errstate(all='ignore'):
         for part in blocks(count):
             try:
@@ -243,7 +244,12 @@ def _evaluate_batch(formula, inputs, read, shapes):
                 raise batch_error(err.field, err.problem, part.start + err.index,
                                   count) from None
             for target, entries in zip(outputs, out if several else (out,)):
-                np.stack(np.broadcast_arrays(*entries), axis=1, out=target[part])
+                # The K rows into a component-major scratch block (a float broadcasts), then
+                # one transposing copy into the (N, K) output.
+                block = scratch[:len(entries), :part.stop - part.start]
+                for row, entry in zip(block, entries):
+                    row[...] = entry
+                target[part] = block.T
     outputs = tuple(o.reshape((count,) + shape) for o, shape in zip(outputs, out_shapes))
     return outputs if several else outputs[0]
 
@@ -318,7 +324,7 @@ def where(condition, a, b):
 
 def any_true(mask):
     """Tell whether a bool (one item) or a boolean row (a batch) holds any True."""
-    return bool(mask) if type(mask) is bool else bool(np.any(mask))
+    return bool(mask) if type(mask) is bool else bool(mask.any())
 
 
 def not_(mask):
