@@ -219,7 +219,7 @@ def evaluate(formula, inputs, shapes):
                for entries, shape in zip(out if several else (out,), shapes if several
                                          else (shapes,))]
     if not all(single for _, single in read):
-        results = [np.expand_dims(value, 0) for value in results]
+        results = [value[np.newaxis] for value in results]
     return tuple(results) if several else results[0]
 
 
