@@ -43,12 +43,7 @@ def _groups(values, size):
 
 def msgs_from_quaternions(q_xyzw):
     """Return ``geometry_msgs/Quaternion``s of (N, 4) xyzw values."""
-    msgs = []
-    for row in _groups(q_xyzw, 4):
-        msg = Quaternion()   # then the setters: faster than the keyword constructor
-        msg.x, msg.y, msg.z, msg.w = row
-        msgs.append(msg)
-    return msgs
+    return _msgs(Quaternion, 'xyzw', q_xyzw)
 
 
 def vectors_from_msgs(msgs):
@@ -58,19 +53,21 @@ def vectors_from_msgs(msgs):
 
 def vector3_msgs_from_array(values):
     """Return a list of ``geometry_msgs/Vector3`` from an (N, 3) array."""
-    return _xyz_msgs(Vector3, values)
+    return _msgs(Vector3, 'xyz', values)
 
 
 def point_msgs_from_array(values):
     """Return a list of ``geometry_msgs/Point`` from an (N, 3) array."""
-    return _xyz_msgs(Point, values)
+    return _msgs(Point, 'xyz', values)
 
 
-def _xyz_msgs(msg_type, values):
+def _msgs(msg_type, fields, values):
+    """Return msg_type messages whose one-letter fields are the rows of (N, len(fields)) values."""
     msgs = []
-    for row in _groups(values, 3):
+    for row in _groups(values, len(fields)):
         msg = msg_type()   # then the setters: faster than the keyword constructor
-        msg.x, msg.y, msg.z = row
+        for field, value in zip(fields, row):
+            setattr(msg, field, value)
         msgs.append(msg)
     return msgs
 

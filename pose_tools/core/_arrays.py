@@ -81,22 +81,41 @@ def as_batch(value, name, item_shape):
         If the shape does not match or a value is not finite.
 
     """
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise InputError(name, f': cannot be read as numbers ({err})') from None
     item_shape = tuple(item_shape)
-    if arr.shape == item_shape:
-        single = True
-        arr = arr.reshape((1,) + item_shape)
-    elif arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
-        single = False
-    else:
-        raise InputError(
-            name, f': expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
-            f', got shape {arr.shape}')
+    arr, single = _read(value, name, item_shape, np.array)
+    arr = arr.reshape((-1,) + item_shape)
     check_finite(arr, name)
     return arr, single
+
+
+def _read(value, name, item_shape, convert=np.asarray):
+    """
+    Return (convert(value) as float64, single): one item of item_shape or a batch of them.
+
+    ``InputError`` for what numpy cannot read as numbers and for any other shape.
+    """
+    try:
+        arr = convert(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise InputError(name, f': cannot be read as numbers ({err})') from None
+    if arr.shape == item_shape:
+        return arr, True
+    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
+        return arr, False
+    raise InputError(
+        name, f': expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
+        f', got shape {arr.shape}')
+
+
+def read_items(value, name, item_shape):
+    """
+    Return value as a float64 (N,) + item_shape array and the single flag (one item: N = 1).
+
+    Only the shape is checked (``as_batch``'s messages), for callers that check the values
+    in their own pass; no copy when possible, so never write into the result.
+    """
+    arr, single = _read(value, name, item_shape)
+    return arr.reshape((-1,) + item_shape), single
 
 
 def check_finite(batch, name):
@@ -134,7 +153,7 @@ def unbatch(batch, single):
 # --------------------------------------------------------------------------- one path
 
 # Every public function reads each argument with ``components``, runs its one formula on the
-# components and returns ``result(...)``, usually through ``evaluate``. One item gives Python
+# components and returns its result, usually through ``evaluate``. One item gives Python
 # floats, a batch gives numpy rows (a (K, N) array), and the formula is the same code for
 # both: ``+ - * /``, ``abs`` and comparisons with ``&`` and ``|`` behave alike on floats and
 # rows, and ``sqrt``, ``where``, the numpy routines below, ``not_``, ``any_true`` and
@@ -156,42 +175,30 @@ def components(value, name, item_shape, finite=True):
     is checked finite unless finite is False; ``InputError`` names the argument, the
     expected shape, and a batch's first bad item.
     """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise InputError(name, f': cannot be read as numbers ({err})') from None
-    if arr.shape == item_shape:
+    arr, single = _read(value, name, item_shape)
+    if single:
         values = arr.ravel().tolist()
         if finite:
             total = sum(values)
             if total - total != 0.0 and not all(map(_isfinite, values)):  # inf - inf, NaN
                 raise InputError(name, f' is not finite ({format_values(arr)})')
         return values, True
-    if arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape:
-        if finite:
-            check_finite(arr, name)
-        return arr.reshape(arr.shape[0], math.prod(item_shape)).T, False
-    raise InputError(
-        name, f': expected shape {item_shape} or (N, {", ".join(map(str, item_shape))})'
-        f', got shape {arr.shape}')
+    if finite:
+        check_finite(arr, name)
+    return arr.reshape(arr.shape[0], math.prod(item_shape)).T, False
 
 
-def result(entries, single, item_shape):
+def result(entries, item_shape):
     """
-    Return entries, the K components of a formula, as one item or an (N,) + item_shape batch.
+    Return a new item_shape float64 array of one item's K entries (floats) from a formula.
 
-    For one item (floats) a new item_shape float64 array (a float64 scalar when item_shape
-    is (), K = 1); for a batch (rows, or floats broadcast over them) a new (N,) + item_shape
-    array.
+    A float64 scalar when item_shape is () (K = 1).
     """
-    if single:
-        if item_shape == ():
-            return _FLOAT64_SCALAR(entries[0])
-        out = _EMPTY(item_shape)
-        _PACKERS[len(entries)](out, 0, *entries)
-        return out
-    rows = np.broadcast_arrays(*entries)
-    return np.stack(rows, axis=-1).reshape(rows[0].shape + item_shape)
+    if item_shape == ():
+        return _FLOAT64_SCALAR(entries[0])
+    out = _EMPTY(item_shape)
+    _PACKERS[len(entries)](out, 0, *entries)
+    return out
 
 
 def evaluate(formula, inputs, shapes):
@@ -215,7 +222,7 @@ def evaluate(formula, inputs, shapes):
     # One item, or a batch of one, which runs as its one item and gets its batch axis back.
     out = formula(*[comps if single else comps[:, 0].tolist() for comps, single in read])
     several = bool(shapes) and type(shapes[0]) is tuple
-    results = [result(entries, True, shape)
+    results = [result(entries, shape)
                for entries, shape in zip(out if several else (out,), shapes if several
                                          else (shapes,))]
     if not all(single for _, single in read):

@@ -269,6 +269,7 @@ BAD_FILES = [
     ('dh_pose_publisher', 'bad_dh_length_nan.yaml', r'\ba\b'),
     ('dh_pose_publisher', 'bad_dh_markers_rate.yaml', r'markers_max_rate'),
     ('dh_pose_publisher', 'bad_dh_base_frame_empty.yaml', r'base_frame'),
+    ('dh_pose_publisher', 'bad_dh_serialize_outputs_type.yaml', r'serialize_outputs.*BOOL'),
     ('pose_tools_suite', 'bad_camera_fx_negative.yaml', r'\bfx\b'),
     ('pose_tools_suite', 'bad_euler_sequence.yaml', r'default_euler_sequence'),
 ]

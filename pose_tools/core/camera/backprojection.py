@@ -23,9 +23,10 @@ a batch of one): the formulas run on numpy rows, one entry per pixel.
 import numpy as np
 
 from ._distortion import _undistort
-from .model import _check_camera, _items, _positive_float, _positive_int, UNDISTORT_TOLERANCE
+from .model import _check_camera, _positive_float, _positive_int, UNDISTORT_TOLERANCE
 from .pose import _rotation_translation, _row_dot
-from .._arrays import as_batch, batch_error, check_finite, first_bad, InputError, unbatch
+from .._arrays import (as_batch, batch_error, check_finite, first_bad, InputError, read_items,
+                       unbatch)
 from ..ranges import check_magnitude, MAX_COORDINATE, MAX_PIXEL_COORDINATE
 
 __all__ = ['PixelBackprojection', 'backproject_pixels', 'unconverged_message']
@@ -58,7 +59,7 @@ def _depth_type(depth_type):
 
 def _read_pixels(uv):
     """Return (pixels (N, 2), single) of uv, finite and within MAX_PIXEL_COORDINATE."""
-    pixels, single = _items(uv, 'uv', (2,))
+    pixels, single = read_items(uv, 'uv', (2,))
     if not np.isfinite(pixels).all():
         check_finite(pixels, 'uv')
     check_magnitude(pixels, MAX_PIXEL_COORDINATE, 'uv', 'pixels', batch=True)

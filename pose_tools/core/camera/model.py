@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .._arrays import as_batch, format_values, InputError
+from .._arrays import format_values, InputError
 from ..ranges import (check_magnitude, check_range, FOCAL_LENGTH_RANGE, IMAGE_SIZE_RANGE,
                       MAX_BASELINE_TERM, MAX_DISTORTION, MAX_PIXEL_COORDINATE)
 from ..rotations.matrices import check_rotation_matrix
@@ -355,21 +355,3 @@ def _check_camera(camera):
     """Raise TypeError unless camera is a CameraModel."""
     if not isinstance(camera, CameraModel):
         raise TypeError(f'camera: expected a CameraModel, got {type(camera).__name__}')
-
-
-def _items(value, name, item_shape):
-    """
-    Return value as a float64 (N,) + item_shape array (no copy when possible), single flag.
-
-    One item is a batch of one. Only the shape is checked here (with ``as_batch``'s
-    messages); the callers check the values in the pass they make over them anyway. Never
-    write into the result: it may be the caller's array.
-    """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-        single = arr.shape == item_shape
-        if single or (arr.ndim == len(item_shape) + 1 and arr.shape[1:] == item_shape):
-            return arr.reshape((-1,) + item_shape), single
-    except (TypeError, ValueError):
-        pass
-    return as_batch(value, name, item_shape)  # raises the standard message

@@ -24,9 +24,9 @@ straight into the (3, N) output buffer whose rows are u, v and depth.
 import numpy as np
 
 from ._distortion import _coefficients, _distort_equidistant, _distort_radial_tangential
-from .model import _check_camera, _items
+from .model import _check_camera
 from .pose import _rotation_translation, _row_dot
-from .._arrays import check_finite
+from .._arrays import check_finite, read_items
 from ..ranges import check_magnitude, MAX_COORDINATE
 
 __all__ = ['PointProjection', 'project_points']
@@ -68,7 +68,7 @@ class PointProjection:
 
     def project(self, points):
         """Return project_points' (uv, depth, in_front, in_image) of points (see there)."""
-        return self._project(*_items(points, 'points', (3,)))
+        return self._project(*read_items(points, 'points', (3,)))
 
     def _project(self, pts, single):
         """Return the results of a read (N, 3) array of points (single: unbatched)."""
@@ -212,5 +212,5 @@ def project_points(camera, points, T_camera_world=None, rectified=False):
 
     """
     _check_camera(camera)
-    pts, single = _items(points, 'points', (3,))  # a malformed batch is named first
+    pts, single = read_items(points, 'points', (3,))  # a malformed batch is named first
     return PointProjection(camera, T_camera_world, rectified)._project(pts, single)

@@ -269,7 +269,7 @@ def forward_kinematics(chain, q):
     q, vals = plan.joint_values(q)
     if vals is None:
         return _batched(chain, q, _fk_rows)
-    return ar.result(walk(plan, vals, math.cos, math.sin) + _BOTTOM, True, (4, 4))
+    return ar.result(walk(plan, vals, math.cos, math.sin) + _BOTTOM, (4, 4))
 
 
 def link_transforms(chain, q):
