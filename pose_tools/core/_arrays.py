@@ -175,6 +175,10 @@ def components(value, name, item_shape, finite=True):
     is checked finite unless finite is False; ``InputError`` names the argument, the
     expected shape, and a batch's first bad item.
     """
+    if type(value) is _PYFLOAT and item_shape == ():  # a float needs no array
+        if finite and not _isfinite(value):
+            raise InputError(name, f' is not finite ({format_values(value)})')
+        return [value], True
     arr, single = _read(value, name, item_shape)
     if single:
         values = arr.ravel().tolist()
@@ -203,39 +207,60 @@ def result(entries, item_shape):
 
 def evaluate(formula, inputs, shapes):
     """
-    Run formula on the components of inputs, one item or block by block, and return its result.
+    Run formula on the components of inputs, item by item or block by block; return its result.
 
     inputs is a sequence of (value, name, item_shape); formula takes the components of each
     (floats for one item, rows for a batch) and returns the K entries of each output: one
     sequence for the one item shape ``shapes``, or a tuple of them for a tuple of shapes
     (several outputs, returned as a tuple). An input of one item pairs with each item of the
-    others; a batch of one runs as its one item. A larger batch runs in blocks of ``BLOCK``
-    items, so temporaries stay in cache, with numpy's warnings off; an InputError that the
-    formula raises about a batch (``raise_for`` on rows: a 0-based index in the block) names
-    the item of the whole batch, one about an input of one item (index None) is raised as it
-    is.
+    others. A batch of one runs as its one item (and gets its batch axis back); a larger
+    one runs in blocks of ``BLOCK`` rows, so temporaries stay in cache, with numpy's warnings
+    off. The error about a batch is its first bad item's: what the item alone raises, with
+    its index (``item 5: ...``); shapes and finiteness of every input are checked first. An
+    error about an input of one item is raised as it is.
     """
     read = [components(value, name, shape) for value, name, shape in inputs]
+    several = bool(shapes) and type(shapes[0]) is tuple
+    count = None  # every input is one item
     for comps, single in read:
-        if not single and comps.shape[1] != 1:
-            return _evaluate_batch(formula, inputs, read, shapes)
-    # One item, or a batch of one, which runs as its one item and gets its batch axis back.
-    out = formula(*[comps if single else comps[:, 0].tolist() for comps, single in read])
-    several = bool(shapes) and type(shapes[0]) is tuple
-    results = [result(entries, shape)
-               for entries, shape in zip(out if several else (out,), shapes if several
-                                         else (shapes,))]
-    if not all(single for _, single in read):
-        results = [value[np.newaxis] for value in results]
-    return tuple(results) if several else results[0]
-
-
-def _evaluate_batch(formula, inputs, read, shapes):
-    """Return evaluate's result for components read of which at least one is a batch."""
-    count = common_count(*[(1 if single else comps.shape[1], name)
-                           for (comps, single), (_, name, _) in zip(read, inputs)])
-    several = bool(shapes) and type(shapes[0]) is tuple
+        if not single:
+            count = common_count(*[(1 if single else comps.shape[1], name)
+                                   for (comps, single), (_, name, _) in zip(read, inputs)])
+            break
+    if count is None:
+        out = formula(*[comps for comps, _ in read])
+        return tuple(map(result, out, shapes)) if several else result(out, shapes)
     out_shapes = shapes if several else (shapes,)
+    if count == 1:
+        outputs = _itemwise(formula, inputs, read, range(count), count)
+        outputs = [np.array(entries, dtype=np.float64).reshape((count,) + shape)
+                   for entries, shape in zip(zip(*outputs) if several else (outputs,),
+                                             out_shapes)]
+    else:
+        outputs = _blockwise(formula, inputs, read, out_shapes, several, count)
+    return tuple(outputs) if several else outputs[0]
+
+
+def _itemwise(formula, inputs, read, indices, count):
+    """Return formula's output for each item in indices, run on floats; raise the first error."""
+    items = [(comps, True) if single else (comps[:, indices].T.tolist(), False)
+             for comps, single in read]
+    outputs = []
+    for position, index in enumerate(indices):
+        try:
+            outputs.append(formula(*[comps if single else comps[position]
+                                     for comps, single in items]))
+        except InputError as err:
+            if err.index is not None or any(
+                    single and name == err.field
+                    for (_, single), (_, name, _) in zip(read, inputs)):
+                raise  # about an input of one item, paired with every item
+            raise batch_error(err.field, err.problem, index, count) from None
+    return outputs
+
+
+def _blockwise(formula, inputs, read, out_shapes, several, count):
+    """Return the (count, ...) outputs of formula run on blocks of rows of read."""
     outputs = [np.empty((count, math.prod(shape))) for shape in out_shapes]
     scratch = np.empty((max(out.shape[1] for out in outputs), min(count, BLOCK)))
     with np.errstate(all='ignore'):
@@ -248,6 +273,10 @@ def _evaluate_batch(formula, inputs, read, shapes):
             except InputError as err:
                 if err.index is None:
                     raise
+                # The block's first bad item may fail a later check than the one that raised:
+                # run the items up to the one named on floats, to raise the first one's error.
+                _itemwise(formula, inputs, read, range(part.start, part.start + err.index + 1),
+                          count)
                 raise batch_error(err.field, err.problem, part.start + err.index,
                                   count) from None
             for target, entries in zip(outputs, out if several else (out,)):
@@ -257,8 +286,7 @@ def _evaluate_batch(formula, inputs, read, shapes):
                 for row, entry in zip(block, entries):
                     row[...] = entry
                 target[part] = block.T
-    outputs = tuple(o.reshape((count,) + shape) for o, shape in zip(outputs, out_shapes))
-    return outputs if several else outputs[0]
+    return [o.reshape((count,) + shape) for o, shape in zip(outputs, out_shapes)]
 
 
 #: struct's pack_into of K float64 values, by K: writes one item's floats into its array.

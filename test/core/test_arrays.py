@@ -115,7 +115,7 @@ def test_batch_errors_name_the_item():
         rot.quaternion_from_euler(angles, 'sxyz')
 
 
-def test_small_batches_raise_the_block_loop_errors():
+def test_small_batches_name_the_bad_item():
     q = rng().normal(size=(5, 4))
     R = rot.matrix_from_quaternion(q)
     q[3] = [0.0, float('nan'), 0.0, 1.0]
@@ -201,7 +201,7 @@ def test_a_matrix_changed_in_place_after_a_valid_call_is_checked_again():
 
 def test_a_stricter_tolerance_is_checked_again():
     R = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix() * (1.0 + 1e-9)
-    rot.quaternion_from_matrix(R)  # valid at the default 1e-6: remembered
+    rot.quaternion_from_matrix(R)  # valid at the default 1e-6
     with pytest.raises(InputError, match='not orthonormal'):
         rot.quaternion_from_matrix(R, tolerance=1e-12)
 
@@ -220,6 +220,46 @@ def test_errors_name_the_item_of_the_whole_batch_or_none_for_one_item():
         transforms.transform_from_quaternion([0.0, 0.0, 0.0, 0.0], np.zeros((3, 3)))
     with pytest.raises(InputError, match=r'^R is a reflection'):
         transforms.transform_from(np.diag([1.0, 1.0, -1.0]), np.zeros((3, 3)))
+
+
+def _first_item_error(function, batch):
+    """Return the message of the first item of batch that function refuses alone, or None."""
+    for index, item in enumerate(batch):
+        try:
+            function(item)
+        except InputError as err:
+            return f'item {index}: {err}'
+    return None
+
+
+@given(st.lists(st.sampled_from(['good', 'bottom', 'rotation', 'reflection']), min_size=2,
+                max_size=6),
+       st.sampled_from([0, 3, ar.BLOCK - 2]))
+def test_a_batch_error_is_its_first_bad_items_error_alone(kinds, offset):
+    """The first bad item wins even when a later item fails an earlier check (bottom row)."""
+    T = np.tile(np.eye(4), (offset + len(kinds) + 1, 1, 1))
+    for index, kind in enumerate(kinds, start=offset):
+        if kind == 'bottom':
+            T[index, 3, 0] = 0.5
+        elif kind == 'rotation':
+            T[index, 0, 0] = 1.1
+        elif kind == 'reflection':
+            T[index, 2, 2] = -1.0
+    expected = _first_item_error(transforms.invert_transform, T)
+    if expected is None:
+        assert transforms.invert_transform(T).shape == T.shape
+        return
+    with pytest.raises(InputError) as raised:
+        transforms.invert_transform(T)
+    assert str(raised.value) == expected
+
+
+def test_a_later_item_failing_an_earlier_check_does_not_win():
+    T = np.tile(np.eye(4), (5, 1, 1))
+    T[1, 0, 0] = 1.1  # rotation block: the second check
+    T[3, 3, 0] = 0.5  # bottom row: the first check
+    with pytest.raises(InputError, match=r'^item 1: T rotation block is not orthonormal'):
+        transforms.invert_transform(T)
 
 
 @given(st.floats(-1e6, 1e6, allow_nan=False))
