@@ -189,6 +189,17 @@ def bound(config, joints, stamp):
     return functools.partial(solve, config, joints=copy.deepcopy(joints), stamp=stamp)
 
 
+def _outcome(result, position_only, elapsed):
+    """Return the message's texts of the errors and of the search (solver, counts, time)."""
+    errors = (f'position error {result.position_error:.3g} m, orientation error '
+              f'{result.orientation_error:.3g} rad' + (' (not used: position_only)'
+                                                       if position_only else ''))
+    if result.solver != 'numerical':
+        return errors, f'{result.solver}, {elapsed:.3g} s'
+    return errors, (f'{result.iterations} iterations, {result.restarts} restart(s), '
+                    f'{elapsed:.3g} s')
+
+
 def solve(config, request, response, joints, stamp):
     """
     Answer one compute_ik request: fill ``response``; return whether the target was met.
@@ -211,7 +222,8 @@ def solve(config, request, response, joints, stamp):
     try:
         result = core.inverse_kinematics(  # (it raises no floating-point warnings)
             chain, target, q_seed, position_only=request.position_only, tolerance=tolerance,
-            max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions)
+            max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions,
+            nearest=request.nearest)
     except core.InputError as err:  # the seed's joint values (the rest is checked above)
         raise err.renamed('seed.position') if err.field == 'q_seed' else err from None
     timed_out = time.perf_counter() - solving >= budget
@@ -226,12 +238,9 @@ def solve(config, request, response, joints, stamp):
     response.position_error = float(result.position_error)
     response.orientation_error = float(result.orientation_error)
     response.iterations = min(int(result.iterations), _UINT32_MAX)
+    response.solver = str(result.solver)
     elapsed = time.perf_counter() - begin
-    errors = (f'position error {result.position_error:.3g} m, orientation error '
-              f'{result.orientation_error:.3g} rad' + (' (not used: position_only)'
-                                                       if request.position_only else ''))
-    search = (f'{result.iterations} iterations, {result.restarts} restart(s), '
-              f'{elapsed:.3g} s')
+    errors, search = _outcome(result, request.position_only, elapsed)
     if result.success:
         notes = [f'solved: {errors}; {search}']
         if request.all_solutions:
@@ -246,6 +255,6 @@ def solve(config, request, response, joints, stamp):
     if limits.any():
         notes.append('out of limits: ' + brief_list(
             name for name, bad in zip(config.joint_names, limits) if bad))
-    notes += [note for note in (seed_note, capped) if note]
+    notes += [note for note in (result.note, seed_note, capped) if note]
     response.message = '; '.join(notes)
     return bool(result.success)

@@ -73,7 +73,7 @@ def test_presets_reach_random_reachable_targets(name):
     rng = np.random.default_rng(13)
     for q_true in random_inside(rng, chain, 60):
         T = chain.forward_kinematics(q_true)
-        result = inverse_kinematics(chain, T, random_inside(rng, chain))
+        result = inverse_kinematics(chain, T, random_inside(rng, chain), solver='numerical')
         assert isinstance(result, IKResult)
         assert_solution(chain, result, T)
         assert result.iterations >= 1 and result.restarts >= 0 and result.solutions is None
@@ -134,10 +134,11 @@ def test_default_weights_are_orientation_light_and_success_ignores_them():
     for _ in range(20):
         T = chain.forward_kinematics(rng.uniform(lower, upper))
         seed = rng.uniform(lower, upper)
-        default = inverse_kinematics(chain, T, seed, seed=3)
-        given_weights = inverse_kinematics(chain, T, seed, seed=3,
+        default = inverse_kinematics(chain, T, seed, seed=3, solver='numerical')
+        given_weights = inverse_kinematics(chain, T, seed, seed=3, solver='numerical',
                                            weights=[1, 1, 1, 0.1, 0.1, 0.1])
-        unit = inverse_kinematics(chain, T, seed, seed=3, weights=np.ones(6))
+        unit = inverse_kinematics(chain, T, seed, seed=3, weights=np.ones(6),
+                                  solver='numerical')
         np.testing.assert_array_equal(default.q, given_weights.q)
         assert default.iterations == given_weights.iterations
         for result in (default, unit):   # both parts within 1e-10 whatever the weights
@@ -313,7 +314,7 @@ def test_normal_equations_of_few_and_many_runs(count):
     weights = rng.uniform(0.5, 2.0, 6)
     options = {'position_only': False, 'weights': weights, 'tolerance': TOL,
                'max_iterations': 100, 'max_restarts': 0, 'seed': 0, 'timeout': None,
-               'all_solutions': False}
+               'all_solutions': False, 'nearest': False}
     described = problem.problem_of(chain, T, Q, options)
     e, G = steps.evaluate(described, np.arange(count), np.ascontiguousarray(Q.T))
     n = chain.n_joints
@@ -363,8 +364,9 @@ def test_a_batch_gives_each_target_its_single_result(name):
     far[:, :3, 3] = [(3.0, 0.5, 0.2), (-0.1, 4.0, 1.0)]
     T = np.concatenate([T, far])
     seeds = random_inside(rng, chain, len(T))
-    batch = inverse_kinematics(chain, T, seeds, seed=4, max_restarts=5)
-    singles = [inverse_kinematics(chain, T[i], seeds[i], seed=4, max_restarts=5)
+    batch = inverse_kinematics(chain, T, seeds, seed=4, max_restarts=5, solver='numerical')
+    singles = [inverse_kinematics(chain, T[i], seeds[i], seed=4, max_restarts=5,
+                                  solver='numerical')
                for i in range(len(T))]
     np.testing.assert_array_equal(batch.success, [s.success for s in singles])
     np.testing.assert_array_equal(batch.iterations, [s.iterations for s in singles])
@@ -373,7 +375,8 @@ def test_a_batch_gives_each_target_its_single_result(name):
     assert (batch.restarts[:40] > 0).any() and not batch.success[40:].any()
     # reordered, the batch gives each target the same answer
     order = rng.permutation(len(T))
-    shuffled = inverse_kinematics(chain, T[order], seeds[order], seed=4, max_restarts=5)
+    shuffled = inverse_kinematics(chain, T[order], seeds[order], seed=4, max_restarts=5,
+                                  solver='numerical')
     np.testing.assert_array_equal(shuffled.q, batch.q[order])
     np.testing.assert_array_equal(shuffled.iterations, batch.iterations[order])
 
@@ -521,7 +524,7 @@ def test_big_batch_restarts_that_wait_to_join_all_run():
     far = np.eye(4)
     far[:3, 3] = (3.0, 0.0, 0.0)
     T = np.concatenate([T, np.stack([far] * 5)])
-    result = inverse_kinematics(chain, T, random_inside(rng, chain, len(T)))
+    result = inverse_kinematics(chain, T, random_inside(rng, chain, len(T)), solver='numerical')
     assert (result.success | (result.restarts == 20)).all()  # 20: the default max_restarts
     assert result.restarts.max() <= 20 and (result.restarts[:count] > 0).any()
     assert result.success[:count].mean() >= 0.999
@@ -563,7 +566,8 @@ def test_all_solutions_are_distinct_sorted_and_solve_the_target():
     q_true = np.array([0.3, -1.0, 1.2, -0.5, 1.1, 0.4])
     T = chain.forward_kinematics(q_true)
     seed = q_true + 0.05
-    result = inverse_kinematics(chain, T, seed, all_solutions=True, max_restarts=60)
+    result = inverse_kinematics(chain, T, seed, all_solutions=True, max_restarts=60,
+                                solver='numerical')
     sols = result.solutions
     assert sols.ndim == 2 and sols.shape[1] == 6
     assert 2 <= len(sols) <= 8          # a UR arm has at most 8 solutions per pose
@@ -750,3 +754,31 @@ def test_inputs_are_not_modified():
     np.testing.assert_array_equal(T, T_copy)
     np.testing.assert_array_equal(seed, seed_copy)
     assert result.success
+
+
+# -- nearest to the seed (TRAC-IK's Distance mode) ----------------------------------------
+
+def test_nearest_returns_the_collected_solution_nearest_the_seed():
+    chain = core.chain_from_preset('panda')
+    rng = np.random.default_rng(21)
+    T = chain.forward_kinematics(random_inside(rng, chain))
+    seed = random_inside(rng, chain)
+    first = inverse_kinematics(chain, T, seed, max_restarts=30)
+    every = inverse_kinematics(chain, T, seed, max_restarts=30, all_solutions=True)
+    nearest = inverse_kinematics(chain, T, seed, max_restarts=30, nearest=True)
+    assert nearest.success and nearest.solutions is None
+    np.testing.assert_array_equal(nearest.q, every.solutions[0])
+    distances = np.linalg.norm(every.solutions - seed, axis=1)
+    assert np.all(np.diff(distances) >= 0.0)
+    assert np.linalg.norm(nearest.q - seed) <= np.linalg.norm(first.q - seed)
+    assert nearest.restarts == 30  # every restart ran
+
+
+def test_nearest_with_a_timeout_restarts_until_it(monkeypatch):
+    T = core.chain_from_preset('panda').forward_kinematics(np.full(7, 0.3))
+    result, clock = _timed_solve(monkeypatch, 400, T, q_seed=np.zeros(7), nearest=True,
+                                 max_restarts=2)
+    assert clock.reads == 402  # the timeout ended it, not max_restarts
+    assert result.success and result.restarts > 2
+    with pytest.raises(core.InputError, match='^nearest: is for a single target'):
+        inverse_kinematics(core.chain_from_preset('panda'), np.stack([T, T]), nearest=True)

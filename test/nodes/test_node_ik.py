@@ -250,6 +250,35 @@ def test_readme_ur5e_example_has_at_most_the_eight_solutions(ros):
                                         -math.pi / 2, 0.0]), 0.0, atol=1e-6)
 
 
+def test_ur5e_is_answered_from_the_closed_form_with_every_branch(ros):
+    target = fk_pose('ur5e', Q_UR5E)
+    response = compute_ik(ros, 'ur5e', target, seed=np.add(Q_UR5E, 0.05), all_solutions=True)
+    assert response.solver == 'closed form (UR-type)' and response.iterations == 0
+    assert 'closed form (UR-type)' in response.message and 'restart' not in response.message
+    solutions = [np.array(s.position) for s in response.solutions]
+    expected = core.closed_form_solutions(CHAINS['ur5e'], pose_matrix(target),
+                                          np.add(Q_UR5E, 0.05)).q
+    np.testing.assert_allclose(solutions, expected, atol=1e-12)  # (the pose's last bits)
+    assert len(solutions) == 8
+    unreachable = compute_ik(ros, 'ur5e', Pose(position=Point(x=3.0)), max_restarts=1,
+                             timeout=1.0)
+    assert not unreachable.success and unreachable.solver == 'numerical'
+    position_only = compute_ik(ros, 'ur5e', target, position_only=True)
+    assert position_only.success and position_only.solver == 'numerical'
+
+
+def test_nearest_searches_until_the_timeout(ros):
+    target = fk_pose('three_link', [0.7, -0.4, 1.1])
+    first = compute_ik(ros, 'three_link', target, position_only=True, seed=[0.0, 0.0, 0.0],
+                       max_restarts=1)
+    nearest = compute_ik(ros, 'three_link', target, position_only=True, seed=[0.0, 0.0, 0.0],
+                         max_restarts=1, nearest=True, timeout=0.3)
+    assert first.success and nearest.success and nearest.solver == 'numerical'
+    assert restarts(nearest) > 1, nearest.message  # the timeout ended it, not max_restarts
+    assert np.linalg.norm(nearest.solution.position) <= np.linalg.norm(
+        first.solution.position) + 1e-12
+
+
 class JointStates:
     """Publish joint states to one node and wait until its pose of each is published."""
 

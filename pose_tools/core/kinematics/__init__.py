@@ -28,8 +28,9 @@ Modules
     The one chain walker (floats for one configuration, numpy rows for a batch), the pose,
     link frames, geometric Jacobian and limit flags.
 ``ik``
-    Numerical inverse kinematics (damped least squares with random restarts), one solver
-    for a single target and a batch.
+    Inverse kinematics: closed forms of 6R chains with a spherical wrist or of UR-type
+    geometry (``ik.closed_form``), numerical damped least squares with random restarts for
+    every chain, one solver for a single target and a batch.
 ``presets``
     YAML presets and ROS-style parameter dicts.
 ``urdf``, ``urdf_read``, ``urdf_xml``
@@ -43,7 +44,8 @@ Modules
 from .chain import Chain, CHAIN_JOINT_KINDS, ChainJoint
 from .dh import DH_CONVENTIONS, DH_JOINT_TYPES, DHChain
 from .evaluation import (forward_kinematics, jacobian, link_transforms, out_of_limits)
-from .ik import IK_DEFAULT_WEIGHTS, IKResult, inverse_kinematics, SOLUTION_TOLERANCE
+from .ik import (closed_form_of, closed_form_solutions, ClosedForm, ClosedFormSolutions,
+                 IK_DEFAULT_WEIGHTS, IKResult, inverse_kinematics, SOLUTION_TOLERANCE)
 from .joint_states import (configuration_from_joint_state, JointStateMerger)
 from .presets import (chain_from_parameters, chain_from_preset, DEFAULT_DH_PRESET, load_preset,
                       PARAMETER_KEYS, preset_names)
@@ -53,8 +55,8 @@ from .urdf_export import urdf_from_chain
 __all__ = [
     'Chain', 'CHAIN_JOINT_KINDS', 'ChainJoint', 'DH_CONVENTIONS', 'DH_JOINT_TYPES', 'DHChain',
     'forward_kinematics', 'jacobian', 'link_transforms', 'out_of_limits', 'IK_DEFAULT_WEIGHTS',
-    'IKResult', 'inverse_kinematics',
-    'SOLUTION_TOLERANCE',
+    'IKResult', 'inverse_kinematics', 'closed_form_of', 'closed_form_solutions', 'ClosedForm',
+    'ClosedFormSolutions', 'SOLUTION_TOLERANCE',
     'configuration_from_joint_state', 'JointStateMerger',
     'chain_from_parameters', 'chain_from_preset', 'DEFAULT_DH_PRESET', 'load_preset',
     'PARAMETER_KEYS', 'preset_names',

@@ -13,7 +13,12 @@
 # limitations under the License.
 
 """
-Numerical inverse kinematics of a chain: damped least squares with random restarts.
+Inverse kinematics of a chain: closed forms where the geometry has one, else damped least squares.
+
+A 6R chain of UR-type geometry or with a spherical wrist (``closed_form``, detected from the
+chain's axes) is solved in closed form: every branch, inside the limits, nearest the seed
+first; its targets without a closed-form solution, ``position_only`` and
+``solver='numerical'`` go to the numerical solver below.
 
 Method
 ------
@@ -41,6 +46,10 @@ target of a batch ends as it does alone: the same success, steps and restarts, a
 
 Modules
 -------
+``subproblems``
+    The Paden-Kahan subproblems on 3-vectors of floats.
+``closed_form``
+    The closed forms: detection from the chain, every branch, limits and whole turns.
 ``problem``
     The problem description and its input checks; the chain's limits and wrap windows.
 ``steps``
@@ -55,7 +64,8 @@ Modules
 ``record``
     Per target: its runs recorded in order, best point, steps, restarts, solutions.
 ``solver``
-    ``inverse_kinematics``: the runs of every target, restarts, closest poses, solutions.
+    ``inverse_kinematics``: the closed form where there is one; the runs of every target,
+    restarts, closest poses, solutions.
 
 References
 ----------
@@ -65,7 +75,9 @@ O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2
 
 """
 
+from .closed_form import closed_form_of, closed_form_solutions, ClosedForm, ClosedFormSolutions
 from .problem import IK_DEFAULT_WEIGHTS
 from .solver import IKResult, inverse_kinematics, SOLUTION_TOLERANCE
 
-__all__ = ['IK_DEFAULT_WEIGHTS', 'IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
+__all__ = ['closed_form_of', 'closed_form_solutions', 'ClosedForm', 'ClosedFormSolutions',
+           'IK_DEFAULT_WEIGHTS', 'IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']

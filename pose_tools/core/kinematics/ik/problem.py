@@ -36,7 +36,7 @@ from ..._arrays import InputError
 from ...transforms import check_transform
 
 __all__ = ['DEFAULT_TOLERANCE', 'IK_DEFAULT_WEIGHTS', 'Limits', 'limits_of', 'Problem',
-           'problem_of']
+           'problem_of', 'SOLUTION_TOLERANCE']
 
 #: The default weights of the rows ``(vx, vy, vz, wx, wy, wz)``: a radian of orientation error
 #: costs as much as 0.32 m of position error (0.1 = 0.32^2). From random seeds fewer runs end in
@@ -49,8 +49,11 @@ IK_DEFAULT_WEIGHTS.flags.writeable = False
 
 #: The default success threshold of the position [m] and orientation [rad] errors.
 DEFAULT_TOLERANCE = 1e-10
+#: Two solutions closer than this in every joint (rad or m, after wrapping) are the same.
+SOLUTION_TOLERANCE = 1e-6
 
 _TWO_PI = 2.0 * math.pi
+_UNTIL_THE_TIMEOUT = 2 ** 62  # the restarts of ``nearest`` with a timeout
 _UNLIMITED_PRISMATIC = 1.0   # half-width [m] of the random range of an unlimited slider
 _WINDOW_MARGIN = 1e-9        # the wrap leaves angles this far inside their window alone
 
@@ -266,7 +269,8 @@ def problem_of(chain, T_target, q_seed, options):
 
     ``options`` is the dict of its keyword arguments (``position_only``, ``weights``,
     ``tolerance``, ``max_iterations``, ``max_restarts``, ``seed``, ``timeout``,
-    ``all_solutions``). Raises ``InputError`` naming the field.
+    ``all_solutions``, ``nearest``: it collects the solutions as ``all_solutions``, with
+    restarts until the timeout when there is one). Raises ``InputError`` naming the field.
     """
     if not isinstance(chain, (Chain, DHChain)):
         raise InputError('chain', f': expected a Chain or DHChain, got '
@@ -275,12 +279,17 @@ def problem_of(chain, T_target, q_seed, options):
     tol, deadline = _options(options['tolerance'], options['max_iterations'],
                              options['max_restarts'], options['timeout'], options['seed'])
     targets, target_lists, single = _targets(T_target)
-    if options['all_solutions'] and not single:
-        raise InputError('all_solutions', ': is for a single target (T_target of shape '
-                         '(4, 4)); solve a batch without it')
+    for name in ('all_solutions', 'nearest'):
+        if options[name] and not single:
+            raise InputError(name, ': is for a single target (T_target of shape (4, 4)); '
+                             'solve a batch without it')
+    restarts = options['max_restarts']
+    if options['nearest'] and deadline is not None:
+        restarts = _UNTIL_THE_TIMEOUT
     limits = limits_of(chain)
     seeds, given = _seeds(chain, limits, q_seed, len(targets), single)
     return Problem(chain, limits, targets, np.ascontiguousarray(targets.T), target_lists,
                    weights, weights.tolist(), (weights[:, None] > 0.0) * 1.0, tol, seeds,
-                   given, options['max_iterations'], options['max_restarts'], deadline,
-                   bool(options['all_solutions']), options['seed'], single)
+                   given, options['max_iterations'], restarts, deadline,
+                   bool(options['all_solutions'] or options['nearest']), options['seed'],
+                   single)

@@ -27,15 +27,16 @@ import typing
 
 import numpy as np
 
-from .problem import DEFAULT_TOLERANCE, problem_of
+from .closed_form import closed_form_of, closed_form_solutions
+from .problem import DEFAULT_TOLERANCE, problem_of, SOLUTION_TOLERANCE
 from .record import Record
 from .restarts import Restarts
 from .runs import POLISH, SEARCH, started, Starting, step
+from ..._arrays import InputError
 
 __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 
-#: Two solutions closer than this in every joint (rad or m, after wrapping) are the same.
-SOLUTION_TOLERANCE = 1e-6
+NUMERICAL = 'numerical'
 
 _WAIT_ROWS = 2048   # a batch of more runs than this lets the runs that start wait, until they
 _JOIN_SHARE = 16    # are 1 / _JOIN_SHARE of the runs under way
@@ -67,6 +68,11 @@ class IKResult(typing.NamedTuple):
     solutions : ndarray, shape (K, n_joints), or None
         With ``all_solutions``: the distinct solutions found, nearest to the seed first
         (``q`` is the first); None otherwise.
+    solver : str or ndarray of str, shape (N,)
+        Which solver answered: ``'numerical'``, ``'closed form (UR-type)'`` or
+        ``'closed form (spherical wrist)'``.
+    note : str or ndarray of str, shape (N,)
+        '' or, for a singular target of the closed form, which joints kept their seed value.
 
     """
 
@@ -77,6 +83,8 @@ class IKResult(typing.NamedTuple):
     iterations: typing.Any
     restarts: typing.Any
     solutions: typing.Any = None
+    solver: typing.Any = NUMERICAL
+    note: typing.Any = ''
 
 
 def _starting(problem, restarts, again, numbers, polish, best):
@@ -213,63 +221,122 @@ def _result(problem, record):
                     int(record.restarts[0]), solutions)
 
 
+def _closed_form(problem):
+    """
+    Return the IKResult of the closed form, the numerical solver answering its failures.
+
+    A target without a closed-form solution within the tolerance inside the limits (out of
+    reach, or every branch outside the limits) is solved numerically, which finds its
+    closest pose; its solver is then ``'numerical'``.
+    """
+    tol = problem.tolerance
+    bottom = np.array([0.0, 0.0, 0.0, 1.0])
+    answers = [closed_form_solutions(problem.chain, np.vstack([row.reshape(3, 4), bottom]),
+                                     given, nearest_only=not problem.all_solutions)
+               for row, given in zip(problem.targets, problem.given)]
+    ok = np.array([len(a.q) > 0 and a.position_error[0] <= tol and a.orientation_error[0] <= tol
+                   for a in answers], dtype=bool)
+    count = len(answers)
+    q, e = problem.given.copy(), np.zeros((count, 2))
+    kind = f'closed form ({answers[0].kind})' if count else NUMERICAL
+    solver, note = np.full(count, kind, dtype=object), np.full(count, '', dtype=object)
+    iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
+    for k in np.flatnonzero(ok):
+        q[k] = answers[k].q[0]
+        e[k] = answers[k].position_error[0], answers[k].orientation_error[0]
+        note[k] = answers[k].singular
+    rest = np.flatnonzero(~ok)
+    if rest.size:
+        numeric = _numerical(_subproblem(problem, rest))
+        q[rest], solver[rest] = numeric.q, NUMERICAL
+        e[rest] = np.column_stack([numeric.position_error, numeric.orientation_error])
+        iterations[rest], restarts[rest] = numeric.iterations, numeric.restarts
+    if problem.single:
+        solutions = None
+        if problem.all_solutions:
+            solutions = answers[0].q if ok[0] else numeric.solutions
+        return IKResult(q[0], bool(ok[0]) or bool(numeric.success), float(e[0, 0]),
+                        float(e[0, 1]), int(iterations[0]), int(restarts[0]), solutions,
+                        solver[0], note[0])
+    success = ok.copy()
+    if rest.size:
+        success[rest] = numeric.success
+    return IKResult(q, success, e[:, 0], e[:, 1], iterations, restarts, None, solver, note)
+
+
+def _subproblem(problem, rows):
+    """Return the problem of the targets rows (indices) of problem."""
+    targets = problem.targets[rows]
+    return problem._replace(
+        targets=targets, target_rows=np.ascontiguousarray(targets.T),
+        target_lists=targets.tolist(), seeds=np.ascontiguousarray(problem.seeds[:, rows]),
+        given=problem.given[rows])
+
+
+def _numerical(problem):
+    """Return the IKResult of the numerical solver."""
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):  # (see the module)
+        record = _search(problem)
+    return _result(problem, record)
+
+
 def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, weights=None,
                        tolerance=DEFAULT_TOLERANCE, max_iterations=100, max_restarts=20,
-                       seed=0, timeout=None, all_solutions=False):
+                       seed=0, timeout=None, all_solutions=False, nearest=False, solver='auto'):
     """
     Find joint values that put the end effector at T_target (base frame), inside the limits.
 
     Parameters
     ----------
     chain : Chain or DHChain
-        The chain; its limits bound every solution.
+        The chain, whose limits bound every solution.
     T_target : array-like, shape (4, 4) or (N, 4, 4)
         Target poses ``T_base_ee`` (metres), rigid (the core's ``check_transform``).
     q_seed : array-like, shape (n_joints,) or (N, n_joints), optional
-        Start of the first run [rad, m], moved into the limits. None: zeros clipped into the
-        limits (the middle of a range that excludes 0).
+        Start [rad, m], moved into the limits; None: 0, or the middle of a range without 0.
     position_only : bool
-        Solve the position rows only (sets the orientation weights to 0).
+        Solve the position rows only (the orientation weights 0).
     weights : array-like, shape (6,), optional
-        Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame); axes of
-        weight 0 are neither solved nor checked. Default ``IK_DEFAULT_WEIGHTS``,
-        ``(1, 1, 1, 0.1, 0.1, 0.1)``: a radian of orientation error costs as much as 0.32 m
-        of position error. The weights shape the search and the closest pose of an
-        unreachable target; ``success`` does not depend on them.
+        Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame; 0: neither
+        solved nor checked), default ``IK_DEFAULT_WEIGHTS``; ``success`` ignores them.
     tolerance : float
-        Success threshold > 0 of the position [m] and orientation [rad] errors (weighted axes).
-    max_iterations : int
-        Steps per run (the seed's run, each restart's and the closest-pose run's).
-    max_restarts : int
-        Runs from random configurations inside the limits after the first.
+        Success threshold > 0 of the position [m] and orientation [rad] errors.
+    max_iterations, max_restarts : int
+        Steps per run; runs from random configurations inside the limits after the first.
     seed : int or numpy.random.Generator
-        Source of the random restarts: the same seed, the same result (per target).
+        Source of the random restarts (the same seed, the same result per target).
     timeout : float, optional
         Wall-clock seconds; then no further step or restart, the best point so far.
     all_solutions : bool
-        Single target only: run every restart, collect the distinct solutions (apart by more
-        than ``SOLUTION_TOLERANCE`` in a joint, angles compared modulo whole turns).
+        Single target only: run every restart, collect the distinct solutions (modulo turns).
+    nearest : bool
+        Single target only: the solution nearest the seed (TRAC-IK's Distance mode) instead
+        of the first found: restarts until the timeout (``max_restarts`` without one).
+    solver : str
+        ``'auto'``: the closed form where the chain's geometry has one (``closed_form``: 6R
+        UR-type or spherical-wrist chains, not ``position_only``; its targets without a
+        solution go to the numerical solver), else the numerical solver; ``'numerical'``.
 
     Returns
     -------
     result : IKResult
-        ``q``, ``success``, ``position_error``, ``orientation_error``, ``iterations``,
-        ``restarts`` and ``solutions``; scalars for one target, (N,) arrays for a batch.
-        An unreachable target is no error: ``success`` is False, ``q`` the closest pose
-        found. Revolute angles are shifted by whole turns towards the seed within limits.
+        Scalars for one target, (N,) arrays for a batch; an unreachable target gets its
+        closest pose found (``success`` False). Angles move by whole turns towards the seed.
 
     Raises
     ------
     InputError
-        Naming the field: ``chain``, ``T_target`` (shape, non-finite, not rigid), ``q_seed``
-        (length, non-finite, batch length), ``weights``, ``tolerance``, ``max_iterations``,
-        ``max_restarts``, ``timeout``, ``seed``, ``all_solutions`` (with a batch).
+        Naming the argument (``T_target``: shape, non-finite, not rigid; ``all_solutions``
+        and ``nearest``: with a batch; ...).
 
     """
+    if solver not in ('auto', NUMERICAL):
+        raise InputError('solver', f": expected 'auto' or 'numerical', got {solver!r}")
     problem = problem_of(chain, T_target, q_seed, {
         'position_only': position_only, 'weights': weights, 'tolerance': tolerance,
         'seed': seed, 'max_iterations': max_iterations, 'max_restarts': max_restarts,
-        'timeout': timeout, 'all_solutions': all_solutions})
-    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):  # (see the module)
-        record = _search(problem)
-    return _result(problem, record)
+        'timeout': timeout, 'all_solutions': all_solutions, 'nearest': nearest})
+    if solver == 'auto' and problem.check.all() and closed_form_of(chain) is not None:
+        return _closed_form(problem)
+    result = _numerical(problem)
+    return result._replace(solutions=None) if nearest and not all_solutions else result

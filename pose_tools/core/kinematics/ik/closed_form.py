@@ -1,0 +1,428 @@
+# Copyright 2026 The pose_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Closed-form inverse kinematics of 6R chains whose geometry has one, detected from the chain.
+
+Model
+-----
+At q = 0 the chain is a product of exponentials: ``T(q) = e_1 ... e_6 M``, ``M = T(0)`` and
+``e_k`` the rotation by ``multiplier_k q_k`` about joint k's axis (direction ``h_k`` through
+the point ``p_k``, in the base frame at q = 0). With ``G = T_target M^-1`` the target is
+``e_1 ... e_6 = G``. Two geometries are solved (A. J. Elias, J. T. Wen, "IK-Geo", 2025; the
+subproblems of ``subproblems``), each with every branch, up to 8:
+
+``spherical wrist``
+    Axes 4, 5, 6 meet in one point W, which ``e_4 e_5 e_6`` leaves in place: the first three
+    joints put W at ``G W``, when axes 2 and 3 are parallel (subproblem 4 for joint 1, 3 for
+    joint 3, 1 for joint 2), or axes 1 and 2 meet (3 for joint 3, 2 for joints 1 and 2), or
+    axes 2 and 3 meet (3 for joint 1, 2 for joints 2 and 3). The wrist's rotation then gives
+    joints 4 and 5 (subproblem 2) and 6 (subproblem 1).
+``UR-type``
+    Axes 2, 3, 4 are parallel (direction h), axis 1 is not, and axes 5 and 6 meet in a point
+    X (UR3/5/10 and their e-series, and any chain of that geometry): the component along h of
+    ``e_1^-1 G X`` is that of X (subproblem 4 for joint 1), the h component of the rotated
+    axis 6 gives joint 5 (subproblem 4), then joint 6 and the sum of joints 2-4 (subproblem
+    1), the planar arm joint 3 (subproblem 3) and joint 2 (subproblem 1).
+
+Each branch is moved by whole turns towards the seed inside the limits (a branch that no turn
+puts inside them is dropped), verified by forward kinematics and kept once. Where the target
+is singular (a subproblem degenerate: every angle of a joint solves it) the joint takes its
+seed value and ``singular`` says which; the answer is the solutions that exist, never NaN.
+"""
+
+import math
+import typing
+import weakref
+
+import numpy as np
+
+from . import subproblems as sp
+from .problem import SOLUTION_TOLERANCE
+from .steps import twist_error
+from ..chain import Chain
+from ..dh import DHChain
+from ..evaluation import jacobian_columns, pose_and_axes
+from ...rotations import matrix_from_axis_angle
+
+__all__ = ['ClosedForm', 'closed_form_of', 'ClosedFormSolutions', 'closed_form_solutions']
+
+#: Axes closer to parallel (sine of their angle) or nearer each other (m) count as such.
+GEOMETRY_TOLERANCE = 1e-9
+#: A branch whose forward kinematics misses the target by more (m, rad) is no solution.
+VERIFY_TOLERANCE = 1e-9
+_TURN = 2.0 * math.pi
+_ON_LIMIT = 1e-12   # an angle this near a limit after whole turns is put onto it
+
+#: Errors (m, rad) above this are polished by at most POLISH_STEPS Gauss-Newton steps.
+EXACT = 1e-13
+POLISH_STEPS = 2
+
+SPHERICAL_WRIST = 'spherical wrist'
+UR_TYPE = 'UR-type'
+
+
+class ClosedForm(typing.NamedTuple):
+    """A chain's closed form: its kind, the axes h and points p (6, 3) at q = 0, M^-1 and more."""
+
+    kind: str
+    shoulder: str          # spherical wrist: 'parallel 2 3', 'meet 1 2' or 'meet 2 3'
+    h: tuple               # joint axes (unit) in the base frame at q = 0
+    p: tuple               # a point on each axis
+    centre: tuple          # W (spherical wrist: axes 4-6) or X (UR-type: axes 5 and 6)
+    shoulder_point: tuple  # where axes 1 and 2 or 2 and 3 meet (else p_2)
+    inverse_home: np.ndarray
+    multipliers: tuple
+
+
+class ClosedFormSolutions(typing.NamedTuple):
+    """
+    The distinct solutions of a target, nearest the seed first (empty: none in the limits).
+
+    ``q`` is (K, 6) [rad]; ``position_error`` [m] and ``orientation_error`` [rad] are (K,),
+    from forward kinematics; ``kind`` names the closed form; ``singular`` is '' or says which
+    joints of a singular target took their seed value.
+    """
+
+    q: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+    kind: str
+    singular: str
+
+
+# --------------------------------------------------------------------------- geometry
+
+def _axes_at_zero(chain):
+    """Return the (h, p, multiplier) of every joint of chain at q = 0, or None (not 6R)."""
+    if isinstance(chain, DHChain):
+        chain = chain.chain
+    if not isinstance(chain, Chain) or chain.n_joints != 6:
+        return None
+    moving = [joint for joint in chain.joints if joint.kind != 'fixed']
+    if [joint.variable for joint in moving] != list(range(6)) or any(
+            joint.kind != 'revolute' or abs(joint.multiplier) != 1.0 for joint in moving):
+        return None  # (a multiplier of +-1 keeps a whole turn of q a whole turn)
+    frame, axes = np.array(chain.base_transform), []
+    for joint in chain.joints:
+        frame = frame @ joint.origin
+        if joint.kind == 'fixed':
+            continue
+        axis = np.asarray(joint.axis, dtype=np.float64)
+        axes.append((tuple((frame[:3, :3] @ axis).tolist()), tuple(frame[:3, 3].tolist()),
+                     joint.multiplier))
+        motion = np.eye(4)
+        motion[:3, :3] = matrix_from_axis_angle(axis, joint.offset)
+        frame = frame @ motion
+    return chain, axes
+
+
+def _parallel(a, b):
+    return sp.norm(sp.cross(a, b)) <= GEOMETRY_TOLERANCE
+
+
+def _meeting_point(line1, line2):
+    """Return where two non-parallel lines (h, p) meet, or None when they miss each other."""
+    (h1, p1), (h2, p2) = line1, line2
+    n = sp.cross(h1, h2)
+    nn = sp.dot(n, n)
+    if nn <= GEOMETRY_TOLERANCE ** 2:
+        return None
+    d = sp.sub(p2, p1)
+    if abs(sp.dot(d, n)) / math.sqrt(nn) > GEOMETRY_TOLERANCE:
+        return None
+    t = sp.dot(sp.cross(d, h2), n) / nn
+    return tuple(p1[i] + t * h1[i] for i in range(3))
+
+
+def _wrist_centre(lines):
+    """Return the point where lines 4, 5, 6 meet (no two parallel), or None."""
+    a, b = _meeting_point(lines[3], lines[4]), _meeting_point(lines[4], lines[5])
+    if a is None or b is None or sp.norm(sp.sub(a, b)) > GEOMETRY_TOLERANCE:
+        return None
+    return a
+
+
+def _shoulder(lines):
+    """Return (name, point) of the first three axes' solvable geometry, or None."""
+    (h1, _), (h2, p2), (h3, _) = lines[:3]
+    if _parallel(h2, h3) and not _parallel(h1, h2):
+        return 'parallel 2 3', p2
+    for name, first, second in (('meet 1 2', 0, 1), ('meet 2 3', 1, 2)):
+        point = _meeting_point(lines[first], lines[second])
+        if point is not None:
+            return name, point
+    return None
+
+
+def _compute_closed_form(chain):
+    found = _axes_at_zero(chain)
+    if found is None:
+        return None
+    chain, axes = found
+    lines = [(h, p) for h, p, _ in axes]
+    h, p = tuple(h for h, _ in lines), tuple(p for _, p in lines)
+    inverse_home = np.linalg.inv(chain.forward_kinematics(np.zeros(6)))
+    multipliers = tuple(float(m) for _, _, m in axes)
+    centre, shoulder = _wrist_centre(lines), _shoulder(lines)
+    if centre is not None and shoulder is not None:
+        return ClosedForm(SPHERICAL_WRIST, shoulder[0], h, p, centre, shoulder[1],
+                          inverse_home, multipliers)
+    x = _meeting_point(lines[4], lines[5])
+    if (_parallel(h[1], h[2]) and _parallel(h[1], h[3]) and not _parallel(h[0], h[1])
+            and x is not None and not _parallel(h[4], h[1])):
+        return ClosedForm(UR_TYPE, '', h, p, x, p[1], inverse_home, multipliers)
+    return None
+
+
+_CACHE = weakref.WeakKeyDictionary()
+
+
+def closed_form_of(chain):
+    """
+    Return the chain's :class:`ClosedForm`, or None when its geometry has none here.
+
+    A chain of 6 revolute joints (no mimic joints) with a spherical wrist and a solvable
+    shoulder, or of UR-type geometry (the module docstring). Computed once per chain.
+    """
+    try:
+        return _CACHE[chain]
+    except (KeyError, TypeError):
+        pass
+    closed = _compute_closed_form(chain)
+    try:
+        _CACHE[chain] = closed
+    except TypeError:
+        pass
+    return closed
+
+
+# --------------------------------------------------------------------------- branches
+
+def _apply(matrix, v):
+    return tuple(matrix[i][0] * v[0] + matrix[i][1] * v[1] + matrix[i][2] * v[2]
+                 for i in range(3))
+
+
+def _apply_transposed(matrix, v):
+    return tuple(matrix[0][i] * v[0] + matrix[1][i] * v[1] + matrix[2][i] * v[2]
+                 for i in range(3))
+
+
+def _about(h, p, theta, x):
+    """Return e(theta) x: the point x turned by theta about the axis (h through p)."""
+    return sp.add(p, sp.rotate(h, theta, sp.sub(x, p)))
+
+
+def _perpendicular(h):
+    """Return a unit vector perpendicular to the unit vector h."""
+    other = (1.0, 0.0, 0.0) if abs(h[0]) < 0.9 else (0.0, 1.0, 0.0)
+    v = sp.cross(h, other)
+    n = sp.norm(v)
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def _spherical_arm(closed, rotation, move, free, singular):
+    """Yield (theta1, theta2, theta3) that put the wrist centre W at move(W)."""
+    h, p, w, c = closed.h, closed.p, closed.centre, closed.shoulder_point
+    target = move(w)
+    if closed.shoulder == 'parallel 2 3':
+        phis, bad = sp.angles_to_plane(h[1], h[0], sp.sub(target, p[0]),
+                                       sp.dot(h[1], sp.sub(w, p[0])), -free[0])
+        singular.update({1} if bad else ())
+        for phi in phis:
+            w1 = _about(h[0], p[0], phi, target)
+            thetas3, bad = sp.angles_to_distance(h[2], sp.sub(w, p[2]), sp.sub(p[1], p[2]),
+                                                 sp.norm(sp.sub(w1, p[1])), free[2])
+            singular.update({3} if bad else ())
+            for theta3 in thetas3:
+                v = _about(h[2], p[2], theta3, w)
+                (theta2,), bad = sp.angle_to(h[1], sp.sub(v, p[1]), sp.sub(w1, p[1]), free[1])
+                yield -phi, theta2, theta3
+    elif closed.shoulder == 'meet 1 2':
+        thetas3, bad = sp.angles_to_distance(h[2], sp.sub(w, p[2]), sp.sub(c, p[2]),
+                                             sp.norm(sp.sub(target, c)), free[2])
+        singular.update({3} if bad else ())
+        for theta3 in thetas3:
+            v = _about(h[2], p[2], theta3, w)
+            pairs, bad = sp.angle_pairs(h[0], sp.sub(target, c), h[1], sp.sub(v, c), -free[0])
+            singular.update({1} if bad else ())
+            for phi, theta2 in pairs:
+                yield -phi, theta2, theta3
+    else:  # 'meet 2 3'
+        phis, bad = sp.angles_to_distance(h[0], sp.sub(target, p[0]), sp.sub(c, p[0]),
+                                          sp.norm(sp.sub(w, c)), -free[0])
+        singular.update({1} if bad else ())
+        for phi in phis:
+            w1 = _about(h[0], p[0], phi, target)
+            pairs, bad = sp.angle_pairs(h[1], sp.sub(w1, c), h[2], sp.sub(w, c), -free[1])
+            singular.update({2} if bad else ())
+            for phi2, theta3 in pairs:
+                yield -phi, -phi2, theta3
+
+
+def _wrist(closed, rotation, arm, v):
+    """Return ``R_w v = (R_1 R_2 R_3)^T R_G v`` for the arm angles (theta1, theta2, theta3)."""
+    v = _apply(rotation, v)
+    for k, theta in enumerate(arm):
+        v = sp.rotate(closed.h[k], -theta, v)
+    return v
+
+
+def _spherical(closed, rotation, move, free, singular):
+    """Yield the joint angles (6,) of every branch of a spherical-wrist chain."""
+    h = closed.h
+    u = _perpendicular(h[5])
+    for arm in _spherical_arm(closed, rotation, move, free, singular):
+        pairs, bad = sp.angle_pairs(h[3], _wrist(closed, rotation, arm, h[5]), h[4], h[5],
+                                    -free[3])
+        singular.update({4, 6} if bad else ())
+        for phi4, theta5 in pairs:
+            rest = sp.rotate(h[4], -theta5, sp.rotate(h[3], phi4,
+                                                      _wrist(closed, rotation, arm, u)))
+            (theta6,), _ = sp.angle_to(h[5], u, rest)
+            yield arm + (-phi4, theta5, theta6)
+
+
+def _ur_type(closed, rotation, move, free, singular):
+    """Yield the joint angles (6,) of every branch of a UR-type chain."""
+    h, p, x = closed.h, closed.p, closed.centre
+    axis = h[1]
+    u = _perpendicular(axis)
+    target = move(x)
+    phis, bad = sp.angles_to_plane(axis, h[0], sp.sub(target, p[0]),
+                                   sp.dot(axis, sp.sub(x, p[0])), -free[0])
+    singular.update({1} if bad else ())
+    for phi in phis:
+        g6 = sp.rotate(h[0], phi, _apply(rotation, h[5]))
+        thetas5, bad = sp.angles_to_plane(axis, h[4], h[5], sp.dot(axis, g6), free[4])
+        singular.update({5} if bad else ())
+        for theta5 in thetas5:
+            (phi6,), bad = sp.angle_to(h[5], sp.rotate(h[4], -theta5, axis), _apply_transposed(
+                rotation, sp.rotate(h[0], -phi, axis)), -free[5])
+            singular.update({6} if bad else ())
+            turned = sp.rotate(h[0], phi, _apply(rotation, sp.rotate(
+                h[5], phi6, sp.rotate(h[4], -theta5, u))))
+            (sum234,), _ = sp.angle_to(axis, u, turned)
+            x1 = _about(h[0], p[0], phi, target)
+            y = sp.sub(x1, sp.rotate(axis, sum234, sp.sub(x, p[3])))
+            thetas3, bad = sp.angles_to_distance(axis, sp.sub(p[3], p[2]), sp.sub(p[1], p[2]),
+                                                 sp.norm(sp.sub(y, p[1])), free[2])
+            singular.update({3} if bad else ())
+            for theta3 in thetas3:
+                e = _about(axis, p[2], theta3, p[3])
+                (theta2,), _ = sp.angle_to(axis, sp.sub(e, p[1]), sp.sub(y, p[1]), free[1])
+                yield -phi, theta2, theta3, sum234 - theta2 - theta3, theta5, -phi6
+
+
+# --------------------------------------------------------------------------- solutions
+
+def _moved(limits, angles, reference):
+    """
+    Return the q (list of 6 floats) of joint angles moved by whole turns nearest reference.
+
+    Each angle is moved by the whole turns that put it inside its limits nearest its
+    reference value (within rounding of a limit: onto it); None when no turn puts every
+    joint inside.
+    """
+    q = []
+    for angle, ref, low, high in zip(angles, reference, *limits):
+        turns = round((ref - angle) / _TURN)
+        if math.isfinite(low):
+            turns = max(turns, math.ceil((low - angle) / _TURN - _ON_LIMIT))
+        if math.isfinite(high):
+            turns = min(turns, math.floor((high - angle) / _TURN + _ON_LIMIT))
+        value = min(max(angle + turns * _TURN, low), high)
+        if abs(value - (angle + turns * _TURN)) > _ON_LIMIT:
+            return None
+        q.append(value)
+    return q
+
+
+def _same(a, b):
+    """Tell whether configurations a and b (lists) are one branch: apart by whole turns only."""
+    for x, y in zip(a, b):
+        d = x - y
+        if abs(d - _TURN * round(d / _TURN)) > SOLUTION_TOLERANCE:
+            return False
+    return True
+
+
+def _verified(chain, target, q):
+    """
+    Return (q, position error [m], orientation error [rad]) of one branch q (6,).
+
+    The errors are those of forward kinematics (twist error of the solver). Above ``EXACT``
+    (a chain whose axes meet or are parallel only within ``GEOMETRY_TOLERANCE``, as URDF
+    angles written with few digits give) up to ``POLISH_STEPS`` Gauss-Newton steps polish q
+    while they lower the error and keep it inside the limits.
+    """
+    best = None
+    for _ in range(POLISH_STEPS + 1):
+        end, axes = pose_and_axes(chain, q.tolist())
+        e = twist_error(target, end)
+        errors = (math.hypot(*e[:3]), math.hypot(*e[3:]))
+        if best is not None and (max(errors) >= max(best[1:]) or chain.out_of_limits(q).any()):
+            break
+        best = (q,) + errors
+        if max(errors) <= EXACT:
+            break
+        columns = jacobian_columns(chain, end, axes)
+        q = q + np.linalg.lstsq(np.array(columns).T, np.array(e), rcond=None)[0]
+    return best
+
+
+def closed_form_solutions(chain, T_target, q_seed, nearest_only=False):
+    """
+    Return every distinct closed-form solution of T_target inside the limits, nearest q_seed first.
+
+    chain has a closed form (``closed_form_of``); T_target is a (4, 4) rigid transform in the
+    base frame [m], q_seed (6,) [rad] picks the whole turns and, at a singular target, the free
+    joints. ``nearest_only``: stop at the first solution (the one nearest the seed, by the
+    Euclidean distance of the joint values). Returns :class:`ClosedFormSolutions`.
+    """
+    closed = closed_form_of(chain)
+    target = np.asarray(T_target, dtype=np.float64)
+    seed = np.asarray(q_seed, dtype=np.float64).tolist()
+    G = target @ closed.inverse_home
+    rotation = G[:3, :3].tolist()
+    shift = tuple(G[:3, 3].tolist())
+
+    def move(x):
+        return sp.add(_apply(rotation, x), shift)
+
+    singular = set()
+    solve = _spherical if closed.kind == SPHERICAL_WRIST else _ur_type
+    free = [s * m for s, m in zip(seed, closed.multipliers)]
+    limits = chain.lower_limits.tolist(), chain.upper_limits.tolist()
+    branches = [_moved(limits, [a / m for a, m in zip(angles, closed.multipliers)], seed)
+                for angles in solve(closed, rotation, move, free, singular)]
+    branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))
+    target12 = target[:3].ravel().tolist()
+    found = []
+    for q in branches:
+        if q is None or any(_same(q, other.tolist()) for other, _, _ in found):
+            continue
+        item = _verified(chain, target12, np.array(q))
+        if max(item[1:]) <= VERIFY_TOLERANCE:
+            found.append(item)
+            if nearest_only:
+                break
+    note = ''
+    if singular:
+        joints = ', '.join(str(j) for j in sorted(singular))
+        note = f'singular target: joint(s) {joints} free, kept at the seed'
+    return ClosedFormSolutions(np.array([q for q, _, _ in found]).reshape(-1, 6),
+                               np.array([e for _, e, _ in found]),
+                               np.array([e for _, _, e in found]), closed.kind, note)
