@@ -38,6 +38,7 @@ URDF_ARMS = {
     'kinova': ('kinova.urdf', 'j2s6s200_link_base', 'j2s6s200_end_effector', 'spherical wrist'),
 }
 EXACT = 1e-12
+NEAR_SINGULAR = 1e-9
 TURN = 2.0 * PI
 
 
@@ -68,12 +69,18 @@ def contains(solutions, q, tolerance=1e-6):
 
 
 def assert_solutions(chain, result, T):
-    """Every solution reaches T exactly (by numpy and scipy), inside the limits, once."""
+    """
+    Every solution reaches T exactly (by numpy and scipy), inside the limits, once.
+
+    Exactly: within EXACT, or NEAR_SINGULAR for a target the closed form calls singular (an
+    angle within ~1e-9 of a singular one is not resolved by its cosine: 1 - 5e-19 is 1).
+    """
     assert np.isfinite(result.q).all()
+    exact = NEAR_SINGULAR if result.singular else EXACT
     for k, q in enumerate(result.q):
         assert np.all(q >= chain.lower_limits) and np.all(q <= chain.upper_limits)
         position, angle = pose_errors(chain.forward_kinematics(q), T)
-        assert position <= EXACT and angle <= EXACT
+        assert position <= exact and angle <= exact
         assert result.position_error[k] == pytest.approx(position, abs=1e-14)
         assert not contains(result.q[:k], q)
 
@@ -253,6 +260,18 @@ def test_a_wrist_singular_target_keeps_the_free_joint_at_the_seed():
     assert np.any(np.isclose(result.q[:, 5], 1.5))
 
 
+def test_a_wrist_singular_target_the_seeds_free_angle_cannot_reach_is_solved():
+    """At q5 = 0 joint 6 is free for the orientation but not for the arm: another is found."""
+    a, alpha, d = (np.array(v) for v in UR10)
+    scale = np.array([0.49911228, 0.26151064, 0.29541998, 0.11072003, 0.52233829, 0.56103106])
+    chain = dh(a * scale, alpha, d * scale[::-1])
+    q = np.array([-0.97532409, 2.62652332, 0.40157511, -2.42533535, 0.0, -0.37026304])
+    T = chain.forward_kinematics(q)
+    result = closed_form_solutions(chain, T, np.zeros(6))
+    assert len(result.q) and 'joint(s) 6' in result.singular
+    assert_solutions(chain, result, T)
+
+
 def test_a_stretched_arm_has_the_solutions_that_exist():
     chain = chain_from_preset('ur5e')
     q = np.array([0.3, -1.0, 0.0, 0.4, 0.5, 0.6])  # q3 = 0: the elbow straight
@@ -270,7 +289,7 @@ def test_a_wrist_centre_on_the_first_axis_keeps_joint_1_at_the_seed():
     def off_axis(q2):  # the wrist centre's distance from axis 1 (signed), at q1 = 0
         return chain.link_transforms([0.0, q2, q3, 0.0, 0.0, 0.0])[3][0, 3]
 
-    q2 = brentq(off_axis, 0.0, PI)
+    q2 = brentq(off_axis, 0.0, PI, xtol=1e-300)
     q = np.array([0.0, q2, q3, 0.4, 0.5, 0.6])
     T = chain.forward_kinematics(q)
     seed = np.array([0.9, 0.0, 0.0, 0.0, 0.0, 0.0])

@@ -63,6 +63,8 @@ GEOMETRY_TOLERANCE = 1e-9
 #: A branch whose forward kinematics misses the target by more (m, rad) is no solution.
 VERIFY_TOLERANCE = 1e-9
 _TURN = 2.0 * math.pi
+#: Angles tried around the circle for a joint that a singular target leaves free.
+FREE_STEPS = 64
 _ON_LIMIT = 1e-12   # an angle this near a limit after whole turns is put onto it
 
 #: Errors (m, rad) above this are polished by at most POLISH_STEPS Gauss-Newton steps.
@@ -295,35 +297,71 @@ def _spherical(closed, rotation, move, free, singular):
             yield arm + (-phi4, theta5, theta6)
 
 
+def _first_that_solves(angles, bad, solve):
+    """
+    Return the branches ``solve(angle)`` of the first angle that gives any.
+
+    A joint that a singular target leaves free (``bad``) may still be bound by a later
+    subproblem: its seed value first, then angles around the circle (``FREE_STEPS``), until
+    one gives branches. A determined joint's angles each give theirs.
+    """
+    if not bad:
+        return [branch for angle in angles for branch in solve(angle)]
+    start = angles[0]
+    for k in range(FREE_STEPS):
+        turn = _TURN * ((k + 1) // 2) / FREE_STEPS * (1 if k % 2 else -1)
+        branches = solve(start + turn if k else start)
+        if branches:
+            return branches
+    return []
+
+
 def _ur_type(closed, rotation, move, free, singular):
-    """Yield the joint angles (6,) of every branch of a UR-type chain."""
+    """Return the joint angles (6-tuples) of every branch of a UR-type chain."""
     h, p, x = closed.h, closed.p, closed.centre
-    axis = h[1]
-    u = _perpendicular(axis)
     target = move(x)
-    phis, bad = sp.angles_to_plane(axis, h[0], sp.sub(target, p[0]),
-                                   sp.dot(axis, sp.sub(x, p[0])), -free[0])
+    phis, bad = sp.angles_to_plane(h[1], h[0], sp.sub(target, p[0]),
+                                   sp.dot(h[1], sp.sub(x, p[0])), -free[0])
     singular.update({1} if bad else ())
-    for phi in phis:
-        g6 = sp.rotate(h[0], phi, _apply(rotation, h[5]))
-        thetas5, bad = sp.angles_to_plane(axis, h[4], h[5], sp.dot(axis, g6), free[4])
-        singular.update({5} if bad else ())
-        for theta5 in thetas5:
-            (phi6,), bad = sp.angle_to(h[5], sp.rotate(h[4], -theta5, axis), _apply_transposed(
-                rotation, sp.rotate(h[0], -phi, axis)), -free[5])
-            singular.update({6} if bad else ())
-            turned = sp.rotate(h[0], phi, _apply(rotation, sp.rotate(
-                h[5], phi6, sp.rotate(h[4], -theta5, u))))
-            (sum234,), _ = sp.angle_to(axis, u, turned)
-            x1 = _about(h[0], p[0], phi, target)
-            y = sp.sub(x1, sp.rotate(axis, sum234, sp.sub(x, p[3])))
-            thetas3, bad = sp.angles_to_distance(axis, sp.sub(p[3], p[2]), sp.sub(p[1], p[2]),
-                                                 sp.norm(sp.sub(y, p[1])), free[2])
-            singular.update({3} if bad else ())
-            for theta3 in thetas3:
-                e = _about(axis, p[2], theta3, p[3])
-                (theta2,), _ = sp.angle_to(axis, sp.sub(e, p[1]), sp.sub(y, p[1]), free[1])
-                yield -phi, theta2, theta3, sum234 - theta2 - theta3, theta5, -phi6
+    return _first_that_solves(phis, bad, lambda phi: _ur_wrist(
+        closed, rotation, target, phi, free, singular))
+
+
+def _ur_wrist(closed, rotation, target, phi, free, singular):
+    """Return the branches of a UR-type chain of joint 1's angle -phi: joints 5 and 6 first."""
+    h, axis = closed.h, closed.h[1]
+    g6 = sp.rotate(h[0], phi, _apply(rotation, h[5]))
+    thetas5, bad = sp.angles_to_plane(axis, h[4], h[5], sp.dot(axis, g6), free[4])
+    singular.update({5} if bad else ())
+    branches = []
+    for theta5 in thetas5:
+        phis6, bad = sp.angle_to(h[5], sp.rotate(h[4], -theta5, axis), _apply_transposed(
+            rotation, sp.rotate(h[0], -phi, axis)), -free[5])
+        singular.update({6} if bad else ())
+        branches += _first_that_solves(phis6, bad, lambda phi6: _ur_arm(
+            closed, rotation, target, (phi, theta5, phi6), free, singular))
+    return branches
+
+
+def _ur_arm(closed, rotation, target, wrist, free, singular):
+    """Return the branches of a UR-type chain of joints 1, 5, 6 (as -phi, theta5, -phi6)."""
+    h, p, x, axis = closed.h, closed.p, closed.centre, closed.h[1]
+    phi, theta5, phi6 = wrist
+    u = _perpendicular(axis)
+    turned = sp.rotate(h[0], phi, _apply(rotation, sp.rotate(
+        h[5], phi6, sp.rotate(h[4], -theta5, u))))
+    (sum234,), _ = sp.angle_to(axis, u, turned)
+    x1 = _about(h[0], p[0], phi, target)
+    y = sp.sub(x1, sp.rotate(axis, sum234, sp.sub(x, p[3])))
+    thetas3, bad = sp.angles_to_distance(axis, sp.sub(p[3], p[2]), sp.sub(p[1], p[2]),
+                                         sp.norm(sp.sub(y, p[1])), free[2])
+    singular.update({3} if bad else ())
+    branches = []
+    for theta3 in thetas3:
+        e = _about(axis, p[2], theta3, p[3])
+        (theta2,), _ = sp.angle_to(axis, sp.sub(e, p[1]), sp.sub(y, p[1]), free[1])
+        branches.append((-phi, theta2, theta3, sum234 - theta2 - theta3, theta5, -phi6))
+    return branches
 
 
 # --------------------------------------------------------------------------- solutions
@@ -338,16 +376,25 @@ def _moved(limits, angles, reference):
     """
     q = []
     for angle, ref, low, high in zip(angles, reference, *limits):
-        turns = round((ref - angle) / _TURN)
-        if math.isfinite(low):
-            turns = max(turns, math.ceil((low - angle) / _TURN - _ON_LIMIT))
-        if math.isfinite(high):
-            turns = min(turns, math.floor((high - angle) / _TURN + _ON_LIMIT))
-        value = min(max(angle + turns * _TURN, low), high)
-        if abs(value - (angle + turns * _TURN)) > _ON_LIMIT:
-            return None
+        value = angle + _TURN * round((ref - angle) / _TURN)
+        if not low <= value <= high:
+            value = _inside(angle, value, low, high)
+            if value is None:
+                return None
         q.append(value)
     return q
+
+
+def _inside(angle, nearest, low, high):
+    """Return angle + k turns inside [low, high] nearest the value nearest, or None."""
+    turns = round((nearest - angle) / _TURN)
+    if math.isfinite(low):
+        turns = max(turns, math.ceil((low - angle) / _TURN - _ON_LIMIT))
+    if math.isfinite(high):
+        turns = min(turns, math.floor((high - angle) / _TURN + _ON_LIMIT))
+    value = angle + turns * _TURN
+    clipped = min(max(value, low), high)
+    return clipped if abs(clipped - value) <= _ON_LIMIT else None
 
 
 def _same(a, b):

@@ -39,10 +39,13 @@ import math
 
 __all__ = ['angle_pairs', 'angle_to', 'angles_to_distance', 'angles_to_plane', 'rotate']
 
-#: Below this a length or a coefficient counts as zero (degenerate subproblem).
-DEGENERATE = 1e-9
-#: A cosine beyond +-1 by at most this (rounding at a boundary) counts as +-1.
+#: Below this (relative to the lengths) an amplitude counts as zero: a degenerate subproblem,
+#: every angle solving it; the angle then picked moves the point by at most this much.
+DEGENERATE = 1e-13
+#: A cosine beyond +-1 by at most this (rounding at a boundary) counts as +-1, as does any
+#: cosine of an amplitude below NEAR_DEGENERATE (where rounding moves the cosine most).
 BOUNDARY = 1e-9
+NEAR_DEGENERATE = 1e-9
 
 
 def dot(a, b):
@@ -82,12 +85,12 @@ def angle_to(k, p, q, free=0.0):
     """
     Return ((theta,), degenerate): rot(k, theta) p nearest q (subproblem 1).
 
-    Degenerate when p or q lies on the axis (within DEGENERATE): ((free,), True).
+    Degenerate when p or q lies on the axis (within DEGENERATE of its length): ((free,), True).
     """
+    if (norm(cross(k, p)) <= DEGENERATE * norm(p)) or (norm(cross(k, q)) <= DEGENERATE * norm(q)):
+        return (free,), True
     sine = dot(k, cross(p, q))
     cosine = dot(p, q) - dot(k, p) * dot(k, q)
-    if math.hypot(sine, cosine) <= DEGENERATE * max(1.0, norm(p) * norm(q)):
-        return (free,), True
     return (math.atan2(sine, cosine),), False
 
 
@@ -108,7 +111,7 @@ def angles_to_plane(h, k, p, d, free=0.0):
     if amplitude <= DEGENERATE * scale:
         return ((free,), True) if abs(rest) <= DEGENERATE * scale else ((), False)
     cosine = rest / amplitude
-    if abs(cosine) > 1.0 + BOUNDARY:
+    if abs(cosine) > 1.0 + BOUNDARY and amplitude > NEAR_DEGENERATE * scale:
         return (), False
     phase = math.atan2(b, a)
     offset = math.acos(max(-1.0, min(1.0, cosine)))
