@@ -44,6 +44,7 @@ bench: setup
 		--after bench/results/core.md > bench/results/before_after.md
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
 	$(PY) bench/bench_ik.py
+	ROS_DOMAIN_ID=62 $(PY) bench/bench_ik_protocol.py
 	$(PY) bench/report.py
 
 # A report, never a pass/fail test (issue #11): fuzzes every service, subscribed topic and

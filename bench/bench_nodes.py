@@ -34,6 +34,7 @@ tables; ``--quick`` runs tiny sizes so a test can check the code (its numbers me
 
 import argparse
 import json
+import math
 import os
 import pathlib
 import signal
@@ -146,6 +147,22 @@ class Bench:
         response = self._send(client, request, name)[1]
         self.node.destroy_client(client)
         return response
+
+    def ik_calls(self, srv_type, name, requests, warmup=20):
+        """Return (seconds per call, solutions (N, n)) of one compute_ik call per request."""
+        client = self.node.create_client(srv_type, name)
+        if not self.spin_until(client.service_is_ready, 30.0):
+            raise SystemExit(f'bench: {name} did not appear')
+        for request in requests[:warmup]:
+            self._send(client, request, name)
+        times, q = [], []
+        for request in requests:
+            elapsed, response = self._send(client, request, name)
+            times.append(elapsed)
+            q.append(response.solution.position if response.success else
+                     [math.nan] * len(request.seed.name))
+        self.node.destroy_client(client)
+        return np.array(times), np.array(q, dtype=np.float64)
 
     def close(self):
         self.executor.shutdown()

@@ -15,8 +15,8 @@
 """
 Benchmark peer: bare services of pose_tools' own types that answer without any math.
 
-Serves ``convert_rotation``, ``compose_transforms``, ``compute_fk``, ``project_points``,
-``backproject_pixels`` and ``get_camera_model`` with responses of the same sizes as
+Serves ``convert_rotation``, ``compose_transforms``, ``compute_fk``, ``compute_ik``,
+``project_points``, ``backproject_pixels`` and ``get_camera_model`` with responses of the same sizes as
 pose_tools' (identity rotations, zeros; get_camera_model: the default camera's 640 x 480 and
 five plumb_bob coefficients, or the request camera_info's), so the time of moving the messages
 through rclpy is measured alone: pose_tools' latency minus this is the cost of its computation.
@@ -29,8 +29,8 @@ import array
 from geometry_msgs.msg import Point, Quaternion, Transform, Vector3
 from peer_main import run
 from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
-                                       ComputeForwardKinematics, ConvertRotation, GetCameraModel,
-                                       ProjectPoints)
+                                       ComputeForwardKinematics, ComputeInverseKinematics,
+                                       ConvertRotation, GetCameraModel, ProjectPoints)
 
 
 def convert(request, response):
@@ -60,6 +60,18 @@ def compute_fk(request, response):
     response.matrix = [0.0] * 16
     response.joint_names = list(request.joint_state.name)
     response.out_of_limits = [False] * count
+    response.success = True
+    return response
+
+
+def compute_ik(request, response):
+    """Answer with the seed as the solution (its names and positions), a message of ours' size."""
+    response.solution.header = request.target.header
+    response.solution.name = list(request.seed.name)
+    response.solution.position = list(request.seed.position)
+    response.message = ('solved: position error 1.11e-16 m, orientation error 2.22e-16 rad; '
+                        'closed form (UR-type), 0.000123 s')
+    response.solver = 'closed form (UR-type)'
     response.success = True
     return response
 
@@ -107,6 +119,7 @@ def setup(node):
     node.create_service(ConvertRotation, 'convert_rotation', convert)
     node.create_service(ComposeTransforms, 'compose_transforms', compose)
     node.create_service(ComputeForwardKinematics, 'compute_fk', compute_fk)
+    node.create_service(ComputeInverseKinematics, 'compute_ik', compute_ik)
     node.create_service(ProjectPoints, 'project_points', project)
     node.create_service(BackprojectPixels, 'backproject_pixels', backproject)
     node.create_service(GetCameraModel, 'get_camera_model', camera_model)

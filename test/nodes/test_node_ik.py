@@ -237,11 +237,12 @@ def test_readme_ur5e_example_has_at_most_the_eight_solutions(ros):
     target = Pose(position=Point(x=-0.4919, y=-0.1333, z=0.4879),
                   orientation=Quaternion(x=0.7071068, y=0.7071068, z=0.0, w=0.0))
     response = compute_ik(ros, 'ur5e', target, seed=[0.0, -1.5, 1.5, -1.5, -1.5, 0.0],
-                          all_solutions=True, max_restarts=100, timeout=2.0)
+                          all_solutions=True)
     assert response.success, response.message
+    assert response.solver == 'closed form (UR-type)', response.message
     solutions = [np.array(s.position) for s in response.solutions]
-    # A UR arm has at most 8 solutions modulo whole turns (an analytic count).
-    assert 6 <= len(solutions) <= 8, [np.round(wrapped(q, 0.0), 4) for q in solutions]
+    # A UR arm has at most 8 solutions modulo whole turns (an analytic count): here all 8.
+    assert len(solutions) == 8, [np.round(wrapped(q, 0.0), 4) for q in solutions]
     for index, q in enumerate(solutions):
         for other in solutions[:index]:
             assert np.abs(wrapped(q, other)).max() > 1e-6, (q, other)

@@ -13,7 +13,8 @@
 # limitations under the License.
 
 """
-Smoke runs of bench/bench_core.py, bench_nodes.py and bench_ik.py --quick: the code cannot rot.
+Smoke runs of bench/bench_core.py, bench_nodes.py, bench_ik.py and bench_ik_protocol.py
+--quick: the code cannot rot.
 
 The reports' tables are read as tables (a row is a dict by column name) and their numbers
 checked: every row measured, ratios positive, errors against the references small, every
@@ -134,6 +135,25 @@ def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
     assert section(found, 'Scaling with the number of joints')
     assert (tmp_path / 'ik_scaling.png').read_bytes()[:8] == PNG
     assert str(tmp_path) in result.stdout
+
+
+def test_bench_ik_protocol_quick_measures_every_solver_on_every_arm(tmp_path, domain_id):
+    """TRAC-IK, ik_LM, the core and compute_ik (a node process) on each arm; rates 0..100 %."""
+    result = quick_run('bench_ik_protocol.py', tmp_path, timeout=240, env=ros_env(domain_id))
+    found = tables((tmp_path / 'ik_protocol.md').read_text())
+    arms = [heading for heading in found if 'joints' in heading and 'targets' in heading]
+    assert len(arms) == 7, list(found)
+    for heading in arms:
+        rows = {row['solver'].split(' (')[0]: row for row in found[heading]}
+        for name in ('pose_tools core', 'TRAC-IK', 'rtb ik_LM, ETS built once',
+                     'pose_tools compute_ik service'):
+            assert 0 <= number(rows[name]['solved']) <= 100, (heading, rows[name])
+            assert number(rows[name]['mean (ms)']) > 0, (heading, rows[name])
+        assert number(rows['bare compute_ik of the same type']['median (ms)']) > 0
+    assert ('closed form (UR-type)' in ' '.join(arms) and 'numerical' in ' '.join(arms))
+    goals = section(found, 'Targets')
+    assert len(goals) == 7 * 5 and all(row['met'] in ('yes', '**no**') for row in goals)
+    assert 'wrote ' + str(tmp_path) in result.stdout
 
 
 def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
