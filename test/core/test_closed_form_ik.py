@@ -36,6 +36,7 @@ URDF_ARMS = {
     'ur5': ('ur5_robot.urdf', 'base_link', 'tool0', 'UR-type'),
     'z1': ('z1.urdf', 'link00', 'link06', 'UR-type'),
     'kinova': ('kinova.urdf', 'j2s6s200_link_base', 'j2s6s200_end_effector', 'spherical wrist'),
+    'panda-7': ('panda.urdf', 'panda_link0', 'panda_hand', 'spherical wrist'),
 }
 EXACT = 1e-12
 NEAR_SINGULAR = 1e-9
@@ -116,7 +117,25 @@ MEET_23 = ([0.1, 0, 0.05, 0, 0, 0], [PI / 2, PI / 2, PI / 2, -PI / 2, PI / 2, 0]
 ], ids=['ur5e', 'ur10', 'puma', 'meet12', 'meet23', 'ur5-urdf', 'z1-urdf', 'kinova-urdf'])
 def test_the_geometry_is_detected_from_the_chain(chain, kind, shoulder):
     closed = closed_form_of(chain)
-    assert (closed.kind, closed.shoulder) == (kind, shoulder)
+    assert (closed.kind, closed.form.shoulder, closed.from_tip, closed.locked) == (
+        kind, shoulder, False, -1)
+    assert closed.label == f'closed form ({kind})'
+
+
+def panda_without_joint_7():
+    """Return the Panda URDF's chain with joint 7 fixed at 0: its first three axes meet."""
+    text = (DATA / 'panda.urdf').read_text().replace(
+        '<joint name="panda_joint7" type="revolute">', '<joint name="panda_joint7" type="fixed">')
+    return parse_urdf(text).chain('panda_link0', 'panda_hand')
+
+
+@pytest.mark.parametrize('chain, label', [
+    (panda_without_joint_7(), 'closed form (spherical wrist, from the tip)'),
+    (chain_from_preset('panda'), 'closed form (spherical wrist, from the tip, joint 7 searched)'),
+    (urdf_chain('panda-7'), 'closed form (spherical wrist, from the tip, joint 7 searched)'),
+], ids=['panda-6', 'panda-dh', 'panda-urdf'])
+def test_a_spherical_shoulder_is_a_spherical_wrist_from_the_tip(chain, label):
+    assert closed_form_of(chain).label == label
 
 
 def test_chains_without_that_geometry_have_no_closed_form():
@@ -126,8 +145,7 @@ def test_chains_without_that_geometry_have_no_closed_form():
     a, alpha, d = (list(v) for v in PUMA)
     a[4] = 0.01  # the wrist axes miss each other by 1 cm
     assert closed_form_of(dh(a, alpha, d)) is None
-    assert closed_form_of(chain_from_preset('panda')) is None       # 7 joints
-    assert closed_form_of(chain_from_preset('three_link')) is None  # 3
+    assert closed_form_of(chain_from_preset('three_link')) is None  # 3 joints
     xarm = parse_urdf((DATA / 'xarm7.urdf').read_text()).chain('link_base', 'link_eef')
     assert closed_form_of(xarm) is None
     prismatic = DHChain(a=UR10[0], alpha=UR10[1], d=UR10[2], theta=[0.0] * 6,
@@ -140,7 +158,8 @@ def test_chains_without_that_geometry_have_no_closed_form():
 ARMS = {'ur5e': lambda: chain_from_preset('ur5e'), 'ur10': lambda: dh(*UR10),
         'puma': lambda: dh(*PUMA), 'meet12': lambda: dh(*MEET_12),
         'meet23': lambda: dh(*MEET_23), 'ur5-urdf': lambda: urdf_chain('ur5'),
-        'z1-urdf': lambda: urdf_chain('z1'), 'kinova-urdf': lambda: urdf_chain('kinova')}
+        'z1-urdf': lambda: urdf_chain('z1'), 'kinova-urdf': lambda: urdf_chain('kinova'),
+        'panda-6': panda_without_joint_7}
 
 
 @pytest.mark.parametrize('name', ARMS)
@@ -174,25 +193,44 @@ def cropped_urdf(name, path):
     ET.ElementTree(root).write(path)
 
 
+class Eaik:
+    """eaik's robot for six of our joints: fk(q) and ik(T) -> (Q, least squares flags)."""
+
+    def __init__(self, robot, locked=False):
+        self.robot, self.locked = robot, locked  # locked: a 7th joint fixed at 0 (its column)
+
+    def fk(self, q):
+        return self.robot.fwdKin(np.append(q, 0.0) if self.locked else np.asarray(q))
+
+    def ik(self, T):
+        solution = self.robot.IK(T)
+        Q = np.asarray(solution.Q, dtype=np.float64).reshape(-1, 7 if self.locked else 6)
+        return Q[:, :6], solution.is_LS
+
+
 def eaik_solver(name, tmp_path):
-    """Return (our chain, eaik robot, B): eaik's pose of q is ours times B."""
-    if name.endswith('-urdf'):
-        name = name[:-len('-urdf')]
-        chain, path = urdf_chain(name), tmp_path / f'{name}.urdf'
-        cropped_urdf(name, path)
-        robot = UrdfRobot(str(path))
+    """Return (our chain, eaik's robot, B): eaik's pose of q is ours times B."""
+    if name.endswith('-urdf') or name == 'panda-6':
+        file = name[:-len('-urdf')] if name != 'panda-6' else 'panda-7'
+        path = tmp_path / f'{file}.urdf'
+        cropped_urdf(file, path)
+        if name == 'panda-6':  # eaik's lock of joint 7 at 0, as panda_without_joint_7
+            chain, robot = panda_without_joint_7(), Eaik(UrdfRobot(str(path), fixed_axes=[
+                (6, 0.0)]), locked=True)
+        else:
+            chain, robot = urdf_chain(file), Eaik(UrdfRobot(str(path)))
     else:
         chain = ARMS[name]()
-        robot = DhRobot(np.array(chain.alpha), np.array(chain.a), np.array(chain.d))
+        robot = Eaik(DhRobot(np.array(chain.alpha), np.array(chain.a), np.array(chain.d)))
     zero = np.zeros(6)
-    B = np.linalg.inv(chain.forward_kinematics(zero)) @ robot.fwdKin(zero)
+    B = np.linalg.inv(chain.forward_kinematics(zero)) @ robot.fk(zero)
     q = np.linspace(-1.0, 1.0, 6)
-    np.testing.assert_allclose(chain.forward_kinematics(q) @ B, robot.fwdKin(q), atol=1e-9)
+    np.testing.assert_allclose(chain.forward_kinematics(q) @ B, robot.fk(q), atol=1e-9)
     return chain, robot, B
 
 
 @pytest.mark.parametrize('name', ['ur5e', 'ur10', 'puma', 'meet12', 'ur5-urdf', 'z1-urdf',
-                                  'kinova-urdf'])
+                                  'kinova-urdf', 'panda-6'])
 def test_the_branches_are_those_of_eaik(name, tmp_path):
     """Every exact solution of eaik inside the limits is one of ours, and ours are all its."""
     chain, robot, B = eaik_solver(name, tmp_path)
@@ -200,9 +238,8 @@ def test_the_branches_are_those_of_eaik(name, tmp_path):
     for _ in range(40):
         T = chain.forward_kinematics(random_inside(rng, chain))
         ours = closed_form_solutions(chain, T, np.zeros(6)).q
-        theirs = robot.IK(T @ B)
         reference = []
-        for q, least_squares in zip(theirs.Q, theirs.is_LS):
+        for q, least_squares in zip(*robot.ik(T @ B)):
             q = np.asarray(q, dtype=np.float64)
             position, angle = pose_errors(chain.forward_kinematics(q), T)
             if least_squares or max(position, angle) > 1e-9:
@@ -245,6 +282,22 @@ def test_any_chain_of_the_geometry_is_solved(kind, q_true, lengths):
     if not result.singular:  # (a singular target's solutions are a family: one is returned)
         assert contains(result.q, q_true, 1e-5)
     assert len(result.q) > 0
+
+
+@pytest.mark.parametrize('chain', [chain_from_preset('panda'), urdf_chain('panda-7')],
+                         ids=['panda-dh', 'panda-urdf'])
+def test_a_seven_joint_arm_is_solved_through_its_searched_joint(chain):
+    """Joint 7 takes values until the six others have solutions inside the limits: exact ones."""
+    rng = np.random.default_rng(17)
+    middle = 0.5 * (chain.lower_limits + chain.upper_limits)
+    for _ in range(40):
+        T = chain.forward_kinematics(random_inside(rng, chain))
+        result = closed_form_solutions(chain, T, middle)
+        assert len(result.q) > 0
+        assert_solutions(chain, result, T)
+        assert len({round(q, 9) for q in result.q[:, 6]}) == 1  # one value of joint 7
+    first = closed_form_solutions(chain, T, middle, nearest_only=True)
+    np.testing.assert_array_equal(first.q, result.q[:1])
 
 
 # -- singular targets, limits, whole turns -------------------------------------------------------

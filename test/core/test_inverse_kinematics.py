@@ -391,14 +391,16 @@ def test_restarts_run_ahead_without_changing_any_result(monkeypatch):
     far[:3, 3] = (3.0, 0.0, 0.0)
     T = np.concatenate([T, far[None]])
     seeds = random_inside(rng, chain, len(T))
-    ahead = inverse_kinematics(chain, T, seeds, max_restarts=8)
-    one = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True)
+    ahead = inverse_kinematics(chain, T, seeds, max_restarts=8, solver='numerical')
+    one = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True,
+                             solver='numerical')
     monkeypatch.setattr(solver, '_SPARE_ROWS', 0)   # every restart waits for its turn
-    in_turn = inverse_kinematics(chain, T, seeds, max_restarts=8)
+    in_turn = inverse_kinematics(chain, T, seeds, max_restarts=8, solver='numerical')
     for field in ('q', 'success', 'position_error', 'iterations', 'restarts'):
         np.testing.assert_array_equal(getattr(ahead, field), getattr(in_turn, field))
     assert (ahead.restarts >= 2).sum() >= 2
-    again = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True)
+    again = inverse_kinematics(chain, T[-1], seeds[-1], max_restarts=8, all_solutions=True,
+                               solver='numerical')
     np.testing.assert_array_equal(one.q, again.q)
     assert (one.iterations, one.restarts) == (again.iterations, again.restarts)
 
@@ -494,7 +496,7 @@ def test_batch_restarts_stay_within_max_restarts():
     T = np.concatenate([T, np.stack([far] * 3)])
     for max_restarts in (0, 1, 7):
         result = inverse_kinematics(chain, T, random_inside(rng, chain, len(T)),
-                                    max_restarts=max_restarts)
+                                    max_restarts=max_restarts, solver='numerical')
         assert result.restarts.max() <= max_restarts
         np.testing.assert_array_equal(result.restarts[30:], max_restarts)
         assert not result.success[30:].any()
@@ -649,6 +651,7 @@ def _timed_solve(monkeypatch, checks, target, **options):
     clock = _Clock(checks)
     monkeypatch.setattr(ik_problem, 'time',
                         types.SimpleNamespace(perf_counter=clock.perf_counter))
+    options.setdefault('solver', 'numerical')
     result = inverse_kinematics(core.chain_from_preset('panda'), target, timeout=0.01,
                                 **options)
     monkeypatch.undo()
@@ -763,9 +766,11 @@ def test_nearest_returns_the_collected_solution_nearest_the_seed():
     rng = np.random.default_rng(21)
     T = chain.forward_kinematics(random_inside(rng, chain))
     seed = random_inside(rng, chain)
-    first = inverse_kinematics(chain, T, seed, max_restarts=30)
-    every = inverse_kinematics(chain, T, seed, max_restarts=30, all_solutions=True)
-    nearest = inverse_kinematics(chain, T, seed, max_restarts=30, nearest=True)
+    first = inverse_kinematics(chain, T, seed, max_restarts=30, solver='numerical')
+    every = inverse_kinematics(chain, T, seed, max_restarts=30, all_solutions=True,
+                               solver='numerical')
+    nearest = inverse_kinematics(chain, T, seed, max_restarts=30, nearest=True,
+                                 solver='numerical')
     assert nearest.success and nearest.solutions is None
     np.testing.assert_array_equal(nearest.q, every.solutions[0])
     distances = np.linalg.norm(every.solutions - seed, axis=1)

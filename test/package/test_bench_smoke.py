@@ -13,8 +13,9 @@
 # limitations under the License.
 
 """
-Smoke runs of bench/bench_core.py, bench_nodes.py, bench_ik.py and bench_ik_protocol.py
---quick: the code cannot rot.
+Smoke runs of the benchmark scripts (--quick): the code cannot rot.
+
+bench/bench_core.py, bench_nodes.py, bench_ik.py and bench_ik_protocol.py.
 
 The reports' tables are read as tables (a row is a dict by column name) and their numbers
 checked: every row measured, ratios positive, errors against the references small, every

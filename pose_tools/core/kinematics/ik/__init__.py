@@ -48,8 +48,11 @@ Modules
 -------
 ``subproblems``
     The Paden-Kahan subproblems on 3-vectors of floats.
+``closed_form_geometry``
+    The closed forms' geometry, detected from the chain's axes (from the base or the tip; a
+    seven-joint chain through its first or last joint searched over).
 ``closed_form``
-    The closed forms: detection from the chain, every branch, limits and whole turns.
+    The closed forms' branches, limits and whole turns, verified.
 ``problem``
     The problem description and its input checks; the chain's limits and wrap windows.
 ``steps``
@@ -75,7 +78,8 @@ O. Tingleff, "Methods for non-linear least squares problems" (2004), section 3.2
 
 """
 
-from .closed_form import closed_form_of, closed_form_solutions, ClosedForm, ClosedFormSolutions
+from .closed_form import closed_form_solutions, ClosedFormSolutions
+from .closed_form_geometry import closed_form_of, ClosedForm
 from .problem import IK_DEFAULT_WEIGHTS
 from .solver import IKResult, inverse_kinematics, SOLUTION_TOLERANCE
 

@@ -43,23 +43,19 @@ seed value and ``singular`` says which; the answer is the solutions that exist, 
 """
 
 import math
+import time
 import typing
-import weakref
 
 import numpy as np
 
 from . import subproblems as sp
+from .closed_form_geometry import closed_form_of, motion, SPHERICAL_WRIST
 from .problem import SOLUTION_TOLERANCE
 from .steps import twist_error
-from ..chain import Chain
-from ..dh import DHChain
 from ..evaluation import jacobian_columns, pose_and_axes
-from ...rotations import matrix_from_axis_angle
 
-__all__ = ['ClosedForm', 'closed_form_of', 'ClosedFormSolutions', 'closed_form_solutions']
+__all__ = ['ClosedFormSolutions', 'closed_form_solutions']
 
-#: Axes closer to parallel (sine of their angle) or nearer each other (m) count as such.
-GEOMETRY_TOLERANCE = 1e-9
 #: A branch whose forward kinematics misses the target by more (m, rad) is no solution.
 VERIFY_TOLERANCE = 1e-9
 _TURN = 2.0 * math.pi
@@ -71,21 +67,8 @@ _ON_LIMIT = 1e-12   # an angle this near a limit after whole turns is put onto i
 EXACT = 1e-13
 POLISH_STEPS = 2
 
-SPHERICAL_WRIST = 'spherical wrist'
-UR_TYPE = 'UR-type'
-
-
-class ClosedForm(typing.NamedTuple):
-    """A chain's closed form: its kind, the axes h and points p (6, 3) at q = 0, M^-1 and more."""
-
-    kind: str
-    shoulder: str          # spherical wrist: 'parallel 2 3', 'meet 1 2' or 'meet 2 3'
-    h: tuple               # joint axes (unit) in the base frame at q = 0
-    p: tuple               # a point on each axis
-    centre: tuple          # W (spherical wrist: axes 4-6) or X (UR-type: axes 5 and 6)
-    shoulder_point: tuple  # where axes 1 and 2 or 2 and 3 meet (else p_2)
-    inverse_home: np.ndarray
-    multipliers: tuple
+#: Values of a searched joint tried (evenly over its range, nearest the seed's first).
+LOCK_STEPS = 128
 
 
 class ClosedFormSolutions(typing.NamedTuple):
@@ -102,112 +85,6 @@ class ClosedFormSolutions(typing.NamedTuple):
     orientation_error: np.ndarray
     kind: str
     singular: str
-
-
-# --------------------------------------------------------------------------- geometry
-
-def _axes_at_zero(chain):
-    """Return the (h, p, multiplier) of every joint of chain at q = 0, or None (not 6R)."""
-    if isinstance(chain, DHChain):
-        chain = chain.chain
-    if not isinstance(chain, Chain) or chain.n_joints != 6:
-        return None
-    moving = [joint for joint in chain.joints if joint.kind != 'fixed']
-    if [joint.variable for joint in moving] != list(range(6)) or any(
-            joint.kind != 'revolute' or abs(joint.multiplier) != 1.0 for joint in moving):
-        return None  # (a multiplier of +-1 keeps a whole turn of q a whole turn)
-    frame, axes = np.array(chain.base_transform), []
-    for joint in chain.joints:
-        frame = frame @ joint.origin
-        if joint.kind == 'fixed':
-            continue
-        axis = np.asarray(joint.axis, dtype=np.float64)
-        axes.append((tuple((frame[:3, :3] @ axis).tolist()), tuple(frame[:3, 3].tolist()),
-                     joint.multiplier))
-        motion = np.eye(4)
-        motion[:3, :3] = matrix_from_axis_angle(axis, joint.offset)
-        frame = frame @ motion
-    return chain, axes
-
-
-def _parallel(a, b):
-    return sp.norm(sp.cross(a, b)) <= GEOMETRY_TOLERANCE
-
-
-def _meeting_point(line1, line2):
-    """Return where two non-parallel lines (h, p) meet, or None when they miss each other."""
-    (h1, p1), (h2, p2) = line1, line2
-    n = sp.cross(h1, h2)
-    nn = sp.dot(n, n)
-    if nn <= GEOMETRY_TOLERANCE ** 2:
-        return None
-    d = sp.sub(p2, p1)
-    if abs(sp.dot(d, n)) / math.sqrt(nn) > GEOMETRY_TOLERANCE:
-        return None
-    t = sp.dot(sp.cross(d, h2), n) / nn
-    return tuple(p1[i] + t * h1[i] for i in range(3))
-
-
-def _wrist_centre(lines):
-    """Return the point where lines 4, 5, 6 meet (no two parallel), or None."""
-    a, b = _meeting_point(lines[3], lines[4]), _meeting_point(lines[4], lines[5])
-    if a is None or b is None or sp.norm(sp.sub(a, b)) > GEOMETRY_TOLERANCE:
-        return None
-    return a
-
-
-def _shoulder(lines):
-    """Return (name, point) of the first three axes' solvable geometry, or None."""
-    (h1, _), (h2, p2), (h3, _) = lines[:3]
-    if _parallel(h2, h3) and not _parallel(h1, h2):
-        return 'parallel 2 3', p2
-    for name, first, second in (('meet 1 2', 0, 1), ('meet 2 3', 1, 2)):
-        point = _meeting_point(lines[first], lines[second])
-        if point is not None:
-            return name, point
-    return None
-
-
-def _compute_closed_form(chain):
-    found = _axes_at_zero(chain)
-    if found is None:
-        return None
-    chain, axes = found
-    lines = [(h, p) for h, p, _ in axes]
-    h, p = tuple(h for h, _ in lines), tuple(p for _, p in lines)
-    inverse_home = np.linalg.inv(chain.forward_kinematics(np.zeros(6)))
-    multipliers = tuple(float(m) for _, _, m in axes)
-    centre, shoulder = _wrist_centre(lines), _shoulder(lines)
-    if centre is not None and shoulder is not None:
-        return ClosedForm(SPHERICAL_WRIST, shoulder[0], h, p, centre, shoulder[1],
-                          inverse_home, multipliers)
-    x = _meeting_point(lines[4], lines[5])
-    if (_parallel(h[1], h[2]) and _parallel(h[1], h[3]) and not _parallel(h[0], h[1])
-            and x is not None and not _parallel(h[4], h[1])):
-        return ClosedForm(UR_TYPE, '', h, p, x, p[1], inverse_home, multipliers)
-    return None
-
-
-_CACHE = weakref.WeakKeyDictionary()
-
-
-def closed_form_of(chain):
-    """
-    Return the chain's :class:`ClosedForm`, or None when its geometry has none here.
-
-    A chain of 6 revolute joints (no mimic joints) with a spherical wrist and a solvable
-    shoulder, or of UR-type geometry (the module docstring). Computed once per chain.
-    """
-    try:
-        return _CACHE[chain]
-    except (KeyError, TypeError):
-        pass
-    closed = _compute_closed_form(chain)
-    try:
-        _CACHE[chain] = closed
-    except TypeError:
-        pass
-    return closed
 
 
 # --------------------------------------------------------------------------- branches
@@ -430,46 +307,116 @@ def _verified(chain, target, q):
     return best
 
 
-def closed_form_solutions(chain, T_target, q_seed, nearest_only=False):
-    """
-    Return every distinct closed-form solution of T_target inside the limits, nearest q_seed first.
-
-    chain has a closed form (``closed_form_of``); T_target is a (4, 4) rigid transform in the
-    base frame [m], q_seed (6,) [rad] picks the whole turns and, at a singular target, the free
-    joints. ``nearest_only``: stop at the first solution (the one nearest the seed, by the
-    Euclidean distance of the joint values). Returns :class:`ClosedFormSolutions`.
-    """
-    closed = closed_form_of(chain)
-    target = np.asarray(T_target, dtype=np.float64)
-    seed = np.asarray(q_seed, dtype=np.float64).tolist()
-    G = target @ closed.inverse_home
+def _branches(form, target, free, singular):
+    """Return the joint angles (6-tuples, the form's order) of every branch of a form's target."""
+    G = target @ form.inverse_home
     rotation = G[:3, :3].tolist()
     shift = tuple(G[:3, 3].tolist())
 
     def move(x):
         return sp.add(_apply(rotation, x), shift)
 
-    singular = set()
-    solve = _spherical if closed.kind == SPHERICAL_WRIST else _ur_type
-    free = [s * m for s, m in zip(seed, closed.multipliers)]
+    solve = _spherical if form.kind == SPHERICAL_WRIST else _ur_type
+    return list(solve(form, rotation, move, free, singular))
+
+
+def _problems(closed, target, angles):
+    """
+    Yield (form, its target, its free angles, to_chain) of the six-joint problems of a target.
+
+    angles are the seed's joint angles (multiplier times q); ``to_chain`` maps a form's six
+    angles to the chain's. One problem, or one per value of the searched joint: the seed's
+    first, then evenly over its range by nearness to it.
+    """
+    sign = -1.0 if closed.from_tip else 1.0
+    goal = np.linalg.inv(target) if closed.from_tip else target
+    poe = [-a for a in reversed(angles)] if closed.from_tip else list(angles)
+    if closed.locked < 0:
+        yield closed.form, goal, poe, (lambda six: _chain_angles(closed, list(six)))
+        return
+    free = poe[1:] if closed.lock_first else poe[:6]
+    for value in _lock_values(closed, angles[closed.locked]):
+        turn = motion(closed.lock_line, sign * value)
+        form, goal_v = closed.form, goal
+        if closed.lock_first:  # e_l(v) e_1 ... e_6 M = G: the six's target is e_l(v)^-1 G
+            goal_v = np.linalg.inv(turn) @ goal
+        else:  # e_1 ... e_6 e_l(v) M = G: the six's M is e_l(v) M
+            form = form._replace(inverse_home=form.inverse_home @ np.linalg.inv(turn))
+
+        def to_chain(six, locked=sign * value):
+            six = list(six)
+            return _chain_angles(closed, [locked] + six if closed.lock_first else six + [locked])
+        yield form, goal_v, free, to_chain
+
+
+def _chain_angles(closed, poe):
+    """Return the chain's joint angles of the product's (reversed: tip first, negated)."""
+    return [-a for a in reversed(poe)] if closed.from_tip else poe
+
+
+def _lock_values(closed, start):
+    """
+    Yield the values of the searched joint to try: start, then its range coarse to fine.
+
+    Each pass doubles the count (8 values evenly spread, then the 8 between them, then the 16
+    between those, ...: LOCK_STEPS in all), each pass by distance from start: a wide
+    interval of values that give solutions is met early, a narrow one still found.
+    """
+    low, high = closed.lock_range
+    span, tried = high - low, 0
+    if low <= start <= high:
+        yield start
+        tried += 1
+    count, offset = 8, 0.5
+    while tried < LOCK_STEPS:
+        step = 1 if count == 8 else 2  # after the first pass: the midpoints only
+        first = 0 if count == 8 else 1
+        grid = [low + span * (k + offset) / count for k in range(first, count, step)]
+        for value in sorted(grid, key=lambda v: abs(v - start))[:LOCK_STEPS - tried]:
+            yield value
+        tried += len(grid)
+        count *= 2
+
+
+def closed_form_solutions(chain, T_target, q_seed, nearest_only=False, deadline=None):
+    """
+    Return every distinct closed-form solution of T_target inside the limits, nearest q_seed first.
+
+    chain has a closed form (``closed_form_of``); T_target is a (4, 4) rigid transform in the
+    base frame [m], q_seed (n_joints,) [rad] picks the whole turns and, at a singular target,
+    the free joints. ``nearest_only``: stop at the first solution (the one nearest the seed,
+    by the Euclidean distance of the joint values). A seven-joint chain's searched joint
+    takes the values of ``_problems`` until one gives solutions (the solutions are those at
+    that value), or until ``deadline`` (``time.perf_counter``). Returns
+    :class:`ClosedFormSolutions`.
+    """
+    closed = closed_form_of(chain)
+    target = np.asarray(T_target, dtype=np.float64)
+    seed = np.asarray(q_seed, dtype=np.float64).tolist()
     limits = chain.lower_limits.tolist(), chain.upper_limits.tolist()
-    branches = [_moved(limits, [a / m for a, m in zip(angles, closed.multipliers)], seed)
-                for angles in solve(closed, rotation, move, free, singular)]
-    branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))
+    singular, found = set(), []
     target12 = target[:3].ravel().tolist()
-    found = []
-    for q in branches:
-        if q is None or any(_same(q, other.tolist()) for other, _, _ in found):
-            continue
-        item = _verified(chain, target12, np.array(q))
-        if max(item[1:]) <= VERIFY_TOLERANCE:
-            found.append(item)
-            if nearest_only:
-                break
+    angles = [s * m for s, m in zip(seed, closed.multipliers)]
+    for form, goal, free, to_chain in _problems(closed, target, angles):
+        branches = [_moved(limits, [a / m for a, m in zip(to_chain(six), closed.multipliers)],
+                           seed) for six in _branches(form, goal, free, singular)]
+        branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))
+        for q in branches:
+            if q is None or any(_same(q, other.tolist()) for other, _, _ in found):
+                continue
+            item = _verified(chain, target12, np.array(q))
+            if max(item[1:]) <= VERIFY_TOLERANCE:
+                found.append(item)
+                if nearest_only:
+                    break
+        if found or (deadline is not None and time.perf_counter() > deadline):
+            break
     note = ''
-    if singular:
-        joints = ', '.join(str(j) for j in sorted(singular))
+    if singular and closed.locked < 0:  # (the form's joint j is the chain's 7 - j from the tip)
+        joints = ', '.join(str(7 - j if closed.from_tip else j) for j in sorted(
+            singular, reverse=closed.from_tip))
         note = f'singular target: joint(s) {joints} free, kept at the seed'
-    return ClosedFormSolutions(np.array([q for q, _, _ in found]).reshape(-1, 6),
+    n = chain.n_joints
+    return ClosedFormSolutions(np.array([q for q, _, _ in found]).reshape(-1, n),
                                np.array([e for _, e, _ in found]),
-                               np.array([e for _, _, e in found]), closed.kind, note)
+                               np.array([e for _, _, e in found]), closed.label, note)

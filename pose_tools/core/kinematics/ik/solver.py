@@ -27,7 +27,8 @@ import typing
 
 import numpy as np
 
-from .closed_form import closed_form_of, closed_form_solutions
+from .closed_form import closed_form_solutions
+from .closed_form_geometry import closed_form_of
 from .problem import DEFAULT_TOLERANCE, problem_of, SOLUTION_TOLERANCE
 from .record import Record
 from .restarts import Restarts
@@ -232,13 +233,14 @@ def _closed_form(problem):
     tol = problem.tolerance
     bottom = np.array([0.0, 0.0, 0.0, 1.0])
     answers = [closed_form_solutions(problem.chain, np.vstack([row.reshape(3, 4), bottom]),
-                                     given, nearest_only=not problem.all_solutions)
+                                     given, nearest_only=not problem.all_solutions,
+                                     deadline=problem.deadline)
                for row, given in zip(problem.targets, problem.given)]
     ok = np.array([len(a.q) > 0 and a.position_error[0] <= tol and a.orientation_error[0] <= tol
                    for a in answers], dtype=bool)
     count = len(answers)
     q, e = problem.given.copy(), np.zeros((count, 2))
-    kind = f'closed form ({answers[0].kind})' if count else NUMERICAL
+    kind = answers[0].kind if count else NUMERICAL
     solver, note = np.full(count, kind, dtype=object), np.full(count, '', dtype=object)
     iterations, restarts = np.zeros(count, dtype=np.intp), np.zeros(count, dtype=np.intp)
     for k in np.flatnonzero(ok):
@@ -337,6 +339,7 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
         'seed': seed, 'max_iterations': max_iterations, 'max_restarts': max_restarts,
         'timeout': timeout, 'all_solutions': all_solutions, 'nearest': nearest})
     if solver == 'auto' and problem.check.all() and closed_form_of(chain) is not None:
-        return _closed_form(problem)
-    result = _numerical(problem)
+        result = _closed_form(problem)
+    else:
+        result = _numerical(problem)
     return result._replace(solutions=None) if nearest and not all_solutions else result
