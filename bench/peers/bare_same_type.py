@@ -18,8 +18,9 @@ Benchmark peer: bare services of pose_tools' own types that answer without any m
 Serves ``convert_rotation``, ``compose_transforms``, ``compute_fk``, ``compute_ik``,
 ``project_points``, ``backproject_pixels`` and ``get_camera_model`` with responses of the
 same sizes as pose_tools' (identity rotations, zeros; get_camera_model: the default camera's
-640 x 480 and five plumb_bob coefficients, or the request camera_info's), so the time of moving the messages
-through rclpy is measured alone: pose_tools' latency minus this is the cost of its computation.
+640 x 480 and five plumb_bob coefficients, or the request camera_info's), so the time of
+moving the messages through rclpy is measured alone: pose_tools' latency minus this is the
+cost of its computation.
 A project_points cloud is answered with array-backed zeros and bytes of flags, which rclpy
 copies whole (the cheapest answer it takes).
 """

@@ -312,8 +312,8 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     all_solutions : bool
         Single target only: run every restart, collect the distinct solutions (modulo turns).
     nearest : bool
-        Single target only: the solution nearest the seed (TRAC-IK's Distance mode) instead
-        of the first found: restarts until the timeout (``max_restarts`` without one).
+        Single target only: the solution nearest the seed (TRAC-IK's Distance mode), not the
+        first found: restarts until the timeout (``max_restarts`` without one).
     solver : str
         ``'auto'``: the closed form where the chain's geometry has one (``closed_form``: 6R
         UR-type or spherical-wrist chains, not ``position_only``; its targets without a
@@ -338,8 +338,6 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
         'position_only': position_only, 'weights': weights, 'tolerance': tolerance,
         'seed': seed, 'max_iterations': max_iterations, 'max_restarts': max_restarts,
         'timeout': timeout, 'all_solutions': all_solutions, 'nearest': nearest})
-    if solver == 'auto' and problem.check.all() and closed_form_of(chain) is not None:
-        result = _closed_form(problem)
-    else:
-        result = _numerical(problem)
+    closed = solver == 'auto' and problem.check.all() and closed_form_of(chain) is not None
+    result = _closed_form(problem) if closed else _numerical(problem)
     return result._replace(solutions=None) if nearest and not all_solutions else result
