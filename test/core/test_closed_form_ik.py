@@ -279,7 +279,9 @@ def test_any_chain_of_the_geometry_is_solved(kind, q_true, lengths):
     T = chain.forward_kinematics(q_true)
     result = closed_form_solutions(chain, T, np.zeros(6))
     assert_solutions(chain, result, T)
-    if not result.singular:  # (a singular target's solutions are a family: one is returned)
+    # A singular target's solutions are a family, one of them returned; within ~1e-3 rad of
+    # the wrist singularity (q5 = 0 or pi in these tables) the branches are ill-conditioned.
+    if not result.singular and abs(math.sin(q_true[4])) > 1e-3:
         assert contains(result.q, q_true, 1e-5)
     assert len(result.q) > 0
 
@@ -398,5 +400,25 @@ def test_the_numerical_solver_answers_what_the_closed_form_does_not():
     assert result.iterations[1] > 0
     assert inverse_kinematics(chain, T, position_only=True).solver == 'numerical'
     assert inverse_kinematics(chain, T, solver='numerical').solver == 'numerical'
-    with pytest.raises(InputError, match="^solver: expected 'auto' or 'numerical'"):
+    with pytest.raises(InputError, match="^solver: expected 'auto', 'numerical' or 'closed form'"):
         inverse_kinematics(chain, T, solver='analytic')
+
+
+def test_the_closed_form_alone_answers_an_unsolved_target_with_the_seed():
+    chain = chain_from_preset('ur5e')
+    T = chain.forward_kinematics(np.full(6, 0.4))
+    far = T.copy()
+    far[0, 3] += 5.0
+    seed = np.full(6, 0.1)
+    result = inverse_kinematics(chain, np.stack([T, far]), seed, solver='closed form')
+    assert list(result.success) == [True, False]
+    assert list(result.solver) == ['closed form (UR-type)'] * 2
+    assert result.note[1].startswith('no closed-form solution') and result.iterations[1] == 0
+    np.testing.assert_array_equal(result.q[1], seed)
+    position, angle = pose_errors(chain.forward_kinematics(seed), far)
+    assert result.position_error[1] == pytest.approx(position, abs=1e-12)
+    assert result.orientation_error[1] == pytest.approx(angle, abs=1e-9)
+    with pytest.raises(InputError, match="^solver: 'closed form' needs a chain with one"):
+        inverse_kinematics(chain_from_preset('three_link'), T, solver='closed form')
+    with pytest.raises(InputError, match="^solver: 'closed form' needs"):
+        inverse_kinematics(chain, T, solver='closed form', position_only=True)

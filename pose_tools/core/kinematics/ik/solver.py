@@ -33,11 +33,16 @@ from .problem import DEFAULT_TOLERANCE, problem_of, SOLUTION_TOLERANCE
 from .record import Record
 from .restarts import Restarts
 from .runs import POLISH, SEARCH, started, Starting, step
+from .steps import twist_error
+from ..evaluation import pose_and_axes
 from ..._arrays import InputError
 
 __all__ = ['IKResult', 'inverse_kinematics', 'SOLUTION_TOLERANCE']
 
 NUMERICAL = 'numerical'
+CLOSED_FORM = 'closed form'
+#: The note of a target that the closed form alone (``solver='closed form'``) does not solve.
+NO_CLOSED_FORM_SOLUTION = 'no closed-form solution inside the limits: the seed'
 
 _WAIT_ROWS = 2048   # a batch of more runs than this lets the runs that start wait, until they
 _JOIN_SHARE = 16    # are 1 / _JOIN_SHARE of the runs under way
@@ -222,13 +227,14 @@ def _result(problem, record):
                     int(record.restarts[0]), solutions)
 
 
-def _closed_form(problem):
+def _closed_form(problem, fallback=True):
     """
     Return the IKResult of the closed form, the numerical solver answering its failures.
 
     A target without a closed-form solution within the tolerance inside the limits (out of
     reach, or every branch outside the limits) is solved numerically, which finds its
-    closest pose; its solver is then ``'numerical'``.
+    closest pose; its solver is then ``'numerical'``. Without ``fallback`` it is answered
+    with the seed (``success`` False, the seed's errors, note ``NO_CLOSED_FORM_SOLUTION``).
     """
     tol = problem.tolerance
     bottom = np.array([0.0, 0.0, 0.0, 1.0])
@@ -248,6 +254,11 @@ def _closed_form(problem):
         e[k] = answers[k].position_error[0], answers[k].orientation_error[0]
         note[k] = answers[k].singular
     rest = np.flatnonzero(~ok)
+    if rest.size and not fallback:
+        q[rest] = problem.seeds.T[rest]
+        e[rest] = np.column_stack(_errors(_seed_errors(problem, rest)))
+        note[rest] = NO_CLOSED_FORM_SOLUTION
+        rest = rest[:0]
     if rest.size:
         numeric = _numerical(_subproblem(problem, rest))
         q[rest], solver[rest] = numeric.q, NUMERICAL
@@ -264,6 +275,25 @@ def _closed_form(problem):
     if rest.size:
         success[rest] = numeric.success
     return IKResult(q, success, e[:, 0], e[:, 1], iterations, restarts, None, solver, note)
+
+
+def _closed_form_solves(solver, problem):
+    """Tell whether the closed form answers (``inverse_kinematics``'s solver); check solver."""
+    if solver not in ('auto', NUMERICAL, CLOSED_FORM):
+        raise InputError('solver', f": expected 'auto', 'numerical' or 'closed form', got "
+                         f'{solver!r}')
+    closed = solver != NUMERICAL and problem.check.all() and \
+        closed_form_of(problem.chain) is not None
+    if solver == CLOSED_FORM and not closed:
+        raise InputError('solver', ": 'closed form' needs a chain with one and a full pose")
+    return closed
+
+
+def _seed_errors(problem, rows):
+    """Return the twist errors (K, 6) of the seeds (inside the limits) of the targets rows."""
+    return np.array([twist_error(problem.target_lists[k],
+                                 pose_and_axes(problem.chain, problem.seeds[:, k].tolist())[0])
+                     for k in rows]).reshape(-1, 6)
 
 
 def _subproblem(problem, rows):
@@ -291,13 +321,13 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     Parameters
     ----------
     chain : Chain or DHChain
-        The chain, whose limits bound every solution.
+        The chain (its limits bound every solution).
     T_target : array-like, shape (4, 4) or (N, 4, 4)
-        Target poses ``T_base_ee`` (metres), rigid (the core's ``check_transform``).
+        Target poses ``T_base_ee`` [m], rigid.
     q_seed : array-like, shape (n_joints,) or (N, n_joints), optional
         Start [rad, m], moved into the limits; None: 0, or the middle of a range without 0.
     position_only : bool
-        Solve the position rows only (the orientation weights 0).
+        Solve the position rows only.
     weights : array-like, shape (6,), optional
         Weights ``(vx, vy, vz, wx, wy, wz)`` >= 0 of the error rows (base frame; 0: neither
         solved nor checked), default ``IK_DEFAULT_WEIGHTS``; ``success`` ignores them.
@@ -306,18 +336,19 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
     max_iterations, max_restarts : int
         Steps per run; runs from random configurations inside the limits after the first.
     seed : int or numpy.random.Generator
-        Source of the random restarts (the same seed, the same result per target).
+        Source of the random restarts.
     timeout : float, optional
-        Wall-clock seconds; then no further step or restart, the best point so far.
+        Wall-clock seconds; then no further step or restart: the best point so far.
     all_solutions : bool
         Single target only: run every restart, collect the distinct solutions (modulo turns).
     nearest : bool
         Single target only: the solution nearest the seed (TRAC-IK's Distance mode), not the
         first found: restarts until the timeout (``max_restarts`` without one).
     solver : str
-        ``'auto'``: the closed form where the chain's geometry has one (``closed_form``: 6R
-        UR-type or spherical-wrist chains, not ``position_only``; its targets without a
-        solution go to the numerical solver), else the numerical solver; ``'numerical'``.
+        ``'auto'``: the closed form where the chain's geometry has one (``closed_form_of``,
+        not ``position_only``; its targets without a solution go to the numerical solver),
+        else the numerical solver; ``'numerical'``; ``'closed form'`` alone (a target without
+        a solution is answered with the seed, ``success`` False).
 
     Returns
     -------
@@ -332,12 +363,12 @@ def inverse_kinematics(chain, T_target, q_seed=None, *, position_only=False, wei
         and ``nearest``: with a batch; ...).
 
     """
-    if solver not in ('auto', NUMERICAL):
-        raise InputError('solver', f": expected 'auto' or 'numerical', got {solver!r}")
     problem = problem_of(chain, T_target, q_seed, {
         'position_only': position_only, 'weights': weights, 'tolerance': tolerance,
         'seed': seed, 'max_iterations': max_iterations, 'max_restarts': max_restarts,
         'timeout': timeout, 'all_solutions': all_solutions, 'nearest': nearest})
-    closed = solver == 'auto' and problem.check.all() and closed_form_of(chain) is not None
-    result = _closed_form(problem) if closed else _numerical(problem)
+    if _closed_form_solves(solver, problem):
+        result = _closed_form(problem, fallback=solver == 'auto')
+    else:
+        result = _numerical(problem)
     return result._replace(solutions=None) if nearest and not all_solutions else result
