@@ -24,12 +24,12 @@ a valid request whose target is not met returns ``False`` (``serve`` answers it 
 """
 
 import copy
-import functools
 import math
 import time
 
 import numpy as np
 from pose_tools import core
+from pose_tools.nodes.services import NOT_ANSWERED
 from pose_tools.nodes.text import brief, brief_list
 from pose_tools.ros_conversions import matrix_from_pose_msg
 from sensor_msgs.msg import JointState
@@ -179,14 +179,33 @@ def unmet_notes(chain, target, position_only):
     return notes
 
 
-def bound(config, joints, stamp):
+class Bound:
     """
-    Return the handler ``(request, response)`` of one request: :func:`solve` on a copy.
+    The handlers of one request: :func:`solve` on a copy of the joint state.
 
     The copy of ``joints`` (the JointStateMerger) is taken now, on the executor's thread,
     so the worker thread solving the request never reads it while a joint state updates it.
+    ``first`` (on the executor's thread) answers from a six-joint closed form alone, whose
+    time is bounded (tenths of a millisecond); the call (on the worker) answers the rest.
     """
-    return functools.partial(solve, config, joints=copy.deepcopy(joints), stamp=stamp)
+
+    def __init__(self, config, joints, stamp):
+        self.config, self.joints, self.stamp = config, copy.deepcopy(joints), stamp
+
+    def first(self, request, response):
+        """Answer from the closed form, or return NOT_ANSWERED (no six-joint one, unsolved)."""
+        closed = core.closed_form_of(self.config.chain)
+        if closed is None or closed.locked >= 0 or request.position_only:
+            return NOT_ANSWERED
+        return solve(self.config, request, response, self.joints, self.stamp, 'closed form')
+
+    def __call__(self, request, response):
+        return solve(self.config, request, response, self.joints, self.stamp)
+
+
+def bound(config, joints, stamp):
+    """Return the handlers of one request (:class:`Bound`)."""
+    return Bound(config, joints, stamp)
 
 
 def _outcome(result, position_only, elapsed):
@@ -200,9 +219,27 @@ def _outcome(result, position_only, elapsed):
                     f'{elapsed:.3g} s')
 
 
-def solve(config, request, response, joints, stamp):
+def _notes(result, request, problem, elapsed, timed_out):
+    """Return the message's first notes: solved, or not met and why; problem (chain, T, tol)."""
+    errors, search = _outcome(result, request.position_only, elapsed)
+    ended = ' (the timeout ended the search)' if timed_out else ''
+    if result.success:
+        notes = [f'solved: {errors}; {search}']
+        if request.all_solutions:
+            notes.append(f'{len(result.solutions)} distinct solution(s){ended}')
+        return notes
+    chain, target, tolerance = problem
+    return [f'target not met within tolerance {tolerance:g}: {errors}; returned the closest '
+            f'configuration found after {search}{ended}'] + unmet_notes(
+                chain, target, request.position_only)
+
+
+def solve(config, request, response, joints, stamp, solver='auto'):
     """
     Answer one compute_ik request: fill ``response``; return whether the target was met.
+
+    ``solver`` is the core's; with ``'closed form'`` an unsolved target is left unanswered
+    (``NOT_ANSWERED``, the response untouched).
 
     ``config`` is the node's Config (chain, joint names, the poses' ``frame_id``, parameter
     values), ``joints`` its JointStateMerger of the chain (or what has its ``positions`` and
@@ -223,9 +260,11 @@ def solve(config, request, response, joints, stamp):
         result = core.inverse_kinematics(  # (it raises no floating-point warnings)
             chain, target, q_seed, position_only=request.position_only, tolerance=tolerance,
             max_restarts=restarts, timeout=budget, all_solutions=request.all_solutions,
-            nearest=request.nearest)
+            nearest=request.nearest, solver=solver)
     except core.InputError as err:  # the seed's joint values (the rest is checked above)
         raise err.renamed('seed.position') if err.field == 'q_seed' else err from None
+    if solver == 'closed form' and not result.success:
+        return NOT_ANSWERED
     timed_out = time.perf_counter() - solving >= budget
     q = np.asarray(result.q, dtype=np.float64)
     if not np.isfinite(q).all():
@@ -240,17 +279,7 @@ def solve(config, request, response, joints, stamp):
     response.iterations = min(int(result.iterations), _UINT32_MAX)
     response.solver = str(result.solver)
     elapsed = time.perf_counter() - begin
-    errors, search = _outcome(result, request.position_only, elapsed)
-    if result.success:
-        notes = [f'solved: {errors}; {search}']
-        if request.all_solutions:
-            notes.append(f'{len(solutions)} distinct solution(s)' + (
-                ' (the timeout ended the search)' if timed_out else ''))
-    else:
-        ended = ' (the timeout ended the search)' if timed_out else ''
-        notes = [f'target not met within tolerance {tolerance:g}: {errors}; returned the '
-                 f'closest configuration found after {search}{ended}']
-        notes += unmet_notes(chain, target, request.position_only)
+    notes = _notes(result, request, (chain, target, tolerance), elapsed, timed_out)
     limits = chain.out_of_limits(q)
     if limits.any():
         notes.append('out of limits: ' + brief_list(

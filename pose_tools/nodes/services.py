@@ -24,6 +24,11 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.task import Future
 
 
+#: What a handler returns that leaves the request to the next handler (``first`` of a worker
+#: service's handler: the worker answers it).
+NOT_ANSWERED = object()
+
+
 def serve(node, srv_type, handler, health, size_check=None):
     """
     Wrap ``handler(request, response)`` as a service callback that always answers.
@@ -36,6 +41,7 @@ def serve(node, srv_type, handler, health, size_check=None):
     its filled response goes out with ``success=False`` and its message, counted as
     ``unmet_requests``. Any other exception is a bug: answered ``success=False`` as an
     internal error, counted and logged once by ``health``. Either way the node keeps serving.
+    A handler that returns ``NOT_ANSWERED`` leaves the request unanswered: None.
     """
     service = srv_type.__name__
 
@@ -43,7 +49,10 @@ def serve(node, srv_type, handler, health, size_check=None):
         try:
             if size_check is not None:
                 size_check.check(request, *limit_values(node))
-            met = handler(request, response) is not False
+            outcome = handler(request, response)
+            if outcome is NOT_ANSWERED:
+                return None
+            met = outcome is not False
         except ValueError as err:
             health.count('rejected_requests', f'{service}: {err}')
             node.get_logger().warning(f'rejected {service} request: {brief(err)}',
@@ -112,7 +121,9 @@ def create_worker_service(node, srv_type, name, bind, health, worker, size_check
 
     ``bind(request)`` runs on the executor's thread (where it can take consistent copies of
     the node's state) and returns the handler ``(request, response)`` of :func:`serve`, which
-    runs on the worker. The service has a callback group of its own, so joint states, timers
+    runs on the worker. A handler with a ``first`` method (a quick answer, bounded in time)
+    runs that on the executor's thread first; it answers, or returns ``NOT_ANSWERED`` and
+    the worker answers. The service has a callback group of its own, so joint states, timers
     and other services go on meanwhile; its own requests wait in their queue, one at a time.
     """
     async def callback(request, response):
@@ -121,6 +132,11 @@ def create_worker_service(node, srv_type, name, bind, health, worker, size_check
         except Exception as err:  # noqa: B902 - a bug: answered as one by serve
             def handler(request, response, err=err):
                 raise err
+        first = getattr(handler, 'first', None)
+        if first is not None:
+            answered = serve(node, srv_type, first, health, size_check)(request, response)
+            if answered is not None:
+                return answered
         answer = serve(node, srv_type, handler, health, size_check)
         return await worker.submit(node.executor, answer, request, response)
     return node.create_service(srv_type, name, callback, qos_profile=SERVICE_QOS,

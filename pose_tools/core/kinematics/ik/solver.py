@@ -236,7 +236,7 @@ def _closed_form(problem, fallback=True):
     closest pose; its solver is then ``'numerical'``. Without ``fallback`` it is answered
     with the seed (``success`` False, the seed's errors, note ``NO_CLOSED_FORM_SOLUTION``).
     """
-    tol = problem.tolerance
+    tol, n = problem.tolerance, problem.n
     bottom = np.array([0.0, 0.0, 0.0, 1.0])
     answers = [closed_form_solutions(problem.chain, np.vstack([row.reshape(3, 4), bottom]),
                                      given, nearest_only=not problem.all_solutions,
@@ -259,21 +259,18 @@ def _closed_form(problem, fallback=True):
         e[rest] = np.column_stack(_errors(_seed_errors(problem, rest)))
         note[rest] = NO_CLOSED_FORM_SOLUTION
         rest = rest[:0]
+    success, solutions = ok.copy(), answers[0].q if count and ok[0] else np.zeros((0, n))
     if rest.size:
         numeric = _numerical(_subproblem(problem, rest))
         q[rest], solver[rest] = numeric.q, NUMERICAL
         e[rest] = np.column_stack([numeric.position_error, numeric.orientation_error])
         iterations[rest], restarts[rest] = numeric.iterations, numeric.restarts
-    if problem.single:
-        solutions = None
-        if problem.all_solutions:
-            solutions = answers[0].q if ok[0] else numeric.solutions
-        return IKResult(q[0], bool(ok[0]) or bool(numeric.success), float(e[0, 0]),
-                        float(e[0, 1]), int(iterations[0]), int(restarts[0]), solutions,
-                        solver[0], note[0])
-    success = ok.copy()
-    if rest.size:
         success[rest] = numeric.success
+        solutions = solutions if ok[0] else numeric.solutions
+    if problem.single:
+        return IKResult(q[0], bool(success[0]), float(e[0, 0]), float(e[0, 1]),
+                        int(iterations[0]), int(restarts[0]),
+                        solutions if problem.all_solutions else None, solver[0], note[0])
     return IKResult(q, success, e[:, 0], e[:, 1], iterations, restarts, None, solver, note)
 
 
