@@ -103,18 +103,17 @@ def ours_single(core, chain, targets, seeds, position_only=False):
     return times, q, claimed
 
 
-def ours_batch(core, chain, targets, seeds, repeats, position_only=False):
+def ours_batch(core, chain, targets, seeds, repeats, solver='auto'):
     """
     Solve the targets in one batch call, ``repeats`` times; return (seconds, q, success).
 
     The seconds are the median of the repeats (one call of ~0.5 s can meet a stall of the
-    machine); every repeat gives the same answer (``seed=0``).
+    machine); every repeat gives the same answer (``seed=0``). ``solver`` is the core's.
     """
     elapsed = []
     for _ in range(repeats):
         begin = time.perf_counter()
-        result = core.inverse_kinematics(chain, targets, seeds, position_only=position_only,
-                                         seed=0)
+        result = core.inverse_kinematics(chain, targets, seeds, seed=0, solver=solver)
         elapsed.append(time.perf_counter() - begin)
     return float(np.median(elapsed)), np.asarray(result.q), np.asarray(result.success,
                                                                        dtype=bool)
@@ -174,9 +173,14 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
     rows = []
     times, q, claimed = ours_single(core, chain, targets, seeds)
     rows.append(summary('pose_tools, one target per call', times, q, claimed, chain, targets))
+    solver = core.inverse_kinematics(chain, targets[0], seeds[0]).solver
     elapsed, q, claimed = ours_batch(core, chain, targets, seeds, sizes['batch_repeats'])
-    batch = summary(f'pose_tools, one batch of {n:,}', [elapsed / n], q, claimed, chain,
-                    targets)
+    rows.append(summary(f'pose_tools, one batch of {n:,} ({solver})', [elapsed / n], q,
+                        claimed, chain, targets))
+    elapsed, q, claimed = ours_batch(core, chain, targets, seeds, sizes['batch_repeats'],
+                                     'numerical')
+    batch = summary(f"pose_tools, one batch of {n:,} (solver='numerical')", [elapsed / n], q,
+                    claimed, chain, targets)
     rows.append(batch)
     times, q, claimed = rtb_single(lambda T, q0: solution(ets.ik_LM(T, q0=q0)), targets, seeds,
                                    chain.n_joints)
@@ -213,7 +217,7 @@ def preset_section(core, rtb, preset, sizes, rng, targets_out):
     ratio = ours['median'] / lm['median']
     targets_out.append((f'IK {preset} single median vs ets.ik_LM, ETS built once',
                         f'{ratio:.2f}x', '(reference)', None))
-    targets_out.append((f'IK {preset} batch of {n:,} per target',
+    targets_out.append((f"IK {preset} batch of {n:,} per target (solver='numerical')",
                         f'{batch["median"] * 1e6:.1f} us', f'<= {BATCH_GOAL * 1e6:.0f} us',
                         batch['median'] <= BATCH_GOAL and batch['solved'] >= SUCCESS_GOAL))
     return f'### {preset} ({chain.n_joints} joints, {n:,} targets)\n\n' + rows_table(rows)

@@ -125,7 +125,9 @@ def test_bench_ik_quick_writes_tables_and_the_plot(tmp_path):
         rows = {row['solver']: row for row in section(found, preset + ' ')}
         ours = rows['pose_tools, one target per call']
         assert number(ours['targets']) > 0 and number(ours['solved (<= 1e-10, in limits)']) >= 0
-        assert number(rows['pose_tools, one batch of 30']['median (us)']) > 0
+        batches = [row for name, row in rows.items() if name.startswith('pose_tools, one batch')]
+        assert len(batches) == 2 and all(number(row['median (us)']) > 0 for row in batches)
+        assert "pose_tools, one batch of 30 (solver='numerical')" in rows, rows
         for row in rows.values():  # every solver measured, rates in 0..100 %
             rates = [number(row[name]) for name in ('success claimed', 'inside limits')]
             assert number(row['targets']) > 0 and all(0 <= r <= 100 for r in rates), row
