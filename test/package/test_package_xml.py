@@ -44,7 +44,8 @@ IMPORT_KEYS = {
         'rosidl_parser', 'ament_flake8', 'ament_pep257', 'pinocchio')},
 }
 #: Imports without a rosdep key, installed from pip (requirements/test.txt, bench.txt).
-PIP_ONLY = {'roboticstoolbox': 'roboticstoolbox-python', 'spatialmath': 'spatialmath-python'}
+PIP_ONLY = {'roboticstoolbox': 'roboticstoolbox-python', 'spatialmath': 'spatialmath-python',
+            'eaik': 'eaik', 'pytracik': 'pytracik'}
 #: The rosdep keys package.xml may use: ROS 2 Jazzy packages (keys of the jazzy distribution)
 #: and keys of rosdep's python.yaml. A new dependency needs its key checked and added here.
 KNOWN_ROSDEP_KEYS = {
