@@ -167,9 +167,9 @@ def _spherical(closed, rotation, move, free, singular):
         pairs, bad = sp.angle_pairs(h[3], _wrist(closed, rotation, arm, h[5]), h[4], h[5],
                                     -free[3])
         singular.update({4, 6} if bad else ())
+        turned = _wrist(closed, rotation, arm, u)
         for phi4, theta5 in pairs:
-            rest = sp.rotate(h[4], -theta5, sp.rotate(h[3], phi4,
-                                                      _wrist(closed, rotation, arm, u)))
+            rest = sp.rotate(h[4], -theta5, sp.rotate(h[3], phi4, turned))
             (theta6,), _ = sp.angle_to(h[5], u, rest)
             yield arm + (-phi4, theta5, theta6)
 
@@ -336,12 +336,12 @@ def _problems(closed, target, angles):
         return
     free = poe[1:] if closed.lock_first else poe[:6]
     for value in _lock_values(closed, angles[closed.locked]):
-        turn = motion(closed.lock_line, sign * value)
+        back = motion(closed.lock_line, -sign * value)  # e_l(v)^-1
         form, goal_v = closed.form, goal
         if closed.lock_first:  # e_l(v) e_1 ... e_6 M = G: the six's target is e_l(v)^-1 G
-            goal_v = np.linalg.inv(turn) @ goal
+            goal_v = back @ goal
         else:  # e_1 ... e_6 e_l(v) M = G: the six's M is e_l(v) M
-            form = form._replace(inverse_home=form.inverse_home @ np.linalg.inv(turn))
+            form = form._replace(inverse_home=form.inverse_home @ back)
 
         def to_chain(six, locked=sign * value):
             six = list(six)

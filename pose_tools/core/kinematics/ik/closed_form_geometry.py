@@ -182,12 +182,13 @@ def reversed_lines(lines, home):
 
 
 def motion(line, angle):
-    """Return the (4, 4) rotation by angle [rad] about the line (h, p)."""
+    """Return the (4, 4) rotation by angle [rad] about the line (h, p) (h a unit vector)."""
     h, p = line
-    T = np.eye(4)
-    T[:3, :3] = matrix_from_axis_angle(h, angle)
-    T[:3, 3] = np.asarray(p) - T[:3, :3] @ np.asarray(p)
-    return T
+    columns = [sp.rotate(h, angle, axis) for axis in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0),
+                                                         (0.0, 0.0, 1.0))]
+    moved = sp.rotate(h, angle, p)
+    return np.array([[columns[0][i], columns[1][i], columns[2][i], p[i] - moved[i]]
+                     for i in range(3)] + [[0.0, 0.0, 0.0, 1.0]])
 
 
 def _compute_closed_form(chain):
