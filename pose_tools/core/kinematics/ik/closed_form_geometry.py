@@ -184,8 +184,8 @@ def reversed_lines(lines, home):
 def motion(line, angle):
     """Return the (4, 4) rotation by angle [rad] about the line (h, p) (h a unit vector)."""
     h, p = line
-    columns = [sp.rotate(h, angle, axis) for axis in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0),
-                                                         (0.0, 0.0, 1.0))]
+    units = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    columns = [sp.rotate(h, angle, axis) for axis in units]
     moved = sp.rotate(h, angle, p)
     return np.array([[columns[0][i], columns[1][i], columns[2][i], p[i] - moved[i]]
                      for i in range(3)] + [[0.0, 0.0, 0.0, 1.0]])
