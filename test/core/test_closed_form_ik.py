@@ -23,8 +23,9 @@ from eaik.IK_URDF import UrdfRobot
 from hypothesis import given, settings, strategies as st
 import numpy as np
 from pose_tools.core import InputError
-from pose_tools.core.kinematics import (chain_from_preset, closed_form_of, closed_form_solutions,
-                                        DHChain, inverse_kinematics, parse_urdf)
+from pose_tools.core.kinematics import (Chain, chain_from_preset, closed_form_of,
+                                        closed_form_solutions, DHChain, inverse_kinematics,
+                                        parse_urdf)
 import pytest
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
@@ -422,3 +423,33 @@ def test_the_closed_form_alone_answers_an_unsolved_target_with_the_seed():
         inverse_kinematics(chain_from_preset('three_link'), T, solver='closed form')
     with pytest.raises(InputError, match="^solver: 'closed form' needs"):
         inverse_kinematics(chain, T, solver='closed form', position_only=True)
+
+
+def test_antiparallel_axes_base_tool_and_offsets_keep_the_closed_form():
+    """Axes pointing either way (URDF <axis> signs), other base and tool frames, offsets."""
+    text = (DATA / 'ur5_robot.urdf').read_text()
+    elbow = text.index('<joint name="elbow_joint"')
+    axis = text.index('<axis xyz="0 1 0"', elbow)
+    flipped = text[:axis] + '<axis xyz="0 -1 0"' + text[axis + len('<axis xyz="0 1 0"'):]
+    rng = np.random.default_rng(23)
+    base = np.eye(4)
+    base[:3, :3], base[:3, 3] = Rotation.from_rotvec([0.3, -0.2, 1.0]).as_matrix(), [1, 2, 0.5]
+    arms = [parse_urdf(flipped).chain('base_link', 'tool0')]
+    for name in ('ur5', 'kinova', 'panda-7'):
+        chain = urdf_chain(name)
+        joints = [joint if joint.kind == 'fixed' else joint._replace(
+            axis=tuple(-np.asarray(joint.axis)), multiplier=-joint.multiplier,
+            offset=float(rng.uniform(-1.0, 1.0))) if k % 2 else joint
+            for k, joint in enumerate(chain.joints)]
+        arms.append(Chain(joints, chain.joint_names, chain.lower_limits, chain.upper_limits,
+                          base, chain.tool_transform))
+    for chain in arms:
+        assert closed_form_of(chain) is not None
+        for _ in range(15):
+            q_true = random_inside(rng, chain)
+            T = chain.forward_kinematics(q_true)
+            result = closed_form_solutions(chain, T, random_inside(rng, chain))
+            assert_solutions(chain, result, T)
+            assert len(result.q) > 0
+            if chain.n_joints == 6:
+                assert contains(result.q, q_true)

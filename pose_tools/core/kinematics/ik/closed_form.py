@@ -317,7 +317,9 @@ def _branches(form, target, free, singular):
         return sp.add(_apply(rotation, x), shift)
 
     solve = _spherical if form.kind == SPHERICAL_WRIST else _ur_type
-    return list(solve(form, rotation, move, free, singular))
+    free = [f * sign for f, sign in zip(free, form.signs)]
+    return [tuple(a * sign for a, sign in zip(angles, form.signs))
+            for angles in solve(form, rotation, move, free, singular)]
 
 
 def _problems(closed, target, angles):

@@ -55,7 +55,9 @@ class Form(typing.NamedTuple):
     ``kind`` is ``UR_TYPE`` or ``SPHERICAL_WRIST``; ``shoulder`` (spherical wrist) is
     ``'parallel 2 3'``, ``'meet 1 2'`` or ``'meet 2 3'``; ``h`` and ``p`` the axes and a point
     on each; ``centre`` W (spherical wrist: axes 4-6) or X (UR-type: axes 5 and 6);
-    ``shoulder_point`` where axes 1 and 2 or 2 and 3 meet (else p_2).
+    ``shoulder_point`` where axes 1 and 2 or 2 and 3 meet (else p_2). ``signs``: the form's
+    axes 3 and 4 of UR-type point along axis 2 (``h`` holds them so), a joint whose axis
+    points the other way turning by minus its angle (sign -1).
     """
 
     kind: str
@@ -65,6 +67,7 @@ class Form(typing.NamedTuple):
     centre: tuple
     shoulder_point: tuple
     inverse_home: np.ndarray
+    signs: tuple = (1.0,) * 6
 
 
 class ClosedForm(typing.NamedTuple):
@@ -169,7 +172,10 @@ def form_of(lines, home):
     x = _meeting_point(lines[4], lines[5])
     if (_parallel(h[1], h[2]) and _parallel(h[1], h[3]) and not _parallel(h[0], h[1])
             and x is not None and not _parallel(h[4], h[1])):
-        return Form(UR_TYPE, '', h, p, x, p[1], inverse_home)
+        signs = tuple(1.0 if k not in (2, 3) or sp.dot(h[k], h[1]) > 0.0 else -1.0
+                      for k in range(6))
+        aligned = tuple(h[1] if k in (2, 3) else h[k] for k in range(6))
+        return Form(UR_TYPE, '', aligned, p, x, p[1], inverse_home, signs)
     return None
 
 
