@@ -181,23 +181,26 @@ def unmet_notes(chain, target, position_only):
 
 class Bound:
     """
-    The handlers of one request: :func:`solve` on a copy of the joint state.
+    The handlers of one request: :func:`solve`, ``first`` on the executor's thread.
 
-    The copy of ``joints`` (the JointStateMerger) is taken now, on the executor's thread,
-    so the worker thread solving the request never reads it while a joint state updates it.
-    ``first`` (on the executor's thread) answers from a six-joint closed form alone, whose
-    time is bounded (tenths of a millisecond); the call (on the worker) answers the rest.
+    ``first`` answers from a six-joint closed form alone, whose time is bounded (tenths of a
+    millisecond), with the node's ``joints`` (the JointStateMerger) as they are; when it does
+    not answer it takes a copy of them, still on the executor's thread, for the call on the
+    worker thread, which so never reads them while a joint state updates them.
     """
 
     def __init__(self, config, joints, stamp):
-        self.config, self.joints, self.stamp = config, copy.deepcopy(joints), stamp
+        self.config, self.joints, self.stamp = config, joints, stamp
 
     def first(self, request, response):
         """Answer from the closed form, or return NOT_ANSWERED (no six-joint one, unsolved)."""
         closed = core.closed_form_of(self.config.chain)
-        if closed is None or closed.locked >= 0 or request.position_only:
-            return NOT_ANSWERED
-        return solve(self.config, request, response, self.joints, self.stamp, 'closed form')
+        if closed is not None and closed.locked < 0 and not request.position_only:
+            met = solve(self.config, request, response, self.joints, self.stamp, 'closed form')
+            if met is not NOT_ANSWERED:
+                return met
+        self.joints = copy.deepcopy(self.joints)  # the worker's, taken on this thread
+        return NOT_ANSWERED
 
     def __call__(self, request, response):
         return solve(self.config, request, response, self.joints, self.stamp)
