@@ -123,6 +123,11 @@ def test_the_geometry_is_detected_from_the_chain(chain, kind, shoulder):
     assert closed.label == f'closed form ({kind})'
 
 
+def xarm7():
+    """Return the xArm7 URDF's chain: its axes meet within ~2e-6 m (angles of 5 digits)."""
+    return parse_urdf((DATA / 'xarm7.urdf').read_text()).chain('link_base', 'link_eef')
+
+
 def panda_without_joint_7():
     """Return the Panda URDF's chain with joint 7 fixed at 0: its first three axes meet."""
     text = (DATA / 'panda.urdf').read_text().replace(
@@ -134,7 +139,8 @@ def panda_without_joint_7():
     (panda_without_joint_7(), 'closed form (spherical wrist, from the tip)'),
     (chain_from_preset('panda'), 'closed form (spherical wrist, from the tip, joint 7 searched)'),
     (urdf_chain('panda-7'), 'closed form (spherical wrist, from the tip, joint 7 searched)'),
-], ids=['panda-6', 'panda-dh', 'panda-urdf'])
+    (xarm7(), 'closed form (spherical wrist, from the tip, joint 7 searched)'),
+], ids=['panda-6', 'panda-dh', 'panda-urdf', 'xarm7-urdf'])
 def test_a_spherical_shoulder_is_a_spherical_wrist_from_the_tip(chain, label):
     assert closed_form_of(chain).label == label
 
@@ -147,8 +153,6 @@ def test_chains_without_that_geometry_have_no_closed_form():
     a[4] = 0.01  # the wrist axes miss each other by 1 cm
     assert closed_form_of(dh(a, alpha, d)) is None
     assert closed_form_of(chain_from_preset('three_link')) is None  # 3 joints
-    xarm = parse_urdf((DATA / 'xarm7.urdf').read_text()).chain('link_base', 'link_eef')
-    assert closed_form_of(xarm) is None
     prismatic = DHChain(a=UR10[0], alpha=UR10[1], d=UR10[2], theta=[0.0] * 6,
                         joint_types=['prismatic'] + ['revolute'] * 5)
     assert closed_form_of(prismatic) is None
@@ -287,8 +291,8 @@ def test_any_chain_of_the_geometry_is_solved(kind, q_true, lengths):
     assert len(result.q) > 0
 
 
-@pytest.mark.parametrize('chain', [chain_from_preset('panda'), urdf_chain('panda-7')],
-                         ids=['panda-dh', 'panda-urdf'])
+@pytest.mark.parametrize('chain', [chain_from_preset('panda'), urdf_chain('panda-7'), xarm7()],
+                         ids=['panda-dh', 'panda-urdf', 'xarm7-urdf'])
 def test_a_seven_joint_arm_is_solved_through_its_searched_joint(chain):
     """Joint 7 takes values until the six others have solutions inside the limits: exact ones."""
     rng = np.random.default_rng(17)
@@ -298,7 +302,7 @@ def test_a_seven_joint_arm_is_solved_through_its_searched_joint(chain):
         result = closed_form_solutions(chain, T, middle)
         assert len(result.q) > 0
         assert_solutions(chain, result, T)
-        assert len({round(q, 9) for q in result.q[:, 6]}) == 1  # one value of joint 7
+        assert np.ptp(result.q[:, 6]) <= 1e-4  # one value of joint 7 (polished: within 1e-4)
     first = closed_form_solutions(chain, T, middle, nearest_only=True)
     np.testing.assert_array_equal(first.q, result.q[:1])
 

@@ -63,9 +63,10 @@ _TURN = 2.0 * math.pi
 FREE_STEPS = 64
 _ON_LIMIT = 1e-12   # an angle this near a limit after whole turns is put onto it
 
-#: Errors (m, rad) above this are polished by at most POLISH_STEPS Gauss-Newton steps.
+#: Errors (m, rad) above this are polished by at most POLISH_STEPS Gauss-Newton steps (the
+#: branches of a chain whose axes meet or are parallel within GEOMETRY_TOLERANCE only).
 EXACT = 1e-13
-POLISH_STEPS = 2
+POLISH_STEPS = 3
 
 #: Values of a searched joint tried (evenly over its range, nearest the seed's first).
 LOCK_STEPS = 128

@@ -42,8 +42,10 @@ from ...rotations import matrix_from_axis_angle
 
 __all__ = ['ClosedForm', 'closed_form_of', 'Form', 'form_of', 'motion', 'reversed_lines']
 
-#: Axes closer to parallel (sine of their angle) or nearer each other (m) count as such.
-GEOMETRY_TOLERANCE = 1e-9
+#: Axes closer to parallel (sine of their angle) or nearer each other (m) count as such:
+#: URDF angles written with 5 digits (1.5708) make axes that meet miss each other by ~1e-6 m;
+#: the branches of such a near form are polished to the chain's exact pose (``closed_form``).
+GEOMETRY_TOLERANCE = 1e-5
 SPHERICAL_WRIST = 'spherical wrist'
 UR_TYPE = 'UR-type'
 
