@@ -153,7 +153,9 @@ def test_bench_ik_protocol_quick_measures_every_solver_on_every_arm(tmp_path, do
             assert 0 <= number(rows[name]['solved']) <= 100, (heading, rows[name])
             assert number(rows[name]['mean (ms)']) > 0, (heading, rows[name])
         assert number(rows['bare compute_ik of the same type']['median (ms)']) > 0
-    assert ('closed form (UR-type)' in ' '.join(arms) and 'numerical' in ' '.join(arms))
+    solvers = ' '.join(arms)
+    kinds = ('closed form (UR-type)', 'closed form (spherical wrist)', 'joint 7 searched')
+    assert all(kind in solvers for kind in kinds), arms
     goals = section(found, 'Targets')
     assert len(goals) == 7 * 5 and all(row['met'] in ('yes', '**no**') for row in goals)
     assert 'wrote ' + str(tmp_path) in result.stdout
