@@ -41,6 +41,7 @@ import tempfile
 import time
 
 from bench_core import arguments, rtb_robot, source_core, table
+from bench_ik import inside, pose_errors
 import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -91,17 +92,11 @@ def bounds(chain):
 
 
 def judged(chain, q, targets):
-    """Return (solved, position errors, rotation angles) of configurations q (N, n)."""
-    from scipy.spatial.transform import Rotation
+    """Return the solved flags of configurations q (N, n; NaN: no answer), by bench_ik's errors."""
     finite = np.isfinite(q).all(axis=1)
     safe = np.where(finite[:, None], q, 0.0)
-    reached = chain.forward_kinematics(safe)
-    position = np.linalg.norm(reached[:, :3, 3] - targets[:, :3, 3], axis=1)
-    relative = np.einsum('nji,njk->nik', targets[:, :3, :3], reached[:, :3, :3])
-    angle = Rotation.from_matrix(relative).magnitude()
-    inside = ((safe >= chain.lower_limits) & (safe <= chain.upper_limits)).all(axis=1)
-    solved = finite & inside & (position <= TOLERANCE) & (angle <= TOLERANCE)
-    return solved, position, angle
+    position, angle = pose_errors(chain, safe, targets)
+    return finite & inside(chain, safe) & (position <= TOLERANCE) & (angle <= TOLERANCE)
 
 
 def timed(solve, targets, n_joints):
@@ -252,11 +247,11 @@ def arm_section(core, libraries, spec, sizes, rng, goals):
                ('rtb ik_LM, ETS built once (C++)', ik_lm(ets_of(rtb, core, chain), seed)))
     for label, solve in solvers:
         times, q = timed(solve, targets, chain.n_joints)
-        results[label] = (times, judged(chain, q, targets)[0])
+        results[label] = (times, judged(chain, q, targets))
         rows.append(row(label, *results[label]))
     k = sizes['service']
     times, q, trips = service_times(core, chain, parameters, targets[:k], seed, sizes['bare'])
-    service = (times, judged(chain, q, targets[:k])[0])
+    service = (times, judged(chain, q, targets[:k]))
     rows.append(row(f'pose_tools compute_ik service ({k:,} targets)', *service))
     rows.append((f'bare compute_ik of the same type (round trip, {sizes["bare"]:,} calls)', '',
                  f'{np.mean(trips) * 1e3:.3f}', f'{np.median(trips) * 1e3:.3f}'))

@@ -206,11 +206,6 @@ class Bound:
         return solve(self.config, request, response, self.joints, self.stamp)
 
 
-def bound(config, joints, stamp):
-    """Return the handlers of one request (:class:`Bound`)."""
-    return Bound(config, joints, stamp)
-
-
 def _outcome(result, position_only, elapsed):
     """Return the message's texts of the errors and of the search (solver, counts, time)."""
     errors = (f'position error {result.position_error:.3g} m, orientation error '

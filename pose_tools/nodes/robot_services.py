@@ -102,7 +102,7 @@ def bind_ik(node):
     if chain.n_joints == 0:
         raise core.InputError('end_effector_frame', ': the chain to the end effector has no '
                               'movable joint: there is nothing to solve')
-    return ik.bound(config, node.joint_states.seed(), node.get_clock().now().to_msg())
+    return ik.Bound(config, node.joint_states.seed(), node.get_clock().now().to_msg())
 
 
 def _problems(node, missing, stale, out):

@@ -50,7 +50,7 @@ import numpy as np
 
 from . import subproblems as sp
 from .closed_form_geometry import closed_form_of, motion, SPHERICAL_WRIST
-from .problem import SOLUTION_TOLERANCE
+from .problem import limits_of, SOLUTION_TOLERANCE
 from .steps import twist_error
 from ..evaluation import jacobian_columns, pose_and_axes
 
@@ -275,15 +275,6 @@ def _inside(angle, nearest, low, high):
     return clipped if abs(clipped - value) <= _ON_LIMIT else None
 
 
-def _same(a, b):
-    """Tell whether configurations a and b (lists) are one branch: apart by whole turns only."""
-    for x, y in zip(a, b):
-        d = x - y
-        if abs(d - _TURN * round(d / _TURN)) > SOLUTION_TOLERANCE:
-            return False
-    return True
-
-
 def _verified(chain, target, q):
     """
     Return (q, position error [m], orientation error [rad]) of one branch q (6,).
@@ -397,7 +388,7 @@ def closed_form_solutions(chain, T_target, q_seed, nearest_only=False, deadline=
     target = np.asarray(T_target, dtype=np.float64)
     seed = np.asarray(q_seed, dtype=np.float64).tolist()
     limits = chain.lower_limits.tolist(), chain.upper_limits.tolist()
-    singular, found = set(), []
+    singular, found, same = set(), [], limits_of(chain).same
     target12 = target[:3].ravel().tolist()
     angles = [s * m for s, m in zip(seed, closed.multipliers)]
     for form, goal, free, to_chain in _problems(closed, target, angles):
@@ -405,7 +396,8 @@ def closed_form_solutions(chain, T_target, q_seed, nearest_only=False, deadline=
                            seed) for six in _branches(form, goal, free, singular)]
         branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))
         for q in branches:
-            if q is None or any(_same(q, other.tolist()) for other, _, _ in found):
+            if q is None or any(same(np.array(q), other, SOLUTION_TOLERANCE)
+                                for other, _, _ in found):
                 continue
             item = _verified(chain, target12, np.array(q))
             if max(item[1:]) <= VERIFY_TOLERANCE:
