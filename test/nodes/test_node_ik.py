@@ -410,6 +410,10 @@ def test_bad_requests_name_the_field(ros, change, needle):
                           seed_names=names, **fields)
     assert not response.success
     assert re.search(needle, response.message), response.message
+    assert response.solver == '' and not response.solution.position  # refused: nothing solved
+    # The refusal came from the executor's thread (the closed form's path): the node goes on.
+    good = compute_ik(ros, 'ur5e', fk_pose('ur5e', Q_UR5E))
+    assert good.success and good.solver == 'closed form (UR-type)', good.message
     assert len(response.solution.position) == 0 and len(response.solutions) == 0
     assert compute_ik(ros, 'ur5e', fk_pose('ur5e', Q_UR5E), seed=Q_UR5E).success
 
