@@ -14,6 +14,7 @@
 
 """The ``main`` of every pose_tools executable: start the nodes, spin until shutdown, exit."""
 
+import faulthandler
 import sys
 import time
 
@@ -21,6 +22,12 @@ from pose_tools.nodes.text import brief
 import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+#: Seconds the clean-up after the spin (destroying the nodes, shutting rclpy down) may take,
+#: about 50 ms normally. Past that, every thread's stack is printed and the process exits with
+#: status 1: Ctrl-C must end the process before ``ros2 launch`` escalates (SIGTERM at 5 s),
+#: and a teardown stuck in C++ holds the interpreter, so nothing in Python could end it.
+CLEANUP_SECONDS = 3.0
 
 
 def _context_shut_down(within):
@@ -104,7 +111,17 @@ def run_nodes(node_classes, args=None, default_args=(), note=None):
         if not _context_shut_down(within=0.5):
             raise
     finally:
+        clean_up(executor, nodes)
+
+
+def clean_up(executor, nodes, within=CLEANUP_SECONDS):
+    """Destroy ``nodes``, shut ``executor`` and rclpy down; exit with 1 if that hangs."""
+    # faulthandler's watchdog is a C thread: it needs no interpreter lock to dump and exit.
+    faulthandler.dump_traceback_later(within, exit=True)
+    try:
         for node in nodes:
             node.destroy_node()
         executor.shutdown()
         rclpy.try_shutdown()
+    finally:
+        faulthandler.cancel_dump_traceback_later()

@@ -19,13 +19,18 @@ No ROS piece is mocked: the node, its timers and the messages are rclpy's own, i
 of this test module's domain (nothing is published across processes here).
 """
 
+import os
+import subprocess
+import sys
+import textwrap
 import threading
+import time
 
 from pose_tools.core import InputError
 from pose_tools.nodes.health import Health
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name, declare_limits,
                                      limit_values, SizeCheck)
-from pose_tools.nodes.running import spin
+from pose_tools.nodes.running import CLEANUP_SECONDS, spin
 from pose_tools.nodes.sequence_gaps import SequenceGaps
 from pose_tools.nodes.text import brief, brief_list
 from pose_tools_interfaces.srv import ComputeForwardKinematics, ConvertRotation, ProjectPoints
@@ -120,6 +125,40 @@ def test_spin_goes_on_after_a_callback_raises(node):
     thread.join(5.0)
     assert not thread.is_alive() and ended
     executor.shutdown()
+
+
+# A node whose destroy_node hangs (as a DDS teardown stuck in C++ would), in a process that
+# runs it by run_node and shuts rclpy down from a timer once spinning.
+_STUCK_TEARDOWN = textwrap.dedent("""
+    import time
+    from pose_tools.nodes.running import run_node
+    import rclpy
+    from rclpy.node import Node
+
+    class Stuck(Node):
+        def __init__(self):
+            super().__init__('stuck_teardown', namespace='/stuck_teardown_test')
+            self.create_timer(0.1, rclpy.try_shutdown)
+
+        def destroy_node(self):
+            time.sleep(60.0)
+
+    run_node(Stuck)
+""")
+
+
+def test_a_teardown_that_hangs_prints_the_stacks_and_exits(domain_id):
+    """A stuck clean-up ends the process within CLEANUP_SECONDS, status 1, its stack printed."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    start = time.monotonic()
+    done = subprocess.run([sys.executable, '-c', _STUCK_TEARDOWN], env=env, timeout=40.0,
+                          capture_output=True, text=True)
+    elapsed = time.monotonic() - start
+    assert done.returncode == 1, (done.returncode, done.stderr[-2000:])
+    assert 'Timeout (0:00:03)!' in done.stderr, done.stderr[-2000:]
+    assert 'in destroy_node' in done.stderr and 'in clean_up' in done.stderr, done.stderr
+    # Not the 60 s of the sleep: the process start (rclpy re-executes Python) plus the limit.
+    assert CLEANUP_SECONDS <= elapsed < CLEANUP_SECONDS + 25.0, elapsed
 
 
 def test_limit_values_follow_accepted_updates_only(node):
