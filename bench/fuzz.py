@@ -69,7 +69,7 @@ from hypothesis import strategies as st
 import numpy as np
 from pose_tools import core
 from pose_tools.ros_conversions import camera_from_camera_info
-from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+from pose_tools_interfaces.srv import (BackprojectPixels, CalibrateHandEye, ComposeTransforms,
                                        ComputeForwardKinematics, ComputeInverseKinematics,
                                        ConvertRotation, GetCameraModel, ProjectPoints)
 from rcl_interfaces.msg import Parameter as ParameterMsg
@@ -154,6 +154,8 @@ SERVICES = {
         BackprojectPixels, lambda setup: msgs.backproject_requests()),
     'pose_tools_interfaces/srv/GetCameraModel': (
         GetCameraModel, lambda setup: msgs.camera_model_requests()),
+    'pose_tools_interfaces/srv/CalibrateHandEye': (
+        CalibrateHandEye, lambda setup: msgs.hand_eye_requests()),
 }
 
 

@@ -21,7 +21,9 @@ Arguments: ``robot_model`` (``three_link``, ``ur5e``, ``panda``: the parameter f
 the file's text as its ``robot_description`` parameter, instead of ``robot_model``),
 ``end_effector_frame`` (with a URDF file: the chain's tip link, empty for the only leaf),
 ``camera_params`` (the
-camera_projector parameter file, default the bundled ``config/camera.yaml``), ``namespace``
+camera_projector parameter file, default the bundled ``config/camera.yaml``),
+``calibration_file`` (a ``calibrate_hand_eye`` ``output_file``: the camera pose it found,
+loaded after ``camera_params``; empty: none), ``namespace``
 (of every node, empty for the root), ``single_process`` (``true``: the ``pose_tools_suite``
 executable, one process; ``false``: rotation_converter, dh_pose_publisher and camera_projector
 as three processes) and ``rviz`` (``true``: also ``rviz2`` with ``share/pose_tools/rviz/
@@ -87,20 +89,23 @@ def _fixed_frame(parameters):
 def _nodes(context):
     """Return the nodes of the launch, the robot's parameters filled in."""
     robot = _robot_parameters(context)
-    camera = LaunchConfiguration('camera_params')
+    camera = [LaunchConfiguration('camera_params')]
+    calibration = LaunchConfiguration('calibration_file').perform(context)
+    if calibration:
+        camera.append(calibration)
     single = IfCondition(LaunchConfiguration('single_process'))
     separate = UnlessCondition(LaunchConfiguration('single_process'))
     nodes = [
         # The suite loads three_link.yaml and camera.yaml itself; these files come after
         # them and win, so robot_model (read-only, it fills the DH table) is the chosen one.
         Node(package='pose_tools', executable='pose_tools_suite', output='screen',
-             parameters=[*robot, camera], condition=single),
+             parameters=[*robot, *camera], condition=single),
         Node(package='pose_tools', executable='rotation_converter', output='screen',
              condition=separate),
         Node(package='pose_tools', executable='dh_pose_publisher', output='screen',
              parameters=robot, condition=separate),
         Node(package='pose_tools', executable='camera_projector', output='screen',
-             parameters=[camera], condition=separate)]
+             parameters=camera, condition=separate)]
     if IfCondition(LaunchConfiguration('rviz')).evaluate(context):
         nodes.append(Node(package='rviz2', executable='rviz2', name='rviz2', output='screen',
                           arguments=['-d', os.path.join(SHARE, 'rviz', 'pose_tools.rviz'),
@@ -122,6 +127,9 @@ def generate_launch_description():
         DeclareLaunchArgument('camera_params',
                               default_value=os.path.join(SHARE, 'config', 'camera.yaml'),
                               description='parameter file of camera_projector'),
+        DeclareLaunchArgument('calibration_file', default_value='',
+                              description='a calibrate_hand_eye output_file: camera_projector\'s '
+                                          'camera pose (after camera_params)'),
         DeclareLaunchArgument('namespace', default_value='',
                               description='namespace of every node (empty: the root)'),
         DeclareLaunchArgument('single_process', default_value='false',

@@ -23,6 +23,7 @@
   <arg name="robot_description_file" default="" description="a URDF file: dh_pose_publisher runs this robot (instead of robot_model)"/>
   <arg name="end_effector_frame" default="" description="with robot_description_file: the tip link (empty: the only leaf)"/>
   <arg name="camera_params" default="$(find-pkg-share pose_tools)/config/camera.yaml" description="parameter file of camera_projector"/>
+  <arg name="calibration_file" default="" description="a calibrate_hand_eye output_file: camera_projector's camera pose (after camera_params)"/>
   <arg name="namespace" default="" description="namespace of every node (empty: the root)"/>
   <arg name="single_process" default="false" description="true: pose_tools_suite; false: three processes"/>
   <arg name="rviz" default="false" description="also start rviz2 with rviz/pose_tools.rviz"/>
@@ -31,6 +32,7 @@
     <arg name="robot_description_file" value="$(var robot_description_file)"/>
     <arg name="end_effector_frame" value="$(var end_effector_frame)"/>
     <arg name="camera_params" value="$(var camera_params)"/>
+    <arg name="calibration_file" value="$(var calibration_file)"/>
     <arg name="namespace" value="$(var namespace)"/>
     <arg name="single_process" value="$(var single_process)"/>
     <arg name="rviz" value="$(var rviz)"/>

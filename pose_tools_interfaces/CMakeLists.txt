@@ -8,6 +8,7 @@ find_package(rosidl_default_generators REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/BackprojectPixels.srv"
+  "srv/CalibrateHandEye.srv"
   "srv/ComposeTransforms.srv"
   "srv/ComputeForwardKinematics.srv"
   "srv/ComputeInverseKinematics.srv"

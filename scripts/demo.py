@@ -21,7 +21,8 @@ this separate rclpy process and prints requests and answers the way ``ros2 servi
 Then it draws what the camera sees of the arm's sweep and the arm in 3-D (scripts/
 demo_pictures.py) into ``demo/`` and prints the paths. Last, a URDF arm: dh_pose_publisher on
 the Franka Panda's public URDF (test/data/urdf/panda.urdf), its compute_fk, compute_ik and
-robot_state_publisher-style TF. Run through scripts/ros_env.sh (DDS on
+robot_state_publisher-style TF. Then a hand-eye calibration of simulated samples
+(scripts/demo_hand_eye.py). Run through scripts/ros_env.sh (DDS on
 loopback only)::
 
     scripts/demo.py [--out DIR] [--ros-args ARGS...]   # ARGS go to pose_tools_suite
@@ -38,6 +39,7 @@ import textwrap
 import time
 
 from ament_index_python.packages import get_package_prefix
+from demo_hand_eye import hand_eye_demo
 import demo_pictures
 from geometry_msgs.msg import Point, PoseStamped, Quaternion, Transform, Vector3
 import numpy as np
@@ -394,12 +396,13 @@ def main(argv):
     processes = [start('pose_tools_suite', *suite_args)]
     rclpy.init()
     node = rclpy.create_node('pose_tools_demo')
-    urdf_code = None
+    urdf_code, calibrated = None, False
     try:
         rotation_demo(node)
         model = arm_demo(node)
         pictures(node, model, out_dir)
         urdf_code = urdf_demo(node, out_dir)
+        calibrated = hand_eye_demo(call, node, out_dir)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
@@ -407,7 +410,7 @@ def main(argv):
         for process in processes:
             process.send_signal(signal.SIGINT)
             codes.append(process.wait(timeout=10))
-    return 0 if all(code == 0 for code in codes + [urdf_code]) else 1
+    return 0 if all(code == 0 for code in codes + [urdf_code]) and calibrated else 1
 
 
 if __name__ == '__main__':

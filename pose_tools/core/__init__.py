@@ -23,12 +23,20 @@ source into frame target. The full page: docs/CONVENTIONS.md.
 
 Subpackages (each lists its names in ``__all__``; every name is defined in one module):
 ``rotations`` (matrices, quaternions, euler, axis_angle), ``transforms``, ``kinematics``
-(chain, dh, urdf, evaluation, ik, presets, joint_states) and ``camera`` (model, camera_info,
-optics, pose, projection, backprojection); the module ``ranges`` holds the physical range of
-every input and the one range checker.
+(chain, dh, urdf, evaluation, ik, presets, joint_states), ``camera`` (model, camera_info,
+optics, pose, projection, backprojection) and ``calibration`` (hand_eye, hand_eye_closed_forms,
+hand_eye_refine, hand_eye_inputs, robot_world); the module ``ranges`` holds the physical range
+of every input and the one range checker.
 """
 
 from ._arrays import InputError
+from .calibration import (calibrate_hand_eye, calibrate_robot_world, DISAGREEMENT_ROTATION,
+                          DISAGREEMENT_TRANSLATION, GOOD_AXIS_SPREAD, GOOD_SAMPLE_COUNT,
+                          HAND_EYE_METHODS, HAND_EYE_SETUPS, HandEyeCalibration,
+                          IMPLAUSIBLE_ROTATION_RESIDUAL, IMPLAUSIBLE_TRANSLATION_RESIDUAL,
+                          LARGE_ROTATION_RESIDUAL, LARGE_TRANSLATION_RESIDUAL, MIN_AXIS_SPREAD,
+                          MIN_PAIR_ROTATION, MIN_SAMPLES, ROBOT_WORLD_METHODS,
+                          RobotWorldCalibration, ROTATION_WEIGHT)
 from .camera import (backproject_pixels, camera_from_camera_info_fields, camera_from_intrinsics,
                      camera_pose_from_extrinsics, camera_pose_from_translation_quat, CameraModel,
                      DISTORTION_COEFFICIENTS, extrinsics_from_camera_pose,
@@ -69,7 +77,13 @@ from .transforms import (apply_transform, check_transform, compose_transforms, i
                          transform_from_quaternion)
 
 __all__ = [
-    'InputError', 'backproject_pixels', 'camera_from_camera_info_fields', 'camera_from_intrinsics',
+    'InputError', 'calibrate_hand_eye', 'calibrate_robot_world', 'DISAGREEMENT_ROTATION',
+    'DISAGREEMENT_TRANSLATION', 'GOOD_AXIS_SPREAD', 'GOOD_SAMPLE_COUNT', 'HAND_EYE_METHODS',
+    'HAND_EYE_SETUPS', 'HandEyeCalibration', 'IMPLAUSIBLE_ROTATION_RESIDUAL',
+    'IMPLAUSIBLE_TRANSLATION_RESIDUAL', 'LARGE_ROTATION_RESIDUAL', 'LARGE_TRANSLATION_RESIDUAL',
+    'MIN_AXIS_SPREAD', 'MIN_PAIR_ROTATION', 'MIN_SAMPLES', 'ROBOT_WORLD_METHODS',
+    'RobotWorldCalibration', 'ROTATION_WEIGHT',
+    'backproject_pixels', 'camera_from_camera_info_fields', 'camera_from_intrinsics',
     'camera_pose_from_extrinsics', 'camera_pose_from_translation_quat', 'CameraModel',
     'DISTORTION_COEFFICIENTS', 'extrinsics_from_camera_pose',
     'extrinsics_from_rotation_translation', 'field_of_view', 'field_of_view_from_mm',

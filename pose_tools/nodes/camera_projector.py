@@ -29,6 +29,7 @@ import numpy as np
 from pose_tools import core
 from pose_tools.core import InputError
 from pose_tools.nodes.dds_profile import use_bundled_profile
+from pose_tools.nodes.hand_eye import HandEyeService
 from pose_tools.nodes.health import DiagnosticsTimer, Health
 from pose_tools.nodes.limits import (check_distinct_frames, check_frame_name,
                                      check_parameter_sizes, declare_limits, limit_values,
@@ -194,11 +195,12 @@ class CameraProjector(rclpy.node.Node):
                 (GetCameraModel, 'get_camera_model', self._camera_model)):
             create_service(self, srv_type, name, handler, self.health,
                            SizeCheck(srv_type.Request, _SIZE_WIDTHS.get(name)))
+        self.hand_eye = HandEyeService(self)
         self.diagnostics = DiagnosticsTimer(self, self.health, self._diagnostic_status)
         self.get_logger().info(
             f'camera_projector ready: {self.camera.width}x{self.camera.height}, '
             f'{self.camera.distortion_model}; project_points, backproject_pixels, '
-            'get_camera_model')
+            'get_camera_model, calibrate_hand_eye')
 
     # -- parameters and camera_info -----------------------------------------------------
 

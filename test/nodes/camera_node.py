@@ -17,7 +17,8 @@
 import contextlib
 import pathlib
 
-from pose_tools_interfaces.srv import BackprojectPixels, GetCameraModel, ProjectPoints
+from pose_tools_interfaces.srv import (BackprojectPixels, CalibrateHandEye, GetCameraModel,
+                                       ProjectPoints)
 from rcl_interfaces.srv import SetParameters
 from ros_harness import serving
 
@@ -25,14 +26,17 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 CAMERA_YAML = ROOT / 'config' / 'camera.yaml'
 SET_PARAMETERS = 'camera_projector/set_parameters'
 SERVICES = ((ProjectPoints, 'project_points'), (BackprojectPixels, 'backproject_pixels'),
-            (GetCameraModel, 'get_camera_model'), (SetParameters, SET_PARAMETERS))
+            (GetCameraModel, 'get_camera_model'), (CalibrateHandEye, 'calibrate_hand_eye'),
+            (SetParameters, SET_PARAMETERS))
 
 
 @contextlib.contextmanager
-def camera_projector(domain_id, params_file=CAMERA_YAML):
+def camera_projector(domain_id, params_file=CAMERA_YAML, extra_params_files=()):
     """Yield (node, client) once every service is up; the node must exit cleanly after."""
+    files = [params_file, *extra_params_files]
     with serving(domain_id, 'camera_projector', SERVICES,
-                 ros_args=['--params-file', str(params_file)]) as node_and_client:
+                 ros_args=[arg for f in files for arg in ('--params-file', str(f))]) \
+            as node_and_client:
         yield node_and_client
 
 

@@ -215,6 +215,23 @@ def test_demo_runs_a_urdf_arm_like_robot_state_publisher(default_run):
                                                 'panda_hand, panda_hand -> panda_hand_tcp')
 
 
+def test_demo_calibrates_the_simulated_hand_camera(default_run):
+    out, out_dir = default_run
+    part = out.split('Hand-eye calibration: a camera on a UR5e flange', 1)[1]
+    residuals = re.search(r'^translation_residuals \(mm\): (.*)$', part, re.M).group(1).split()
+    assert len(residuals) == 15 and all(0.0 <= float(r) < 10.0 for r in residuals), part
+    off = re.search(r'^Against the truth: (\S+) mm and (\S+) deg off', part, re.M)
+    assert off and float(off.group(1)) < 2.0 and float(off.group(2)) < 0.2, part
+    assert re.search(r'^method: refined; spread of the closed forms', part, re.M), part
+    written = yaml.safe_load((out_dir / 'hand_eye_calibration.yaml').read_text())
+    values = written['/**']['ros__parameters']
+    assert values['world_frame'] == 'tool0' and len(values['camera_pose']) == 7
+    assert values['camera_frame'] in part
+    refused = part.split('turned about the base z axis only:', 1)[1]
+    assert refused.startswith('\nsuccess: False\nmessage: '), refused
+    assert 'nearly one axis' in refused.split('\n')[2], refused
+
+
 def test_demo_pictures_show_what_project_points_answers(domain_id, default_run):
     out, out_dir = default_run
     assert out_dir == ROOT / 'demo'

@@ -226,6 +226,36 @@ def test_launch_serves_publishes_and_stops_on_ctrl_c(domain_id, tmp_path, case):
 
 
 @needs_cli
+@pytest.mark.parametrize('launch_file, single', [('pose_tools.launch.py', 'false'),
+                                                 ('pose_tools.launch.xml', 'true')])
+def test_launch_loads_a_calibration_file_after_the_camera_params(
+        domain_id, tmp_path, launch_file, single):
+    """calibration_file (a calibrate_hand_eye output_file) sets camera_projector's pose."""
+    pose = [0.04, -0.06, 0.05, 0.0, 0.0, 0.6, 0.8]
+    path = tmp_path / 'hand_eye.yaml'
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': {
+        'world_frame': 'tool0', 'camera_frame': 'hand_camera', 'camera_pose': pose}}}))
+    launch = LaunchProcess(launch_file, domain_id, [
+        f'calibration_file:={path}', f'single_process:={single}'])
+    client = Client(domain_id, name='launch_calibration_client')
+    try:
+        client.wait_for_service(GetCameraModel, launch.name('get_camera_model'), timeout=60.0)
+        model = client.call(GetCameraModel, launch.name('get_camera_model'),
+                            GetCameraModel.Request())
+        # world_to_camera = inverse of the pose: R^T, -R^T t (R of the quaternion 0 0 .6 .8).
+        R = [[0.28, -0.96, 0.0], [0.96, 0.28, 0.0], [0.0, 0.0, 1.0]]
+        t = [-sum(R[k][i] * pose[k] for k in range(3)) for i in range(3)]
+        expected = [R[0][0], R[1][0], R[2][0], t[0], R[0][1], R[1][1], R[2][1], t[1],
+                    R[0][2], R[1][2], R[2][2], t[2], 0.0, 0.0, 0.0, 1.0]
+        assert max(abs(a - b) for a, b in zip(model.world_to_camera, expected)) < 1e-12, \
+            list(model.world_to_camera)
+        assert model.k[0] == 525.0  # the bundled camera_params still apply
+    finally:
+        client.close()
+        _assert_clean_exit(launch)
+
+
+@needs_cli
 @pytest.mark.parametrize('argument', ['robot_model:=kuka', 'single_process:=yes'])
 def test_launch_refuses_an_unknown_choice(domain_id, argument):
     launch = LaunchProcess('pose_tools.launch.py', domain_id, [argument])

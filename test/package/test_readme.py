@@ -51,7 +51,12 @@ def test_readme_service_fields_exist():
     for name, fields in (('ConvertRotation', ['input_type', 'euler_angles_alternative',
                                               'gimbal_lock', 'conventions', 'orthonormalize']),
                          ('ComputeForwardKinematics', ['include_jacobian', 'out_of_limits']),
-                         ('GetCameraModel', ['ifov_x_approximate', 'world_to_camera'])):
+                         ('GetCameraModel', ['ifov_x_approximate', 'world_to_camera']),
+                         ('CalibrateHandEye', ['setup', 'gripper_poses', 'target_poses',
+                                               'method', 'parent_frame', 'apply',
+                                               'output_file', 'rotation_residuals',
+                                               'translation_residuals', 'spread_rotation',
+                                               'verdict'])):
         text = (srv / f'{name}.srv').read_text()
         for field in fields:
             assert re.search(rf'\s{field}\s*$', text, re.M), (name, field)

@@ -40,7 +40,7 @@ from hypothesis import example, given, HealthCheck, Phase, settings
 from hypothesis import strategies as st
 import numpy as np
 from pose_tools import core
-from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+from pose_tools_interfaces.srv import (BackprojectPixels, CalibrateHandEye, ComposeTransforms,
                                        ComputeForwardKinematics, ComputeInverseKinematics,
                                        ConvertRotation, GetCameraModel, ProjectPoints)
 import pytest
@@ -103,6 +103,7 @@ SERVICES = {
     'project_points': ('camera', ProjectPoints),
     'backproject_pixels': ('camera', BackprojectPixels),
     'get_camera_model': ('camera', GetCameraModel),
+    'calibrate_hand_eye': ('camera', CalibrateHandEye),
 }
 
 
@@ -353,6 +354,28 @@ def test_fuzz_get_camera_model(ros, capsys):
         GetCameraModel.Request(pixel_pitch_x=1e300, pixel_pitch_y=5e-324),
     ]
     fuzz_service(fuzz, capsys, msgs.camera_model_requests(), valid_camera_model, 300, examples)
+
+
+def valid_hand_eye(fuzz):
+    grippers, targets = msgs.hand_eye_samples(1, 8, 1e-3)
+    fuzz.valid(CalibrateHandEye.Request(setup='eye_in_hand', gripper_poses=grippers,
+                                        target_poses=targets))
+
+
+def test_fuzz_calibrate_hand_eye(ros, capsys):
+    fuzz = Fuzz(ros, 'calibrate_hand_eye')
+    grippers, targets = msgs.hand_eye_samples(2, 5, 0.0)
+    flat = [Pose(position=g.position, orientation=Quaternion(z=math.sin(0.1 * k),
+                                                             w=math.cos(0.1 * k)))
+            for k, g in enumerate(grippers)]
+    examples = [
+        CalibrateHandEye.Request(setup='eye_in_hand', gripper_poses=grippers[:2],
+                                 target_poses=targets[:2]),
+        CalibrateHandEye.Request(setup='eye_in_hand', gripper_poses=flat, target_poses=targets),
+        CalibrateHandEye.Request(setup='eye_to_hand', method='daniilidis',
+                                 gripper_poses=[Pose()] * 4, target_poses=[Pose()] * 4),
+    ]
+    fuzz_service(fuzz, capsys, msgs.hand_eye_requests(), valid_hand_eye, 150, examples)
 
 
 # -- 10^5-element requests -----------------------------------------------------------------------

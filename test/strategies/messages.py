@@ -28,7 +28,7 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 from hypothesis import strategies as st
 import numpy as np
 from pose_tools import core
-from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+from pose_tools_interfaces.srv import (BackprojectPixels, CalibrateHandEye, ComposeTransforms,
                                        ComputeForwardKinematics, ComputeInverseKinematics,
                                        ConvertRotation, GetCameraModel, ProjectPoints)
 from rcl_interfaces.msg import ParameterType, ParameterValue
@@ -333,6 +333,50 @@ def camera_model_requests(draw):
     req.pixel_pitch_x, req.pixel_pitch_y = draw(pitch), draw(pitch)
     req.use_camera_info = draw(st.booleans())
     req.camera_info = draw(camera_infos())
+    return req
+
+
+# -- camera_projector: calibrate_hand_eye ------------------------------------------------------
+
+HAND_EYE_SETUPS = ('eye_in_hand', 'eye_to_hand')
+HAND_EYE_METHODS = ('', 'tsai', 'park', 'horaud', 'andreff', 'daniilidis', 'shah', 'li',
+                    'refined')
+
+
+def hand_eye_samples(seed, count, noise):
+    """Return (gripper Pose list, target Pose list) of eye_in_hand samples of a random truth."""
+    rng = np.random.default_rng(seed)
+
+    def rigid(angle_scale, offset, spread):
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_rotvec(rng.normal(0.0, angle_scale, 3)).as_matrix()
+        T[:3, 3] = offset + rng.uniform(-spread, spread, 3)
+        return T
+    camera, target = rigid(1.5, 0.0, 0.1), rigid(1.5, [0.6, 0.0, 0.0], 0.2)
+    grippers = [rigid(0.8, [0.4, 0.0, 0.5], 0.15) for _ in range(count)]
+    targets = [np.linalg.inv(G @ camera) @ target for G in grippers]
+    for T in grippers + targets:
+        T[:3, :3] = Rotation.from_rotvec(rng.normal(0.0, noise, 3)).as_matrix() @ T[:3, :3]
+        T[:3, 3] += rng.normal(0.0, noise, 3)
+    return [pose_msg(T) for T in grippers], [pose_msg(T) for T in targets]
+
+
+@st.composite
+def hand_eye_requests(draw):
+    """Calibrations of consistent samples (noisy or not), short, uneven or junk lists."""
+    req = CalibrateHandEye.Request()
+    req.setup = draw(mostly(HAND_EYE_SETUPS, WORDS))
+    req.method = draw(mostly(HAND_EYE_METHODS, WORDS))
+    if draw(cleanliness):
+        count = draw(st.sampled_from((0, 2, 3, 5, 12, 12)))
+        noise = draw(st.sampled_from((0.0, 1e-3, 1e-1)))
+        req.gripper_poses, req.target_poses = hand_eye_samples(
+            draw(st.integers(0, 2 ** 32 - 1)), count, noise)
+        if count and draw(st.integers(0, 9)) == 0:
+            req.target_poses = req.target_poses[:-1]
+    else:
+        req.gripper_poses = draw(st.lists(poses(), max_size=6))
+        req.target_poses = draw(st.lists(poses(), max_size=6))
     return req
 
 

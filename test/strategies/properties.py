@@ -29,7 +29,7 @@ import re
 import numpy as np
 from pose_tools import core
 from pose_tools.ros_conversions import camera_from_camera_info
-from pose_tools_interfaces.srv import (BackprojectPixels, ComposeTransforms,
+from pose_tools_interfaces.srv import (BackprojectPixels, CalibrateHandEye, ComposeTransforms,
                                        ComputeForwardKinematics, ComputeInverseKinematics,
                                        ConvertRotation, GetCameraModel, ProjectPoints)
 from ros_harness import pose_matrix, transform_matrix
@@ -444,10 +444,30 @@ def check_camera_model(setup, req, res):
 
 
 #: The check of a successful answer, by service type.
+def check_hand_eye(setup, req, res):
+    """Check a calibration: each residual is that of its sample's loop against the answer."""
+    X, Y = pose_matrix(res.camera_pose), pose_matrix(res.target_pose)
+    assert_rigid(X)
+    assert_rigid(Y)
+    count = len(req.gripper_poses)
+    assert count >= 3 and len(req.target_poses) == count
+    assert len(res.rotation_residuals) == len(res.translation_residuals) == count
+    for i, (g, t) in enumerate(zip(req.gripper_poses, req.target_poses)):
+        G, T = pose_matrix(g), pose_matrix(t)
+        loop = (G if req.setup == 'eye_in_hand' else np.linalg.inv(G)) @ X @ T
+        distance = np.linalg.norm(loop[:3, 3] - Y[:3, 3])
+        angle = Rotation.from_matrix(Y[:3, :3].T @ loop[:3, :3]).magnitude()
+        scale = 1.0 + np.abs(loop[:3, 3]).max()
+        assert abs(res.translation_residuals[i] - distance) <= 1e-9 * scale, (i, distance)
+        assert abs(res.rotation_residuals[i] - angle) <= 1e-9, (i, angle)
+    assert res.method == (req.method or 'refined') and res.verdict
+    assert res.spread_rotation >= 0.0 and res.spread_translation >= 0.0
+
+
 CHECKS = {ConvertRotation: check_conversion, ComposeTransforms: check_composition,
           ComputeForwardKinematics: check_fk, ComputeInverseKinematics: check_ik,
           ProjectPoints: check_projection, BackprojectPixels: check_backprojection,
-          GetCameraModel: check_camera_model}
+          GetCameraModel: check_camera_model, CalibrateHandEye: check_hand_eye}
 
 
 def check_answer(srv_type, setup, request, response):
