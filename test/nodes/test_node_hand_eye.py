@@ -78,9 +78,9 @@ def gripper_poses(count, seed=3, spread=0.6):
     return poses
 
 
-def eye_in_hand_request(count=10, **fields):
+def eye_in_hand_request(count=10, spread=0.6, **fields):
     """Return a request of noise-free eye_in_hand samples of the truth above."""
-    grippers = gripper_poses(count)
+    grippers = gripper_poses(count, spread=spread)
     # T_base_gripper T_gripper_camera T_camera_target = T_base_target
     targets = [np.linalg.inv(G @ T_GRIPPER_CAMERA) @ T_BASE_TARGET for G in grippers]
     return CalibrateHandEye.Request(setup='eye_in_hand', gripper_poses=[pose(G) for G in grippers],
@@ -131,8 +131,13 @@ def _bad_requests():
     zero.gripper_poses[2].orientation = Quaternion(x=0.0, y=0.0, z=0.0, w=0.0)
     far = eye_in_hand_request()
     far.target_poses[1].position.x = math.inf
+    nan = eye_in_hand_request()
+    nan.target_poses[4].orientation.y = math.nan
     inverted = eye_in_hand_request()
     inverted.target_poses = [pose(np.linalg.inv(matrix(p))) for p in inverted.target_poses]
+    inverted_gripper = eye_in_hand_request()
+    inverted_gripper.gripper_poses = [pose(np.linalg.inv(matrix(p)))
+                                      for p in inverted_gripper.gripper_poses]
     about_z = eye_in_hand_request()
     for p in about_z.gripper_poses:   # every gripper rotation about the base's z only
         p.orientation = Quaternion(x=0.0, y=0.0, z=math.sin(p.position.x), w=math.cos(
@@ -146,7 +151,15 @@ def _bad_requests():
         'gripper_poses', 'target_poses', '10', '9')
     yield 'zero quaternion', _fields(zero), ('gripper_poses[2].orientation', 'zero')
     yield 'infinite position', _fields(far), ('target_poses[1].position',)
-    yield 'inverted', _fields(inverted), ('target_poses', 'invert')
+    yield 'NaN quaternion', _fields(nan), ('target_poses[4].orientation', 'finite')
+    yield 'inverted targets', _fields(inverted), (
+        'target_poses: looks inverted', 'T_target_camera given instead of T_camera_target',
+        'inverting target_poses fits')
+    yield 'inverted grippers', _fields(inverted_gripper), (
+        'gripper_poses: looks inverted', 'T_gripper_base given instead of T_base_gripper',
+        'inverting gripper_poses fits')
+    yield 'small rotations', _fields(eye_in_hand_request(spread=0.004)), (
+        'gripper_poses', 'too small', 'add samples rotated by at least 5 deg')
     yield 'parallel axes', _fields(about_z), ('gripper_poses', 'nearly one axis',
                                               'rotate the gripper about an axis')
     yield 'eye_in_hand apply without parent', dict(_fields(good), apply=True), (

@@ -160,11 +160,13 @@ def _wrist(closed, rotation, arm, v):
     return v
 
 
-def _spherical(closed, rotation, move, free, singular):
+def _spherical(closed, rotation, move, free, singular, fits):
     """Yield the joint angles (6,) of every branch of a spherical-wrist chain."""
     h = closed.h
     u = _perpendicular(h[5])
     for arm in _spherical_arm(closed, rotation, move, free, singular):
+        if not (fits(0, arm[0]) and fits(1, arm[1]) and fits(2, arm[2])):
+            continue  # no wrist makes it a solution
         pairs, bad = sp.angle_pairs(h[3], _wrist(closed, rotation, arm, h[5]), h[4], h[5],
                                     -free[3])
         singular.update({4, 6} if bad else ())
@@ -194,7 +196,7 @@ def _first_that_solves(angles, bad, solve):
     return []
 
 
-def _ur_type(closed, rotation, move, free, singular):
+def _ur_type(closed, rotation, move, free, singular, fits):
     """Return the joint angles (6-tuples) of every branch of a UR-type chain."""
     h, p, x = closed.h, closed.p, closed.centre
     target = move(x)
@@ -202,17 +204,19 @@ def _ur_type(closed, rotation, move, free, singular):
                                    sp.dot(h[1], sp.sub(x, p[0])), -free[0])
     singular.update({1} if bad else ())
     return _first_that_solves(phis, bad, lambda phi: _ur_wrist(
-        closed, rotation, target, phi, free, singular))
+        closed, rotation, target, phi, free, singular, fits))
 
 
-def _ur_wrist(closed, rotation, target, phi, free, singular):
+def _ur_wrist(closed, rotation, target, phi, free, singular, fits):
     """Return the branches of a UR-type chain of joint 1's angle -phi: joints 5 and 6 first."""
+    if not fits(0, -phi):
+        return []
     h, axis = closed.h, closed.h[1]
     g6 = sp.rotate(h[0], phi, _apply(rotation, h[5]))
     thetas5, bad = sp.angles_to_plane(axis, h[4], h[5], sp.dot(axis, g6), free[4])
     singular.update({5} if bad else ())
     branches = []
-    for theta5 in thetas5:
+    for theta5 in filter(lambda theta5: fits(4, theta5), thetas5):
         phis6, bad = sp.angle_to(h[5], sp.rotate(h[4], -theta5, axis), _apply_transposed(
             rotation, sp.rotate(h[0], -phi, axis)), -free[5])
         singular.update({6} if bad else ())
@@ -299,8 +303,33 @@ def _verified(chain, target, q):
     return best
 
 
-def _branches(form, target, free, singular):
-    """Return the joint angles (6-tuples, the form's order) of every branch of a form's target."""
+def _fits(closed, limits):
+    """
+    Return ``fits(k, angle)``: whether some whole turn puts the form's joint k inside its limits.
+
+    The form's joint k (its solver's angle, before the form's sign) is joint ``c`` of the
+    chain, its angle ``sign_k angle`` (negated from the tip) over c's multiplier.
+    """
+    n, offset = len(closed.multipliers), 1 if closed.locked >= 0 and closed.lock_first else 0
+    joints = []
+    for k, sign in enumerate(closed.form.signs):
+        c = n - 1 - k - offset if closed.from_tip else k + offset
+        factor = sign * (-1.0 if closed.from_tip else 1.0) / closed.multipliers[c]
+        joints.append((factor, limits[0][c], limits[1][c]))
+
+    def fits(k, angle):
+        factor, low, high = joints[k]
+        value = angle * factor
+        return low <= value <= high or _inside(value, value, low, high) is not None
+    return fits
+
+
+def _branches(form, target, free, singular, fits):
+    """
+    Return the joint angles (6-tuples, the form's order) of every branch of a form's target.
+
+    ``fits`` (of ``_fits``) drops the branches whose first joints no turn puts in the limits.
+    """
     G = target @ form.inverse_home
     rotation = G[:3, :3].tolist()
     shift = tuple(G[:3, 3].tolist())
@@ -311,7 +340,7 @@ def _branches(form, target, free, singular):
     solve = _spherical if form.kind == SPHERICAL_WRIST else _ur_type
     free = [f * sign for f, sign in zip(free, form.signs)]
     return [tuple(a * sign for a, sign in zip(angles, form.signs))
-            for angles in solve(form, rotation, move, free, singular)]
+            for angles in solve(form, rotation, move, free, singular, fits)]
 
 
 def _problems(closed, target, angles):
@@ -350,7 +379,8 @@ def _chain_angles(closed, poe):
 
 def _lock_values(closed, start):
     """
-    Yield the values of the searched joint to try: start, then its range coarse to fine.
+    Yield the values of the searched joint to try: start, its limits, then its range coarse
+    to fine.
 
     Each pass doubles the count (8 values evenly spread, then the 8 between them, then the 16
     between those, ...: LOCK_STEPS in all), each pass by distance from start: a wide
@@ -358,8 +388,8 @@ def _lock_values(closed, start):
     """
     low, high = closed.lock_range
     span, tried = high - low, 0
-    if low <= start <= high:
-        yield start
+    for value in ((start,) if low <= start <= high else ()) + (low, high):
+        yield value   # a narrow interval of solutions often ends at a limit
         tried += 1
     count, offset = 8, 0.5
     while tried < LOCK_STEPS:
@@ -390,10 +420,10 @@ def closed_form_solutions(chain, T_target, q_seed, nearest_only=False, deadline=
     limits = chain.lower_limits.tolist(), chain.upper_limits.tolist()
     singular, found, same = set(), [], limits_of(chain).same
     target12 = target[:3].ravel().tolist()
-    angles = [s * m for s, m in zip(seed, closed.multipliers)]
+    angles, fits = [s * m for s, m in zip(seed, closed.multipliers)], _fits(closed, limits)
     for form, goal, free, to_chain in _problems(closed, target, angles):
         branches = [_moved(limits, [a / m for a, m in zip(to_chain(six), closed.multipliers)],
-                           seed) for six in _branches(form, goal, free, singular)]
+                           seed) for six in _branches(form, goal, free, singular, fits)]
         branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))
         for q in branches:
             if q is None or any(same(np.array(q), other, SOLUTION_TOLERANCE)
