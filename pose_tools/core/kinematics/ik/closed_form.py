@@ -379,8 +379,7 @@ def _chain_angles(closed, poe):
 
 def _lock_values(closed, start):
     """
-    Yield the values of the searched joint to try: start, its limits, then its range coarse
-    to fine.
+    Yield the values of the searched joint to try: start, its limits, then coarse to fine.
 
     Each pass doubles the count (8 values evenly spread, then the 8 between them, then the 16
     between those, ...: LOCK_STEPS in all), each pass by distance from start: a wide
