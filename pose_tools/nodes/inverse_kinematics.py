@@ -179,26 +179,35 @@ def unmet_notes(chain, target, position_only):
     return notes
 
 
+#: A request whose timeout is at most this (s) is answered on the executor's thread, whatever
+#: the chain: the executor then waits no longer than these VMs stall a few times a second,
+#: which the topics' queues are sized for; a thread handoff would cost about a millisecond.
+EXECUTOR_TIMEOUT = 0.01
+
+
 class Bound:
     """
     The handlers of one request: :func:`solve`, ``first`` on the executor's thread.
 
-    ``first`` answers from a six-joint closed form alone, whose time is bounded (tenths of a
-    millisecond), with the node's ``joints`` (the JointStateMerger) as they are; when it does
-    not answer it takes a copy of them, still on the executor's thread, for the call on the
-    worker thread, which so never reads them while a joint state updates them.
+    ``first`` answers, with the node's ``joints`` (the JointStateMerger) as they are, what
+    takes a bounded time: a six-joint closed form (tenths of a millisecond), or any request
+    whose timeout is at most ``EXECUTOR_TIMEOUT``. Otherwise it takes a copy of the joints,
+    still on the executor's thread, for the call on the worker thread, which so never reads
+    them while a joint state updates them.
     """
 
     def __init__(self, config, joints, stamp):
         self.config, self.joints, self.stamp = config, joints, stamp
 
     def first(self, request, response):
-        """Answer from the closed form, or return NOT_ANSWERED (no six-joint one, unsolved)."""
+        """Answer a bounded request, or return NOT_ANSWERED (a longer search: the worker's)."""
         closed = core.closed_form_of(self.config.chain)
         if closed is not None and closed.locked < 0 and not request.position_only:
             met = solve(self.config, request, response, self.joints, self.stamp, 'closed form')
             if met is not NOT_ANSWERED:
                 return met
+        if request_timeout(request.timeout, self.config.values)[0] <= EXECUTOR_TIMEOUT:
+            return solve(self.config, request, response, self.joints, self.stamp)
         self.joints = copy.deepcopy(self.joints)  # the worker's, taken on this thread
         return NOT_ANSWERED
 
