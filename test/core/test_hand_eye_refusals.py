@@ -19,7 +19,7 @@ import re
 
 import numpy as np
 from pose_tools.core import (calibrate_hand_eye, calibrate_robot_world, InputError,
-                             invert_transform)
+                             invert_transform, MAX_SAMPLES)
 import pytest
 from scipy.spatial.transform import Rotation
 from test_hand_eye import (medians_text, NOISE_ROTATION, NOISE_TRANSLATION, samples, SETUPS,
@@ -76,6 +76,18 @@ def test_counts_and_lengths(data):
     assert str(refusal(gripper, [['a']])).startswith('target_poses: cannot be read as numbers (')
     with pytest.raises(InputError, match='^T_camera_world: needs at least 3 samples, got 2$'):
         calibrate_robot_world(target[:2], gripper[:2])
+    rng = np.random.default_rng(8)
+    X, Y = (transform(Rotation.random(random_state=rng), rng.uniform(-1.0, 1.0, 3))
+            for _ in range(2))
+    many_grippers = np.array([transform(Rotation.random(random_state=rng),
+                                        rng.uniform(-0.5, 0.5, 3))
+                              for _ in range(MAX_SAMPLES + 1)])
+    many_targets = invert_transform(many_grippers @ X) @ Y
+    assert str(refusal(many_grippers, many_targets)) == (
+        'gripper_poses: 101 samples; at most 100 (the closed forms use the motion of every '
+        'pair of samples)')
+    found = calibrate_hand_eye(many_grippers[:MAX_SAMPLES], many_targets[:MAX_SAMPLES])
+    np.testing.assert_allclose(found.camera_pose, X, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize('setup', SETUPS)

@@ -37,7 +37,8 @@ from .hand_eye import (calibrate_hand_eye, DISAGREEMENT_ROTATION, DISAGREEMENT_T
                        HandEyeCalibration, IMPLAUSIBLE_ROTATION_RESIDUAL,
                        IMPLAUSIBLE_TRANSLATION_RESIDUAL, LARGE_ROTATION_RESIDUAL,
                        LARGE_TRANSLATION_RESIDUAL)
-from .hand_eye_inputs import GOOD_AXIS_SPREAD, MIN_AXIS_SPREAD, MIN_PAIR_ROTATION, MIN_SAMPLES
+from .hand_eye_inputs import (GOOD_AXIS_SPREAD, MAX_SAMPLES, MIN_AXIS_SPREAD, MIN_PAIR_ROTATION,
+                              MIN_SAMPLES)
 from .hand_eye_refine import ROTATION_WEIGHT
 from .robot_world import calibrate_robot_world, ROBOT_WORLD_METHODS, RobotWorldCalibration
 
@@ -45,7 +46,7 @@ __all__ = [
     'calibrate_hand_eye', 'DISAGREEMENT_ROTATION', 'DISAGREEMENT_TRANSLATION',
     'GOOD_SAMPLE_COUNT', 'HAND_EYE_METHODS', 'HAND_EYE_SETUPS', 'HandEyeCalibration',
     'IMPLAUSIBLE_ROTATION_RESIDUAL', 'IMPLAUSIBLE_TRANSLATION_RESIDUAL',
-    'LARGE_ROTATION_RESIDUAL', 'LARGE_TRANSLATION_RESIDUAL', 'GOOD_AXIS_SPREAD',
+    'LARGE_ROTATION_RESIDUAL', 'LARGE_TRANSLATION_RESIDUAL', 'GOOD_AXIS_SPREAD', 'MAX_SAMPLES',
     'MIN_AXIS_SPREAD', 'MIN_PAIR_ROTATION', 'MIN_SAMPLES', 'ROTATION_WEIGHT',
     'calibrate_robot_world', 'ROBOT_WORLD_METHODS', 'RobotWorldCalibration',
 ]

@@ -31,11 +31,15 @@ from .._arrays import format_values, InputError
 from ..rotations import rotation_vector_from_matrix
 from ..transforms import check_transform, orthonormalize_transform
 
-__all__ = ['check_motions', 'GOOD_AXIS_SPREAD', 'MIN_AXIS_SPREAD', 'MIN_PAIR_ROTATION',
-           'MIN_SAMPLES', 'read_pose_lists']
+__all__ = ['check_motions', 'GOOD_AXIS_SPREAD', 'MAX_SAMPLES', 'MIN_AXIS_SPREAD',
+           'MIN_PAIR_ROTATION', 'MIN_SAMPLES', 'read_pose_lists']
 
 #: Fewest samples: two relative motions with different axes need three poses (as OpenCV).
 MIN_SAMPLES = 3
+
+#: Most samples: the closed forms use the motion of every pair (N (N - 1) / 2 of them), so
+#: 100 samples take about 0.1 s here, 200 about 0.4 s; hand-eye sets have 10 to 50.
+MAX_SAMPLES = 100
 
 #: Smallest relative rotation (rad, 5 deg) of a pair of samples that counts as a motion:
 #: with 0.1 deg of pose noise, a smaller one leaves its axis uncertain by over a degree
@@ -70,9 +74,13 @@ def read_pose_lists(first, second, first_name, second_name):
     Return the two pose lists as checked (N, 4, 4) arrays of the same length N >= 3.
 
     ``InputError`` for a list that is no (N, 4, 4) array of rigid transforms (naming the
-    first bad item), lengths that differ, or fewer than ``MIN_SAMPLES`` samples.
+    first bad item), lengths that differ, fewer than ``MIN_SAMPLES`` or more than
+    ``MAX_SAMPLES`` samples.
     """
     first, second = _poses(first, first_name), _poses(second, second_name)
+    if len(first) > MAX_SAMPLES:
+        raise InputError(first_name, f': {len(first)} samples; at most {MAX_SAMPLES} (the '
+                         'closed forms use the motion of every pair of samples)')
     if len(first) != len(second):
         raise InputError(second_name, f': has {len(second)} poses but {first_name} has '
                          f'{len(first)}; give one pose of each per sample, in the same order')
