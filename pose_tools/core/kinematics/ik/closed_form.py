@@ -91,13 +91,15 @@ class ClosedFormSolutions(typing.NamedTuple):
 # --------------------------------------------------------------------------- branches
 
 def _apply(matrix, v):
-    return tuple(matrix[i][0] * v[0] + matrix[i][1] * v[1] + matrix[i][2] * v[2]
-                 for i in range(3))
+    (a, b, c), (d, e, f), (g, h, i) = matrix
+    return (a * v[0] + b * v[1] + c * v[2], d * v[0] + e * v[1] + f * v[2],
+            g * v[0] + h * v[1] + i * v[2])
 
 
 def _apply_transposed(matrix, v):
-    return tuple(matrix[0][i] * v[0] + matrix[1][i] * v[1] + matrix[2][i] * v[2]
-                 for i in range(3))
+    (a, b, c), (d, e, f), (g, h, i) = matrix
+    return (a * v[0] + d * v[1] + g * v[2], b * v[0] + e * v[1] + h * v[2],
+            c * v[0] + f * v[1] + i * v[2])
 
 
 def _about(h, p, theta, x):
@@ -339,7 +341,8 @@ def _branches(form, target, free, singular, fits):
 
     solve = _spherical if form.kind == SPHERICAL_WRIST else _ur_type
     free = [f * sign for f, sign in zip(free, form.signs)]
-    return [tuple(a * sign for a, sign in zip(angles, form.signs))
+    signs = form.signs
+    return [tuple([a * sign for a, sign in zip(angles, signs)])
             for angles in solve(form, rotation, move, free, singular, fits)]
 
 

@@ -70,7 +70,7 @@ def add(a, b):
 
 def norm(a):
     """Return |a|."""
-    return math.sqrt(dot(a, a))
+    return math.hypot(a[0], a[1], a[2])
 
 
 def rotate(k, theta, p):
@@ -87,11 +87,11 @@ def angle_to(k, p, q, free=0.0):
 
     Degenerate when p or q lies on the axis (within DEGENERATE of its length): ((free,), True).
     """
-    if (norm(cross(k, p)) <= DEGENERATE * norm(p)) or (norm(cross(k, q)) <= DEGENERATE * norm(q)):
+    kp, kq = cross(k, p), cross(k, q)
+    if norm(kp) <= DEGENERATE * norm(p) or norm(kq) <= DEGENERATE * norm(q):
         return (free,), True
-    sine = dot(k, cross(p, q))
-    cosine = dot(p, q) - dot(k, p) * dot(k, q)
-    return (math.atan2(sine, cosine),), False
+    # k . (p x q) = (k x p) . q and p . q - (k . p)(k . q) = (k x p) . (k x q), k a unit vector.
+    return (math.atan2(dot(kp, q), dot(kp, kq)),), False
 
 
 def angles_to_plane(h, k, p, d, free=0.0):
@@ -102,10 +102,10 @@ def angles_to_plane(h, k, p, d, free=0.0):
     amplitude hypot(A, B) (beyond rounding), one at the boundary, else two. Degenerate when
     the left side does not depend on theta and equals d: every theta.
     """
-    kp = dot(k, p)
-    a = dot(h, p) - dot(h, k) * kp
+    along = dot(h, k) * dot(k, p)
+    a = dot(h, p) - along
     b = dot(h, cross(k, p))
-    rest = d - dot(h, k) * kp
+    rest = d - along
     amplitude = math.hypot(a, b)
     scale = max(1.0, norm(h) * norm(p))
     if amplitude <= DEGENERATE * scale:
