@@ -291,18 +291,54 @@ def test_any_chain_of_the_geometry_is_solved(kind, q_true, lengths):
     assert len(result.q) > 0
 
 
-@pytest.mark.parametrize('chain', [chain_from_preset('panda'), urdf_chain('panda-7'), xarm7()],
-                         ids=['panda-dh', 'panda-urdf', 'xarm7-urdf'])
-def test_a_seven_joint_arm_is_solved_through_its_searched_joint(chain):
-    """Joint 7 takes values until the six others have solutions inside the limits: exact ones."""
+#: KUKA iiwa-like (SRS) DH tables: axes 1-2 and 2-3 meet at the shoulder, 5-6-7 at the wrist;
+#: with axes 2 and 3, and 3 and 4, 5 and 3 cm apart only joint 3, between the others, can be
+#: searched (without it axes 1 and 2 meet: a spherical shoulder, axis 4 the elbow).
+IIWA = ([0.0] * 7, [-PI / 2, PI / 2, PI / 2, -PI / 2, -PI / 2, PI / 2, 0.0],
+        [0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126])
+IIWA_LIMITS = np.radians([170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0])
+
+
+def iiwa(a=IIWA[0]):
+    return dh(a, IIWA[1], IIWA[2], lower_limits=list(-IIWA_LIMITS),
+              upper_limits=list(IIWA_LIMITS))
+
+
+def offset_iiwa():
+    return iiwa([0.0, 0.05, 0.03, 0.0, 0.0, 0.0, 0.0])
+
+
+def test_an_srs_arm_searches_its_first_or_its_middle_joint():
+    assert closed_form_of(iiwa()).label == 'closed form (spherical wrist, joint 1 searched)'
+    closed = closed_form_of(offset_iiwa())
+    assert (closed.label, closed.locked, closed.lock_at) == (
+        'closed form (spherical wrist, joint 3 searched)', 2, 2)
+
+
+SEVEN = {'panda-dh': lambda: chain_from_preset('panda'),
+         'panda-urdf': lambda: urdf_chain('panda-7'), 'xarm7-urdf': xarm7, 'iiwa-dh': iiwa,
+         'offset-iiwa-dh': offset_iiwa}
+
+
+@pytest.mark.parametrize('name', SEVEN)
+def test_a_seven_joint_arm_is_solved_through_its_searched_joint(name):
+    """The searched joint takes values until the six others have solutions in the limits."""
+    chain = SEVEN[name]()
+    locked = closed_form_of(chain).locked
     rng = np.random.default_rng(17)
     middle = 0.5 * (chain.lower_limits + chain.upper_limits)
     for _ in range(40):
-        T = chain.forward_kinematics(random_inside(rng, chain))
+        q_true = random_inside(rng, chain)
+        T = chain.forward_kinematics(q_true)
         result = closed_form_solutions(chain, T, middle)
         assert len(result.q) > 0
         assert_solutions(chain, result, T)
-        assert np.ptp(result.q[:, 6]) <= 1e-4  # one value of joint 7 (polished: within 1e-4)
+        assert np.ptp(result.q[:, locked]) <= 1e-4  # one value of it (polished: within 1e-4)
+        # From the true configuration the searched joint's first value is its own: the true
+        # configuration is one of the branches there (not so the xArm7's near form: its
+        # polish moves all seven joints, along the arm's self-motion, by up to a few 1e-3).
+        if name != 'xarm7-urdf':
+            assert contains(closed_form_solutions(chain, T, q_true).q, q_true, 1e-8)
     first = closed_form_solutions(chain, T, middle, nearest_only=True)
     np.testing.assert_array_equal(first.q, result.q[:1])
 

@@ -50,7 +50,7 @@ Modules
     The Paden-Kahan subproblems on 3-vectors of floats.
 ``closed_form_geometry``
     The closed forms' geometry, detected from the chain's axes (from the base or the tip; a
-    seven-joint chain through its first or last joint searched over).
+    seven-joint chain through its last, first or a middle joint searched over).
 ``closed_form``
     The closed forms' branches, limits and whole turns, verified.
 ``problem``

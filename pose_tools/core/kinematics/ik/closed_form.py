@@ -49,7 +49,8 @@ import typing
 import numpy as np
 
 from . import subproblems as sp
-from .closed_form_geometry import closed_form_of, motion, SPHERICAL_WRIST
+from .closed_form_geometry import (closed_form_of, form_of, motion, moved_lines,
+                                   SPHERICAL_WRIST)
 from .problem import limits_of, SOLUTION_TOLERANCE
 from .steps import twist_error
 from ..evaluation import jacobian_columns, pose_and_axes
@@ -305,17 +306,17 @@ def _verified(chain, target, q):
     return best
 
 
-def _fits(closed, limits):
+def _fits(closed, signs, limits):
     """
     Return ``fits(k, angle)``: whether some whole turn puts the form's joint k inside its limits.
 
-    The form's joint k (its solver's angle, before the form's sign) is joint ``c`` of the
-    chain, its angle ``sign_k angle`` (negated from the tip) over c's multiplier.
+    The form's joint k (its solver's angle, before the form's sign ``signs[k]``) is joint
+    ``c`` of the chain, its angle ``sign_k angle`` (negated from the tip) over c's multiplier.
     """
-    n, offset = len(closed.multipliers), 1 if closed.locked >= 0 and closed.lock_first else 0
-    joints = []
-    for k, sign in enumerate(closed.form.signs):
-        c = n - 1 - k - offset if closed.from_tip else k + offset
+    n, joints = len(closed.multipliers), []
+    for k, sign in enumerate(signs):
+        poe = k + 1 if 0 <= closed.lock_at <= k else k  # the searched joint comes before it
+        c = n - 1 - poe if closed.from_tip else poe
         factor = sign * (-1.0 if closed.from_tip else 1.0) / closed.multipliers[c]
         joints.append((factor, limits[0][c], limits[1][c]))
 
@@ -360,19 +361,38 @@ def _problems(closed, target, angles):
     if closed.locked < 0:
         yield closed.form, goal, poe, (lambda six: _chain_angles(closed, list(six)))
         return
-    free = poe[1:] if closed.lock_first else poe[:6]
+    at = closed.lock_at
+    free = poe[:at] + poe[at + 1:]
     for value in _lock_values(closed, angles[closed.locked]):
-        back = motion(closed.lock_line, -sign * value)  # e_l(v)^-1
-        form, goal_v = closed.form, goal
-        if closed.lock_first:  # e_l(v) e_1 ... e_6 M = G: the six's target is e_l(v)^-1 G
-            goal_v = back @ goal
-        else:  # e_1 ... e_6 e_l(v) M = G: the six's M is e_l(v) M
-            form = form._replace(inverse_home=form.inverse_home @ back)
+        form, goal_v = _locked_form(closed, sign * value), goal
+        if form is None:
+            continue
+        if at == 0:  # e_l(v) e_1 ... e_6 M = G: the six's target is e_l(v)^-1 G
+            goal_v = motion(closed.lock_line, -sign * value) @ goal
 
         def to_chain(six, locked=sign * value):
             six = list(six)
-            return _chain_angles(closed, [locked] + six if closed.lock_first else six + [locked])
+            return _chain_angles(closed, six[:at] + [locked] + six[at:])
         yield form, goal_v, free, to_chain
+
+
+def _locked_form(closed, angle):
+    """
+    Return the form of a seven-joint chain's six with the searched joint at angle (product's).
+
+    Last: ``e_1 ... e_6 e_l M``, the six's M is ``e_l M``. First: the form as it is (the
+    target moves instead). Between: ``e_l`` moves the lines after it, ``e_k -> e_l e_k
+    e_l^-1``, and M to ``e_l M``; their form (None when the geometry breaks at this angle).
+    """
+    at = closed.lock_at
+    if at == 0:
+        return closed.form
+    if at == 6:  # (e_l M)^-1 = M^-1 e_l^-1
+        return closed.form._replace(
+            inverse_home=closed.form.inverse_home @ motion(closed.lock_line, -angle))
+    turn = motion(closed.lock_line, angle)
+    lines = closed.lines[:at] + moved_lines(closed.lines[at + 1:], turn)
+    return form_of(lines, turn @ closed.home)
 
 
 def _chain_angles(closed, poe):
@@ -422,8 +442,9 @@ def closed_form_solutions(chain, T_target, q_seed, nearest_only=False, deadline=
     limits = chain.lower_limits.tolist(), chain.upper_limits.tolist()
     singular, found, same = set(), [], limits_of(chain).same
     target12 = target[:3].ravel().tolist()
-    angles, fits = [s * m for s, m in zip(seed, closed.multipliers)], _fits(closed, limits)
+    angles = [s * m for s, m in zip(seed, closed.multipliers)]
     for form, goal, free, to_chain in _problems(closed, target, angles):
+        fits = _fits(closed, form.signs, limits)
         branches = [_moved(limits, [a / m for a, m in zip(to_chain(six), closed.multipliers)],
                            seed) for six in _branches(form, goal, free, singular, fits)]
         branches.sort(key=lambda q: 0.0 if q is None else math.dist(q, seed))

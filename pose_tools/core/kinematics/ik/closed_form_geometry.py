@@ -25,8 +25,8 @@ solvable shoulder (axes 2 and 3 parallel, or axes 1-2 or 2-3 meeting).
 A chain has a :class:`ClosedForm` when its six joints form one, read from the base or from
 the tip (``T^-1 = e'_6 ... e'_1 M^-1``, the reversed lines ``(R_M^T h, M^-1 p)`` turning by
 ``-theta``: a spherical shoulder is a spherical wrist seen from the tip), or, for seven
-joints, when the six without the last or without the first do: that joint is then searched
-over (``locked``), each of its values a six-joint problem.
+joints, when the six without the last, the first or a middle one do (a middle one at 0): that
+joint is then searched over (``locked``), each of its values a six-joint problem.
 """
 
 import math
@@ -40,7 +40,8 @@ from ..chain import Chain
 from ..dh import DHChain
 from ...rotations import matrix_from_axis_angle
 
-__all__ = ['ClosedForm', 'closed_form_of', 'Form', 'form_of', 'motion', 'reversed_lines']
+__all__ = ['ClosedForm', 'closed_form_of', 'Form', 'form_of', 'motion', 'moved_lines',
+           'reversed_lines']
 
 #: Axes closer to parallel (sine of their angle) or nearer each other (m) count as such:
 #: URDF angles written with 5 digits (1.5708) make axes that meet miss each other by ~1e-6 m;
@@ -78,10 +79,12 @@ class ClosedForm(typing.NamedTuple):
 
     The chain's product of exponentials is read from the base, or from the tip
     (``from_tip``: ``T^-1``, the joints tip first, each turning by minus its angle). A seven-
-    joint chain's joint ``locked`` (0 or 6; -1: none) is searched over within ``lock_range``
-    (the range of its angle: its limits, one turn where it has none); it turns about
-    ``lock_line`` before the form's six joints (``lock_first``) or after them. ``form`` is
-    the form with that joint at 0; ``multipliers`` per joint of the chain.
+    joint chain's joint ``locked`` (-1: none) is searched over within ``lock_range`` (the
+    range of its angle: its limits, one turn where it has none); it is the product's factor
+    ``lock_at`` (0: before the form's six joints, 6: after them, else between them, as a
+    KUKA iiwa's joint 3), turning about ``lock_line``. ``form`` is the form with that joint
+    at 0; ``lines`` and ``home`` the product's seven lines and M (a middle joint moves the
+    lines after it: each of its values has a form of its own); ``multipliers`` per joint.
     """
 
     kind: str
@@ -89,9 +92,16 @@ class ClosedForm(typing.NamedTuple):
     locked: int
     form: Form
     multipliers: tuple
-    lock_first: bool = False
+    lock_at: int = -1
     lock_line: tuple = None
     lock_range: tuple = (-math.pi, math.pi)
+    lines: tuple = ()
+    home: np.ndarray = None
+
+    @property
+    def lock_first(self):
+        """Tell whether the searched joint is the product's first factor."""
+        return self.lock_at == 0
 
     @property
     def label(self):
@@ -181,12 +191,15 @@ def form_of(lines, home):
     return None
 
 
+def moved_lines(lines, motion_matrix):
+    """Return the lines (h, p) moved by a rigid motion (4, 4): ``(R h, R p + t)``."""
+    R, t = motion_matrix[:3, :3], motion_matrix[:3, 3]
+    return tuple((tuple((R @ h).tolist()), tuple((R @ p + t).tolist())) for h, p in lines)
+
+
 def reversed_lines(lines, home):
     """Return the lines of ``T^-1`` read from the tip: ``(R_M^T h, M^-1 p)``, tip first."""
-    inverse = np.linalg.inv(home)
-    R, t = inverse[:3, :3], inverse[:3, 3]
-    return tuple((tuple((R @ h).tolist()), tuple((R @ p + t).tolist()))
-                 for h, p in reversed(lines))
+    return moved_lines(tuple(reversed(lines)), np.linalg.inv(home))
 
 
 def motion(line, angle):
@@ -213,14 +226,13 @@ def _compute_closed_form(chain):
             if form is not None:
                 return ClosedForm(form.kind, reverse, -1, form, multipliers)
             continue
-        for first in (False, True):  # the searched joint: the product's last or first
-            form = form_of(poe[1:] if first else poe[:6], poe_home)
+        for at in (6, 0, 1, 2, 3, 4, 5):  # the searched joint: last, first, then between
+            form = form_of(poe[:at] + poe[at + 1:], poe_home)
             if form is None:
                 continue
-            locked = 0 if first != reverse else 6
-            return ClosedForm(form.kind, reverse, locked, form, multipliers, first,
-                              poe[0] if first else poe[6],
-                              _range(chain, locked, multipliers[locked]))
+            locked = 6 - at if reverse else at
+            return ClosedForm(form.kind, reverse, locked, form, multipliers, at, poe[at],
+                              _range(chain, locked, multipliers[locked]), poe, poe_home)
     return None
 
 
@@ -245,8 +257,8 @@ def closed_form_of(chain):
     Return the chain's :class:`ClosedForm`, or None when its geometry has none here.
 
     Six revolute joints (no mimic joints) of UR-type geometry or with a spherical wrist,
-    from the base or from the tip; or seven whose six without the last or the first joint
-    are (the module docstring). Computed once per chain.
+    from the base or from the tip; or seven whose six without the last, the first or a
+    middle joint are (the module docstring). Computed once per chain.
     """
     try:
         return _CACHE[chain]
