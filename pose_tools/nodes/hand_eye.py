@@ -30,24 +30,27 @@ from pose_tools.core import InputError
 from pose_tools.nodes.limits import check_distinct_frames, check_frame_name, SizeCheck
 from pose_tools.nodes.services import create_service
 from pose_tools.nodes.text import brief
-from pose_tools.ros_conversions import fill_pose_msg, matrix_from_pose_msg
+from pose_tools.ros_conversions import fill_pose_msg
 from pose_tools_interfaces.srv import CalibrateHandEye
 from rclpy.parameter import Parameter
 
 
 def poses_from_msgs(msgs, field):
     """Return the (N, 4, 4) transforms of ``geometry_msgs/Pose`` messages; errors name the item."""
-    matrices = []
-    for index, msg in enumerate(msgs):
-        position = (msg.position.x, msg.position.y, msg.position.z)
-        if not all(abs(v) <= core.MAX_LENGTH for v in position):
-            raise InputError(f'{field}[{index}].position',
-                             f': {position} is not finite or beyond +-{core.MAX_LENGTH:g} m')
-        try:
-            matrices.append(matrix_from_pose_msg(msg))
-        except InputError as err:
-            raise InputError(f'{field}[{index}].orientation', f': {err}') from None
-    return np.array(matrices).reshape(-1, 4, 4)
+    positions = np.array([(m.position.x, m.position.y, m.position.z) for m in msgs],
+                         dtype=np.float64).reshape(-1, 3)
+    quaternions = np.array([(m.orientation.x, m.orientation.y, m.orientation.z,
+                             m.orientation.w) for m in msgs], dtype=np.float64).reshape(-1, 4)
+    bad = np.flatnonzero(~(np.abs(positions) <= core.MAX_LENGTH).all(axis=1))
+    if bad.size:
+        raise InputError(f'{field}[{bad[0]}].position', f': {tuple(positions[bad[0]].tolist())} '
+                         f'is not finite or beyond +-{core.MAX_LENGTH:g} m')
+    try:
+        return core.transform_from_quaternion(quaternions, positions)
+    except InputError as err:  # the first bad item (one item: no index)
+        part = 'orientation' if err.field == 'q_xyzw' else 'position'
+        raise InputError(f'{field}[{err.index or 0}].{part}', f': {err.field}{err.problem}') \
+            from None
 
 
 def camera_pose_values(T):

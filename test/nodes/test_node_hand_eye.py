@@ -147,6 +147,8 @@ def _bad_requests():
     yield 'method', dict(_fields(good), method='svd'), ('method', 'svd', 'tsai', 'refined')
     yield 'two', dict(_fields(good), gripper_poses=good.gripper_poses[:2],
                       target_poses=good.target_poses[:2]), ('at least 3', '2')
+    yield 'too many', _fields(eye_in_hand_request(count=101)), (
+        'gripper_poses: 101 samples; at most 100',)
     yield 'lengths', dict(_fields(good), target_poses=good.target_poses[:-1]), (
         'gripper_poses', 'target_poses', '10', '9')
     yield 'zero quaternion', _fields(zero), ('gripper_poses[2].orientation', 'zero')
