@@ -45,6 +45,7 @@ bench: setup
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_nodes.py
 	$(PY) bench/bench_ik.py
 	ROS_DOMAIN_ID=62 $(PY) bench/bench_ik_protocol.py
+	ROS_DOMAIN_ID=62 $(PY) bench/bench_hand_eye.py
 	$(PY) bench/report.py
 
 # A report, never a pass/fail test (issue #11): fuzzes every service, subscribed topic and

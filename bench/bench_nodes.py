@@ -148,21 +148,24 @@ class Bench:
         self.node.destroy_client(client)
         return response
 
-    def ik_calls(self, srv_type, name, requests, warmup=20):
-        """Return (seconds per call, solutions (N, n)) of one compute_ik call per request."""
+    def calls(self, srv_type, name, requests, warmup=20):
+        """Return (seconds per call, responses) of one call per request, on one client."""
         client = self.node.create_client(srv_type, name)
         if not self.spin_until(client.service_is_ready, 30.0):
             raise SystemExit(f'bench: {name} did not appear')
         for request in requests[:warmup]:
             self._send(client, request, name)
-        times, q = [], []
-        for request in requests:
-            elapsed, response = self._send(client, request, name)
-            times.append(elapsed)
-            q.append(response.solution.position if response.success else
-                     [math.nan] * len(request.seed.name))
+        answered = [self._send(client, request, name) for request in requests]
         self.node.destroy_client(client)
-        return np.array(times), np.array(q, dtype=np.float64)
+        return np.array([elapsed for elapsed, _ in answered]), [r for _, r in answered]
+
+    def ik_calls(self, srv_type, name, requests, warmup=20):
+        """Return (seconds per call, solutions (N, n)) of one compute_ik call per request."""
+        times, responses = self.calls(srv_type, name, requests, warmup)
+        q = [response.solution.position if response.success else
+             [math.nan] * len(request.seed.name)
+             for request, response in zip(requests, responses)]
+        return times, np.array(q, dtype=np.float64)
 
     def close(self):
         self.executor.shutdown()

@@ -25,7 +25,8 @@ import pathlib
 import platform
 
 HERE = pathlib.Path(__file__).resolve().parent
-SECTIONS = ('core.md', 'before_after.md', 'nodes.md', 'ik.md', 'ik_protocol.md', 'fuzz.md')
+SECTIONS = ('core.md', 'before_after.md', 'nodes.md', 'ik.md', 'ik_protocol.md', 'hand_eye.md',
+            'fuzz.md')
 
 
 def cpu_model(default):

@@ -15,7 +15,7 @@
 """
 Smoke runs of the benchmark scripts (--quick): the code cannot rot.
 
-bench/bench_core.py, bench_nodes.py, bench_ik.py and bench_ik_protocol.py.
+bench/bench_core.py, bench_nodes.py, bench_ik.py, bench_ik_protocol.py and bench_hand_eye.py.
 
 The reports' tables are read as tables (a row is a dict by column name) and their numbers
 checked: every row measured, ratios positive, errors against the references small, every
@@ -197,3 +197,27 @@ def test_bench_nodes_quick_writes_every_section(tmp_path, domain_id):
                             and row['last stamp matches'] == 'True' for row in mine), label
     assert (tmp_path / 'service_scaling.png').read_bytes()[:8] == PNG
     assert 'wrote ' + str(tmp_path) in result.stdout
+
+
+def test_bench_hand_eye_quick_compares_every_method_with_opencv(tmp_path, domain_id):
+    """Each method against cv2's on both noise models; the same closed forms agree with it."""
+    result = quick_run('bench_hand_eye.py', tmp_path, timeout=120, env=ros_env(domain_id))
+    text = (tmp_path / 'hand_eye.md').read_text()
+    found = tables(text)
+    models = [heading for heading in found if heading.startswith('Noise')]
+    assert len(models) == 2, list(found)
+    for heading in models:
+        rows = {row['pose_tools method']: row for row in found[heading]}
+        assert set(rows) == {'pose_tools refined (default)'} | {
+            f'pose_tools {m}' for m in ('tsai', 'park', 'horaud', 'andreff', 'daniilidis')}
+        for name, row in rows.items():
+            assert number(row['ms']) > 0 and number(row['time vs peer']) > 0, row
+            if 'refined' in name:
+                continue
+            assert row['peer'] == name.replace('pose_tools', 'cv2'), row
+            if 'tsai' not in name:  # (OpenCV 5's Tsai drops pairs under 17 deg; ours keeps them)
+                assert abs(number(row['error (mm)']) - number(row['peer error (mm)'])) < 0.01
+    service = re.search(r'service \(default method, (\d+) calls, one set each\): mean (\S+) ms',
+                        text)
+    assert service and int(service.group(1)) == 3 and float(service.group(2)) > 0, text
+    assert str(tmp_path) in result.stdout
