@@ -719,6 +719,14 @@ def arguments(description, written, argv=None):
     return parser.parse_args(argv)
 
 
+def write_results(args, name, text):
+    """Write a report ``name`` into ``--out`` (default bench/results) and say where."""
+    out = args.out or HERE / 'results'
+    out.mkdir(parents=True, exist_ok=True)
+    (out / name).write_text(text)
+    print(f'wrote {out / name}')
+
+
 def source_core():
     """Import pose_tools.core of the source tree this bench/ belongs to."""
     if str(ROOT) not in sys.path:

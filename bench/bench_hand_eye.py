@@ -25,13 +25,11 @@ process, against the core's time of the same sets. Writes bench/results/hand_eye
 """
 
 import math
-import pathlib
 import time
 
-from bench_core import arguments, source_core, table
+from bench_core import arguments, source_core, table, write_results
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
 SIZES = {'full': {'sets': 200, 'service': 100}, 'quick': {'sets': 4, 'service': 3}}
 SAMPLES = 15
 NOISE_M, NOISE_RAD = 1e-3, math.radians(0.1)
@@ -189,10 +187,7 @@ def main(argv=None):
         f'core on the same sets {np.mean(core_times) * 1e3:.2f} ms (the service adds '
         f'{(service.mean() - np.mean(core_times)) * 1e3:.2f} ms: the round trip and the '
         'messages).']) + '\n'
-    out = args.out or HERE / 'results'
-    out.mkdir(parents=True, exist_ok=True)
-    (out / 'hand_eye.md').write_text(text)
-    print(f'wrote {out / "hand_eye.md"}')
+    write_results(args, 'hand_eye.md', text)
 
 
 if __name__ == '__main__':

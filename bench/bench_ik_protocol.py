@@ -40,7 +40,7 @@ import sys
 import tempfile
 import time
 
-from bench_core import arguments, rtb_robot, source_core, table
+from bench_core import arguments, rtb_robot, source_core, table, write_results
 from bench_ik import inside, pose_errors
 import numpy as np
 
@@ -298,10 +298,7 @@ def main(argv=None):
         ' '.join(__doc__.split('\n\n')[2].split()),
         '### Targets', table(('target', 'measured', 'goal', 'met'), rows),
         f'{met:.0%} of the goals met.', *sections]) + '\n'
-    out = args.out or HERE / 'results'
-    out.mkdir(parents=True, exist_ok=True)
-    (out / 'ik_protocol.md').write_text(text)
-    print(f'wrote {out / "ik_protocol.md"}')
+    write_results(args, 'ik_protocol.md', text)
 
 
 if __name__ == '__main__':

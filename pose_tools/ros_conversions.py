@@ -27,7 +27,8 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Transform, Vector3
 import numpy as np
 
 from pose_tools.core import (camera_from_camera_info_fields, InputError,
-                             matrix_from_quaternion, quaternion_from_matrix, transform_from)
+                             matrix_from_quaternion, MAX_LENGTH, quaternion_from_matrix,
+                             transform_from, transform_from_quaternion)
 from sensor_msgs.msg import PointField
 
 
@@ -90,6 +91,28 @@ def matrix_from_pose_msg(msg):
     p = msg.position
     o = msg.orientation
     return transform_from(matrix_from_quaternion([o.x, o.y, o.z, o.w]), [p.x, p.y, p.z])
+
+
+def matrices_from_pose_msgs(msgs, field):
+    """
+    Return the (N, 4, 4) transforms of ``geometry_msgs/Pose`` messages, in one batched call.
+
+    Positions must be finite and within ``MAX_LENGTH``; quaternions are normalized as
+    everywhere (a zero or non-finite one refused). ``InputError`` names the first bad
+    message's part: ``field[k].position`` or ``field[k].orientation``.
+    """
+    positions = vectors_from_msgs([m.position for m in msgs])
+    quaternions = quaternions_from_msgs([m.orientation for m in msgs])
+    bad = np.flatnonzero(~(np.abs(positions) <= MAX_LENGTH).all(axis=1))
+    if bad.size:
+        raise InputError(f'{field}[{bad[0]}].position', f': {tuple(positions[bad[0]].tolist())} '
+                         f'is not finite or beyond +-{MAX_LENGTH:g} m')
+    try:
+        return transform_from_quaternion(quaternions, positions)
+    except InputError as err:  # the first bad item (one item: no index)
+        part = 'orientation' if err.field == 'q_xyzw' else 'position'
+        raise InputError(f'{field}[{err.index or 0}].{part}', f': {err.field}{err.problem}') \
+            from None
 
 
 def quaternions_translations(matrices):

@@ -23,9 +23,9 @@ same samples with the gripper turned about one axis only are refused with the re
 
 import math
 
-from geometry_msgs.msg import Point, Pose, Quaternion
 import numpy as np
 from pose_tools import core
+from pose_tools.ros_conversions import matrix_from_pose_msg, pose_msg_from_matrix
 from pose_tools_interfaces.srv import CalibrateHandEye
 
 SAMPLES = 15
@@ -35,12 +35,6 @@ CAMERA_ON_FLANGE = core.transform_from(core.matrix_from_rotation_vector([0.0, 0.
                                        [0.04, -0.06, 0.05])
 TARGET_IN_BASE = core.transform_from(core.matrix_from_rotation_vector([math.pi, 0.0, 0.0]),
                                      [0.45, 0.15, 0.0])
-
-
-def _pose(T):
-    x, y, z, w = core.quaternion_from_matrix(T[:3, :3]).tolist()
-    return Pose(position=Point(x=float(T[0, 3]), y=float(T[1, 3]), z=float(T[2, 3])),
-                orientation=Quaternion(x=x, y=y, z=z, w=w))
 
 
 def _noisy(T, rng):
@@ -67,25 +61,23 @@ def hand_eye_demo(call, node, out_dir):
           f'from its forward kinematics, target poses as a marker detector gives them), '
           f'{NOISE_M * 1e3:g} mm and {NOISE_DEG:g} deg of noise on each pose:')
     request = CalibrateHandEye.Request(
-        setup='eye_in_hand', gripper_poses=[_pose(G) for G in grippers],
-        target_poses=[_pose(T) for T in targets], parent_frame='tool0',
+        setup='eye_in_hand', gripper_poses=[pose_msg_from_matrix(G) for G in grippers],
+        target_poses=[pose_msg_from_matrix(T) for T in targets], parent_frame='tool0',
         output_file=str(path))
     print(f'$ ros2 service call .../calibrate_hand_eye pose_tools_interfaces/srv/'
           f'CalibrateHandEye "{{setup: eye_in_hand, gripper_poses: [...{SAMPLES}], '
           f'target_poses: [...{SAMPLES}], parent_frame: tool0, output_file: {path}}}"')
     answer = call(node, CalibrateHandEye, 'calibrate_hand_eye', request, quiet=True)
     _print_answer(answer)
-    found = np.eye(4)
-    o, p = answer.camera_pose.orientation, answer.camera_pose.position
-    found[:3, :3] = core.matrix_from_quaternion([o.x, o.y, o.z, o.w])
-    found[:3, 3] = [p.x, p.y, p.z]
+    found = matrix_from_pose_msg(answer.camera_pose)
     error = np.linalg.norm(found[:3, 3] - CAMERA_ON_FLANGE[:3, 3])
     angle = core.matrix_angular_distance(found[:3, :3], CAMERA_ON_FLANGE[:3, :3])
     print(f'Against the truth: {error * 1e3:.3f} mm and {math.degrees(angle):.4f} deg off. '
           f'The parameter file ({path}), for the launch argument calibration_file:=...:')
     print(path.read_text())
-    flat = [_pose(core.transform_from(core.matrix_from_rotation_vector([0.0, 0.0, 0.2 * k]),
-                                      G[:3, 3])) for k, G in enumerate(grippers)]
+    flat = [pose_msg_from_matrix(core.transform_from(
+        core.matrix_from_rotation_vector([0.0, 0.0, 0.2 * k]), G[:3, 3]))
+        for k, G in enumerate(grippers)]
     print('The same samples with every gripper pose turned about the base z axis only:')
     refused = call(node, CalibrateHandEye, 'calibrate_hand_eye', CalibrateHandEye.Request(
         setup='eye_in_hand', gripper_poses=flat, target_poses=request.target_poses),

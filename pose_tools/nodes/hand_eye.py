@@ -30,32 +30,16 @@ from pose_tools.core import InputError
 from pose_tools.nodes.limits import check_distinct_frames, check_frame_name, SizeCheck
 from pose_tools.nodes.services import create_service
 from pose_tools.nodes.text import brief
-from pose_tools.ros_conversions import fill_pose_msg
+from pose_tools.ros_conversions import (fill_pose_msg, matrices_from_pose_msgs,
+                                        quaternions_translations)
 from pose_tools_interfaces.srv import CalibrateHandEye
 from rclpy.parameter import Parameter
 
 
-def poses_from_msgs(msgs, field):
-    """Return the (N, 4, 4) transforms of ``geometry_msgs/Pose`` messages; errors name the item."""
-    positions = np.array([(m.position.x, m.position.y, m.position.z) for m in msgs],
-                         dtype=np.float64).reshape(-1, 3)
-    quaternions = np.array([(m.orientation.x, m.orientation.y, m.orientation.z,
-                             m.orientation.w) for m in msgs], dtype=np.float64).reshape(-1, 4)
-    bad = np.flatnonzero(~(np.abs(positions) <= core.MAX_LENGTH).all(axis=1))
-    if bad.size:
-        raise InputError(f'{field}[{bad[0]}].position', f': {tuple(positions[bad[0]].tolist())} '
-                         f'is not finite or beyond +-{core.MAX_LENGTH:g} m')
-    try:
-        return core.transform_from_quaternion(quaternions, positions)
-    except InputError as err:  # the first bad item (one item: no index)
-        part = 'orientation' if err.field == 'q_xyzw' else 'position'
-        raise InputError(f'{field}[{err.index or 0}].{part}', f': {err.field}{err.problem}') \
-            from None
-
-
 def camera_pose_values(T):
     """Return the camera_pose parameter [x, y, z, qx, qy, qz, qw] of a 4x4 transform."""
-    return T[:3, 3].tolist() + core.quaternion_from_matrix(T[:3, :3]).tolist()
+    (q_xyzw,), (translation,) = quaternions_translations(T)
+    return translation + q_xyzw
 
 
 def parameter_file_text(result, setup, parent, camera, samples):
@@ -102,8 +86,8 @@ class HandEyeService:
 
     def _calibrate(self, request, response):
         frames = self._frames(request) if request.apply or request.output_file else None
-        gripper = poses_from_msgs(request.gripper_poses, 'gripper_poses')
-        target = poses_from_msgs(request.target_poses, 'target_poses')
+        gripper = matrices_from_pose_msgs(request.gripper_poses, 'gripper_poses')
+        target = matrices_from_pose_msgs(request.target_poses, 'target_poses')
         result = core.calibrate_hand_eye(gripper, target, setup=request.setup,
                                          method=request.method)
         fill_pose_msg(response.camera_pose, result.camera_pose)

@@ -31,11 +31,11 @@ import typing
 
 import numpy as np
 
-from .hand_eye_closed_forms import CLOSED_FORMS, relative_motions
-from .hand_eye_inputs import check_motions, GOOD_AXIS_SPREAD, read_pose_lists
+from .hand_eye_closed_forms import CLOSED_FORMS, relative_motions, ROBOT_WORLD_FORMS
+from .hand_eye_inputs import check_method, check_motions, GOOD_AXIS_SPREAD, read_pose_lists
 from .hand_eye_refine import (loop_poses, mean_pose, refine, residuals, ROTATION_WEIGHT,
                               weighted_cost)
-from .robot_world import check_method, robot_world_closed_form, ROBOT_WORLD_METHODS
+from .robot_world import ROBOT_WORLD_METHODS
 from .._arrays import InputError
 from ..rotations import matrix_angular_distance
 from ..transforms import invert_transform
@@ -141,7 +141,7 @@ def _candidates(A, B, closed_forms):
              if np.isfinite(X).all()]
     inverse_A = invert_transform(A)
     for name in ROBOT_WORLD_METHODS:
-        world, camera = robot_world_closed_form(B, inverse_A, name)
+        world, camera = ROBOT_WORLD_FORMS[name](B, inverse_A)
         if np.isfinite(world).all() and np.isfinite(camera).all():
             found.append((name, invert_transform(camera), invert_transform(world)))
     return [(name, X, Y) for name, X, Y in found

@@ -37,7 +37,8 @@ values, and a closed form without a real solution returns NaN.
 import numpy as np
 
 from ..rotations import (matrix_from_quaternion, nearest_rotation_matrix,
-                         quaternion_from_matrix, quaternion_multiply,
+                         quaternion_conjugate, quaternion_from_matrix, quaternion_multiply,
+                         quaternion_wxyz_from_xyzw, quaternion_xyzw_from_wxyz,
                          rotation_vector_from_matrix)
 from ..transforms import invert_transform
 
@@ -94,16 +95,6 @@ def _pair_translation(A, B, R):
     return _transform(R, _solve(lhs, rhs))
 
 
-def _quaternions_wxyz(R):
-    """Return canonical unit quaternions (w, x, y, z), (K, 4), of rotation blocks (K, 3, 3)."""
-    return np.roll(quaternion_from_matrix(R), 1, axis=-1)
-
-
-def _matrix_of_wxyz(q):
-    """Return the rotation matrix of a (w, x, y, z) quaternion (normalized)."""
-    return matrix_from_quaternion(np.roll(q, -1))
-
-
 # --------------------------------------------------------------------------- AX = XB
 
 def tsai(A, B):
@@ -141,13 +132,14 @@ def horaud(A, B):
     ``sum (Q(q_A) - W(q_B))^T (Q(q_A) - W(q_B))``, Q and W the left and right product
     matrices; the translation as ``tsai``.
     """
-    w, x, y, z = _quaternions_wxyz(A[:, :3, :3]).T
+    w, x, y, z = quaternion_wxyz_from_xyzw(quaternion_from_matrix(A[:, :3, :3])).T
     left = np.stack([w, -x, -y, -z, x, w, -z, y, y, z, w, -x, z, -y, x, w], axis=1)
-    w, x, y, z = _quaternions_wxyz(B[:, :3, :3]).T
+    w, x, y, z = quaternion_wxyz_from_xyzw(quaternion_from_matrix(B[:, :3, :3])).T
     right = np.stack([w, -x, -y, -z, x, w, z, -y, y, -z, w, x, z, y, -x, w], axis=1)
     D = (left - right).reshape(-1, 4, 4)
     _, vectors = np.linalg.eigh(np.einsum('kji,kjl->il', D, D))
-    return _pair_translation(A, B, _matrix_of_wxyz(vectors[:, 0]))
+    return _pair_translation(A, B, matrix_from_quaternion(quaternion_xyzw_from_wxyz(
+        vectors[:, 0])))
 
 
 def andreff(A, B):
@@ -204,9 +196,8 @@ def daniilidis(A, B):
     if not np.isfinite(s * lambda2):
         return np.full((4, 4), np.nan)
     dual = s * lambda2 * v[:, 6] + lambda2 * v[:, 7]
-    q_xyzw, dual_xyzw = np.roll(dual[:4], -1), np.roll(dual[4:], -1)
-    conjugate = q_xyzw * [-1.0, -1.0, -1.0, 1.0]
-    translation = 2.0 * quaternion_multiply(dual_xyzw, conjugate)[:3]
+    q_xyzw, dual_xyzw = quaternion_xyzw_from_wxyz(dual[:4]), quaternion_xyzw_from_wxyz(dual[4:])
+    translation = 2.0 * quaternion_multiply(dual_xyzw, quaternion_conjugate(q_xyzw))[:3]
     return _transform(matrix_from_quaternion(q_xyzw), translation)
 
 

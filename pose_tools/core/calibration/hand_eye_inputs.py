@@ -15,7 +15,8 @@
 """
 The checks of hand-eye samples: pose lists, their lengths, and motions that determine X.
 
-``read_pose_lists`` reads two lists of (N, 4, 4) transforms, each checked by
+``check_method`` checks a name against its choices (a setup, a method). ``read_pose_lists``
+reads two lists of (N, 4, 4) transforms, each checked by
 ``check_transform`` (finite, bottom row ``[0, 0, 0, 1]`` and a rotation block within 1e-6)
 and orthonormalized. ``check_motions`` refuses samples whose relative rotations cannot
 determine the answer: all too small (``MIN_PAIR_ROTATION``) or all about nearly one axis
@@ -31,7 +32,7 @@ from .._arrays import format_values, InputError
 from ..rotations import rotation_vector_from_matrix
 from ..transforms import check_transform, orthonormalize_transform
 
-__all__ = ['check_motions', 'GOOD_AXIS_SPREAD', 'MAX_SAMPLES', 'MIN_AXIS_SPREAD',
+__all__ = ['check_method', 'check_motions', 'GOOD_AXIS_SPREAD', 'MAX_SAMPLES', 'MIN_AXIS_SPREAD',
            'MIN_PAIR_ROTATION', 'MIN_SAMPLES', 'read_pose_lists']
 
 #: Fewest samples: two relative motions with different axes need three poses (as OpenCV).
@@ -53,6 +54,14 @@ MIN_AXIS_SPREAD = math.radians(5.0)
 #: Axis spread (rad, 30 deg) of a well-posed set: below it the verdict warns, and the
 #: refusal of ``MIN_AXIS_SPREAD`` asks for an axis at least this far from the common one.
 GOOD_AXIS_SPREAD = math.radians(30.0)
+
+
+def check_method(method, known, field='method'):
+    """Return method unless it is not one of the names known (InputError listing them)."""
+    if not isinstance(method, str) or method not in known:
+        listing = ', '.join(repr(name) for name in known)
+        raise InputError(field, f': unknown {field} {method!r}; expected one of {listing}')
+    return method
 
 
 def _poses(value, name):

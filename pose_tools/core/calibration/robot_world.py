@@ -27,9 +27,8 @@ import typing
 import numpy as np
 
 from .hand_eye_closed_forms import relative_motions, ROBOT_WORLD_FORMS
-from .hand_eye_inputs import check_motions, read_pose_lists
+from .hand_eye_inputs import check_method, check_motions, read_pose_lists
 from .hand_eye_refine import residuals
-from .._arrays import InputError
 from ..transforms import invert_transform
 
 __all__ = ['calibrate_robot_world', 'ROBOT_WORLD_METHODS', 'RobotWorldCalibration']
@@ -63,19 +62,6 @@ class RobotWorldCalibration(typing.NamedTuple):
     rotation_residuals: np.ndarray
     translation_residuals: np.ndarray
     method: str
-
-
-def check_method(method, known, field='method'):
-    """Return method unless it is not one of the names known (InputError listing them)."""
-    if not isinstance(method, str) or method not in known:
-        listing = ', '.join(repr(name) for name in known)
-        raise InputError(field, f': unknown {field} {method!r}; expected one of {listing}')
-    return method
-
-
-def robot_world_closed_form(camera_world, gripper_base, method):
-    """Return ``(T_world_base, T_camera_gripper)`` of checked lists by a closed form."""
-    return ROBOT_WORLD_FORMS[method](camera_world, gripper_base)
 
 
 def calibrate_robot_world(T_camera_world, T_gripper_base, method='shah'):
@@ -112,7 +98,7 @@ def calibrate_robot_world(T_camera_world, T_gripper_base, method='shah'):
     base_gripper = invert_transform(gripper_base)
     check_motions(relative_motions(base_gripper, camera_world)[0], 'T_gripper_base',
                   'gripper')
-    world_base, camera_gripper = robot_world_closed_form(camera_world, gripper_base, method)
+    world_base, camera_gripper = ROBOT_WORLD_FORMS[method](camera_world, gripper_base)
     rotation, translation = residuals(invert_transform(camera_world), camera_gripper,
                                       gripper_base, world_base)
     return RobotWorldCalibration(world_base, camera_gripper, rotation, translation, method)
